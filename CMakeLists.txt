@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.20)
+project(millsim VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+option(MILLSIM_BUILD_TESTS "Build the Catch2 test suite" ON)
+
+# The build tree mirrors the install tree (bin/, lib/, lib/millsim/plugins/) so the kernel finds
+# its plugins relative to its own location in both.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_BINDIR})
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
+set(MILLSIM_PLUGIN_SUBDIR ${CMAKE_INSTALL_LIBDIR}/millsim/plugins)
+set(MILLSIM_PLUGIN_BUILD_DIR ${PROJECT_BINARY_DIR}/${MILLSIM_PLUGIN_SUBDIR})
+
+find_package(yaml-cpp REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(VTK 9 REQUIRED COMPONENTS IOGeometry IOXML CommonCore CommonDataModel)
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(MillsimPlugin)
+
+add_subdirectory(framework)
+add_subdirectory(plugins)
+
+if(MILLSIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/millsimConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/millsimConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/millsim
+  PATH_VARS MILLSIM_PLUGIN_SUBDIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/millsimConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/millsimConfig.cmake ${PROJECT_BINARY_DIR}/millsimConfigVersion.cmake
+  cmake/MillsimPlugin.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/millsim)
+install(EXPORT millsimTargets NAMESPACE millsim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/millsim)

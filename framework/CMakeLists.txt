@@ -1,0 +1,37 @@
+configure_file(include/millsim/version.hpp.in ${PROJECT_BINARY_DIR}/include/millsim/version.hpp @ONLY)
+
+add_library(millsim SHARED
+  src/bodies.cpp
+  src/contacts.cpp
+  src/error.cpp
+  src/meshes.cpp
+  src/params.cpp
+  src/plugin.cpp
+  src/registry.cpp
+  src/scenario.cpp
+  src/scene.cpp
+  src/simulation.cpp)
+add_library(millsim::millsim ALIAS millsim)
+target_include_directories(millsim PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_definitions(millsim PUBLIC BOOST_DLL_USE_STD_FS)
+target_compile_options(millsim PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(millsim
+  PUBLIC yaml-cpp Eigen3::Eigen Boost::headers ${CMAKE_DL_LIBS}
+  PRIVATE OpenMP::OpenMP_CXX VTK::IOGeometry VTK::CommonDataModel VTK::CommonCore)
+set_target_properties(millsim PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+
+add_executable(millsim_cli cli/main.cpp)
+target_link_libraries(millsim_cli PRIVATE millsim CLI11::CLI11)
+target_compile_options(millsim_cli PRIVATE -Wall -Wextra)
+set_target_properties(millsim_cli PROPERTIES OUTPUT_NAME millsim
+  BUILD_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}" INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+install(TARGETS millsim EXPORT millsimTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS millsim_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/millsim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+install(FILES ${PROJECT_BINARY_DIR}/include/millsim/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/millsim)

@@ -1,0 +1,140 @@
+// The `millsim` command line: run, check and plugins.
+#include <millsim/registry.hpp>
+#include <millsim/scenario.hpp>
+#include <millsim/simulation.hpp>
+#include <millsim/version.hpp>
+
+#include <CLI/CLI.hpp>
+
+#include <unistd.h>
+
+#include <iostream>
+
+namespace {
+
+using namespace millsim;
+
+constexpr int exit_ok = 0;
+constexpr int exit_other = 1;
+constexpr int exit_input = 2;
+constexpr int exit_numerical = 3;
+
+void load_default_plugins(PluginRegistry& registry, const std::vector<std::string>& extra_folders) {
+  for (const auto& folder : PluginRegistry::default_search_path()) registry.load_folder(folder);
+  for (const auto& folder : extra_folders) registry.load_folder(folder);
+}
+
+struct Options {
+  std::string scenario;
+  std::string output_dir;
+  std::vector<std::string> overrides;
+  std::vector<std::string> plugin_folders;
+  int threads = 0;
+  std::string kind;
+  bool markdown = false;
+  bool quiet = false;
+};
+
+int command_check(const Options& o) {
+  PluginRegistry registry;
+  load_default_plugins(registry, o.plugin_folders);
+  Scenario scenario = load_scenario(o.scenario, o.overrides, registry);
+  std::cout << o.scenario << ": ok (" << scenario.scene.spheres.size() << " spheres, "
+            << scenario.scene.facet_count() << " facets, " << scenario.scene.planes.size() << " planes, "
+            << scenario.time.steps() << " steps of " << scenario.time.dt << " s)\n";
+  return exit_ok;
+}
+
+int command_run(const Options& o) {
+  PluginRegistry registry;
+  const bool terminal = isatty(STDOUT_FILENO) != 0;
+  if (!o.quiet) registry.set_log(&std::cout);
+  load_default_plugins(registry, o.plugin_folders);
+  Scenario scenario = load_scenario(o.scenario, o.overrides, registry);
+  RunOptions options;
+  options.output_dir = o.output_dir;
+  options.threads = o.threads;
+  options.progress = terminal && !o.quiet;
+  options.log = &std::cout;
+  if (!o.quiet)
+    std::cout << "running " << scenario.name << ": " << scenario.scene.spheres.size() << " spheres, "
+              << scenario.scene.facet_count() << " facets, " << scenario.time.steps() << " steps\n";
+  RunSummary summary = run_scenario(scenario, registry, options);
+  const std::string out = (o.output_dir.empty() ? scenario.output_dir.string() : o.output_dir);
+  if (summary.exit_code == exit_numerical) {
+    std::cerr << "millsim: numerical failure: " << summary.message << "\n";
+    return exit_numerical;
+  }
+  if (!o.quiet)
+    std::cout << "done: " << summary.steps << " steps in " << summary.wall_s << " s ("
+              << summary.particle_steps_per_s << " particle-steps/s); output in " << out << "\n";
+  return exit_ok;
+}
+
+int command_plugins(const Options& o) {
+  PluginRegistry registry;
+  load_default_plugins(registry, o.plugin_folders);
+  std::vector<PluginKind> kinds = all_plugin_kinds();
+  if (!o.kind.empty()) {
+    auto kind = plugin_kind_from_string(o.kind);
+    if (!kind) {
+      std::string valid;
+      for (auto k : all_plugin_kinds()) valid += (valid.empty() ? "" : ", ") + std::string(to_string(k));
+      throw InputError("--kind " + o.kind + ": unknown plugin kind; valid kinds: " + valid);
+    }
+    kinds = {*kind};
+  }
+  print_plugins(std::cout, registry, kinds, o.markdown);
+  return exit_ok;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"millsim - discrete element simulation of tumbling ball mills"};
+  app.set_version_flag("--version", std::string("millsim ") + MILLSIM_VERSION);
+  app.require_subcommand(1);
+  Options o;
+
+  auto* run = app.add_subcommand("run", "run a scenario and write its outputs");
+  run->add_option("scenario", o.scenario, "scenario YAML file")->required()->check(CLI::ExistingFile);
+  run->add_option("-o,--output", o.output_dir, "output folder (default: the scenario's output.dir)");
+  run->add_option("--set", o.overrides, "override a scenario key: a.b.c=value (repeatable)");
+  run->add_option("--threads", o.threads, "number of threads (default: OMP_NUM_THREADS or all cores)")
+      ->check(CLI::PositiveNumber);
+  run->add_option("--plugin-path", o.plugin_folders, "extra plugin folder (repeatable)");
+  run->add_flag("-q,--quiet", o.quiet, "print nothing but errors");
+
+  auto* check = app.add_subcommand("check", "validate a scenario without running it (exit 0 if valid, 2 if not)");
+  check->add_option("scenario", o.scenario, "scenario YAML file")->required()->check(CLI::ExistingFile);
+  check->add_option("--set", o.overrides, "override a scenario key: a.b.c=value (repeatable)");
+  check->add_option("--plugin-path", o.plugin_folders, "extra plugin folder (repeatable)");
+
+  auto* plugins = app.add_subcommand("plugins", "list the available plugins and their parameters");
+  plugins->add_option("--kind", o.kind, "only this kind: detector, contact_law, wear_model, smoother, recorder");
+  plugins->add_flag("--markdown", o.markdown, "print the reference in Markdown (docs/plugins.md)");
+  plugins->add_option("--plugin-path", o.plugin_folders, "extra plugin folder (repeatable)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? exit_ok : exit_input;
+  }
+
+  try {
+    if (*run) return command_run(o);
+    if (*check) return command_check(o);
+    if (*plugins) return command_plugins(o);
+  } catch (const InputError& e) {
+    std::cerr << "millsim: error:\n" << e.what() << "\n";
+    return exit_input;
+  } catch (const NumericalError& e) {
+    std::cerr << "millsim: numerical failure: " << e.what() << "\n";
+    return exit_numerical;
+  } catch (const std::exception& e) {
+    std::cerr << "millsim: " << e.what() << "\n";
+    return exit_other;
+  }
+  return exit_other;
+}

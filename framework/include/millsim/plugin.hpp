@@ -1,0 +1,123 @@
+#pragma once
+/// Plugin interfaces and registration. A plugin is a shared library that exports one function,
+/// `millsim_plugin_info`, with MILLSIM_PLUGIN(function). The kernel calls plugins on whole
+/// batches (once per step), never once per contact.
+#include <millsim/contacts.hpp>
+#include <millsim/export.hpp>
+#include <millsim/params.hpp>
+#include <millsim/scene.hpp>
+
+#include <boost/dll/alias.hpp>
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace millsim {
+
+/// Bumped whenever an interface or PluginInfo changes; plugins built against another value are
+/// refused at load time.
+inline constexpr int plugin_api_version = 1;
+
+enum class PluginKind { detector, contact_law, wear_model, smoother, recorder };
+MILLSIM_API const char* to_string(PluginKind kind);
+MILLSIM_API std::optional<PluginKind> plugin_kind_from_string(const std::string& text);
+MILLSIM_API const std::vector<PluginKind>& all_plugin_kinds();
+
+/// What a plugin sees when it is created.
+struct MILLSIM_API PluginArgs {
+  const Params& params;              ///< its validated YAML block
+  const Scene& scene;                ///< the scene as built from the scenario
+  std::filesystem::path scenario_dir;  ///< relative file names resolve against this
+  std::filesystem::path output_dir;    ///< where it may write (recorders, wear models)
+};
+
+/// What a step needs beyond forces; the kernel computes the extras only when some plugin asks.
+struct MILLSIM_API Needs {
+  bool energy = false;          ///< per-contact power terms (SPEC 1.3)
+  bool facet_sampling = false;  ///< per-facet contact data
+  Needs& operator|=(const Needs& other);
+};
+
+/// Per-step information handed to plugins.
+struct MILLSIM_API StepContext {
+  double dt = 0.0;
+  double time = 0.0;  ///< time at which forces are evaluated
+  std::int64_t step = 0;
+  Needs needs;
+};
+
+class MILLSIM_API Plugin {
+ public:
+  virtual ~Plugin();
+  /// What this plugin needs computed each step.
+  virtual Needs needs() const;
+};
+
+/// Finds the contacts of the current configuration.
+class MILLSIM_API Detector : public Plugin {
+ public:
+  ~Detector() override;
+  /// Fills `contacts` (cleared by the caller) with every touching pair, overlap > 0.
+  virtual void detect(const Scene& scene, ContactList& contacts) = 0;
+};
+
+/// Computes contact forces for a whole contact list.
+class MILLSIM_API ContactLaw : public Plugin {
+ public:
+  ~ContactLaw() override;
+  /// Registers the history columns the law keeps per contact.
+  virtual void declare_history(ContactList& contacts) = 0;
+  /// Fills force, torque_a and torque_b of every contact and updates its history.
+  virtual void compute(const Scene& scene, ContactList& contacts, const StepContext& step) = 0;
+};
+
+/// Accumulates wear measures per facet.
+class MILLSIM_API WearModel : public Plugin {
+ public:
+  ~WearModel() override;
+  virtual void accumulate(const Scene& scene, const ContactList& contacts, const StepContext& step) = 0;
+  /// Writes the accumulated data to the output folder at the end of a run.
+  virtual void write(const std::filesystem::path& output_dir) = 0;
+};
+
+/// Smooths a worn mesh in place.
+class MILLSIM_API Smoother : public Plugin {
+ public:
+  ~Smoother() override;
+  virtual void smooth(Mesh& mesh) = 0;
+};
+
+/// Writes data during a run. Called every step after integration; it decides itself whether
+/// the step is one of its record times (so it can skip all work otherwise).
+class MILLSIM_API Recorder : public Plugin {
+ public:
+  ~Recorder() override;
+  virtual void record(const Scene& scene, const ContactList& contacts, const StepContext& step) = 0;
+  /// Flushes and closes files; called once at the end of a run, also a failed one.
+  virtual void finish();
+};
+
+/// What a plugin library declares about its plugin. `api_version` must stay the first member:
+/// the registry reads it before anything else.
+struct MILLSIM_API PluginInfo {
+  int api_version = plugin_api_version;
+  PluginKind kind = PluginKind::recorder;
+  std::string name;     ///< the name a scenario selects it by
+  std::string summary;  ///< one line for `millsim plugins`
+  ParamSpecs params;    ///< its YAML block's parameters
+  std::unique_ptr<Plugin> (*create)(const PluginArgs& args) = nullptr;
+  /// Optional checks across parameters (e.g. "give cn or restitution, not both"), run when the
+  /// scenario is loaded so that `millsim check` reports them; add one diagnostic per problem.
+  void (*check)(const Params& params, Diagnostics& diagnostics) = nullptr;
+  bool stub = false;    ///< placeholder implementations say so
+};
+
+using PluginInfoFunction = const PluginInfo&();
+
+}  // namespace millsim
+
+/// Exports `function` (returning `const millsim::PluginInfo&`) as the plugin's registration symbol.
+#define MILLSIM_PLUGIN(function) BOOST_DLL_ALIAS(function, millsim_plugin_info)

@@ -1,0 +1,89 @@
+#pragma once
+/// The time loop: detect contacts, carry history, compute forces, integrate, record.
+#include <millsim/contacts.hpp>
+#include <millsim/export.hpp>
+#include <millsim/plugin.hpp>
+#include <millsim/registry.hpp>
+#include <millsim/scenario.hpp>
+
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace millsim {
+
+/// Steps a scenario's scene with its plugins. One object is one run.
+class MILLSIM_API Simulation {
+ public:
+  Simulation(Scenario& scenario, const PluginRegistry& registry,
+             const std::filesystem::path& output_dir);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  /// Advances one step of dt. Throws NumericalError when the state becomes invalid.
+  void step();
+  /// Steps until `steps` steps are done; `progress` (may be empty) is called now and then.
+  void run(std::int64_t steps, const std::function<void(std::int64_t done)>& progress = {});
+  /// Closes recorders and writes wear data; safe to call after a failure.
+  void finish();
+
+  Scene& scene() { return scenario_.scene; }
+  const ContactList& contacts() const { return contacts_; }
+  const StepContext& step_context() const { return context_; }
+
+ private:
+  void compute_forces();
+  void gather_forces();
+  void integrate();
+  void check_state() const;
+
+  Scenario& scenario_;
+  PluginPtr<Detector> detector_;
+  PluginPtr<ContactLaw> law_;
+  std::vector<PluginPtr<Recorder>> recorders_;
+  std::vector<PluginPtr<WearModel>> wear_models_;
+  ContactList contacts_;
+  ContactList previous_;
+  std::vector<std::uint32_t> scratch_;
+  StepContext context_;
+  std::filesystem::path output_dir_;
+  bool finished_ = false;
+};
+
+/// What a run reports in summary.json.
+struct MILLSIM_API RunSummary {
+  std::string scenario;
+  std::string status = "ok";  ///< ok, numerical_failure, bad_input, error
+  std::string message;
+  std::size_t balls = 0;
+  std::size_t facets = 0;
+  std::size_t planes = 0;
+  std::int64_t steps = 0;
+  double dt_s = 0.0;
+  double simulated_s = 0.0;
+  double wall_s = 0.0;
+  double particle_steps_per_s = 0.0;
+  std::size_t contacts_final = 0;
+  int threads = 1;
+  int exit_code = 0;
+};
+
+struct MILLSIM_API RunOptions {
+  std::filesystem::path output_dir;  ///< empty: the scenario's output.dir
+  int threads = 0;                   ///< 0: OpenMP's default (OMP_NUM_THREADS)
+  bool progress = false;             ///< a live progress line (for terminals)
+  std::ostream* log = nullptr;       ///< progress and messages
+};
+
+/// Runs a loaded scenario end to end, writing scenario.resolved.yaml, summary.json and what the
+/// recorders write. NumericalError is caught and reported in the summary (exit_code 3).
+MILLSIM_API RunSummary run_scenario(Scenario& scenario, const PluginRegistry& registry,
+                                    const RunOptions& options);
+
+MILLSIM_API void write_summary_json(const std::filesystem::path& file, const RunSummary& summary);
+
+}  // namespace millsim

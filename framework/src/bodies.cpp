@@ -1,0 +1,293 @@
+#include "bodies.hpp"
+
+#include <millsim/meshes.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <random>
+#include <sstream>
+
+namespace millsim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::vector<std::string> body_types{"spheres", "lattice", "sphere_file", "mesh", "plane"};
+
+ParamSpec material_spec() { return ParamSpec::string("material", "name of a material of `materials`"); }
+
+int find_material(const BlockValidator& check, const Params& params, const YAML::Node& block,
+                  const std::string& path, const Scene& scene) {
+  if (!params.has("material")) return -1;
+  const std::string name = params.string("material");
+  int index = scene.material_index(name);
+  if (index >= 0) return index;
+  std::vector<std::string> names;
+  for (const auto& m : scene.materials) names.push_back(m.name);
+  std::string message = "unknown material '" + name + "'";
+  std::string suggestion = closest_match(name, names);
+  if (!suggestion.empty()) message += "; did you mean '" + suggestion + "'?";
+  check.error(block["material"], join_path(path, "material"), message);
+  return -1;
+}
+
+const ParamSpecs& motion_specs() {
+  static const ParamSpecs specs{
+      ParamSpec::vec3("axis", "-", "rotation axis (normalised)").with_default("[0, 1, 0]"),
+      ParamSpec::vec3("point", "m", "a point on the rotation axis").with_default("[0, 0, 0]"),
+      ParamSpec::number("rpm", "1/min", "rotation speed, right-handed about `axis` (give rpm or omega)")
+          .with_default("null"),
+      ParamSpec::number("omega", "rad/s", "rotation speed, right-handed about `axis`").with_default("null"),
+      ParamSpec::vec3("velocity", "m/s", "constant translation velocity").with_default("[0, 0, 0]")};
+  return specs;
+}
+
+Kinematics read_motion(const BlockValidator& check, YAML::Node block, const std::string& path) {
+  Kinematics motion;
+  if (!block.IsDefined() || block.IsNull()) return motion;
+  Params params = check.validate(block, path, motion_specs());
+  if (params.has("axis")) {
+    const Vec3 axis = params.vec3("axis");
+    if (axis.norm() > 0.0) motion.axis = axis.normalized();
+    else check.error(block["axis"], join_path(path, "axis"), "the rotation axis must not be the zero vector");
+  }
+  if (params.has("point")) motion.point = params.vec3("point");
+  if (params.has("velocity")) motion.velocity = params.vec3("velocity");
+  if (params.has("rpm") && params.has("omega"))
+    check.error(block["omega"], join_path(path, "omega"), "give either rpm or omega, not both");
+  if (params.has("rpm")) motion.omega = params.number("rpm") * 2.0 * std::numbers::pi / 60.0;
+  if (params.has("omega")) motion.omega = params.number("omega");
+  return motion;
+}
+
+
+/// Reads a list of [x, y, z] items; reports an error per bad item.
+std::vector<Vec3> read_vectors(const BlockValidator& check, const YAML::Node& list, const std::string& path) {
+  std::vector<Vec3> out;
+  if (!check.expect_sequence(list, path)) return out;
+  ParamSpecs one{ParamSpec::vec3("item", "m", "")};
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    YAML::Node wrapper(YAML::NodeType::Map);
+    wrapper["item"] = list[i];
+    Diagnostics local;
+    BlockValidator item_check(check.context(), local);
+    Params p = item_check.validate(wrapper, path, one);
+    for (const auto& d : local.items())
+      check.diagnostics().add(d.where, path + "[" + std::to_string(i) + "]", d.message);
+    if (p.has("item")) out.push_back(p.vec3("item"));
+  }
+  return out;
+}
+
+void read_sphere_list(const BlockValidator& check, YAML::Node block, const std::string& path, Scene& scene) {
+  static const ParamSpecs specs{
+      ParamSpec::string("type", "spheres"), material_spec(),
+      ParamSpec::number("radius", "m", "radius of every sphere of the list").positive(),
+      ParamSpec::node("positions", "list of centres [x, y, z], m"),
+      ParamSpec::node("velocities", "list of initial velocities [vx, vy, vz], m/s (same length)").with_default("null"),
+      ParamSpec::node("angular_velocities", "list of initial angular velocities, rad/s").with_default("null")};
+  Params params = check.validate(block, path, specs);
+  int material = find_material(check, params, block, path, scene);
+  if (!params.has("positions")) return;
+  std::vector<Vec3> x = read_vectors(check, params.node("positions"), join_path(path, "positions"));
+  auto optional_list = [&](const char* key) {
+    std::vector<Vec3> values;
+    if (!params.has(key)) return std::vector<Vec3>(x.size(), Vec3::Zero());
+    values = read_vectors(check, params.node(key), join_path(path, key));
+    if (values.size() != x.size()) {
+      check.error(params.node(key), join_path(path, key),
+                  "expected " + std::to_string(x.size()) + " items (one per position), got " +
+                      std::to_string(values.size()));
+      values.assign(x.size(), Vec3::Zero());
+    }
+    return values;
+  };
+  std::vector<Vec3> v = optional_list("velocities");
+  std::vector<Vec3> w = optional_list("angular_velocities");
+  if (material < 0 || !params.has("radius")) return;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    scene.spheres.add(x[i], params.number("radius"), scene.materials[material].density, material, v[i], w[i]);
+}
+
+void read_lattice(const BlockValidator& check, YAML::Node block, const std::string& path, Scene& scene) {
+  static const ParamSpecs specs{
+      ParamSpec::string("type", "lattice"), material_spec(),
+      ParamSpec::number("radius", "m", "sphere radius").positive(),
+      ParamSpec::vec3("low", "m", "lower corner of the box filled with lattice sites"),
+      ParamSpec::vec3("high", "m", "upper corner of the box"),
+      ParamSpec::number("spacing", "m", "distance between lattice sites (default 2.1 radius)").with_default("null"),
+      ParamSpec::number("jitter", "-", "random offset of each coordinate, as a fraction of the radius")
+          .with_default("0").non_negative(),
+      ParamSpec::integer("seed", "seed of the jitter's random numbers").with_default("1").non_negative(),
+      ParamSpec::integer("count", "stop after this many spheres (default: fill the box)").with_default("null").positive(),
+      ParamSpec::number("cylinder_radius", "m", "keep only spheres inside this cylinder about the y axis")
+          .with_default("null").positive(),
+      ParamSpec::vec3("velocity", "m/s", "initial velocity of every sphere").with_default("[0, 0, 0]")};
+  Params params = check.validate(block, path, specs);
+  int material = find_material(check, params, block, path, scene);
+  if (material < 0 || !params.has("radius") || !params.has("low") || !params.has("high")) return;
+  const double r = params.number("radius");
+  const double spacing = params.has("spacing") ? params.number("spacing") : 2.1 * r;
+  if (!(spacing > 0.0)) {
+    check.error(block["spacing"], join_path(path, "spacing"), "expected a spacing > 0");
+    return;
+  }
+  const Vec3 low = params.vec3("low"), high = params.vec3("high");
+  const double jitter = params.number("jitter") * r;
+  if (jitter >= 0.5 * (spacing - 2.0 * r) && jitter > 0.0)
+    check.error(block["jitter"], join_path(path, "jitter"),
+                "the jitter must stay below half the gap between spheres, or they start in contact");
+  const long long limit = params.has("count") ? params.integer("count") : -1;
+  std::mt19937_64 random(static_cast<std::uint64_t>(params.integer("seed")));
+  std::uniform_real_distribution<double> offset(-jitter, jitter);
+  long long added = 0;
+  // Horizontal layers from the bottom up (z outermost), as a mill is filled.
+  for (double z = low.z() + r; z <= high.z() - r + 1e-12; z += spacing)
+    for (double y = low.y() + r; y <= high.y() - r + 1e-12; y += spacing)
+      for (double x = low.x() + r; x <= high.x() - r + 1e-12; x += spacing) {
+        if (limit >= 0 && added >= limit) return;
+        if (params.has("cylinder_radius") && std::hypot(x, z) > params.number("cylinder_radius") - r) continue;
+        Vec3 p(x, y, z);
+        if (jitter > 0.0) p += Vec3(offset(random), offset(random), offset(random));
+        scene.spheres.add(p, r, scene.materials[material].density, material, params.vec3("velocity"));
+        ++added;
+      }
+}
+
+void read_sphere_file(const BlockValidator& check, YAML::Node block, const std::string& path,
+                      const fs::path& dir, Scene& scene) {
+  static const ParamSpecs specs{
+      ParamSpec::string("type", "sphere_file"), material_spec(),
+      ParamSpec::string("file", "text file, one sphere per line: x y z r [vx vy vz] (m, m/s), "
+                                "separated by spaces or commas; '#' starts a comment")};
+  Params params = check.validate(block, path, specs);
+  int material = find_material(check, params, block, path, scene);
+  if (!params.has("file") || material < 0) return;
+  const fs::path file = dir / params.string("file");
+  std::ifstream in(file);
+  if (!in) {
+    check.error(block["file"], join_path(path, "file"), "cannot open sphere file " + file.string());
+    return;
+  }
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+    for (char& c : line)
+      if (c == ',') c = ' ';
+    std::istringstream fields(line);
+    std::vector<double> values;
+    for (double value; fields >> value;) values.push_back(value);
+    if (values.empty() && (fields.eof() || line.find_first_not_of(" \t\r") == std::string::npos)) continue;
+    const bool ok = fields.eof() && (values.size() == 4 || values.size() == 7) && values[3] > 0.0;
+    if (!ok) {
+      check.diagnostics().add({file.string(), number, 1}, join_path(path, "file"),
+                              "expected 'x y z r' or 'x y z r vx vy vz' with r > 0");
+      continue;
+    }
+    Vec3 v = values.size() == 7 ? Vec3(values[4], values[5], values[6]) : Vec3::Zero();
+    scene.spheres.add({values[0], values[1], values[2]}, values[3], scene.materials[material].density, material, v);
+  }
+}
+
+void read_mesh(const BlockValidator& check, YAML::Node block, const std::string& path, const fs::path& dir,
+               Scene& scene) {
+  static const ParamSpecs specs{
+      ParamSpec::string("type", "mesh"),
+      ParamSpec::string("name", "name used in outputs").with_default("null"), material_spec(),
+      ParamSpec::string("stl", "STL file (ASCII or binary), relative to the scenario").with_default("null"),
+      ParamSpec::number("scale", "-", "factor applied to STL coordinates (0.001 for mm)").with_default("1").positive(),
+      ParamSpec::node("cylinder", "generated inner cylinder surface about y: {radius, length, segments, rows}")
+          .with_default("null"),
+      ParamSpec::node("motion", "prescribed rigid motion: {axis, point, rpm | omega, velocity}").with_default("null"),
+      ParamSpec::boolean("no_tangential", "contacts with this mesh get only the normal force").with_default("false")};
+  Params params = check.validate(block, path, specs);
+  int material = find_material(check, params, block, path, scene);
+  const bool has_stl = params.has("stl"), has_cylinder = params.has("cylinder");
+  if (has_stl == has_cylinder) {
+    check.error(block, path, "a mesh needs exactly one of 'stl' or 'cylinder'");
+    return;
+  }
+  Mesh mesh;
+  try {
+    if (has_stl) {
+      mesh = read_stl(dir / params.string("stl"), params.number("scale"));
+    } else {
+      static const ParamSpecs cylinder_specs{
+          ParamSpec::number("radius", "m", "cylinder radius").positive(),
+          ParamSpec::number("length", "m", "length along y, centred on y = 0").positive(),
+          ParamSpec::integer("segments", "facet columns around the circumference (2 triangles per column and row)").with_default("64").at_least(3),
+          ParamSpec::integer("rows", "facet rows along the axis").with_default("1").at_least(1)};
+      const std::string cylinder_path = join_path(path, "cylinder");
+      Params c = check.validate(params.node("cylinder"), cylinder_path, cylinder_specs);
+      if (!c.has("radius") || !c.has("length")) return;
+      mesh = make_cylinder(c.number("radius"), c.number("length"), static_cast<int>(c.integer("segments")),
+                           static_cast<int>(c.integer("rows")));
+    }
+  } catch (const InputError& e) {
+    check.error(block[has_stl ? "stl" : "cylinder"], join_path(path, has_stl ? "stl" : "cylinder"), e.what());
+    return;
+  }
+  mesh.name = params.has("name") ? params.string("name") : "mesh" + std::to_string(scene.meshes.size());
+  mesh.material = std::max(material, 0);
+  mesh.no_tangential = params.boolean("no_tangential");
+  mesh.motion = read_motion(check, block["motion"], join_path(path, "motion"));
+  scene.meshes.push_back(std::move(mesh));
+}
+
+void read_plane(const BlockValidator& check, YAML::Node block, const std::string& path, Scene& scene) {
+  static const ParamSpecs specs{
+      ParamSpec::string("type", "plane"), ParamSpec::string("name", "name used in outputs").with_default("null"),
+      material_spec(), ParamSpec::vec3("point", "m", "a point of the plane"),
+      ParamSpec::vec3("normal", "-", "plane normal (normalised); spheres on either side touch it"),
+      ParamSpec::node("motion", "prescribed rigid motion: {axis, point, rpm | omega, velocity}").with_default("null"),
+      ParamSpec::boolean("no_tangential", "contacts with this plane get only the normal force").with_default("false")};
+  Params params = check.validate(block, path, specs);
+  int material = find_material(check, params, block, path, scene);
+  if (!params.has("point") || !params.has("normal")) return;
+  Plane plane;
+  plane.name = params.has("name") ? params.string("name") : "plane" + std::to_string(scene.planes.size());
+  plane.point = params.vec3("point");
+  const Vec3 normal = params.vec3("normal");
+  if (!(normal.norm() > 0.0)) {
+    check.error(block["normal"], join_path(path, "normal"), "the plane normal must not be the zero vector");
+    return;
+  }
+  plane.normal = normal.normalized();
+  plane.material = std::max(material, 0);
+  plane.no_tangential = params.boolean("no_tangential");
+  plane.motion = read_motion(check, block["motion"], join_path(path, "motion"));
+  scene.planes.push_back(plane);
+}
+
+}  // namespace
+
+void read_bodies(const BlockValidator& check, YAML::Node list, const fs::path& dir, Scene& scene) {
+  if (!list.IsDefined() || list.IsNull()) {
+    check.error(list, "bodies", "missing required list of bodies (types: spheres, lattice, sphere_file, mesh, plane)");
+    return;
+  }
+  if (!check.expect_sequence(list, "bodies")) return;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string path = join_path("bodies", std::to_string(i));
+    YAML::Node block = list[i];
+    if (!check.expect_map(block, path)) continue;
+    const YAML::Node type = block["type"];
+    const std::string name = type.IsScalar() ? type.Scalar() : "";
+    if (name == "spheres") read_sphere_list(check, block, path, scene);
+    else if (name == "lattice") read_lattice(check, block, path, scene);
+    else if (name == "sphere_file") read_sphere_file(check, block, path, dir, scene);
+    else if (name == "mesh") read_mesh(check, block, path, dir, scene);
+    else if (name == "plane") read_plane(check, block, path, scene);
+    else {
+      std::string message = type.IsDefined() ? "unknown body type " + describe(type) : "missing required key";
+      std::string suggestion = closest_match(name, body_types);
+      if (!suggestion.empty()) message += "; did you mean '" + suggestion + "'?";
+      message += " (valid types: spheres, lattice, sphere_file, mesh, plane)";
+      check.error(type.IsDefined() ? type : block, join_path(path, "type"), message);
+    }
+  }
+}
+
+}  // namespace millsim

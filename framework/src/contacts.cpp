@@ -1,0 +1,84 @@
+#include <millsim/contacts.hpp>
+
+#include <algorithm>
+#include <tuple>
+
+namespace millsim {
+
+const char* to_string(ContactKind kind) {
+  switch (kind) {
+    case ContactKind::sphere_sphere: return "sphere-sphere";
+    case ContactKind::sphere_facet: return "sphere-facet";
+    case ContactKind::sphere_plane: return "sphere-plane";
+  }
+  return "?";
+}
+
+void ContactList::clear() {
+  a.clear();
+  b.clear();
+  body.clear();
+  kind.clear();
+  normal.clear();
+  overlap.clear();
+  point.clear();
+  shift.clear();
+  is_new.clear();
+  force.clear();
+  torque_a.clear();
+  torque_b.clear();
+  for (auto& column : history_) column.clear();
+}
+
+void ContactList::add(ContactKind contact_kind, int sphere, int other, int mesh, const Vec3& n, double dx,
+                      const Vec3& contact_point, const Vec3& image_shift) {
+  a.push_back(sphere);
+  b.push_back(other);
+  body.push_back(mesh);
+  kind.push_back(contact_kind);
+  normal.push_back(n);
+  overlap.push_back(dx);
+  point.push_back(contact_point);
+  shift.push_back(image_shift);
+  is_new.push_back(1);
+  force.push_back(Vec3::Zero());
+  torque_a.push_back(Vec3::Zero());
+  torque_b.push_back(Vec3::Zero());
+  for (auto& column : history_) column.push_back(0.0);
+}
+
+int ContactList::add_history_column(const std::string& name) {
+  int existing = history_column(name);
+  if (existing >= 0) return existing;
+  history_names_.push_back(name);
+  history_.emplace_back(a.size(), 0.0);
+  return static_cast<int>(history_names_.size()) - 1;
+}
+
+int ContactList::history_column(const std::string& name) const {
+  auto it = std::find(history_names_.begin(), history_names_.end(), name);
+  return it == history_names_.end() ? -1 : static_cast<int>(it - history_names_.begin());
+}
+
+void ContactList::carry_history_from(const ContactList& previous, std::vector<std::uint32_t>& scratch) {
+  auto key = [](const ContactList& list, std::uint32_t i) {
+    return std::make_tuple(list.kind[i], list.a[i], list.body[i], list.b[i]);
+  };
+  scratch.resize(previous.size());
+  for (std::uint32_t i = 0; i < scratch.size(); ++i) scratch[i] = i;
+  std::sort(scratch.begin(), scratch.end(),
+            [&](std::uint32_t i, std::uint32_t j) { return key(previous, i) < key(previous, j); });
+  for (std::uint32_t i = 0; i < size(); ++i) {
+    const auto wanted = key(*this, i);
+    auto it = std::lower_bound(scratch.begin(), scratch.end(), wanted,
+                               [&](std::uint32_t j, const auto& k) { return key(previous, j) < k; });
+    if (it == scratch.end() || key(previous, *it) != wanted) {
+      is_new[i] = 1;
+      continue;
+    }
+    is_new[i] = 0;
+    for (std::size_t c = 0; c < history_.size(); ++c) history_[c][i] = previous.history_[c][*it];
+  }
+}
+
+}  // namespace millsim

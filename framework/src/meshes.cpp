@@ -1,0 +1,89 @@
+#include <millsim/error.hpp>
+#include <millsim/meshes.hpp>
+
+#include <vtkCellArray.h>
+#include <vtkIdList.h>
+#include <vtkNew.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkSTLReader.h>
+#include <vtkSTLWriter.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace millsim {
+
+Mesh read_stl(const std::filesystem::path& file, double scale) {
+  if (!std::filesystem::is_regular_file(file)) throw InputError(file.string() + ": STL file not found");
+  vtkNew<vtkSTLReader> reader;
+  reader->SetFileName(file.c_str());
+  reader->MergingOn();
+  reader->Update();
+  vtkPolyData* data = reader->GetOutput();
+  if (data == nullptr || data->GetNumberOfPolys() == 0)
+    throw InputError(file.string() + ": no triangles could be read from this STL file");
+  Mesh mesh;
+  mesh.vertices.reserve(data->GetNumberOfPoints());
+  for (vtkIdType i = 0; i < data->GetNumberOfPoints(); ++i) {
+    double p[3];
+    data->GetPoint(i, p);
+    mesh.vertices.emplace_back(scale * p[0], scale * p[1], scale * p[2]);
+  }
+  vtkCellArray* polys = data->GetPolys();
+  vtkNew<vtkIdList> ids;
+  polys->InitTraversal();
+  while (polys->GetNextCell(ids)) {
+    if (ids->GetNumberOfIds() != 3) throw InputError(file.string() + ": a facet is not a triangle");
+    mesh.triangles.emplace_back(ids->GetId(0), ids->GetId(1), ids->GetId(2));
+  }
+  mesh.update_facet_geometry();
+  return mesh;
+}
+
+void write_stl(const Mesh& mesh, const std::filesystem::path& file) {
+  vtkNew<vtkPoints> points;
+  for (const auto& v : mesh.vertices) points->InsertNextPoint(v.x(), v.y(), v.z());
+  vtkNew<vtkCellArray> cells;
+  for (const auto& t : mesh.triangles) {
+    const vtkIdType ids[3] = {t[0], t[1], t[2]};
+    cells->InsertNextCell(3, ids);
+  }
+  vtkNew<vtkPolyData> data;
+  data->SetPoints(points);
+  data->SetPolys(cells);
+  vtkNew<vtkSTLWriter> writer;
+  writer->SetFileName(file.c_str());
+  writer->SetInputData(data);
+  writer->SetFileTypeToBinary();
+  if (writer->Write() != 1) throw InputError(file.string() + ": cannot write STL file");
+}
+
+Mesh make_cylinder(double radius, double length, int segments, int rows) {
+  if (!(radius > 0.0) || !(length > 0.0) || segments < 3 || rows < 1)
+    throw InputError("cylinder: need radius > 0, length > 0, segments >= 3, rows >= 1");
+  Mesh mesh;
+  for (int j = 0; j <= rows; ++j) {
+    const double y = -0.5 * length + length * j / rows;
+    for (int i = 0; i < segments; ++i) {
+      const double angle = 2.0 * std::numbers::pi * i / segments;
+      mesh.vertices.emplace_back(radius * std::cos(angle), y, radius * std::sin(angle));
+    }
+  }
+  auto index = [segments](int i, int j) { return j * segments + (i % segments); };
+  for (int j = 0; j < rows; ++j) {
+    for (int i = 0; i < segments; ++i) {
+      // Counter-clockwise seen from the axis, so (v1 - v0) x (v2 - v0) points inwards.
+      mesh.triangles.emplace_back(index(i, j), index(i + 1, j), index(i, j + 1));
+      mesh.triangles.emplace_back(index(i + 1, j), index(i + 1, j + 1), index(i, j + 1));
+      for (int k = 0; k < 2; ++k) {
+        mesh.plate.push_back(i);
+        mesh.row.push_back(j);
+      }
+    }
+  }
+  mesh.update_facet_geometry();
+  return mesh;
+}
+
+}  // namespace millsim

@@ -1,0 +1,352 @@
+#include <millsim/params.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+namespace millsim {
+
+const char* to_string(ParamType type) {
+  switch (type) {
+    case ParamType::number: return "number";
+    case ParamType::integer: return "integer";
+    case ParamType::boolean: return "boolean";
+    case ParamType::string: return "string";
+    case ParamType::choice: return "choice";
+    case ParamType::vec3: return "vector [x, y, z]";
+    case ParamType::number_list: return "list of numbers";
+    case ParamType::node: return "block";
+  }
+  return "?";
+}
+
+namespace {
+
+std::string format_number(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+ParamSpec make_spec(std::string name, ParamType type, std::string unit, std::string description) {
+  ParamSpec spec;
+  spec.name = std::move(name);
+  spec.type = type;
+  spec.unit = std::move(unit);
+  spec.description = std::move(description);
+  return spec;
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      std::size_t above = row[j];
+      std::size_t substitution = diagonal + (std::tolower(a[i - 1]) == std::tolower(b[j - 1]) ? 0 : 1);
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, substitution});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string join_names(const std::vector<std::string>& names) {
+  std::string text;
+  for (const auto& name : names) text += (text.empty() ? "" : ", ") + name;
+  return text;
+}
+
+bool parse_double(const YAML::Node& node, double& value) {
+  if (!node.IsScalar()) return false;
+  try {
+    value = node.as<double>();
+    return true;
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+}
+
+}  // namespace
+
+std::string ParamSpec::range_text() const {
+  if (type == ParamType::choice) return "one of " + join_names(choices);
+  bool has_min = std::isfinite(min);
+  bool has_max = std::isfinite(max);
+  if (has_min && has_max)
+    return std::string(min_exclusive ? "(" : "[") + format_number(min) + ", " + format_number(max) +
+           (max_exclusive ? ")" : "]");
+  if (has_min) return std::string(min_exclusive ? "> " : ">= ") + format_number(min);
+  if (has_max) return std::string(max_exclusive ? "< " : "<= ") + format_number(max);
+  return "";
+}
+
+ParamSpec ParamSpec::number(std::string name, std::string unit, std::string description) {
+  return make_spec(std::move(name), ParamType::number, std::move(unit), std::move(description));
+}
+ParamSpec ParamSpec::integer(std::string name, std::string description) {
+  return make_spec(std::move(name), ParamType::integer, "-", std::move(description));
+}
+ParamSpec ParamSpec::boolean(std::string name, std::string description) {
+  return make_spec(std::move(name), ParamType::boolean, "", std::move(description));
+}
+ParamSpec ParamSpec::string(std::string name, std::string description) {
+  return make_spec(std::move(name), ParamType::string, "", std::move(description));
+}
+ParamSpec ParamSpec::choice(std::string name, std::vector<std::string> options, std::string description) {
+  ParamSpec spec = make_spec(std::move(name), ParamType::choice, "", std::move(description));
+  spec.choices = std::move(options);
+  return spec;
+}
+ParamSpec ParamSpec::vec3(std::string name, std::string unit, std::string description) {
+  return make_spec(std::move(name), ParamType::vec3, std::move(unit), std::move(description));
+}
+ParamSpec ParamSpec::number_list(std::string name, std::string unit, std::string description) {
+  return make_spec(std::move(name), ParamType::number_list, std::move(unit), std::move(description));
+}
+ParamSpec ParamSpec::node(std::string name, std::string description) {
+  return make_spec(std::move(name), ParamType::node, "", std::move(description));
+}
+ParamSpec& ParamSpec::with_default(std::string yaml_text) {
+  default_value = std::move(yaml_text);
+  return *this;
+}
+ParamSpec& ParamSpec::positive() { return above(0.0); }
+ParamSpec& ParamSpec::non_negative() { return at_least(0.0); }
+ParamSpec& ParamSpec::at_least(double value) {
+  min = value;
+  min_exclusive = false;
+  return *this;
+}
+ParamSpec& ParamSpec::above(double value) {
+  min = value;
+  min_exclusive = true;
+  return *this;
+}
+ParamSpec& ParamSpec::at_most(double value) {
+  max = value;
+  max_exclusive = false;
+  return *this;
+}
+ParamSpec& ParamSpec::below(double value) {
+  max = value;
+  max_exclusive = true;
+  return *this;
+}
+
+SourceLocation YamlContext::locate(const YAML::Node& node, const std::string& key_path) const {
+  for (const auto& [path, text] : overrides) {
+    bool inside = key_path == path || key_path.rfind(path + ".", 0) == 0;
+    if (inside) return {"command line " + text, 0, 0};
+  }
+  const YAML::Mark mark = node.IsDefined() ? node.Mark() : YAML::Mark::null_mark();
+  if (mark.is_null()) return {file, 0, 0};
+  return {file, mark.line + 1, mark.column + 1};
+}
+
+std::string join_path(const std::string& parent, const std::string& key) {
+  return parent.empty() ? key : parent + "." + key;
+}
+
+std::string closest_match(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_distance = std::max<std::size_t>(2, word.size() / 3) + 1;
+  for (const auto& candidate : candidates) {
+    std::size_t d = edit_distance(word, candidate);
+    if (d < best_distance) {
+      best_distance = d;
+      best = candidate;
+    }
+  }
+  return best;
+}
+
+std::string describe(const YAML::Node& node) {
+  if (!node.IsDefined() || node.IsNull()) return "nothing";
+  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  YAML::Emitter out;
+  out << YAML::Flow << node;
+  std::string text = out.c_str();
+  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  return (node.IsMap() ? "a map " : "a list ") + text;
+}
+
+bool Params::has(const std::string& name) const { return values_.count(name) > 0; }
+
+const YAML::Node& Params::value(const std::string& name) const {
+  auto it = values_.find(name);
+  if (it == values_.end()) throw InputError(path_ + ": parameter '" + name + "' was not declared or has no value");
+  return it->second;
+}
+
+double Params::number(const std::string& name) const { return value(name).as<double>(); }
+long long Params::integer(const std::string& name) const { return value(name).as<long long>(); }
+bool Params::boolean(const std::string& name) const { return value(name).as<bool>(); }
+std::string Params::string(const std::string& name) const { return value(name).as<std::string>(); }
+Eigen::Vector3d Params::vec3(const std::string& name) const {
+  const YAML::Node& node = value(name);
+  return {node[0].as<double>(), node[1].as<double>(), node[2].as<double>()};
+}
+std::vector<double> Params::numbers(const std::string& name) const {
+  std::vector<double> out;
+  for (const auto& item : value(name)) out.push_back(item.as<double>());
+  return out;
+}
+YAML::Node Params::node(const std::string& name) const { return value(name); }
+SourceLocation Params::location(const std::string& name) const {
+  auto it = locations_.find(name);
+  return it == locations_.end() ? SourceLocation{} : it->second;
+}
+
+void BlockValidator::error(const YAML::Node& node, const std::string& path, const std::string& message) const {
+  diagnostics_.add(context_.locate(node, path), path, message);
+}
+
+bool BlockValidator::expect_map(const YAML::Node& node, const std::string& path) const {
+  if (node.IsMap()) return true;
+  error(node, path, "expected a map of keys, got " + describe(node));
+  return false;
+}
+
+bool BlockValidator::expect_sequence(const YAML::Node& node, const std::string& path) const {
+  if (node.IsSequence()) return true;
+  error(node, path, "expected a list, got " + describe(node));
+  return false;
+}
+
+void BlockValidator::reject_unknown_keys(const YAML::Node& block, const std::string& path,
+                                         const std::vector<std::string>& allowed) const {
+  std::set<std::string> seen;
+  for (const auto& item : block) {
+    const std::string key = item.first.Scalar();
+    if (!seen.insert(key).second) {
+      error(item.first, join_path(path, key), "key given twice");
+      continue;
+    }
+    if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+    std::string message = "unknown key";
+    std::string suggestion = closest_match(key, allowed);
+    if (!suggestion.empty()) message += "; did you mean '" + suggestion + "'?";
+    message += " (valid keys: " + join_names(allowed) + ")";
+    error(item.first, join_path(path, key), message);
+  }
+}
+
+bool BlockValidator::check_value(const YAML::Node& node, const std::string& path, const ParamSpec& spec) const {
+  auto range_ok = [&](double x) {
+    bool ok = spec.min_exclusive ? x > spec.min : x >= spec.min;
+    ok = ok && (spec.max_exclusive ? x < spec.max : x <= spec.max);
+    if (!ok) error(node, path, "value " + format_number(x) + " is out of range: expected " + spec.range_text() +
+                                   (spec.unit.empty() || spec.unit == "-" ? "" : " " + spec.unit));
+    return ok;
+  };
+  auto finite_number = [&](const YAML::Node& item, const std::string& item_path, double& x) {
+    if (!parse_double(item, x)) {
+      error(item, item_path, "expected a number, got " + describe(item));
+      return false;
+    }
+    if (!std::isfinite(x)) {
+      error(item, item_path, "expected a finite number, got " + describe(item));
+      return false;
+    }
+    return true;
+  };
+  double x = 0.0;
+  switch (spec.type) {
+    case ParamType::number:
+      return finite_number(node, path, x) && range_ok(x);
+    case ParamType::integer: {
+      if (!finite_number(node, path, x)) return false;
+      if (x != std::floor(x)) {
+        error(node, path, "expected an integer, got " + describe(node));
+        return false;
+      }
+      return range_ok(x);
+    }
+    case ParamType::boolean: {
+      bool flag = false;
+      if (node.IsScalar() && YAML::convert<bool>::decode(node, flag)) return true;
+      error(node, path, "expected true or false, got " + describe(node));
+      return false;
+    }
+    case ParamType::string:
+      if (node.IsScalar() && !node.Scalar().empty()) return true;
+      error(node, path, "expected a non-empty string, got " + describe(node));
+      return false;
+    case ParamType::choice:
+      if (node.IsScalar() &&
+          std::find(spec.choices.begin(), spec.choices.end(), node.Scalar()) != spec.choices.end())
+        return true;
+      {
+        std::string message = "expected " + spec.range_text() + ", got " + describe(node);
+        std::string suggestion = node.IsScalar() ? closest_match(node.Scalar(), spec.choices) : "";
+        if (!suggestion.empty()) message += "; did you mean '" + suggestion + "'?";
+        error(node, path, message);
+      }
+      return false;
+    case ParamType::vec3: {
+      if (!node.IsSequence() || node.size() != 3) {
+        error(node, path, "expected a vector of 3 numbers [x, y, z], got " + describe(node));
+        return false;
+      }
+      bool ok = true;
+      for (std::size_t i = 0; i < 3; ++i)
+        ok = finite_number(node[i], path + "[" + std::to_string(i) + "]", x) && ok;
+      return ok;
+    }
+    case ParamType::number_list: {
+      if (!node.IsSequence()) {
+        error(node, path, "expected a list of numbers, got " + describe(node));
+        return false;
+      }
+      bool ok = true;
+      for (std::size_t i = 0; i < node.size(); ++i) {
+        std::string item_path = path + "[" + std::to_string(i) + "]";
+        ok = finite_number(node[i], item_path, x) && range_ok(x) && ok;
+      }
+      return ok;
+    }
+    case ParamType::node:
+      return true;
+  }
+  return false;
+}
+
+Params BlockValidator::validate(YAML::Node block, const std::string& path, const ParamSpecs& specs,
+                                const std::vector<std::string>& extra_keys) const {
+  Params params;
+  params.path_ = path;
+  params.context_ = &context_;
+  if (block.IsNull() || !block.IsDefined()) block = YAML::Node(YAML::NodeType::Map);
+  if (!expect_map(block, path)) return params;
+
+  std::vector<std::string> allowed = extra_keys;
+  for (const auto& spec : specs) allowed.push_back(spec.name);
+  reject_unknown_keys(block, path, allowed);
+
+  for (const auto& spec : specs) {
+    const std::string key_path = join_path(path, spec.name);
+    YAML::Node value = block[spec.name];
+    if (!value.IsDefined() || value.IsNull()) {
+      if (spec.required()) {
+        std::string unit = spec.unit.empty() || spec.unit == "-" ? "" : " in " + spec.unit;
+        error(block, key_path, "missing required key (" + std::string(to_string(spec.type)) + unit + ": " +
+                                   spec.description + ")");
+        continue;
+      }
+      if (*spec.default_value == "null") continue;
+      value = YAML::Load(*spec.default_value);
+      block[spec.name] = value;
+    }
+    if (check_value(value, key_path, spec)) {
+      params.values_[spec.name] = value;
+      params.locations_[spec.name] = context_.locate(value, key_path);
+    }
+  }
+  return params;
+}
+
+}  // namespace millsim

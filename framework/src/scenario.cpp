@@ -1,0 +1,301 @@
+#include "bodies.hpp"
+
+#include <millsim/registry.hpp>
+#include <millsim/scenario.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace millsim {
+
+namespace fs = std::filesystem;
+
+std::int64_t TimeSettings::steps() const {
+  return static_cast<std::int64_t>(std::llround(std::ceil(end / dt - 1e-9)));
+}
+
+YAML::Node load_yaml_file(const fs::path& file) {
+  if (!fs::exists(file)) throw InputError(file.string() + ": file not found");
+  try {
+    return YAML::LoadFile(file.string());
+  } catch (const YAML::ParserException& e) {
+    throw InputError(std::vector<Diagnostic>{
+        {{file.string(), e.mark.line + 1, e.mark.column + 1}, "", "YAML syntax error: " + e.msg}});
+  } catch (const YAML::BadFile&) {
+    throw InputError(file.string() + ": cannot read file");
+  }
+}
+
+namespace {
+
+bool is_index(const std::string& part) {
+  return !part.empty() && part.find_first_not_of("0123456789") == std::string::npos;
+}
+
+/// Walks `path` from `node`, creating maps on the way; sequence items are addressed by index.
+void set_path(YAML::Node node, const std::vector<std::string>& parts, const YAML::Node& value,
+              const std::string& text) {
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    const std::string& part = parts[i];
+    if (node.IsSequence()) {
+      if (!is_index(part) || std::stoul(part) >= node.size())
+        throw InputError("--set " + text + ": '" + part + "' is not an index of the list (size " +
+                         std::to_string(node.size()) + ")");
+      node.reset(node[std::stoul(part)]);
+      continue;
+    }
+    if (node.IsScalar())
+      throw InputError("--set " + text + ": '" + part + "' is inside a value, not a map");
+    YAML::Node child = node[part];
+    if (!child.IsDefined() || child.IsNull()) node[part] = YAML::Node(YAML::NodeType::Map);
+    node.reset(node[part]);
+  }
+  const std::string& last = parts.back();
+  if (node.IsSequence()) {
+    if (!is_index(last) || std::stoul(last) >= node.size())
+      throw InputError("--set " + text + ": '" + last + "' is not an index of the list");
+    node[std::stoul(last)] = value;
+  } else {
+    node[last] = value;
+  }
+}
+
+}  // namespace
+
+void apply_overrides(YAML::Node root, const std::vector<std::string>& overrides, YamlContext& context) {
+  for (const auto& text : overrides) {
+    const auto equals = text.find('=');
+    if (equals == std::string::npos || equals == 0)
+      throw InputError("--set " + text + ": expected key.path=value");
+    const std::string path = text.substr(0, equals);
+    std::vector<std::string> parts;
+    std::stringstream stream(path);
+    for (std::string part; std::getline(stream, part, '.');) {
+      if (part.empty()) throw InputError("--set " + text + ": empty key in '" + path + "'");
+      parts.push_back(part);
+    }
+    YAML::Node value;
+    try {
+      value = YAML::Load(text.substr(equals + 1));
+    } catch (const YAML::Exception& e) {
+      throw InputError("--set " + text + ": the value is not valid YAML: " + e.msg);
+    }
+    set_path(root, parts, value, text);
+    context.overrides[path] = "--set " + text;
+  }
+}
+
+namespace {
+
+YAML::Node child_map(YAML::Node root, const std::string& key) {
+  if (!root[key].IsDefined() || root[key].IsNull()) root[key] = YAML::Node(YAML::NodeType::Map);
+  return root[key];
+}
+
+const std::vector<std::string> top_level_keys{"scenario", "description", "plugins", "materials", "gravity",
+                                              "periodic", "time", "bodies", "detector", "contact",
+                                              "recorders", "wear", "smoother", "output"};
+
+/// Validates a plugin block `{type: name, ...}` against the selected plugin's own schema.
+std::optional<PluginSelection> read_plugin_block(const BlockValidator& check, YAML::Node block,
+                                                 const std::string& path, PluginKind kind,
+                                                 const PluginRegistry& registry,
+                                                 const std::string& default_type = "") {
+  if (!block.IsDefined() || block.IsNull()) {
+    if (default_type.empty()) {
+      check.error(block, path, "missing required block (a " + std::string(to_string(kind)) +
+                                   " plugin: {type: <name>, ...})");
+      return std::nullopt;
+    }
+    block = YAML::Node(YAML::NodeType::Map);
+  }
+  if (!check.expect_map(block, path)) return std::nullopt;
+  if (!block["type"].IsDefined()) {
+    if (default_type.empty()) {
+      check.error(block, join_path(path, "type"),
+                  "missing required key (the " + std::string(to_string(kind)) + " plugin to use; valid: " +
+                      [&] {
+                        std::string names;
+                        for (const auto& n : registry.names(kind)) names += (names.empty() ? "" : ", ") + n;
+                        return names;
+                      }() + ")");
+      return std::nullopt;
+    }
+    block["type"] = default_type;
+  }
+  const YAML::Node type = block["type"];
+  if (!type.IsScalar()) {
+    check.error(type, join_path(path, "type"), "expected a plugin name, got " + describe(type));
+    return std::nullopt;
+  }
+  const std::string name = type.Scalar();
+  if (!registry.contains(kind, name)) {
+    std::string message;
+    try {
+      registry.info(kind, name);
+    } catch (const InputError& e) {
+      message = e.what();
+    }
+    std::string suggestion = closest_match(name, registry.names(kind));
+    if (!suggestion.empty()) message += "; did you mean '" + suggestion + "'?";
+    check.error(type, join_path(path, "type"), message);
+    return std::nullopt;
+  }
+  PluginSelection selection;
+  selection.kind = kind;
+  selection.name = name;
+  selection.path = path;
+  const PluginInfo& info = registry.info(kind, name);
+  const std::size_t errors_before = check.diagnostics().size();
+  selection.params = check.validate(block, path, info.params, {"type"});
+  if (info.check != nullptr && check.diagnostics().size() == errors_before)
+    info.check(selection.params, check.diagnostics());
+  return selection;
+}
+
+void read_plugin_list(const BlockValidator& check, YAML::Node list, const std::string& path, PluginKind kind,
+                      const PluginRegistry& registry, std::vector<PluginSelection>& out) {
+  if (!list.IsDefined() || list.IsNull()) return;
+  if (!check.expect_sequence(list, path)) return;
+  for (std::size_t i = 0; i < list.size(); ++i)
+    if (auto selection = read_plugin_block(check, list[i], join_path(path, std::to_string(i)), kind, registry))
+      out.push_back(std::move(*selection));
+}
+
+void read_materials(const BlockValidator& check, YAML::Node block, Scene& scene) {
+  if (!block.IsDefined() || block.IsNull()) {
+    check.error(block, "materials", "missing required block (a map: material name -> {density: kg/m^3})");
+    return;
+  }
+  if (!check.expect_map(block, "materials")) return;
+  static const ParamSpecs specs{ParamSpec::number("density", "kg/m^3", "mass density").positive()};
+  for (auto item : block) {
+    const std::string name = item.first.Scalar();
+    Params params = check.validate(item.second, join_path("materials", name), specs);
+    scene.materials.push_back({name, params.has("density") ? params.number("density") : 1.0});
+  }
+}
+
+void read_periodic(const BlockValidator& check, YAML::Node block, Scene& scene) {
+  if (!block.IsDefined() || block.IsNull()) return;
+  static const ParamSpecs specs{
+      ParamSpec::choice("axis", {"x", "y", "z"}, "periodic coordinate axis"),
+      ParamSpec::number("low", "m", "lower bound of the periodic interval"),
+      ParamSpec::number("high", "m", "upper bound of the periodic interval (> low)")};
+  Params params = check.validate(block, "periodic", specs);
+  if (!params.has("axis") || !params.has("low") || !params.has("high")) return;
+  scene.periodic.axis = params.string("axis")[0] - 'x';
+  scene.periodic.low = params.number("low");
+  scene.periodic.high = params.number("high");
+  if (!(scene.periodic.high > scene.periodic.low))
+    check.error(block["high"], "periodic.high", "expected a value greater than periodic.low");
+}
+
+void read_time(const BlockValidator& check, YAML::Node block, TimeSettings& time) {
+  static const ParamSpecs specs{
+      ParamSpec::number("dt", "s", "time step").positive(),
+      ParamSpec::number("end", "s", "simulated time at which the run stops").positive()};
+  if (!block.IsDefined() || block.IsNull()) {
+    check.error(block, "time", "missing required block {dt: <s>, end: <s>}");
+    return;
+  }
+  Params params = check.validate(block, "time", specs);
+  if (params.has("dt")) time.dt = params.number("dt");
+  if (params.has("end")) time.end = params.number("end");
+  if (time.dt > 0.0 && time.end > 0.0 && time.dt > time.end)
+    check.error(block["dt"], "time.dt", "the time step is longer than the run (time.end)");
+}
+
+Scenario read_scenario(YAML::Node root, Scenario scenario, PluginRegistry& registry) {
+  Diagnostics diagnostics;
+  BlockValidator check(scenario.context, diagnostics);
+  if (!root.IsMap()) {
+    check.error(root, "", "a scenario must be a map of keys, got " + describe(root));
+    diagnostics.throw_if_any();
+  }
+  check.reject_unknown_keys(root, "", top_level_keys);
+
+  static const ParamSpecs head{
+      ParamSpec::string("scenario", "scenario name (used in outputs)").with_default("null"),
+      ParamSpec::string("description", "free text").with_default("null"),
+      ParamSpec::vec3("gravity", "m/s^2", "gravitational acceleration").with_default("[0, 0, -9.81]")};
+  // Validate the head keys only; every other block is checked below by its own schema.
+  YAML::Node head_view(YAML::NodeType::Map);
+  for (const auto& key : {"scenario", "description", "gravity"})
+    if (root[key].IsDefined()) head_view[key] = root[key];
+  Diagnostics head_diagnostics;
+  BlockValidator head_check(scenario.context, head_diagnostics);
+  Params head_params = head_check.validate(head_view, "", head);
+  for (const auto& d : head_diagnostics.items()) diagnostics.add(d.where, d.key, d.message);
+  if (!root["gravity"].IsDefined()) root["gravity"] = head_view["gravity"];
+  if (head_params.has("scenario")) scenario.name = head_params.string("scenario");
+  if (head_params.has("gravity")) scenario.scene.gravity = head_params.vec3("gravity");
+
+  static const ParamSpecs plugin_specs{
+      ParamSpec::node("paths", "folders with plugin libraries, relative to the scenario file").with_default("[]")};
+  Params plugins = check.validate(child_map(root, "plugins"), "plugins", plugin_specs);
+  if (plugins.has("paths")) {
+    YAML::Node paths = plugins.node("paths");
+    if (check.expect_sequence(paths, "plugins.paths"))
+      for (const auto& path : paths) registry.load_folder(scenario.dir / path.as<std::string>());
+  }
+
+  read_materials(check, root["materials"], scenario.scene);
+  read_periodic(check, root["periodic"], scenario.scene);
+  read_time(check, root["time"], scenario.time);
+  read_bodies(check, root["bodies"], scenario.dir, scenario.scene);
+
+  if (auto d = read_plugin_block(check, child_map(root, "detector"), "detector", PluginKind::detector, registry,
+                                 "brute_force"))
+    scenario.detector = *d;
+  if (auto law = read_plugin_block(check, root["contact"], "contact", PluginKind::contact_law, registry))
+    scenario.contact_law = *law;
+  read_plugin_list(check, root["recorders"], "recorders", PluginKind::recorder, registry, scenario.recorders);
+  read_plugin_list(check, root["wear"], "wear", PluginKind::wear_model, registry, scenario.wear_models);
+  if (root["smoother"].IsDefined() && !root["smoother"].IsNull())
+    scenario.smoother = read_plugin_block(check, root["smoother"], "smoother", PluginKind::smoother, registry);
+
+  static const ParamSpecs output_specs{
+      ParamSpec::string("dir", "output folder, relative to the working directory (default runs/<scenario>)")
+          .with_default("null")};
+  Params output = check.validate(child_map(root, "output"), "output", output_specs);
+  scenario.output_dir = output.has("dir") ? fs::path(output.string("dir")) : fs::path("runs") / scenario.name;
+
+  diagnostics.throw_if_any();
+  scenario.root = root;
+  return scenario;
+}
+
+}  // namespace
+
+Scenario load_scenario(const fs::path& file, const std::vector<std::string>& overrides, PluginRegistry& registry) {
+  YAML::Node root = load_yaml_file(file);
+  Scenario scenario;
+  scenario.file = file;
+  scenario.dir = file.parent_path().empty() ? fs::path(".") : file.parent_path();
+  scenario.name = file.stem().string();
+  scenario.context.file = file.string();
+  apply_overrides(root, overrides, scenario.context);
+  return read_scenario(root, std::move(scenario), registry);
+}
+
+Scenario load_scenario_text(const std::string& yaml, const std::string& name,
+                            const std::vector<std::string>& overrides, PluginRegistry& registry,
+                            const fs::path& dir) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(
+        std::vector<Diagnostic>{{{name, e.mark.line + 1, e.mark.column + 1}, "", "YAML syntax error: " + e.msg}});
+  }
+  Scenario scenario;
+  scenario.dir = dir;
+  scenario.name = fs::path(name).stem().string();
+  scenario.context.file = name;
+  apply_overrides(root, overrides, scenario.context);
+  return read_scenario(root, std::move(scenario), registry);
+}
+
+}  // namespace millsim

@@ -1,0 +1,264 @@
+#include <millsim/geometry.hpp>
+#include <millsim/simulation.hpp>
+#include <millsim/version.hpp>
+
+#include <omp.h>
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+namespace millsim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+template <class T>
+PluginPtr<T> make_plugin(const PluginRegistry& registry, const PluginSelection& selection, const Scenario& scenario,
+                         const fs::path& output_dir) {
+  PluginArgs args{selection.params, scenario.scene, scenario.dir, output_dir};
+  return registry.create<T>(selection.kind, selection.name, args);
+}
+
+std::string vector_text(const Vec3& v) {
+  std::ostringstream out;
+  out << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
+  return out.str();
+}
+
+}  // namespace
+
+Simulation::Simulation(Scenario& scenario, const PluginRegistry& registry, const fs::path& output_dir)
+    : scenario_(scenario), output_dir_(output_dir) {
+  detector_ = make_plugin<Detector>(registry, scenario.detector, scenario, output_dir);
+  law_ = make_plugin<ContactLaw>(registry, scenario.contact_law, scenario, output_dir);
+  for (const auto& selection : scenario.recorders)
+    recorders_.push_back(make_plugin<Recorder>(registry, selection, scenario, output_dir));
+  for (const auto& selection : scenario.wear_models)
+    wear_models_.push_back(make_plugin<WearModel>(registry, selection, scenario, output_dir));
+  law_->declare_history(contacts_);
+  law_->declare_history(previous_);
+  context_.dt = scenario.time.dt;
+  context_.needs = detector_->needs();
+  context_.needs |= law_->needs();
+  for (const auto& r : recorders_) context_.needs |= r->needs();
+  for (const auto& w : wear_models_) context_.needs |= w->needs();
+}
+
+Simulation::~Simulation() {
+  try {
+    finish();
+  } catch (...) {
+    // A destructor must not throw; finish() was already called on the normal path.
+  }
+}
+
+void Simulation::compute_forces() {
+  Scene& scene = scenario_.scene;
+  context_.time = scene.time;
+  context_.step = scene.step;
+  std::swap(previous_, contacts_);
+  contacts_.clear();
+  detector_->detect(scene, contacts_);
+  contacts_.carry_history_from(previous_, scratch_);
+  law_->compute(scene, contacts_, context_);
+  gather_forces();
+  for (auto& wear : wear_models_) wear->accumulate(scene, contacts_, context_);
+}
+
+void Simulation::gather_forces() {
+  Spheres& s = scenario_.scene.spheres;
+  const std::size_t n = s.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    s.f[i].setZero();
+    s.torque[i].setZero();
+  }
+  // A fixed, serial order: the same sums for any thread count.
+  const ContactList& c = contacts_;
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    s.f[c.a[k]] -= c.force[k];
+    s.torque[c.a[k]] += c.torque_a[k];
+    if (c.kind[k] == ContactKind::sphere_sphere) {
+      s.f[c.b[k]] += c.force[k];
+      s.torque[c.b[k]] += c.torque_b[k];
+    }
+  }
+}
+
+void Simulation::integrate() {
+  Scene& scene = scenario_.scene;
+  Spheres& s = scene.spheres;
+  const double dt = context_.dt;
+  const std::int64_t n = static_cast<std::int64_t>(s.size());
+  const Vec3 g = scene.gravity;
+  const Periodicity periodic = scene.periodic;
+#pragma omp parallel for schedule(static) if (n > 50000)
+  for (std::int64_t i = 0; i < n; ++i) {
+    s.v[i] += (s.f[i] / s.m[i] + g) * dt;
+    s.w[i] += s.torque[i] / s.inertia[i] * dt;
+    s.x[i] += s.v[i] * dt;
+    if (periodic.enabled())
+      s.x[i][periodic.axis] = wrap_periodic(s.x[i][periodic.axis], periodic.low, periodic.length());
+  }
+  scene.time = static_cast<double>(scene.step + 1) * dt;  // no drift from repeated additions
+  scene.step += 1;
+}
+
+void Simulation::check_state() const {
+  const Spheres& s = scenario_.scene.spheres;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s.x[i].allFinite() && s.v[i].allFinite() && s.w[i].allFinite()) continue;
+    std::ostringstream out;
+    out << "non-finite state of sphere " << i << " at step " << scenario_.scene.step << " (t = "
+        << scenario_.scene.time << " s): x = " << vector_text(s.x[i]) << ", v = " << vector_text(s.v[i])
+        << ", force = " << vector_text(s.f[i])
+        << ". Likely cause: the time step is too large for the contact stiffness and sphere mass "
+           "(see `millsim timestep`), or a contact law parameter is invalid.";
+    throw NumericalError(out.str());
+  }
+}
+
+void Simulation::step() {
+  compute_forces();
+  integrate();
+  check_state();
+  context_.time = scenario_.scene.time;
+  context_.step = scenario_.scene.step;
+  for (auto& recorder : recorders_) recorder->record(scenario_.scene, contacts_, context_);
+}
+
+void Simulation::run(std::int64_t steps, const std::function<void(std::int64_t)>& progress) {
+  if (scenario_.scene.step == 0) {
+    for (auto& recorder : recorders_) recorder->record(scenario_.scene, contacts_, context_);
+  }
+  const std::int64_t report_every = std::max<std::int64_t>(1, std::min<std::int64_t>(1000, steps / 100));
+  for (std::int64_t k = 0; k < steps; ++k) {
+    step();
+    if (progress && ((k + 1) % report_every == 0 || k + 1 == steps)) progress(k + 1);
+  }
+}
+
+void Simulation::finish() {
+  if (finished_) return;
+  finished_ = true;
+  for (auto& recorder : recorders_) recorder->finish();
+  for (auto& wear : wear_models_) wear->write(output_dir_);
+}
+
+namespace {
+
+std::string json_string(const std::string& text) {
+  std::ostringstream out;
+  out << '"';
+  for (char c : text) {
+    switch (c) {
+      case '"': out << "\\\""; break;
+      case '\\': out << "\\\\"; break;
+      case '\n': out << "\\n"; break;
+      case '\t': out << "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) out << "\\u" << std::hex << std::setw(4) << std::setfill('0')
+                                                     << static_cast<int>(c) << std::dec;
+        else out << c;
+    }
+  }
+  out << '"';
+  return out.str();
+}
+
+std::string json_number(double value) {
+  if (!std::isfinite(value)) return "null";
+  std::ostringstream out;
+  out << std::setprecision(12) << value;
+  return out.str();
+}
+
+std::string format_duration(double seconds) {
+  std::ostringstream out;
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const long long s = std::llround(seconds);
+  if (s >= 3600) out << s / 3600 << "h" << std::setw(2) << std::setfill('0') << (s % 3600) / 60 << "m";
+  else if (s >= 60) out << s / 60 << "m" << std::setw(2) << std::setfill('0') << s % 60 << "s";
+  else out << s << "s";
+  return out.str();
+}
+
+}  // namespace
+
+void write_summary_json(const fs::path& file, const RunSummary& s) {
+  std::ofstream out(file);
+  out << "{\n"
+      << "  \"millsim_version\": " << json_string(MILLSIM_VERSION) << ",\n"
+      << "  \"scenario\": " << json_string(s.scenario) << ",\n"
+      << "  \"status\": " << json_string(s.status) << ",\n"
+      << "  \"exit_code\": " << s.exit_code << ",\n"
+      << "  \"message\": " << json_string(s.message) << ",\n"
+      << "  \"balls\": " << s.balls << ",\n"
+      << "  \"facets\": " << s.facets << ",\n"
+      << "  \"planes\": " << s.planes << ",\n"
+      << "  \"steps\": " << s.steps << ",\n"
+      << "  \"dt_s\": " << json_number(s.dt_s) << ",\n"
+      << "  \"simulated_s\": " << json_number(s.simulated_s) << ",\n"
+      << "  \"wall_s\": " << json_number(s.wall_s) << ",\n"
+      << "  \"particle_steps_per_s\": " << json_number(s.particle_steps_per_s) << ",\n"
+      << "  \"contacts_final\": " << s.contacts_final << ",\n"
+      << "  \"threads\": " << s.threads << "\n"
+      << "}\n";
+  if (!out) throw std::runtime_error("cannot write " + file.string());
+}
+
+RunSummary run_scenario(Scenario& scenario, const PluginRegistry& registry, const RunOptions& options) {
+  const fs::path output_dir = options.output_dir.empty() ? scenario.output_dir : options.output_dir;
+  fs::create_directories(output_dir);
+  {
+    std::ofstream resolved(output_dir / "scenario.resolved.yaml");
+    resolved << "# resolved by millsim " << MILLSIM_VERSION << " from " << scenario.context.file << "\n";
+    for (const auto& [path, text] : scenario.context.overrides) resolved << "# " << text << "\n";
+    resolved << scenario.root << "\n";
+  }
+  if (options.threads > 0) omp_set_num_threads(options.threads);
+
+  RunSummary summary;
+  summary.scenario = scenario.name;
+  summary.balls = scenario.scene.spheres.size();
+  summary.facets = scenario.scene.facet_count();
+  summary.planes = scenario.scene.planes.size();
+  summary.dt_s = scenario.time.dt;
+  summary.threads = omp_get_max_threads();
+  const std::int64_t steps = scenario.time.steps();
+
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  auto progress = [&](std::int64_t done) {
+    if (!options.progress || options.log == nullptr) return;
+    const double wall = elapsed();
+    const double rate = done / std::max(wall, 1e-9);
+    *options.log << "\r  t = " << std::fixed << std::setprecision(4) << scenario.scene.time << " / "
+                 << scenario.time.end << " s  " << std::setprecision(0) << rate << " steps/s  ETA "
+                 << format_duration((steps - done) / rate) << "      " << std::flush;
+  };
+  {
+    Simulation simulation(scenario, registry, output_dir);
+    try {
+      simulation.run(steps, progress);
+    } catch (const NumericalError& e) {
+      summary.status = "numerical_failure";
+      summary.message = e.what();
+      summary.exit_code = 3;
+    }
+    simulation.finish();
+    summary.contacts_final = simulation.contacts().size();
+  }
+  if (options.progress && options.log) *options.log << "\n";
+  summary.wall_s = elapsed();
+  summary.steps = scenario.scene.step;
+  summary.simulated_s = scenario.scene.time;
+  summary.particle_steps_per_s =
+      summary.wall_s > 0 ? static_cast<double>(summary.balls) * summary.steps / summary.wall_s : 0.0;
+  write_summary_json(output_dir / "summary.json", summary);
+  return summary;
+}
+
+}  // namespace millsim

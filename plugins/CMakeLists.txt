@@ -1,0 +1,3 @@
+add_subdirectory(detector/brute_force)
+add_subdirectory(contact/linear_spring_slider_damper)
+add_subdirectory(recorder/sphere_csv)
