@@ -1,1 +1,49 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
 
+# Test plugin libraries, each set in its own folder so that the broken ones (duplicates,
+# version mismatch, no symbol) never sit on the default search path.
+set(TEST_PLUGIN_SETS ${PROJECT_BINARY_DIR}/tests/plugin-sets)
+function(add_test_plugin target set name)
+  millsim_add_plugin(${target} KIND test SOURCES plugins/test_plugins.cpp OUTPUT_DIR ${TEST_PLUGIN_SETS}/${set})
+  target_compile_definitions(${target} PRIVATE TEST_PLUGIN_NAME="${name}" ${ARGN})
+endfunction()
+add_test_plugin(test_wear kinds test_wear TEST_PLUGIN_KIND_WEAR=1)
+add_test_plugin(test_smoother kinds test_smoother TEST_PLUGIN_KIND_SMOOTHER=1)
+add_test_plugin(test_duplicate_a duplicate twin)
+add_test_plugin(test_duplicate_b duplicate twin)
+add_test_plugin(test_old_api version old_api TEST_PLUGIN_API=0)
+add_test_plugin(test_no_symbol nosymbol no_symbol TEST_PLUGIN_NO_SYMBOL=1)
+set(TEST_PLUGINS test_wear test_smoother test_duplicate_a test_duplicate_b test_old_api test_no_symbol)
+
+add_library(millsim_test_main OBJECT test_main.cpp)
+target_link_libraries(millsim_test_main PUBLIC Catch2::Catch2)
+
+# One executable per label; every Catch2 case becomes a ctest test through catch_discover_tests.
+function(add_millsim_tests target label)
+  add_executable(${target} ${ARGN})
+  target_link_libraries(${target} PRIVATE millsim millsim_test_main Catch2::Catch2)
+  target_compile_definitions(${target} PRIVATE
+    MILLSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    MILLSIM_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    MILLSIM_CLI="$<TARGET_FILE:millsim_cli>"
+    MILLSIM_TEST_PLUGIN_SETS="${TEST_PLUGIN_SETS}"
+    MILLSIM_CMAKE_COMMAND="${CMAKE_COMMAND}")
+  set_target_properties(${target} PROPERTIES BUILD_RPATH "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+  add_dependencies(${target} millsim_cli ${TEST_PLUGINS} brute_force linear_spring_slider_damper sphere_csv)
+  catch_discover_tests(${target} TEST_PREFIX "${label}: " PROPERTIES LABELS ${label}
+    WORKING_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+endfunction()
+
+add_millsim_tests(millsim_unit_tests unit
+  unit/test_params.cpp
+  unit/test_registry.cpp
+  unit/test_scenario_errors.cpp
+  unit/test_overrides.cpp
+  unit/test_geometry.cpp)
+add_millsim_tests(millsim_physics_tests physics
+  physics/test_basic_physics.cpp)
+add_millsim_tests(millsim_scenario_tests scenario
+  scenario/test_cli.cpp)
+add_millsim_tests(millsim_slow_tests slow
+  slow/test_out_of_tree.cpp)

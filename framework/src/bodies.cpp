@@ -115,14 +115,14 @@ void read_lattice(const BlockValidator& check, YAML::Node block, const std::stri
   static const ParamSpecs specs{
       ParamSpec::string("type", "lattice"), material_spec(),
       ParamSpec::number("radius", "m", "sphere radius").positive(),
-      ParamSpec::vec3("low", "m", "lower corner of the box filled with lattice sites"),
+      ParamSpec::vec3("low", "m", "lower corner of the box; sites keep half a spacing from its faces"),
       ParamSpec::vec3("high", "m", "upper corner of the box"),
       ParamSpec::number("spacing", "m", "distance between lattice sites (default 2.1 radius)").with_default("null"),
       ParamSpec::number("jitter", "-", "random offset of each coordinate, as a fraction of the radius")
           .with_default("0").non_negative(),
       ParamSpec::integer("seed", "seed of the jitter's random numbers").with_default("1").non_negative(),
       ParamSpec::integer("count", "stop after this many spheres (default: fill the box)").with_default("null").positive(),
-      ParamSpec::number("cylinder_radius", "m", "keep only spheres inside this cylinder about the y axis")
+      ParamSpec::number("cylinder_radius", "m", "keep only sites whose sphere (plus half a spacing) lies inside this cylinder about the y axis")
           .with_default("null").positive(),
       ParamSpec::vec3("velocity", "m/s", "initial velocity of every sphere").with_default("[0, 0, 0]")};
   Params params = check.validate(block, path, specs);
@@ -143,12 +143,14 @@ void read_lattice(const BlockValidator& check, YAML::Node block, const std::stri
   std::mt19937_64 random(static_cast<std::uint64_t>(params.integer("seed")));
   std::uniform_real_distribution<double> offset(-jitter, jitter);
   long long added = 0;
-  // Horizontal layers from the bottom up (z outermost), as a mill is filled.
-  for (double z = low.z() + r; z <= high.z() - r + 1e-12; z += spacing)
-    for (double y = low.y() + r; y <= high.y() - r + 1e-12; y += spacing)
-      for (double x = low.x() + r; x <= high.x() - r + 1e-12; x += spacing) {
+  // Horizontal layers from the bottom up (z outermost), as a mill is filled. Sites keep half a
+  // spacing from the box faces, so jittered spheres stay inside the box.
+  const double half = 0.5 * spacing, tolerance = 1e-9 * spacing;
+  for (double z = low.z() + half; z <= high.z() - half + tolerance; z += spacing)
+    for (double y = low.y() + half; y <= high.y() - half + tolerance; y += spacing)
+      for (double x = low.x() + half; x <= high.x() - half + tolerance; x += spacing) {
         if (limit >= 0 && added >= limit) return;
-        if (params.has("cylinder_radius") && std::hypot(x, z) > params.number("cylinder_radius") - r) continue;
+        if (params.has("cylinder_radius") && std::hypot(x, z) + half > params.number("cylinder_radius")) continue;
         Vec3 p(x, y, z);
         if (jitter > 0.0) p += Vec3(offset(random), offset(random), offset(random));
         scene.spheres.add(p, r, scene.materials[material].density, material, params.vec3("velocity"));

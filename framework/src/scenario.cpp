@@ -52,6 +52,8 @@ void set_path(YAML::Node node, const std::vector<std::string>& parts, const YAML
     node.reset(node[part]);
   }
   const std::string& last = parts.back();
+  if (node.IsScalar())
+    throw InputError("--set " + text + ": '" + last + "' is inside a value, not a map");
   if (node.IsSequence()) {
     if (!is_index(last) || std::stoul(last) >= node.size())
       throw InputError("--set " + text + ": '" + last + "' is not an index of the list");
@@ -94,7 +96,7 @@ YAML::Node child_map(YAML::Node root, const std::string& key) {
 }
 
 const std::vector<std::string> top_level_keys{"scenario", "description", "plugins", "materials", "gravity",
-                                              "periodic", "time", "bodies", "detector", "contact",
+                                              "periodic", "time", "checks", "bodies", "detector", "contact",
                                               "recorders", "wear", "smoother", "output"};
 
 /// Validates a plugin block `{type: name, ...}` against the selected plugin's own schema.
@@ -207,6 +209,19 @@ void read_time(const BlockValidator& check, YAML::Node block, TimeSettings& time
     check.error(block["dt"], "time.dt", "the time step is longer than the run (time.end)");
 }
 
+void read_checks(const BlockValidator& check, YAML::Node block, FailureChecks& checks) {
+  static const ParamSpecs specs{
+      ParamSpec::number("max_overlap", "-", "stop when an overlap exceeds this fraction of the sphere radius")
+          .with_default("0.5").positive(),
+      ParamSpec::number("max_step_travel", "-",
+                        "stop when a sphere moves more than this fraction of its radius in one step (contacts "
+                        "could be missed)")
+          .with_default("0.5").positive()};
+  Params params = check.validate(block, "checks", specs);
+  if (params.has("max_overlap")) checks.max_overlap = params.number("max_overlap");
+  if (params.has("max_step_travel")) checks.max_step_travel = params.number("max_step_travel");
+}
+
 Scenario read_scenario(YAML::Node root, Scenario scenario, PluginRegistry& registry) {
   Diagnostics diagnostics;
   BlockValidator check(scenario.context, diagnostics);
@@ -244,6 +259,7 @@ Scenario read_scenario(YAML::Node root, Scenario scenario, PluginRegistry& regis
   read_materials(check, root["materials"], scenario.scene);
   read_periodic(check, root["periodic"], scenario.scene);
   read_time(check, root["time"], scenario.time);
+  read_checks(check, child_map(root, "checks"), scenario.checks);
   read_bodies(check, root["bodies"], scenario.dir, scenario.scene);
 
   if (auto d = read_plugin_block(check, child_map(root, "detector"), "detector", PluginKind::detector, registry,

@@ -62,6 +62,7 @@ void Simulation::compute_forces() {
   std::swap(previous_, contacts_);
   contacts_.clear();
   detector_->detect(scene, contacts_);
+  check_overlaps();
   contacts_.carry_history_from(previous_, scratch_);
   law_->compute(scene, contacts_, context_);
   gather_forces();
@@ -106,17 +107,46 @@ void Simulation::integrate() {
   scene.step += 1;
 }
 
+void Simulation::fail(const std::string& what, const std::string& cause) const {
+  std::ostringstream out;
+  out << "step " << scenario_.scene.step << " (t = " << scenario_.scene.time << " s): " << what
+      << ". Likely cause: " << cause;
+  throw NumericalError(out.str());
+}
+
 void Simulation::check_state() const {
   const Spheres& s = scenario_.scene.spheres;
+  const double dt = context_.dt;
+  const double travel = scenario_.checks.max_step_travel;
   for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s.x[i].allFinite() && s.v[i].allFinite() && s.w[i].allFinite()) continue;
-    std::ostringstream out;
-    out << "non-finite state of sphere " << i << " at step " << scenario_.scene.step << " (t = "
-        << scenario_.scene.time << " s): x = " << vector_text(s.x[i]) << ", v = " << vector_text(s.v[i])
-        << ", force = " << vector_text(s.f[i])
-        << ". Likely cause: the time step is too large for the contact stiffness and sphere mass "
-           "(see `millsim timestep`), or a contact law parameter is invalid.";
-    throw NumericalError(out.str());
+    if (!(s.x[i].allFinite() && s.v[i].allFinite() && s.w[i].allFinite()))
+      fail("non-finite state of sphere " + std::to_string(i) + ": x = " + vector_text(s.x[i]) +
+               ", v = " + vector_text(s.v[i]) + ", force = " + vector_text(s.f[i]),
+           "the time step is too large for the contact stiffness and sphere mass, or a parameter is invalid");
+    const double step_length = s.v[i].norm() * dt;
+    if (step_length > travel * s.r[i])
+      fail("sphere " + std::to_string(i) + " moved " + std::to_string(step_length) + " m in one step, more than " +
+               std::to_string(travel) + " of its radius (" + std::to_string(s.r[i]) + " m); speed " +
+               std::to_string(s.v[i].norm()) + " m/s",
+           "forces exploding because dt is too large for the stiffness and mass (stability bound "
+           "0.22 sqrt(m/k)), or an impact too fast for this dt (contacts would be missed)");
+  }
+}
+
+void Simulation::check_overlaps() const {
+  const ContactList& c = contacts_;
+  const Spheres& s = scenario_.scene.spheres;
+  const double limit = scenario_.checks.max_overlap;
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    if (c.overlap[k] <= limit * s.r[c.a[k]]) continue;
+    std::string other = c.kind[k] == ContactKind::sphere_sphere ? "sphere " + std::to_string(c.b[k])
+                        : c.kind[k] == ContactKind::sphere_facet
+                            ? "facet " + std::to_string(c.b[k]) + " of mesh '" + scenario_.scene.meshes[c.body[k]].name + "'"
+                            : "plane '" + scenario_.scene.planes[c.b[k]].name + "'";
+    fail("overlap of sphere " + std::to_string(c.a[k]) + " with " + other + " is " + std::to_string(c.overlap[k]) +
+             " m, more than " + std::to_string(limit) + " of the radius " + std::to_string(s.r[c.a[k]]) + " m",
+         "the contact stiffness is too low for the impact speed and mass, or dt too large (a sphere moved deep "
+         "into another body within one step)");
   }
 }
 

@@ -31,6 +31,12 @@ struct MILLSIM_API TimeSettings {
   std::int64_t steps() const;  ///< number of steps to reach `end`
 };
 
+/// Limits beyond which a run is stopped as numerically invalid (exit code 3).
+struct MILLSIM_API FailureChecks {
+  double max_overlap = 0.5;      ///< largest overlap, as a fraction of the sphere radius
+  double max_step_travel = 0.5;  ///< largest distance moved in one step, as a fraction of the radius
+};
+
 struct MILLSIM_API Scenario {
   std::string name;
   std::filesystem::path file;
@@ -39,6 +45,7 @@ struct MILLSIM_API Scenario {
   YAML::Node root;  ///< after --set overrides, with defaults filled in
   Scene scene;
   TimeSettings time;
+  FailureChecks checks;
   PluginSelection detector;
   PluginSelection contact_law;
   std::vector<PluginSelection> recorders;

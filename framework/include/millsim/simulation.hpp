@@ -40,6 +40,8 @@ class MILLSIM_API Simulation {
   void gather_forces();
   void integrate();
   void check_state() const;
+  void check_overlaps() const;
+  [[noreturn]] void fail(const std::string& what, const std::string& cause) const;
 
   Scenario& scenario_;
   PluginPtr<Detector> detector_;

@@ -1,0 +1,112 @@
+// First physics checks of the kernel's integrator and the linear law; the full analytic suite
+// of SPEC 1.4 lives with the physics issue.
+#include "../support.hpp"
+
+#include <millsim/simulation.hpp>
+
+#include <catch2/catch.hpp>
+
+using namespace millsim;
+using namespace test_support;
+
+namespace {
+
+PluginRegistry& registry() {
+  static PluginRegistry r;
+  static bool loaded = false;
+  if (!loaded) {
+    load_plugins(r);
+    loaded = true;
+  }
+  return r;
+}
+
+Scenario scenario_from(const std::string& yaml) {
+  return load_scenario_text(yaml, "physics.yaml", {}, registry(), source_dir);
+}
+
+const char* two_spheres = R"(
+materials: {steel: {density: 7640}}
+gravity: [0, 0, 0]
+time: {dt: 1.0e-6, end: 2.0e-3}
+bodies:
+  - type: spheres
+    material: steel
+    radius: 0.0075
+    positions: [[0, 0, 0], [0.0151, 0.001, 0]]
+    velocities: [[2, 0.3, 0], [-1, 0, 0.2]]
+    angular_velocities: [[0, 0, 10], [5, 0, 0]]
+contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.6, mu: 0.3}
+)";
+
+}  // namespace
+
+TEST_CASE("free fall follows the leapfrog recurrence exactly", "[physics]") {
+  Scenario s = scenario_from(R"(
+materials: {steel: {density: 7640}}
+time: {dt: 1.0e-3, end: 0.1}
+bodies: [{type: spheres, material: steel, radius: 0.01, positions: [[0, 0, 1]]}]
+contact: {type: linear_spring_slider_damper, kn: 1.0e5, cn: 0, mu: 0}
+)");
+  Simulation sim(s, registry(), scratch_dir("fall"));
+  sim.run(100);
+  // v_{n+1/2} = -g (n+1) dt, x_n = x_0 - g dt^2 n (n+1) / 2
+  const double g = 9.81, dt = 1e-3;
+  CHECK(sim.scene().spheres.v[0].z() == Approx(-g * 100 * dt).epsilon(1e-12));
+  CHECK(sim.scene().spheres.x[0].z() == Approx(1.0 - g * dt * dt * 100 * 101 / 2).epsilon(1e-12));
+}
+
+TEST_CASE("an oblique frictional sphere-sphere impact conserves linear and angular momentum", "[physics]") {
+  Scenario s = scenario_from(two_spheres);
+  Simulation sim(s, registry(), scratch_dir("momentum"));
+  auto momenta = [&](Vec3& linear, Vec3& angular) {
+    const Spheres& sp = sim.scene().spheres;
+    linear.setZero();
+    angular.setZero();
+    for (std::size_t i = 0; i < sp.size(); ++i) {
+      linear += sp.m[i] * sp.v[i];
+      // Leapfrog conserves sum(m x_n x v_{n+1/2}) exactly, with x_n the position the forces
+      // were computed at, one step before the stored one.
+      const Vec3 x_force = sp.x[i] - 1e-6 * sp.v[i];
+      angular += sp.m[i] * x_force.cross(sp.v[i]) + sp.inertia[i] * sp.w[i];
+    }
+  };
+  Vec3 p0, l0, p1, l1;
+  momenta(p0, l0);
+  bool touched = false;
+  for (int k = 0; k < 2000; ++k) {
+    sim.step();
+    touched = touched || sim.contacts().size() > 0;
+  }
+  REQUIRE(touched);
+  momenta(p1, l1);
+  CHECK((p1 - p0).norm() < 1e-12 * p0.norm());
+  CHECK((l1 - l0).norm() < 1e-9 * (l0.norm() + 1e-6));
+}
+
+TEST_CASE("a sphere resting on a plane settles at the static overlap m g / kn", "[physics]") {
+  Scenario s = scenario_from(R"(
+materials: {steel: {density: 7640}}
+time: {dt: 1.0e-5, end: 0.5}
+bodies:
+  - {type: spheres, material: steel, radius: 0.0075, positions: [[0, 0, 0.0076]]}
+  - {type: plane, material: steel, point: [0, 0, 0], normal: [0, 0, 1]}
+contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.3, damping_mass: per_contact, mu: 0.75}
+)");
+  Simulation sim(s, registry(), scratch_dir("resting"));
+  sim.run(s.time.steps());
+  const Spheres& sp = sim.scene().spheres;
+  const double overlap = sp.r[0] - sp.x[0].z();
+  CHECK(overlap == Approx(sp.m[0] * 9.81 / 1e5).epsilon(1e-6));
+  CHECK(std::abs(sp.v[0].z()) < 1e-9);
+}
+
+TEST_CASE("the normal force never pulls: a fast separation leaves no attraction", "[physics]") {
+  Scenario s = scenario_from(two_spheres);
+  Simulation sim(s, registry(), scratch_dir("attraction"));
+  for (int k = 0; k < 2000; ++k) {
+    sim.step();
+    const ContactList& c = sim.contacts();
+    for (std::size_t i = 0; i < c.size(); ++i) CHECK(c.force[i].dot(c.normal[i]) >= 0.0);
+  }
+}

@@ -1,0 +1,85 @@
+// Tiny plugins for the registry tests. One source, several libraries: the macros choose the
+// kind, name and declared API version of each build.
+#include <millsim/plugin.hpp>
+
+#include <fstream>
+
+#ifndef TEST_PLUGIN_NAME
+#error "define TEST_PLUGIN_NAME"
+#endif
+#ifndef TEST_PLUGIN_API
+#define TEST_PLUGIN_API millsim::plugin_api_version
+#endif
+
+namespace test_plugins {
+
+using namespace millsim;
+
+/// Counts new facet contacts; writes the count so tests can see it ran.
+class TestWear final : public WearModel {
+ public:
+  explicit TestWear(const PluginArgs&) {}
+  Needs needs() const override { return {false, true}; }
+  void accumulate(const Scene&, const ContactList& contacts, const StepContext&) override {
+    for (std::size_t k = 0; k < contacts.size(); ++k) new_contacts_ += contacts.is_new[k];
+  }
+  void write(const std::filesystem::path& dir) override {
+    std::ofstream(dir / "test_wear.txt") << new_contacts_ << "\n";
+  }
+  long new_contacts_ = 0;
+};
+
+/// Moves every vertex by `offset` along z: a smoother tests can check.
+class TestSmoother final : public Smoother {
+ public:
+  explicit TestSmoother(const PluginArgs& args) : offset_(args.params.number("offset")) {}
+  void smooth(Mesh& mesh) override {
+    for (auto& v : mesh.vertices) v.z() += offset_;
+  }
+  double offset_;
+};
+
+class TestDetector final : public Detector {
+ public:
+  explicit TestDetector(const PluginArgs&) {}
+  void detect(const Scene&, ContactList&) override {}
+};
+
+std::unique_ptr<Plugin> create(const PluginArgs& args) {
+#if TEST_PLUGIN_KIND_WEAR
+  return std::make_unique<TestWear>(args);
+#elif TEST_PLUGIN_KIND_SMOOTHER
+  return std::make_unique<TestSmoother>(args);
+#else
+  return std::make_unique<TestDetector>(args);
+#endif
+}
+
+const PluginInfo& info() {
+  static const PluginInfo plugin_info{
+      TEST_PLUGIN_API,
+#if TEST_PLUGIN_KIND_WEAR
+      PluginKind::wear_model,
+#elif TEST_PLUGIN_KIND_SMOOTHER
+      PluginKind::smoother,
+#else
+      PluginKind::detector,
+#endif
+      TEST_PLUGIN_NAME,
+      "test plugin",
+#if TEST_PLUGIN_KIND_SMOOTHER
+      {ParamSpec::number("offset", "m", "vertical shift of every vertex").with_default("0.001")},
+#else
+      {},
+#endif
+      &create,
+      nullptr,
+      false};
+  return plugin_info;
+}
+
+}  // namespace test_plugins
+
+#ifndef TEST_PLUGIN_NO_SYMBOL
+MILLSIM_PLUGIN(test_plugins::info)
+#endif

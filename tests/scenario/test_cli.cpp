@@ -1,0 +1,105 @@
+#include "../support.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace test_support;
+using Catch::Matchers::Contains;
+
+namespace {
+
+std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
+
+fs::path example(const std::string& name) { return source_dir / "scenarios" / "examples" / name; }
+
+}  // namespace
+
+TEST_CASE("millsim --version and --help of every command", "[cli]") {
+  auto version = run(cli + " --version");
+  CHECK(version.exit_code == 0);
+  CHECK_THAT(version.output, Contains("millsim 0."));
+  for (const std::string command : {"", " run", " check", " plugins"}) {
+    auto help = run(cli + command + " --help");
+    CHECK(help.exit_code == 0);
+    CHECK_THAT(help.output, Contains("Usage"));
+  }
+  CHECK(run(cli).exit_code == 2);  // a subcommand is required
+  CHECK(run(cli + " fly").exit_code == 2);
+}
+
+TEST_CASE("millsim check accepts the example and rejects an unknown key with its position", "[cli]") {
+  auto ok = run(cli + " check " + quoted(example("drum.yaml")));
+  CHECK(ok.exit_code == 0);
+  CHECK_THAT(ok.output, Contains("ok (200 spheres, 192 facets, 2 planes"));
+
+  const fs::path dir = scratch_dir("check");
+  std::string yaml = read_text(example("drum.yaml"));
+  yaml.replace(yaml.find("  end: 0.5"), 10, "  ende: 0.5");
+  write_text(dir / "bad.yaml", yaml);
+  auto bad = run(cli + " check " + quoted(dir / "bad.yaml"));
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.output, Contains("bad.yaml:14:3: time.ende: unknown key; did you mean 'end'?"));
+  CHECK(run(cli + " check " + quoted(dir / "bad.yaml") + " --set time.end=0.1").exit_code == 2);
+}
+
+TEST_CASE("millsim run writes the resolved scenario, the summary and recorder output", "[cli]") {
+  const fs::path out = scratch_dir("run");
+  auto result = run(cli + " run " + quoted(example("drum.yaml")) + " -o " + quoted(out) +
+                    " --set time.end=0.01 --set recorders.0.interval=0.005 --threads 1");
+  INFO(result.output);
+  REQUIRE(result.exit_code == 0);
+  CHECK_THAT(result.output, Contains("selecting contact_law linear_spring_slider_damper from"));
+  CHECK_THAT(result.output, !Contains("ETA"));  // no progress line when stdout is not a terminal
+  const std::string summary = read_text(out / "summary.json");
+  for (const char* key : {"\"scenario\": \"drum\"", "\"balls\": 200", "\"facets\": 192", "\"steps\": 500",
+                          "\"dt_s\": 2e-05", "\"simulated_s\": 0.01", "\"wall_s\"", "\"particle_steps_per_s\"",
+                          "\"status\": \"ok\"", "\"exit_code\": 0", "\"threads\": 1"})
+    CHECK_THAT(summary, Contains(key));
+  const std::string resolved = read_text(out / "scenario.resolved.yaml");
+  CHECK_THAT(resolved, Contains("# --set time.end=0.01"));
+  CHECK_THAT(resolved, Contains("end: 0.01"));
+  CHECK_THAT(resolved, Contains("damping_mass: lightest_sphere_pair"));  // defaults are written out
+  const std::string csv = read_text(out / "spheres.csv");
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + 3 * 200);  // header, t = 0, 0.005, 0.01
+}
+
+TEST_CASE("millsim run reports bad input with exit code 2", "[cli]") {
+  auto result = run(cli + " run " + quoted(example("drum.yaml")) + " --set contact.kn=-1 -o " +
+                    quoted(scratch_dir("bad_run")));
+  CHECK(result.exit_code == 2);
+  CHECK_THAT(result.output, Contains("contact.kn: value -1 is out of range: expected > 0 N/m"));
+}
+
+TEST_CASE("a run that blows up stops with exit code 3 and says so in the summary", "[cli]") {
+  const fs::path out = scratch_dir("blow_up");
+  // dt far above the stability bound of kn = 1e9 for 4 g balls: the state diverges.
+  auto result = run(cli + " run " + quoted(example("drum.yaml")) + " -o " + quoted(out) +
+                    " --set contact.kn=1e9 --set contact.restitution=1 --set time.dt=1e-3 --set time.end=2");
+  CHECK(result.exit_code == 3);
+  CHECK_THAT(result.output, Contains("numerical failure"));
+  CHECK_THAT(read_text(out / "summary.json"), Contains("\"status\": \"numerical_failure\""));
+}
+
+TEST_CASE("millsim plugins lists every plugin with its parameters and units", "[cli]") {
+  auto all = run(cli + " plugins");
+  REQUIRE(all.exit_code == 0);
+  for (const char* text : {"detector:", "contact_law:", "wear_model:", "smoother:", "recorder:", "brute_force",
+                           "linear_spring_slider_damper", "sphere_csv", "kn                 number, N/m, required",
+                           "interval           number, s, required, > 0"})
+    CHECK_THAT(all.output, Contains(text));
+  auto recorders = run(cli + " plugins --kind recorder");
+  CHECK(recorders.exit_code == 0);
+  CHECK_THAT(recorders.output, Contains("sphere_csv"));
+  CHECK_THAT(recorders.output, !Contains("brute_force"));
+  auto bad = run(cli + " plugins --kind nonsense");
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.output, Contains("valid kinds: detector, contact_law, wear_model, smoother, recorder"));
+  auto extra = run(cli + " plugins --kind wear_model --plugin-path " + quoted(plugin_sets / "kinds"));
+  CHECK_THAT(extra.output, Contains("test_wear"));
+}
+
+TEST_CASE("docs/plugins.md is what millsim plugins --markdown prints", "[cli]") {
+  auto markdown = run(cli + " plugins --markdown");
+  REQUIRE(markdown.exit_code == 0);
+  INFO("regenerate with: build/bin/millsim plugins --markdown > docs/plugins.md");
+  CHECK(markdown.output == read_text(source_dir / "docs" / "plugins.md"));
+}

@@ -1,0 +1,38 @@
+#include "../support.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace test_support;
+using Catch::Matchers::Contains;
+
+TEST_CASE("an out-of-tree plugin builds against the installed millsim and runs", "[out-of-tree]") {
+  const fs::path dir = scratch_dir("out_of_tree");
+  const fs::path prefix = dir / "prefix", build = dir / "build";
+  const std::string cmake = MILLSIM_CMAKE_COMMAND;
+  const fs::path example = source_dir / "docs" / "examples" / "out_of_tree_plugin";
+
+  auto install = run(cmake + " --install '" + binary_dir.string() + "' --prefix '" + prefix.string() + "'");
+  INFO(install.output);
+  REQUIRE(install.exit_code == 0);
+  auto configure = run(cmake + " -S '" + example.string() + "' -B '" + build.string() +
+                       "' -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH='" + prefix.string() + "'");
+  INFO(configure.output);
+  REQUIRE(configure.exit_code == 0);
+  auto compile = run(cmake + " --build '" + build.string() + "'");
+  INFO(compile.output);
+  REQUIRE(compile.exit_code == 0);
+
+  const std::string installed = (prefix / "bin" / "millsim").string();
+  auto listed = run("'" + installed + "' plugins --kind wear_model --plugin-path '" + build.string() + "'");
+  CHECK_THAT(listed.output, Contains("impact_counter"));
+  auto builtin = run("'" + installed + "' plugins --kind contact_law");
+  CHECK_THAT(builtin.output, Contains((prefix / "lib").string()));  // the installed plugins, not the build's
+
+  auto ran = run("MILLSIM_PLUGIN_PATH='" + build.string() + "' '" + installed + "' run '" +
+                 (example / "scenario.yaml").string() + "' -o '" + (dir / "run").string() + "'");
+  INFO(ran.output);
+  REQUIRE(ran.exit_code == 0);
+  const std::string counts = read_text(dir / "run" / "impact_counter.csv");
+  CHECK_THAT(counts, Contains("mesh,facet,impacts,impacts_per_m2"));
+  CHECK(std::count(counts.begin(), counts.end(), '\n') == 1 + 64);
+}

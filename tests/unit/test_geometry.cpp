@@ -1,0 +1,82 @@
+#include "../support.hpp"
+
+#include <millsim/contacts.hpp>
+#include <millsim/geometry.hpp>
+#include <millsim/meshes.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <numbers>
+
+using namespace millsim;
+using namespace test_support;
+
+TEST_CASE("closest point on a triangle in each Voronoi region", "[geometry]") {
+  const Vec3 p0(0, 0, 0), p1(1, 0, 0), p2(0, 1, 0);
+  auto c = closest_point_on_triangle(Vec3(0.2, 0.2, 1), p0, p1, p2);
+  CHECK(c.region == TriangleRegion::face);
+  CHECK((c.point - Vec3(0.2, 0.2, 0)).norm() < 1e-15);
+  c = closest_point_on_triangle(Vec3(0.5, -1, 0.3), p0, p1, p2);
+  CHECK(c.region == TriangleRegion::edge01);
+  CHECK((c.point - Vec3(0.5, 0, 0)).norm() < 1e-15);
+  c = closest_point_on_triangle(Vec3(1, 1, 0), p0, p1, p2);
+  CHECK(c.region == TriangleRegion::edge12);
+  CHECK((c.point - Vec3(0.5, 0.5, 0)).norm() < 1e-15);
+  c = closest_point_on_triangle(Vec3(-1, 0.5, 0), p0, p1, p2);
+  CHECK(c.region == TriangleRegion::edge20);
+  CHECK(closest_point_on_triangle(Vec3(-1, -1, 0), p0, p1, p2).region == TriangleRegion::vertex0);
+  CHECK(closest_point_on_triangle(Vec3(2, -0.5, 0), p0, p1, p2).region == TriangleRegion::vertex1);
+  CHECK(closest_point_on_triangle(Vec3(-0.5, 2, 0), p0, p1, p2).region == TriangleRegion::vertex2);
+}
+
+TEST_CASE("a generated cylinder faces its axis and has the right area", "[geometry]") {
+  const Mesh mesh = make_cylinder(0.5, 2.0, 64, 3);
+  REQUIRE(mesh.facets() == 64 * 3 * 2);
+  double area = 0.0;
+  for (std::size_t f = 0; f < mesh.facets(); ++f) {
+    const auto& t = mesh.triangles[f];
+    const Vec3 centre = (mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) / 3.0;
+    CHECK(mesh.normal[f].dot(Vec3(centre.x(), 0, centre.z())) < 0.0);  // inwards
+    area += mesh.area[f];
+  }
+  const double polygon_perimeter = 64 * 2 * 0.5 * std::sin(std::numbers::pi / 64);
+  CHECK(area == Approx(polygon_perimeter * 2.0).epsilon(1e-12));
+}
+
+TEST_CASE("STL files round-trip through VTK", "[geometry]") {
+  const fs::path dir = scratch_dir("stl");
+  const Mesh mesh = make_cylinder(0.3, 0.1, 16, 2);
+  write_stl(mesh, dir / "cylinder.stl");
+  const Mesh back = read_stl(dir / "cylinder.stl", 1000.0);
+  REQUIRE(back.facets() == mesh.facets());
+  CHECK(back.vertices.size() == mesh.vertices.size());  // coincident points merged
+  for (std::size_t f = 0; f < mesh.facets(); ++f) CHECK(back.area[f] == Approx(mesh.area[f] * 1e6).epsilon(1e-5));
+  CHECK_THROWS_AS(read_stl(dir / "missing.stl"), InputError);
+}
+
+TEST_CASE("kinematics: the velocity field is the time derivative of the pose", "[geometry]") {
+  Kinematics k;
+  k.point = Vec3(0.1, 0, 0.2);
+  k.axis = Vec3(0, -1, 0);
+  k.omega = 3.0;
+  k.velocity = Vec3(0.01, 0, 0);
+  const Vec3 body_point(0.4, 0.1, -0.3);
+  const double t = 0.7, h = 1e-6;
+  const Vec3 numeric = (k.pose(t + h) * body_point - k.pose(t - h) * body_point) / (2 * h);
+  CHECK((numeric - k.velocity_at(k.pose(t) * body_point, t)).norm() < 1e-8);
+}
+
+TEST_CASE("contact history is carried to the same pair and reset for new ones", "[geometry]") {
+  ContactList previous, current;
+  std::vector<std::uint32_t> scratch;
+  for (ContactList* list : {&previous, &current}) list->add_history_column("spring");
+  previous.add(ContactKind::sphere_sphere, 0, 1, -1, Vec3::UnitX(), 1e-4, Vec3::Zero());
+  previous.add(ContactKind::sphere_facet, 0, 5, 0, Vec3::UnitZ(), 1e-4, Vec3::Zero());
+  previous.history(0) = {1.5, 2.5};
+  current.add(ContactKind::sphere_facet, 0, 5, 0, Vec3::UnitZ(), 1e-4, Vec3::Zero());
+  current.add(ContactKind::sphere_facet, 0, 5, 1, Vec3::UnitZ(), 1e-4, Vec3::Zero());  // other mesh
+  current.add(ContactKind::sphere_sphere, 0, 1, -1, Vec3::UnitX(), 1e-4, Vec3::Zero());
+  current.carry_history_from(previous, scratch);
+  CHECK(current.history(0) == std::vector<double>{2.5, 0.0, 1.5});
+  CHECK(current.is_new == std::vector<std::uint8_t>{0, 1, 0});
+}
