@@ -149,3 +149,30 @@ TEST_CASE("a lattice fills layers from the bottom and stays contact-free with ji
   const std::string message = errors_of(replace(yaml, "jitter: 0.04", "jitter: 0.3"));
   CHECK_THAT(message, Contains("bodies.0.jitter: the jitter must stay below half the gap"));
 }
+
+TEST_CASE("the complete example of docs/scenarios.md is a valid scenario", "[scenario-errors]") {
+  const std::string doc = read_text(source_dir / "docs" / "scenarios.md");
+  const std::string marker = "## A complete example";
+  auto start = doc.find("```yaml", doc.find(marker));
+  REQUIRE(start != std::string::npos);
+  start += 7;
+  const std::string yaml = doc.substr(start, doc.find("```", start) - start);
+  PluginRegistry registry;
+  load_plugins(registry);
+  Scenario s = load_scenario_text(yaml, "docs/scenarios.md", {}, registry, source_dir);
+  CHECK(s.scene.meshes.size() == 1);
+  CHECK(s.scene.planes.size() == 2);
+  CHECK(s.scene.planes[1].no_tangential);
+  CHECK(s.scene.spheres.size() > 1);
+}
+
+TEST_CASE("a scenario can add plugin folders of its own", "[scenario-errors]") {
+  const std::string yaml = "plugins: {paths: ['" + (plugin_sets / "kinds").string() + "']}\n" + minimal_scenario +
+                           "wear: [{type: test_wear}]\n";
+  PluginRegistry registry;
+  for (const auto& folder : PluginRegistry::default_search_path()) registry.load_folder(folder);
+  REQUIRE_FALSE(registry.contains(PluginKind::wear_model, "test_wear"));
+  Scenario s = load_scenario_text(yaml, "s.yaml", {}, registry, source_dir);
+  REQUIRE(s.wear_models.size() == 1);
+  CHECK(s.wear_models[0].name == "test_wear");
+}
