@@ -261,13 +261,18 @@ RunSummary run_scenario(Scenario& scenario, const PluginRegistry& registry, cons
 
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  double last_report = -1.0;
   auto progress = [&](std::int64_t done) {
     if (!options.progress || options.log == nullptr) return;
     const double wall = elapsed();
+    if (wall - last_report < 0.25 && done < steps) return;  // a terminal needs a few updates per second
+    last_report = wall;
     const double rate = done / std::max(wall, 1e-9);
-    *options.log << "\r  t = " << std::fixed << std::setprecision(4) << scenario.scene.time << " / "
-                 << scenario.time.end << " s  " << std::setprecision(0) << rate << " steps/s  ETA "
-                 << format_duration((steps - done) / rate) << "      " << std::flush;
+    std::ostringstream line;
+    line << "\r  t = " << std::fixed << std::setprecision(4) << scenario.scene.time << " / " << scenario.time.end
+         << " s  " << std::setprecision(0) << rate << " steps/s  ETA " << format_duration((steps - done) / rate)
+         << "      ";
+    *options.log << line.str() << std::flush;
   };
   {
     Simulation simulation(scenario, registry, output_dir);
