@@ -193,6 +193,39 @@ void read_sphere_file(const BlockValidator& check, YAML::Node block, const std::
   }
 }
 
+bool read_inline_mesh(const BlockValidator& check, const Params& params, const std::string& path, Mesh& mesh) {
+  if (!params.has("vertices") || !params.has("triangles")) {
+    check.error(params.node(params.has("vertices") ? "vertices" : "triangles"), path,
+                "an inline mesh needs both 'vertices' and 'triangles'");
+    return false;
+  }
+  mesh.vertices = read_vectors(check, params.node("vertices"), join_path(path, "vertices"));
+  const YAML::Node triangles = params.node("triangles");
+  const std::string triangles_path = join_path(path, "triangles");
+  if (!check.expect_sequence(triangles, triangles_path)) return false;
+  const std::size_t errors = check.diagnostics().size();
+  for (std::size_t i = 0; i < triangles.size(); ++i) {
+    const YAML::Node t = triangles[i];
+    int index[3] = {-1, -1, -1};
+    bool ok = t.IsSequence() && t.size() == 3;
+    for (std::size_t k = 0; ok && k < 3; ++k) {
+      try {
+        index[k] = t[k].as<int>();
+      } catch (const YAML::Exception&) {
+        ok = false;
+      }
+      ok = ok && index[k] >= 0 && static_cast<std::size_t>(index[k]) < mesh.vertices.size();
+    }
+    if (!ok)
+      check.error(t, triangles_path + "[" + std::to_string(i) + "]",
+                  "expected 3 vertex indices in [0, " + std::to_string(mesh.vertices.size()) + ")");
+    else mesh.triangles.emplace_back(index[0], index[1], index[2]);
+  }
+  if (check.diagnostics().size() != errors) return false;
+  mesh.update_facet_geometry();
+  return true;
+}
+
 void read_mesh(const BlockValidator& check, YAML::Node block, const std::string& path, const fs::path& dir,
                Scene& scene) {
   static const ParamSpecs specs{
@@ -202,18 +235,24 @@ void read_mesh(const BlockValidator& check, YAML::Node block, const std::string&
       ParamSpec::number("scale", "-", "factor applied to STL coordinates (0.001 for mm)").with_default("1").positive(),
       ParamSpec::node("cylinder", "generated inner cylinder surface about y: {radius, length, segments, rows}")
           .with_default("null"),
+      ParamSpec::node("vertices", "inline vertices [x, y, z], m (with `triangles`)").with_default("null"),
+      ParamSpec::node("triangles", "inline triangles [i, j, k], 0-based indices into `vertices`").with_default("null"),
       ParamSpec::node("motion", "prescribed rigid motion: {axis, point, rpm | omega, velocity}").with_default("null"),
       ParamSpec::boolean("no_tangential", "contacts with this mesh get only the normal force").with_default("false")};
   Params params = check.validate(block, path, specs);
   int material = find_material(check, params, block, path, scene);
   const bool has_stl = params.has("stl"), has_cylinder = params.has("cylinder");
-  if (has_stl == has_cylinder) {
-    check.error(block, path, "a mesh needs exactly one of 'stl' or 'cylinder'");
+  const bool has_inline = params.has("vertices") || params.has("triangles");
+  if (int(has_stl) + int(has_cylinder) + int(has_inline) != 1) {
+    check.error(block, path, "a mesh needs exactly one of 'stl', 'cylinder' or 'vertices' with 'triangles'");
     return;
   }
   Mesh mesh;
+  const char* source = has_stl ? "stl" : has_cylinder ? "cylinder" : "triangles";
   try {
-    if (has_stl) {
+    if (has_inline) {
+      if (!read_inline_mesh(check, params, path, mesh)) return;
+    } else if (has_stl) {
       mesh = read_stl(dir / params.string("stl"), params.number("scale"));
     } else {
       static const ParamSpecs cylinder_specs{
@@ -228,7 +267,7 @@ void read_mesh(const BlockValidator& check, YAML::Node block, const std::string&
                            static_cast<int>(c.integer("rows")));
     }
   } catch (const InputError& e) {
-    check.error(block[has_stl ? "stl" : "cylinder"], join_path(path, has_stl ? "stl" : "cylinder"), e.what());
+    check.error(block[source], join_path(path, source), e.what());
     return;
   }
   mesh.name = params.has("name") ? params.string("name") : "mesh" + std::to_string(scene.meshes.size());

@@ -27,6 +27,11 @@ void ContactList::clear() {
   force.clear();
   torque_a.clear();
   torque_b.clear();
+  for (auto* column : {&power_normal, &power_tangential, &power_sliding, &power_clamp}) column->clear();
+  sliding.clear();
+  share_begin.clear();
+  share_facet.clear();
+  share_weight.clear();
   for (auto& column : history_) column.clear();
 }
 
@@ -44,6 +49,9 @@ void ContactList::add(ContactKind contact_kind, int sphere, int other, int mesh,
   force.push_back(Vec3::Zero());
   torque_a.push_back(Vec3::Zero());
   torque_b.push_back(Vec3::Zero());
+  for (auto* column : {&power_normal, &power_tangential, &power_sliding, &power_clamp}) column->push_back(0.0);
+  sliding.push_back(0);
+  share_begin.push_back(static_cast<std::uint32_t>(share_facet.size()));
   for (auto& column : history_) column.push_back(0.0);
 }
 
@@ -61,23 +69,36 @@ int ContactList::history_column(const std::string& name) const {
 }
 
 void ContactList::carry_history_from(const ContactList& previous, std::vector<std::uint32_t>& scratch) {
-  auto key = [](const ContactList& list, std::uint32_t i) {
-    return std::make_tuple(list.kind[i], list.a[i], list.body[i], list.b[i]);
+  const bool per_mesh = facet_identity_per_mesh;
+  auto key = [per_mesh](const ContactList& list, std::uint32_t i) {
+    const bool by_mesh = per_mesh && list.kind[i] == ContactKind::sphere_facet;
+    return std::make_tuple(list.kind[i], list.a[i], list.body[i], by_mesh ? 0 : list.b[i]);
   };
   scratch.resize(previous.size());
   for (std::uint32_t i = 0; i < scratch.size(); ++i) scratch[i] = i;
-  std::sort(scratch.begin(), scratch.end(),
-            [&](std::uint32_t i, std::uint32_t j) { return key(previous, i) < key(previous, j); });
+  std::sort(scratch.begin(), scratch.end(), [&](std::uint32_t i, std::uint32_t j) {
+    const auto ki = key(previous, i), kj = key(previous, j);
+    return ki != kj ? ki < kj : i < j;
+  });
   for (std::uint32_t i = 0; i < size(); ++i) {
     const auto wanted = key(*this, i);
     auto it = std::lower_bound(scratch.begin(), scratch.end(), wanted,
                                [&](std::uint32_t j, const auto& k) { return key(previous, j) < k; });
-    if (it == scratch.end() || key(previous, *it) != wanted) {
-      is_new[i] = 1;
-      continue;
+    std::int64_t match = -1;
+    if (per_mesh && kind[i] == ContactKind::sphere_facet) {
+      double best = identity_cos;  // the previous contact of this sphere and mesh with the closest normal
+      for (; it != scratch.end() && key(previous, *it) == wanted; ++it) {
+        const double alignment = normal[i].dot(previous.normal[*it]);
+        if (alignment >= best) {
+          best = alignment;
+          match = *it;
+        }
+      }
+    } else if (it != scratch.end() && key(previous, *it) == wanted) {
+      match = *it;
     }
-    is_new[i] = 0;
-    for (std::size_t c = 0; c < history_.size(); ++c) history_[c][i] = previous.history_[c][*it];
+    is_new[i] = match < 0;
+    for (std::size_t c = 0; c < history_.size(); ++c) history_[c][i] = match < 0 ? 0.0 : previous.history_[c][match];
   }
 }
 

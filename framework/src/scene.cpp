@@ -1,6 +1,8 @@
 #include <millsim/error.hpp>
 #include <millsim/scene.hpp>
 
+#include <algorithm>
+#include <map>
 #include <numbers>
 
 namespace millsim {
@@ -55,6 +57,31 @@ void Mesh::update_facet_geometry() {
     normal[i] = cross / norm;
     area[i] = 0.5 * norm;
   }
+  update_topology();
+}
+
+void Mesh::update_topology() {
+  const std::size_t n = triangles.size();
+  edge_neighbour.assign(n, Eigen::Vector3i(-1, -1, -1));
+  std::map<std::pair<int, int>, std::pair<int, int>> first_owner;  // edge -> (facet, local edge)
+  for (std::size_t f = 0; f < n; ++f) {
+    for (int e = 0; e < 3; ++e) {
+      const int v0 = triangles[f][e], v1 = triangles[f][(e + 1) % 3];
+      const auto key = std::minmax(v0, v1);
+      auto [it, inserted] = first_owner.emplace(key, std::make_pair(static_cast<int>(f), e));
+      if (inserted) continue;
+      edge_neighbour[f][e] = it->second.first;
+      edge_neighbour[it->second.first][it->second.second] = static_cast<int>(f);
+    }
+  }
+  vertex_facet_begin.assign(vertices.size() + 1, 0);
+  for (const auto& t : triangles)
+    for (int k = 0; k < 3; ++k) ++vertex_facet_begin[t[k] + 1];
+  for (std::size_t v = 0; v < vertices.size(); ++v) vertex_facet_begin[v + 1] += vertex_facet_begin[v];
+  vertex_facets.assign(vertex_facet_begin.back(), -1);
+  std::vector<std::uint32_t> fill(vertex_facet_begin.begin(), vertex_facet_begin.end() - 1);
+  for (std::size_t f = 0; f < n; ++f)
+    for (int k = 0; k < 3; ++k) vertex_facets[fill[triangles[f][k]]++] = static_cast<int>(f);
 }
 
 std::size_t Scene::facet_count() const {

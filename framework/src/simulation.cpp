@@ -4,6 +4,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -45,6 +46,14 @@ Simulation::Simulation(Scenario& scenario, const PluginRegistry& registry, const
   context_.needs |= law_->needs();
   for (const auto& r : recorders_) context_.needs |= r->needs();
   for (const auto& w : wear_models_) context_.needs |= w->needs();
+  if (context_.needs.energy) enable_energy();
+}
+
+void Simulation::enable_energy() {
+  context_.needs.energy = true;
+  context_.energy = &ledger_;
+  ledger_.mesh_drive.assign(scenario_.scene.meshes.size(), 0.0);
+  ledger_.plane_drive.assign(scenario_.scene.planes.size(), 0.0);
 }
 
 Simulation::~Simulation() {
@@ -66,6 +75,7 @@ void Simulation::compute_forces() {
   contacts_.carry_history_from(previous_, scratch_);
   law_->compute(scene, contacts_, context_);
   gather_forces();
+  if (context_.needs.energy) account_energy();
   for (auto& wear : wear_models_) wear->accumulate(scene, contacts_, context_);
 }
 
@@ -86,6 +96,44 @@ void Simulation::gather_forces() {
       s.torque[c.b[k]] += c.torque_b[k];
     }
   }
+}
+
+void Simulation::account_energy() {
+  const Scene& scene = scenario_.scene;
+  const ContactList& c = contacts_;
+  PowerTerms p;
+  std::fill(ledger_.mesh_drive.begin(), ledger_.mesh_drive.end(), 0.0);
+  std::fill(ledger_.plane_drive.begin(), ledger_.plane_drive.end(), 0.0);
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    p.normal += c.power_normal[k];
+    p.tangential += c.power_tangential[k];
+    p.sliding += c.power_sliding[k];
+    p.clamp += c.power_clamp[k];
+    // Drive power: the work rate of the ball's contact force on the moving boundary's velocity.
+    if (c.kind[k] == ContactKind::sphere_facet) {
+      const Kinematics& motion = scene.meshes[c.body[k]].motion;
+      ledger_.mesh_drive[c.body[k]] -= c.force[k].dot(motion.velocity_at(c.point[k] - c.shift[k], scene.time));
+    } else if (c.kind[k] == ContactKind::sphere_plane) {
+      ledger_.plane_drive[c.b[k]] -= c.force[k].dot(scene.planes[c.b[k]].motion.velocity_at(c.point[k], scene.time));
+    }
+  }
+  for (double d : ledger_.mesh_drive) p.drive += d;
+  for (double d : ledger_.plane_drive) p.drive += d;
+  ledger_.power = p;
+  const double dt = context_.dt;
+  ledger_.work.drive += p.drive * dt;
+  ledger_.work.normal += p.normal * dt;
+  ledger_.work.tangential += p.tangential * dt;
+  ledger_.work.sliding += p.sliding * dt;
+  ledger_.work.clamp += p.clamp * dt;
+  const Spheres& s = scene.spheres;
+  double kinetic = 0.0, potential = 0.0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    kinetic += 0.5 * (s.m[i] * s.v[i].squaredNorm() + s.inertia[i] * s.w[i].squaredNorm());
+    potential -= s.m[i] * scene.gravity.dot(s.x[i]);
+  }
+  ledger_.kinetic = kinetic;
+  ledger_.potential = potential;
 }
 
 void Simulation::integrate() {

@@ -31,8 +31,9 @@ TEST_CASE("a plugin of every kind loads by name and has the right interface", "[
   Scene scene;
   for (PluginKind kind : all_plugin_kinds()) CHECK_FALSE(registry.names(kind).empty());
 
-  auto detector = registry.create<Detector>(PluginKind::detector, "brute_force",
-                                            args_for(validated({}), scene));
+  auto detector = registry.create<Detector>(
+      PluginKind::detector, "brute_force",
+      args_for(validated(registry.info(PluginKind::detector, "brute_force").params), scene));
   CHECK(detector != nullptr);
   const auto& law_info = registry.info(PluginKind::contact_law, "linear_spring_slider_damper");
   YamlContext context;

@@ -35,8 +35,34 @@ class MILLSIM_API ContactList {
   std::vector<Vec3> force;
   std::vector<Vec3> torque_a;
   std::vector<Vec3> torque_b;
+  // energy terms of SPEC 1.3, filled by the law only when StepContext::needs.energy is set (W)
+  std::vector<double> power_normal;      ///< cn v_n^2 while the normal force is not clamped
+  std::vector<double> power_tangential;  ///< F_t . v_t while not sliding
+  std::vector<double> power_sliding;     ///< F_t . v_t while sliding
+  std::vector<double> power_clamp;       ///< spring energy released while the normal force is clamped to 0
+  std::vector<std::uint8_t> sliding;     ///< 1 if the Coulomb limit was reached this step
+  // facets a facet contact involves, with the share of the contact each gets (wear splitting):
+  // contact k owns share_facet / share_weight entries [share_begin[k], share_end(k))
+  std::vector<std::uint32_t> share_begin;
+  std::vector<int> share_facet;
+  std::vector<double> share_weight;
+
+  /// How sphere-facet contacts keep their identity from step to step (the detector sets it):
+  /// per mesh (SPEC 2.1: a sphere sliding across facets keeps one contact, matched to the previous
+  /// contact of the same sphere and mesh with the closest normal, if within identity_cos) or per
+  /// facet (YADE: a new contact on every facet).
+  bool facet_identity_per_mesh = true;
+  double identity_cos = 0.98480775301220802;  ///< cos(10 degrees)
 
   std::size_t size() const { return a.size(); }
+  std::size_t share_end(std::size_t k) const {
+    return k + 1 < share_begin.size() ? share_begin[k + 1] : share_facet.size();
+  }
+  /// Adds a facet share to the contact added last.
+  void add_share(int facet, double weight) {
+    share_facet.push_back(facet);
+    share_weight.push_back(weight);
+  }
   /// Removes every contact but keeps capacity and history column names.
   void clear();
   /// Appends a contact's identity and geometry; results and history start at zero.

@@ -41,12 +41,33 @@ struct MILLSIM_API Needs {
   Needs& operator|=(const Needs& other);
 };
 
+/// Sums of the power terms of SPEC 1.3 over all contacts (W), or their time integrals (J).
+struct MILLSIM_API PowerTerms {
+  double drive = 0.0;       ///< supplied by the kinematic bodies (rotation power); > 0 when driving
+  double normal = 0.0;      ///< normal damping
+  double tangential = 0.0;  ///< tangential, non-sliding contacts
+  double sliding = 0.0;     ///< sliding contacts
+  double clamp = 0.0;       ///< spring energy lost while the normal force is clamped to 0
+  double dissipation() const { return normal + tangential + sliding + clamp; }
+};
+
+/// Energy bookkeeping of a run, kept by the kernel when some plugin needs energy.
+struct MILLSIM_API EnergyLedger {
+  PowerTerms power;                   ///< this step, W
+  PowerTerms work;                    ///< integrals from the start of the run, J
+  std::vector<double> mesh_drive;     ///< drive power per mesh, W
+  std::vector<double> plane_drive;    ///< drive power per plane, W
+  double kinetic = 0.0;               ///< of the spheres (translation and rotation), J
+  double potential = 0.0;             ///< of the spheres in gravity, relative to the origin, J
+};
+
 /// Per-step information handed to plugins.
 struct MILLSIM_API StepContext {
   double dt = 0.0;
   double time = 0.0;  ///< time at which forces are evaluated
   std::int64_t step = 0;
   Needs needs;
+  const EnergyLedger* energy = nullptr;  ///< set when needs.energy
 };
 
 class MILLSIM_API Plugin {

@@ -67,9 +67,16 @@ struct MILLSIM_API Mesh {
   std::vector<int> plate;     ///< per facet plate index, -1 if the mesh has no plates
   std::vector<int> row;       ///< per facet axial row, -1 if unknown
 
+  // topology, from update_facet_geometry()
+  std::vector<Eigen::Vector3i> edge_neighbour;  ///< facet across edge 01, 12, 20 of each facet, -1 if none
+  std::vector<std::uint32_t> vertex_facet_begin;  ///< facets around vertex v: vertex_facets[begin[v], begin[v+1])
+  std::vector<int> vertex_facets;
+
   std::size_t facets() const { return triangles.size(); }
-  /// Recomputes normals and areas from vertices; throws InputError on a degenerate facet.
+  /// Recomputes normals, areas and topology from vertices and triangles; throws InputError on a
+  /// degenerate facet or a bad vertex index.
   void update_facet_geometry();
+  void update_topology();
 };
 
 /// An infinite wall through `point` with unit `normal` (both in the body frame).

@@ -34,10 +34,15 @@ class MILLSIM_API Simulation {
   Scene& scene() { return scenario_.scene; }
   const ContactList& contacts() const { return contacts_; }
   const StepContext& step_context() const { return context_; }
+  /// Energy bookkeeping (meaningful when some plugin needs energy, or after enable_energy()).
+  const EnergyLedger& energy() const { return ledger_; }
+  /// Turns on the energy bookkeeping even if no plugin asks for it (tests, tools).
+  void enable_energy();
 
  private:
   void compute_forces();
   void gather_forces();
+  void account_energy();
   void integrate();
   void check_state() const;
   void check_overlaps() const;
@@ -52,6 +57,7 @@ class MILLSIM_API Simulation {
   ContactList previous_;
   std::vector<std::uint32_t> scratch_;
   StepContext context_;
+  EnergyLedger ledger_;
   std::filesystem::path output_dir_;
   bool finished_ = false;
 };

@@ -89,7 +89,8 @@ class LinearSpringSliderDamper final : public ContactLaw {
       const double v_n = n.dot(v_contact);
       const Vec3 v_t = v_contact - v_n * n;
       const double cn = per_contact_damping_ ? damping_from_restitution(restitution_, m_eff, kn_) : cn_;
-      const double normal_force = std::max(0.0, kn_ * c.overlap[k] + cn * v_n);  // no attraction
+      const double unclamped = kn_ * c.overlap[k] + cn * v_n;
+      const double normal_force = std::max(0.0, unclamped);  // no attraction
 
       Vec3 tangential_force = Vec3::Zero();
       if (tangential) {
@@ -99,12 +100,19 @@ class LinearSpringSliderDamper final : public ContactLaw {
         tangential_force = spring + ct * v_t;
         const double limit = mu_ * normal_force;
         const double magnitude = tangential_force.norm();
-        if (magnitude > limit) {  // sliding: scale the total force and the spring alike
+        const bool sliding = magnitude > limit;
+        if (sliding) {  // scale the total force and the spring alike
           const double ratio = magnitude > 0.0 ? limit / magnitude : 0.0;
           tangential_force *= ratio;
           spring *= ratio;
         }
         for (int d = 0; d < 3; ++d) c.history(spring_[d])[k] = spring[d];
+        c.sliding[k] = sliding;
+        if (step.needs.energy) (sliding ? c.power_sliding : c.power_tangential)[k] = tangential_force.dot(v_t);
+      }
+      if (step.needs.energy) {
+        if (unclamped >= 0.0) c.power_normal[k] = cn * v_n * v_n;
+        else c.power_clamp[k] = -kn_ * c.overlap[k] * v_n;  // the spring empties without pushing
       }
       for (int d = 0; d < 3; ++d) c.history(previous_normal_[d])[k] = n[d];
 

@@ -1,13 +1,32 @@
 // Detector `brute_force`: tests every pair. O(n^2); the reference that faster detectors are
 // checked against, and enough for small scenes.
 #include <millsim/geometry.hpp>
+#include <millsim/mesh_contacts.hpp>
 #include <millsim/plugin.hpp>
+
+#include <cmath>
+#include <numbers>
 
 namespace millsim::plugins {
 
+namespace {
+
+MeshContactRules rules_from(const Params& params) {
+  MeshContactRules rules;
+  rules.mode = params.string("mesh_contacts") == "per_facet" ? MeshContactMode::per_facet : MeshContactMode::unique;
+  rules.merge_angle = params.number("merge_angle");
+  return rules;
+}
+
+}  // namespace
+
 class BruteForce final : public Detector {
  public:
+  explicit BruteForce(const PluginArgs& args) : resolver_(rules_from(args.params)) {}
+
   void detect(const Scene& scene, ContactList& contacts) override {
+    contacts.facet_identity_per_mesh = resolver_.rules().mode == MeshContactMode::unique;
+    contacts.identity_cos = std::cos(resolver_.rules().merge_angle * std::numbers::pi / 180.0);
     detect_sphere_pairs(scene, contacts);
     for (std::size_t m = 0; m < scene.meshes.size(); ++m) detect_facets(scene, static_cast<int>(m), contacts);
     for (std::size_t p = 0; p < scene.planes.size(); ++p) detect_plane(scene, static_cast<int>(p), contacts);
@@ -58,7 +77,7 @@ class BruteForce final : public Detector {
     return 2;
   }
 
-  static void detect_facets(const Scene& scene, int m, ContactList& contacts) {
+  void detect_facets(const Scene& scene, int m, ContactList& contacts) {
     const Mesh& mesh = scene.meshes[m];
     const Eigen::Isometry3d pose = mesh.motion.pose(scene.time);
     const Eigen::Isometry3d to_body = pose.inverse();
@@ -67,21 +86,17 @@ class BruteForce final : public Detector {
       Vec3 shifts[2];
       const int count = images(scene, s.x[i], s.r[i], shifts);
       for (int k = 0; k < count; ++k) {
-        const Vec3 centre = s.x[i] + shifts[k];
-        const Vec3 q = to_body * centre;  // the mesh never moves: the sphere is brought into its frame
+        const Vec3 q = to_body * (s.x[i] + shifts[k]);  // the mesh never moves: the sphere comes into its frame
         const double r2 = s.r[i] * s.r[i];
+        resolver_.begin();
         for (std::size_t f = 0; f < mesh.facets(); ++f) {
           const auto& t = mesh.triangles[f];
           const ClosestPoint c = closest_point_on_triangle(q, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
-          const Vec3 d = c.point - q;
-          const double distance2 = d.squaredNorm();
+          const double distance2 = (c.point - q).squaredNorm();
           if (distance2 >= r2 || distance2 == 0.0) continue;
-          const double distance = std::sqrt(distance2);
-          const Vec3 n = pose.linear() * (d / distance);
-          const double overlap = s.r[i] - distance;
-          contacts.add(ContactKind::sphere_facet, static_cast<int>(i), static_cast<int>(f), m, n, overlap,
-                       s.x[i] + (s.r[i] - 0.5 * overlap) * n, -shifts[k]);
+          resolver_.add(static_cast<int>(f), c, std::sqrt(distance2));
         }
+        resolver_.emit(mesh, m, static_cast<int>(i), q, s.x[i], s.r[i], pose, shifts[k], contacts);
       }
     }
   }
@@ -102,18 +117,28 @@ class BruteForce final : public Detector {
                    s.x[i] + (s.r[i] - 0.5 * overlap) * n);
     }
   }
+
+  MeshContactResolver resolver_;
 };
 
 namespace {
 
-std::unique_ptr<Plugin> create(const PluginArgs&) { return std::make_unique<BruteForce>(); }
+std::unique_ptr<Plugin> create(const PluginArgs& args) { return std::make_unique<BruteForce>(args); }
 
 const PluginInfo& info() {
   static const PluginInfo plugin_info{
       plugin_api_version, PluginKind::detector, "brute_force",
-      "tests every sphere pair, sphere-facet and sphere-plane pair each step (O(n^2); reference and small scenes); "
-      "one contact per touched facet",
-      {}, &create, nullptr, false};
+      "tests every sphere pair, sphere-facet and sphere-plane pair each step (O(n^2): the reference for "
+      "other detectors, and enough for small scenes)",
+      {ParamSpec::choice("mesh_contacts", {"unique", "per_facet"},
+                         "unique: SPEC 2.1 face/edge/vertex rules, near-coplanar contacts merged, one contact per "
+                         "sphere and mesh while it slides across facets; per_facet: one contact per touched facet "
+                         "with history reset per facet (YADE's behaviour, for comparisons)")
+           .with_default("unique"),
+       ParamSpec::number("merge_angle", "deg", "contacts of one sphere and mesh whose normals differ by less are merged "
+                                              "(unique mode); also the identity angle across facets")
+           .with_default("10").non_negative().below(90)},
+      &create, nullptr, false};
   return plugin_info;
 }
 
