@@ -140,13 +140,16 @@ void Simulation::integrate() {
   Scene& scene = scenario_.scene;
   Spheres& s = scene.spheres;
   const double dt = context_.dt;
+  // The scenario gives v(0); the first kick is half a step, to v(dt/2). Later kicks are full.
+  const double kick = staggered_ ? dt : 0.5 * dt;
+  staggered_ = true;
   const std::int64_t n = static_cast<std::int64_t>(s.size());
   const Vec3 g = scene.gravity;
   const Periodicity periodic = scene.periodic;
 #pragma omp parallel for schedule(static) if (n > 50000)
   for (std::int64_t i = 0; i < n; ++i) {
-    s.v[i] += (s.f[i] / s.m[i] + g) * dt;
-    s.w[i] += s.torque[i] / s.inertia[i] * dt;
+    s.v[i] += (s.f[i] / s.m[i] + g) * kick;
+    s.w[i] += s.torque[i] / s.inertia[i] * kick;
     s.x[i] += s.v[i] * dt;
     if (periodic.enabled())
       s.x[i][periodic.axis] = wrap_periodic(s.x[i][periodic.axis], periodic.low, periodic.length());

@@ -41,7 +41,7 @@ contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.6, mu: 0.
 
 }  // namespace
 
-TEST_CASE("free fall follows the leapfrog recurrence exactly", "[physics]") {
+TEST_CASE("free fall is exact: the first kick is half a step", "[physics]") {
   Scenario s = scenario_from(R"(
 materials: {steel: {density: 7640}}
 time: {dt: 1.0e-3, end: 0.1}
@@ -50,10 +50,10 @@ contact: {type: linear_spring_slider_damper, kn: 1.0e5, cn: 0, mu: 0}
 )");
   Simulation sim(s, registry(), scratch_dir("fall"));
   sim.run(100);
-  // v_{n+1/2} = -g (n+1) dt, x_n = x_0 - g dt^2 n (n+1) / 2
-  const double g = 9.81, dt = 1e-3;
-  CHECK(sim.scene().spheres.v[0].z() == Approx(-g * 100 * dt).epsilon(1e-12));
-  CHECK(sim.scene().spheres.x[0].z() == Approx(1.0 - g * dt * dt * 100 * 101 / 2).epsilon(1e-12));
+  // the scenario's velocity is v(0); after n steps v = v((n - 1/2) dt) and x = x(n dt), exactly
+  const double g = 9.81, dt = 1e-3, t = 100 * dt;
+  CHECK(sim.scene().spheres.v[0].z() == Approx(-g * (t - 0.5 * dt)).epsilon(1e-12));
+  CHECK(sim.scene().spheres.x[0].z() == Approx(1.0 - 0.5 * g * t * t).epsilon(1e-12));
 }
 
 TEST_CASE("an oblique frictional sphere-sphere impact conserves linear and angular momentum", "[physics]") {

@@ -60,6 +60,7 @@ class MILLSIM_API Simulation {
   EnergyLedger ledger_;
   std::filesystem::path output_dir_;
   bool finished_ = false;
+  bool staggered_ = false;  ///< velocities are at half steps (false until the first kick)
 };
 
 /// What a run reports in summary.json.

@@ -1,0 +1,97 @@
+#pragma once
+// Shared set-up of the physics tests: the SPEC 1.4 parameters, scenes built from YAML text, and
+// optional CSV output of the validation data (MILLSIM_PHYSICS_DATA=<folder>; tools/plot_physics.py
+// turns it into the plots of docs/physics.md).
+#include "../support.hpp"
+
+#include <millsim/simulation.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+namespace physics {
+
+using namespace millsim;
+
+// SPEC 1.4: 15 mm steel balls, kn = kt = 1e5 N/m, cn = ct = 18.6 N s/m, mu = 0.75.
+inline constexpr double rho = 7640.0;
+inline constexpr double radius = 0.0075;
+inline constexpr double kn = 1e5;
+inline constexpr double cn = 18.6;
+inline const double mass = 4.0 / 3.0 * std::numbers::pi * rho * radius * radius * radius;
+
+inline PluginRegistry& registry() {
+  static PluginRegistry r;
+  static bool loaded = false;
+  if (!loaded) {
+    test_support::load_plugins(r);
+    loaded = true;
+  }
+  return r;
+}
+
+inline Scenario scenario(const std::string& yaml) {
+  return load_scenario_text(yaml, "physics.yaml", {}, registry(), test_support::source_dir);
+}
+
+inline std::string num(double x) {
+  std::ostringstream out;
+  out.precision(17);
+  out << x;
+  return out.str();
+}
+
+/// A damped oscillator's response x(t) = v0/wd exp(-zeta w0 t) sin(wd t) and its derivative,
+/// for effective mass m, stiffness k and damping c (SPEC 1.1).
+struct Oscillator {
+  double m, k, c, v0;
+  double w0() const { return std::sqrt(k / m); }
+  double zeta() const { return c / (2.0 * std::sqrt(m * k)); }
+  double wd() const { return w0() * std::sqrt(1.0 - zeta() * zeta()); }
+  double x(double t) const { return v0 / wd() * std::exp(-zeta() * w0() * t) * std::sin(wd() * t); }
+  double xdot(double t) const {
+    const double a = zeta() * w0();
+    return v0 / wd() * std::exp(-a * t) * (wd() * std::cos(wd() * t) - a * std::sin(wd() * t));
+  }
+  /// Time at which k x + c xdot first becomes negative (the no-attraction clamp engages).
+  double clamp_time() const {
+    const double h = 1e-4 * std::numbers::pi / wd();
+    double t = h;
+    while (k * x(t) + c * xdot(t) >= 0.0) t += h;
+    double lo = t - h, hi = t;
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (k * x(mid) + c * xdot(mid) >= 0.0 ? lo : hi) = mid;
+    }
+    return lo;
+  }
+};
+
+/// Writes validation data when MILLSIM_PHYSICS_DATA names a folder; otherwise does nothing.
+class DataFile {
+ public:
+  DataFile(const std::string& name, const std::string& header) {
+    if (const char* dir = std::getenv("MILLSIM_PHYSICS_DATA")) {
+      std::filesystem::create_directories(dir);
+      out_.open(std::filesystem::path(dir) / name);
+      out_.precision(12);
+      out_ << header << "\n";
+    }
+  }
+  template <class... T>
+  void row(const T&... values) {
+    if (!out_.is_open()) return;
+    std::size_t i = 0;
+    ((out_ << (i++ ? "," : "") << values), ...);
+    out_ << "\n";
+  }
+
+ private:
+  std::ofstream out_;
+};
+
+}  // namespace physics
