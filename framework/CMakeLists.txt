@@ -11,7 +11,8 @@ add_library(millsim SHARED
   src/registry.cpp
   src/scenario.cpp
   src/scene.cpp
-  src/simulation.cpp)
+  src/simulation.cpp
+  src/timestep.cpp)
 add_library(millsim::millsim ALIAS millsim)
 target_include_directories(millsim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

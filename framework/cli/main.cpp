@@ -2,6 +2,7 @@
 #include <millsim/registry.hpp>
 #include <millsim/scenario.hpp>
 #include <millsim/simulation.hpp>
+#include <millsim/timestep.hpp>
 #include <millsim/version.hpp>
 
 #include <CLI/CLI.hpp>
@@ -33,6 +34,8 @@ struct Options {
   std::string kind;
   bool markdown = false;
   bool quiet = false;
+  double energy_budget = 0.0;  // 0: the scenario's
+  double impact_speed = 0.0;
 };
 
 int command_check(const Options& o) {
@@ -68,6 +71,23 @@ int command_run(const Options& o) {
   if (!o.quiet)
     std::cout << "done: " << summary.steps << " steps in " << summary.wall_s << " s ("
               << summary.particle_steps_per_s << " particle-steps/s); output in " << out << "\n";
+  return exit_ok;
+}
+
+int command_timestep(const Options& o) {
+  PluginRegistry registry;
+  load_default_plugins(registry, o.plugin_folders);
+  Scenario scenario = load_scenario(o.scenario, o.overrides, registry);
+  if (scenario.contact_law.name != "linear_spring_slider_damper")
+    throw InputError(o.scenario + ": the time-step advisor supports the linear_spring_slider_damper law (its contact "
+                     "time does not depend on the impact speed); this scenario uses " + scenario.contact_law.name);
+  const double budget = o.energy_budget > 0.0 ? o.energy_budget : scenario.time.energy_budget;
+  const double speed = o.impact_speed > 0.0 ? o.impact_speed : scenario.time.impact_speed;
+  const TimestepAdvice advice = advise_timestep(registry, scenario.scene, scenario.contact_law.params, budget, speed);
+  print_advice(std::cout, advice);
+  if (!scenario.time.dt_auto)
+    std::cout << "the scenario's dt " << scenario.time.dt << " s is " << scenario.time.dt / advice.dt
+              << " x the recommended dt\n";
   return exit_ok;
 }
 
@@ -110,6 +130,16 @@ int main(int argc, char** argv) {
   check->add_option("--set", o.overrides, "override a scenario key: a.b.c=value (repeatable)");
   check->add_option("--plugin-path", o.plugin_folders, "extra plugin folder (repeatable)");
 
+  auto* timestep = app.add_subcommand("timestep", "advise a time step for a scenario's materials and contact law");
+  timestep->add_option("scenario", o.scenario, "scenario YAML file")->required()->check(CLI::ExistingFile);
+  timestep->add_option("--set", o.overrides, "override a scenario key: a.b.c=value (repeatable)");
+  timestep->add_option("--energy-budget", o.energy_budget, "artificial energy fraction allowed (default: "
+                                                         "the scenario's time.energy_budget, 0.01)")
+      ->check(CLI::Range(1e-9, 0.999));
+  timestep->add_option("--impact-speed", o.impact_speed, "impact speed for the overlap estimate, m/s (default 5)")
+      ->check(CLI::PositiveNumber);
+  timestep->add_option("--plugin-path", o.plugin_folders, "extra plugin folder (repeatable)");
+
   auto* plugins = app.add_subcommand("plugins", "list the available plugins and their parameters");
   plugins->add_option("--kind", o.kind, "only this kind: detector, contact_law, wear_model, smoother, recorder");
   plugins->add_flag("--markdown", o.markdown, "print the reference in Markdown (docs/plugins.md)");
@@ -126,6 +156,7 @@ int main(int argc, char** argv) {
     if (*run) return command_run(o);
     if (*check) return command_check(o);
     if (*plugins) return command_plugins(o);
+    if (*timestep) return command_timestep(o);
   } catch (const InputError& e) {
     std::cerr << "millsim: error:\n" << e.what() << "\n";
     return exit_input;

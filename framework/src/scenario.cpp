@@ -1,5 +1,7 @@
 #include "bodies.hpp"
 
+#include <millsim/timestep.hpp>
+
 #include <millsim/registry.hpp>
 #include <millsim/scenario.hpp>
 
@@ -196,17 +198,50 @@ void read_periodic(const BlockValidator& check, YAML::Node block, Scene& scene) 
 
 void read_time(const BlockValidator& check, YAML::Node block, TimeSettings& time) {
   static const ParamSpecs specs{
-      ParamSpec::number("dt", "s", "time step").positive(),
-      ParamSpec::number("end", "s", "simulated time at which the run stops").positive()};
+      ParamSpec::number("dt", "s", "time step, or 'auto' for the time-step advisor's choice").positive(),
+      ParamSpec::number("end", "s", "simulated time at which the run stops").positive(),
+      ParamSpec::number("energy_budget", "-", "with dt: auto, the artificial energy fraction allowed (SPEC 1.2)")
+          .with_default("0.01").positive().below(1),
+      ParamSpec::number("impact_speed", "m/s", "impact speed for the advisor's maximum-overlap estimate")
+          .with_default("5").positive()};
   if (!block.IsDefined() || block.IsNull()) {
     check.error(block, "time", "missing required block {dt: <s>, end: <s>}");
     return;
   }
-  Params params = check.validate(block, "time", specs);
+  YAML::Node checked = block;
+  if (block.IsMap() && block["dt"].IsScalar() && block["dt"].Scalar() == "auto") {
+    time.dt_auto = true;
+    checked = YAML::Clone(block);
+    checked["dt"] = 1.0;  // stands in for the advisor's value during validation
+  }
+  Params params = check.validate(checked, "time", specs);
+  if (time.dt_auto)
+    for (const char* key : {"energy_budget", "impact_speed"}) block[key] = checked[key];
   if (params.has("dt")) time.dt = params.number("dt");
   if (params.has("end")) time.end = params.number("end");
-  if (time.dt > 0.0 && time.end > 0.0 && time.dt > time.end)
+  if (params.has("energy_budget")) time.energy_budget = params.number("energy_budget");
+  if (params.has("impact_speed")) time.impact_speed = params.number("impact_speed");
+  if (!time.dt_auto && time.dt > 0.0 && time.end > 0.0 && time.dt > time.end)
     check.error(block["dt"], "time.dt", "the time step is longer than the run (time.end)");
+}
+
+/// dt: auto, once the scene and the contact law are known.
+void choose_time_step(const BlockValidator& check, YAML::Node root, Scenario& scenario, const PluginRegistry& registry) {
+  if (!scenario.time.dt_auto) return;
+  if (scenario.contact_law.name != "linear_spring_slider_damper") {
+    check.error(root["time"]["dt"], "time.dt",
+                "dt: auto needs the linear_spring_slider_damper contact law (its contact time does not depend on "
+                "the impact speed); give dt in seconds");
+    return;
+  }
+  if (scenario.scene.spheres.size() == 0) {
+    check.error(root["time"]["dt"], "time.dt", "dt: auto needs at least one sphere");
+    return;
+  }
+  const TimestepAdvice advice = advise_timestep(registry, scenario.scene, scenario.contact_law.params,
+                                                scenario.time.energy_budget, scenario.time.impact_speed);
+  scenario.time.dt = advice.dt;
+  root["time"]["dt"] = advice.dt;  // the resolved scenario states the number that was used
 }
 
 void read_checks(const BlockValidator& check, YAML::Node block, FailureChecks& checks) {
@@ -267,6 +302,7 @@ Scenario read_scenario(YAML::Node root, Scenario scenario, PluginRegistry& regis
     scenario.detector = *d;
   if (auto law = read_plugin_block(check, root["contact"], "contact", PluginKind::contact_law, registry))
     scenario.contact_law = *law;
+  if (check.diagnostics().empty()) choose_time_step(check, root, scenario, registry);
   read_plugin_list(check, root["recorders"], "recorders", PluginKind::recorder, registry, scenario.recorders);
   read_plugin_list(check, root["wear"], "wear", PluginKind::wear_model, registry, scenario.wear_models);
   if (root["smoother"].IsDefined() && !root["smoother"].IsNull())

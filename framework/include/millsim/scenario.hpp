@@ -28,6 +28,9 @@ struct MILLSIM_API PluginSelection {
 struct MILLSIM_API TimeSettings {
   double dt = 0.0;   ///< s
   double end = 0.0;  ///< s
+  bool dt_auto = false;         ///< dt chosen by the time-step advisor
+  double energy_budget = 0.01;  ///< artificial energy budget of the advisor
+  double impact_speed = 5.0;    ///< m/s, for the advisor's overlap estimate
   std::int64_t steps() const;  ///< number of steps to reach `end`
 };
 
