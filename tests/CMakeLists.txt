@@ -30,7 +30,7 @@ function(add_millsim_tests target label)
     MILLSIM_TEST_PLUGIN_SETS="${TEST_PLUGIN_SETS}"
     MILLSIM_CMAKE_COMMAND="${CMAKE_COMMAND}")
   set_target_properties(${target} PROPERTIES BUILD_RPATH "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
-  add_dependencies(${target} millsim_cli ${TEST_PLUGINS} brute_force linear_spring_slider_damper sphere_csv)
+  add_dependencies(${target} millsim_cli ${TEST_PLUGINS} brute_force grid linear_spring_slider_damper sphere_csv)
   catch_discover_tests(${target} TEST_PREFIX "${label}: " PROPERTIES LABELS ${label}
     WORKING_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
 endfunction()
@@ -40,7 +40,8 @@ add_millsim_tests(millsim_unit_tests unit
   unit/test_registry.cpp
   unit/test_scenario_errors.cpp
   unit/test_overrides.cpp
-  unit/test_geometry.cpp)
+  unit/test_geometry.cpp
+  unit/test_detectors.cpp)
 add_millsim_tests(millsim_physics_tests physics
   physics/test_basic_physics.cpp
   physics/test_analytic.cpp

@@ -1,3 +1,4 @@
+#include <millsim/detection.hpp>
 #include <millsim/mesh_contacts.hpp>
 
 #include <algorithm>
@@ -102,6 +103,36 @@ void MeshContactResolver::emit_merged(int mesh_index, int sphere, const Vec3& ce
     const double weight = 1.0 / static_cast<double>(merged_facets_.size());
     for (int f : merged_facets_) contacts.add_share(f, weight);
   }
+}
+
+}  // namespace millsim
+
+namespace millsim {
+
+ParamSpecs mesh_contact_param_specs() {
+  return {ParamSpec::choice("mesh_contacts", {"unique", "per_facet"},
+                            "unique: SPEC 2.1 face/edge/vertex rules, near-coplanar contacts merged, one contact per "
+                            "sphere and mesh while it slides across facets; per_facet: one contact per touched facet "
+                            "with history reset per facet (YADE's behaviour, for comparisons)")
+              .with_default("unique"),
+          ParamSpec::number("merge_angle", "deg",
+                            "contacts of one sphere and mesh whose normals differ by less are merged (unique mode); "
+                            "also the identity angle across facets")
+              .with_default("10")
+              .non_negative()
+              .below(90)};
+}
+
+MeshContactRules mesh_contact_rules(const Params& params) {
+  MeshContactRules rules;
+  rules.mode = params.string("mesh_contacts") == "per_facet" ? MeshContactMode::per_facet : MeshContactMode::unique;
+  rules.merge_angle = params.number("merge_angle");
+  return rules;
+}
+
+void set_contact_identity(ContactList& contacts, const MeshContactRules& rules) {
+  contacts.facet_identity_per_mesh = rules.mode == MeshContactMode::unique;
+  contacts.identity_cos = std::cos(rules.merge_angle * std::numbers::pi / 180.0);
 }
 
 }  // namespace millsim

@@ -41,7 +41,7 @@ bodies:
     normal: [0, -1, 0]
     motion: {axis: [0, 1, 0], rpm: -40}
 
-detector: {type: brute_force}
+detector: {type: grid}
 
 contact:
   type: linear_spring_slider_damper

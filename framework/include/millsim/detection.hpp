@@ -1,0 +1,82 @@
+#pragma once
+/// Building blocks shared by collision detectors (inline: they run in the inner loops).
+#include <millsim/contacts.hpp>
+#include <millsim/geometry.hpp>
+#include <millsim/mesh_contacts.hpp>
+#include <millsim/params.hpp>
+#include <millsim/scene.hpp>
+
+#include <cmath>
+
+namespace millsim {
+
+/// The `mesh_contacts` and `merge_angle` parameters every detector offers.
+MILLSIM_API ParamSpecs mesh_contact_param_specs();
+MILLSIM_API MeshContactRules mesh_contact_rules(const Params& params);
+/// Tells the kernel how facet contacts keep their identity under these rules.
+MILLSIM_API void set_contact_identity(ContactList& contacts, const MeshContactRules& rules);
+
+/// Shift that brings b's image closest to a, given d = x_b - x_a (zero without periodicity).
+inline Vec3 minimum_image(const Periodicity& periodic, const Vec3& d) {
+  Vec3 shift = Vec3::Zero();
+  if (!periodic.enabled()) return shift;
+  shift[periodic.axis] = -periodic.length() * std::round(d[periodic.axis] / periodic.length());
+  return shift;
+}
+
+/// Adds the contact of spheres i < j if they overlap (nearest periodic image).
+inline void add_sphere_pair_contact(const Scene& scene, int i, int j, ContactList& contacts) {
+  const Spheres& s = scene.spheres;
+  Vec3 d = s.x[j] - s.x[i];
+  const Vec3 shift = minimum_image(scene.periodic, d);
+  d += shift;
+  const double reach = s.r[i] + s.r[j];
+  const double distance2 = d.squaredNorm();
+  if (distance2 >= reach * reach || distance2 == 0.0) return;  // coincident centres have no normal
+  const double distance = std::sqrt(distance2);
+  const Vec3 n = d / distance;
+  const double overlap = reach - distance;
+  contacts.add(ContactKind::sphere_sphere, i, j, -1, n, overlap, s.x[i] + (s.r[i] - 0.5 * overlap) * n, shift);
+}
+
+/// Shifts of the sphere images that may touch a boundary: none, and near a periodic end the
+/// image beyond the other end. Returns how many of `out` are set.
+inline int boundary_images(const Periodicity& periodic, const Vec3& x, double r, Vec3 out[2]) {
+  out[0] = Vec3::Zero();
+  if (!periodic.enabled()) return 1;
+  Vec3 shift = Vec3::Zero();
+  if (x[periodic.axis] - r < periodic.low) shift[periodic.axis] = periodic.length();
+  else if (x[periodic.axis] + r > periodic.high) shift[periodic.axis] = -periodic.length();
+  else return 1;
+  out[1] = shift;
+  return 2;
+}
+
+/// Adds every sphere's contact with plane p.
+inline void add_plane_contacts(const Scene& scene, int p, ContactList& contacts) {
+  const Plane& plane = scene.planes[p];
+  const Eigen::Isometry3d pose = plane.motion.pose(scene.time);
+  const Vec3 normal = pose.linear() * plane.normal;
+  const Vec3 point = pose * plane.point;
+  const Spheres& s = scene.spheres;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double signed_distance = normal.dot(s.x[i] - point);
+    const double distance = std::abs(signed_distance);
+    if (distance >= s.r[i]) continue;
+    const Vec3 n = signed_distance > 0.0 ? Vec3(-normal) : normal;  // from the sphere to the plane
+    const double overlap = s.r[i] - distance;
+    contacts.add(ContactKind::sphere_plane, static_cast<int>(i), p, -1, n, overlap,
+                 s.x[i] + (s.r[i] - 0.5 * overlap) * n);
+  }
+}
+
+/// Offers facet f to the resolver if sphere centre q (mesh frame) is within r of it.
+inline void offer_facet(const Mesh& mesh, int f, const Vec3& q, double r, MeshContactResolver& resolver) {
+  const auto& t = mesh.triangles[f];
+  const ClosestPoint c = closest_point_on_triangle(q, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
+  const double distance2 = (c.point - q).squaredNorm();
+  if (distance2 >= r * r || distance2 == 0.0) return;
+  resolver.add(f, c, std::sqrt(distance2));
+}
+
+}  // namespace millsim

@@ -1,0 +1,1 @@
+millsim_add_plugin(grid KIND detector SOURCES grid.cpp INSTALL)

@@ -1,0 +1,74 @@
+#include "../support.hpp"
+
+#include <millsim/geometry.hpp>
+#include <millsim/registry.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <random>
+#include <set>
+#include <tuple>
+
+using namespace millsim;
+using namespace test_support;
+
+namespace {
+
+using ContactKey = std::tuple<int, int, int, int, long long>;  // kind, a, body, b, overlap in nm
+
+std::set<ContactKey> contacts_of(const std::string& detector, Scenario& s, PluginRegistry& registry) {
+  Params params = s.detector.params;
+  PluginArgs args{params, s.scene, source_dir, scratch_dir("detectors")};
+  auto d = registry.create<Detector>(PluginKind::detector, detector, args);
+  ContactList contacts;
+  d->detect(s.scene, contacts);
+  std::set<ContactKey> keys;
+  for (std::size_t k = 0; k < contacts.size(); ++k)
+    keys.emplace(static_cast<int>(contacts.kind[k]), contacts.a[k], contacts.body[k], contacts.b[k],
+                 std::llround(contacts.overlap[k] * 1e9));
+  REQUIRE(keys.size() == contacts.size());  // no contact twice
+  return keys;
+}
+
+Scenario random_cloud(PluginRegistry& registry, bool periodic, unsigned seed) {
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<double> coordinate(-0.1, 0.1);
+  std::string positions;
+  for (int i = 0; i < 400; ++i) {
+    positions += (i ? ", [" : "[") + std::to_string(coordinate(random)) + ", " +
+                 std::to_string(0.5 * coordinate(random)) + ", " + std::to_string(coordinate(random)) + "]";
+  }
+  std::string yaml = R"(
+materials: {steel: {density: 7640}}
+time: {dt: 1.0e-5, end: 1.0}
+bodies:
+  - {type: spheres, material: steel, radius: 0.008, positions: [)" + positions + R"(]}
+  - {type: mesh, material: steel, cylinder: {radius: 0.1, length: 0.1, segments: 40, rows: 3},
+     motion: {axis: [0, 1, 0], rpm: -30}}
+  - {type: plane, material: steel, point: [0, 0, -0.09], normal: [0, 0, 1]}
+contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.5, mu: 0.5}
+)";
+  if (periodic) yaml += "periodic: {axis: y, low: -0.05, high: 0.05}\n";
+  Scenario s = load_scenario_text(yaml, "cloud.yaml", {}, registry, source_dir);
+  s.scene.time = 0.37;  // the liner has turned
+  if (periodic)
+    for (auto& x : s.scene.spheres.x) x.y() = wrap_periodic(x.y(), -0.05, 0.1);
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("the grid detector finds exactly the contacts brute force finds", "[detectors]") {
+  PluginRegistry registry;
+  load_plugins(registry);
+  for (bool periodic : {false, true}) {
+    for (unsigned seed : {1u, 2u}) {
+      Scenario s = random_cloud(registry, periodic, seed);
+      const auto reference = contacts_of("brute_force", s, registry);
+      const auto grid = contacts_of("grid", s, registry);
+      INFO("periodic " << periodic << ", seed " << seed << ": " << reference.size() << " contacts");
+      CHECK(reference.size() > 100);
+      CHECK(grid == reference);
+    }
+  }
+}
