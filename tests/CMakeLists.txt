@@ -45,7 +45,8 @@ add_millsim_tests(millsim_unit_tests unit
 add_millsim_tests(millsim_physics_tests physics
   physics/test_basic_physics.cpp
   physics/test_analytic.cpp
-  physics/test_restitution.cpp)
+  physics/test_restitution.cpp
+  physics/test_mesh_contacts.cpp)
 add_millsim_tests(millsim_scenario_tests scenario
   scenario/test_cli.cpp)
 add_millsim_tests(millsim_slow_tests slow
