@@ -46,8 +46,10 @@ add_millsim_tests(millsim_physics_tests physics
   physics/test_basic_physics.cpp
   physics/test_analytic.cpp
   physics/test_restitution.cpp
-  physics/test_mesh_contacts.cpp)
+  physics/test_mesh_contacts.cpp
+  physics/test_stability.cpp)
 add_millsim_tests(millsim_scenario_tests scenario
   scenario/test_cli.cpp)
 add_millsim_tests(millsim_slow_tests slow
-  slow/test_out_of_tree.cpp)
+  slow/test_out_of_tree.cpp
+  slow/test_column.cpp)

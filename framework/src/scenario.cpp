@@ -251,8 +251,13 @@ void read_checks(const BlockValidator& check, YAML::Node block, FailureChecks& c
       ParamSpec::number("max_step_travel", "-",
                         "stop when a sphere moves more than this fraction of its radius in one step (contacts "
                         "could be missed)")
-          .with_default("0.5").positive()};
+          .with_default("0.5").positive(),
+      ParamSpec::number("max_speed", "m/s",
+                        "stop when a sphere is faster (energy growing without bound); default: ten times the "
+                        "fastest plausible speed (initial speeds, boundary speeds, free fall across the scene)")
+          .with_default("null").positive()};
   Params params = check.validate(block, "checks", specs);
+  if (params.has("max_speed")) checks.max_speed = params.number("max_speed");
   if (params.has("max_overlap")) checks.max_overlap = params.number("max_overlap");
   if (params.has("max_step_travel")) checks.max_step_travel = params.number("max_step_travel");
 }

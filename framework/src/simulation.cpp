@@ -47,6 +47,31 @@ Simulation::Simulation(Scenario& scenario, const PluginRegistry& registry, const
   for (const auto& r : recorders_) context_.needs |= r->needs();
   for (const auto& w : wear_models_) context_.needs |= w->needs();
   if (context_.needs.energy) enable_energy();
+  speed_limit_ = scenario.checks.max_speed > 0.0 ? scenario.checks.max_speed : plausible_speed_limit();
+}
+
+double Simulation::plausible_speed_limit() const {
+  // Ten times the fastest speed the scene can plausibly reach: an initial speed, a boundary's
+  // surface speed, plus free fall across the whole scene.
+  const Scene& scene = scenario_.scene;
+  const Spheres& s = scene.spheres;
+  double fastest = 1.0;
+  Vec3 low = Vec3::Constant(1e300), high = Vec3::Constant(-1e300);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    fastest = std::max(fastest, s.v[i].norm() + s.w[i].norm() * s.r[i]);
+    low = low.cwiseMin(s.x[i]);
+    high = high.cwiseMax(s.x[i]);
+  }
+  double boundary = 0.0;
+  for (const Mesh& mesh : scene.meshes)
+    for (const Vec3& v : mesh.vertices) {
+      boundary = std::max(boundary, mesh.motion.velocity_at(v, 0.0).norm());
+      low = low.cwiseMin(v);
+      high = high.cwiseMax(v);
+    }
+  for (const Plane& plane : scene.planes) boundary = std::max(boundary, plane.motion.velocity.norm());
+  const double extent = s.size() || !scene.meshes.empty() ? (high - low).norm() : 0.0;
+  return 10.0 * (fastest + boundary + std::sqrt(2.0 * scene.gravity.norm() * extent));
 }
 
 void Simulation::enable_energy() {
@@ -174,6 +199,12 @@ void Simulation::check_state() const {
       fail("non-finite state of sphere " + std::to_string(i) + ": x = " + vector_text(s.x[i]) +
                ", v = " + vector_text(s.v[i]) + ", force = " + vector_text(s.f[i]),
            "the time step is too large for the contact stiffness and sphere mass, or a parameter is invalid");
+    if (s.v[i].norm() > speed_limit_)
+      fail("sphere " + std::to_string(i) + " moves at " + std::to_string(s.v[i].norm()) +
+               " m/s, faster than anything in this scene can plausibly move (" + std::to_string(speed_limit_) +
+               " m/s, checks.max_speed): the energy is growing without bound",
+           "an unstable time step: dt above the stability bound 0.22 sqrt(m/k) for the stiffest spring "
+           "(see `millsim timestep`)");
     const double step_length = s.v[i].norm() * dt;
     if (step_length > travel * s.r[i])
       fail("sphere " + std::to_string(i) + " moved " + std::to_string(step_length) + " m in one step, more than " +
@@ -290,6 +321,20 @@ void write_summary_json(const fs::path& file, const RunSummary& s) {
   if (!out) throw std::runtime_error("cannot write " + file.string());
 }
 
+void write_sphere_state_csv(const fs::path& file, const Scene& scene) {
+  std::ofstream out(file);
+  out << std::setprecision(17);
+  out << "id,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,wx_rad_s,wy_rad_s,wz_rad_s,fx_N,fy_N,fz_N,tx_N_m,ty_N_m,tz_N_m,"
+         "radius_m,mass_kg\n";
+  const Spheres& s = scene.spheres;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    out << i;
+    for (const Vec3* v : {&s.x[i], &s.v[i], &s.w[i], &s.f[i], &s.torque[i]})
+      out << ',' << v->x() << ',' << v->y() << ',' << v->z();
+    out << ',' << s.r[i] << ',' << s.m[i] << '\n';
+  }
+}
+
 RunSummary run_scenario(Scenario& scenario, const PluginRegistry& registry, const RunOptions& options) {
   const fs::path output_dir = options.output_dir.empty() ? scenario.output_dir : options.output_dir;
   fs::create_directories(output_dir);
@@ -331,8 +376,9 @@ RunSummary run_scenario(Scenario& scenario, const PluginRegistry& registry, cons
       simulation.run(steps, progress);
     } catch (const NumericalError& e) {
       summary.status = "numerical_failure";
-      summary.message = e.what();
+      summary.message = std::string(e.what()) + " The state at the failure is in failure_state.csv.";
       summary.exit_code = 3;
+      write_sphere_state_csv(output_dir / "failure_state.csv", scenario.scene);
     }
     simulation.finish();
     summary.contacts_final = simulation.contacts().size();

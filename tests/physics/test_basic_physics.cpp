@@ -110,3 +110,67 @@ TEST_CASE("the normal force never pulls: a fast separation leaves no attraction"
     for (std::size_t i = 0; i < c.size(); ++i) CHECK(c.force[i].dot(c.normal[i]) >= 0.0);
   }
 }
+
+TEST_CASE("with e = 1 and mu = 0 the total energy is conserved over many bounces", "[physics]") {
+  Scenario s = scenario_from(R"(
+materials: {steel: {density: 7640}}
+time: {dt: 2.0e-5, end: 3.0}
+bodies:
+  - {type: spheres, material: steel, radius: 0.0075, positions: [[0, 0, 0.02]]}
+  - {type: plane, material: steel, point: [0, 0, 0], normal: [0, 0, 1]}
+contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 1.0, mu: 0}
+)");
+  Simulation sim(s, registry(), scratch_dir("elastic_bounces"));
+  const Spheres& sp = sim.scene().spheres;
+  const double e0 = sp.m[0] * 9.81 * sp.x[0].z();
+  int bounces = 0;
+  bool touching = false;
+  double worst = 0.0;
+  for (std::int64_t k = 0; k < s.time.steps(); ++k) {
+    sim.step();
+    const bool now = sim.contacts().size() > 0;
+    if (touching && !now) ++bounces;
+    touching = now;
+    if (now) continue;
+    // out of contact: kinetic (at the mid-step velocity, corrected to the full step) plus potential
+    const double v = sp.v[0].z() + 0.5 * 9.81 * 2e-5;
+    const double energy = 0.5 * sp.m[0] * v * v + sp.m[0] * 9.81 * sp.x[0].z();
+    worst = std::max(worst, std::abs(energy / e0 - 1.0));
+  }
+  INFO(bounces << " bounces, worst relative energy error " << worst);
+  CHECK(bounces >= 20);
+  CHECK(worst < 2e-3);
+}
+
+TEST_CASE("an oblique impact that slides throughout matches the impulse solution", "[physics]") {
+  // v_n = 1 m/s into the plane, v_t = 3 m/s along it, mu = 0.1, no spin: the contact slides the
+  // whole time, so the tangential impulse is mu times the normal impulse, step by step.
+  Scenario s = scenario_from(R"(
+materials: {steel: {density: 7640}}
+gravity: [0, 0, 0]
+time: {dt: 1.0e-6, end: 0.003}
+bodies:
+  - {type: spheres, material: steel, radius: 0.0075, positions: [[0, 0, 0.0076]], velocities: [[3, 0, -1]]}
+  - {type: plane, material: steel, point: [0, 0, 0], normal: [0, 0, 1]}
+contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.5, damping_mass: per_contact, mu: 0.1}
+)");
+  Simulation sim(s, registry(), scratch_dir("oblique"));
+  double max_overlap = 0.0;
+  for (std::int64_t k = 0; k < s.time.steps(); ++k) {
+    sim.step();
+    for (std::size_t c = 0; c < sim.contacts().size(); ++c) {
+      CHECK(sim.contacts().sliding[c] == 1);
+      max_overlap = std::max(max_overlap, sim.contacts().overlap[c]);
+    }
+  }
+  const Spheres& sp = sim.scene().spheres;
+  REQUIRE(sp.v[0].z() > 0.0);
+  const double normal_impulse = sp.m[0] * (sp.v[0].z() + 1.0);
+  const double r = sp.r[0];
+  CHECK(sp.v[0].x() == Approx(3.0 - 0.1 * normal_impulse / sp.m[0]).epsilon(1e-9));
+  // spin from the friction torque, with the lever arm r - overlap / 2 between r and r - max_overlap / 2
+  const double spin_full_arm = 0.1 * normal_impulse * r / sp.inertia[0];
+  CHECK(sp.w[0].y() <= spin_full_arm * (1 + 1e-12));
+  CHECK(sp.w[0].y() >= spin_full_arm * (1 - 0.5 * max_overlap / r));
+  CHECK(std::abs(sp.v[0].y()) < 1e-15);
+}

@@ -47,6 +47,7 @@ class MILLSIM_API Simulation {
   void check_state() const;
   void check_overlaps() const;
   [[noreturn]] void fail(const std::string& what, const std::string& cause) const;
+  double plausible_speed_limit() const;
 
   Scenario& scenario_;
   PluginPtr<Detector> detector_;
@@ -61,6 +62,7 @@ class MILLSIM_API Simulation {
   std::filesystem::path output_dir_;
   bool finished_ = false;
   bool staggered_ = false;  ///< velocities are at half steps (false until the first kick)
+  double speed_limit_ = 0.0;
 };
 
 /// What a run reports in summary.json.
@@ -94,5 +96,9 @@ MILLSIM_API RunSummary run_scenario(Scenario& scenario, const PluginRegistry& re
                                     const RunOptions& options);
 
 MILLSIM_API void write_summary_json(const std::filesystem::path& file, const RunSummary& summary);
+
+/// Writes every sphere's state (id, x, v, w, force, torque, radius, mass) as CSV, e.g. the state
+/// at a numerical failure, for inspection.
+MILLSIM_API void write_sphere_state_csv(const std::filesystem::path& file, const Scene& scene);
 
 }  // namespace millsim
