@@ -1,9 +1,8 @@
 // Contact law `linear_spring_slider_damper` (SPEC 1.1): linear normal spring and damper without
 // attraction, incremental tangential spring rotated with the contact, tangential damper, and a
 // Coulomb limit on the total tangential force.
+#include <millsim/contact_law_kit.hpp>
 #include <millsim/plugin.hpp>
-
-#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cmath>
@@ -42,108 +41,35 @@ class LinearSpringSliderDamper final : public ContactLaw {
     ct_ = ct_given_ ? p.number("ct") : cn_;
   }
 
-  void declare_history(ContactList& contacts) override {
-    spring_[0] = contacts.add_history_column("tangential_spring_x");
-    spring_[1] = contacts.add_history_column("tangential_spring_y");
-    spring_[2] = contacts.add_history_column("tangential_spring_z");
-    previous_normal_[0] = contacts.add_history_column("normal_x");
-    previous_normal_[1] = contacts.add_history_column("normal_y");
-    previous_normal_[2] = contacts.add_history_column("normal_z");
-  }
+  void declare_history(ContactList& contacts) override { spring_.declare(contacts); }
 
   void compute(const Scene& scene, ContactList& c, const StepContext& step) override {
     const Spheres& s = scene.spheres;
     const double dt = step.dt;
     for (std::size_t k = 0; k < c.size(); ++k) {
-      const int i = c.a[k];
-      const Vec3& n = c.normal[k];
-      const Vec3 c1 = c.point[k] - s.x[i];
-      Vec3 v2 = Vec3::Zero(), w2 = Vec3::Zero(), c2 = Vec3::Zero();
-      double m_eff = s.m[i];
-      bool tangential = true;
-      switch (c.kind[k]) {
-        case ContactKind::sphere_sphere: {
-          const int j = c.b[k];
-          c2 = c.point[k] - (s.x[j] + c.shift[k]);
-          v2 = s.v[j];
-          w2 = s.w[j];
-          m_eff = s.m[i] * s.m[j] / (s.m[i] + s.m[j]);
-          break;
-        }
-        case ContactKind::sphere_facet: {
-          const Mesh& mesh = scene.meshes[c.body[k]];
-          v2 = mesh.motion.velocity_at(c.point[k] - c.shift[k], step.time);
-          w2 = mesh.motion.angular_velocity();
-          tangential = !mesh.no_tangential;
-          break;
-        }
-        case ContactKind::sphere_plane: {
-          const Plane& plane = scene.planes[c.b[k]];
-          v2 = plane.motion.velocity_at(c.point[k], step.time);
-          w2 = plane.motion.angular_velocity();
-          tangential = !plane.no_tangential;
-          break;
-        }
-      }
-      const Vec3 v_contact = (s.v[i] + s.w[i].cross(c1)) - (v2 + w2.cross(c2));
-      const double v_n = n.dot(v_contact);
-      const Vec3 v_t = v_contact - v_n * n;
-      const double cn = per_contact_damping_ ? damping_from_restitution(restitution_, m_eff, kn_) : cn_;
-      const double unclamped = kn_ * c.overlap[k] + cn * v_n;
-      const double normal_force = std::max(0.0, unclamped);  // no attraction
-
+      const PairKinematics p = pair_kinematics(scene, c, k, step.time);
+      const double cn = per_contact_damping_ ? damping_from_restitution(restitution_, p.m_eff, kn_) : cn_;
+      const double elastic = kn_ * c.overlap[k];
+      const double normal_force = std::max(0.0, elastic + cn * p.v_n);  // no attraction
       Vec3 tangential_force = Vec3::Zero();
-      if (tangential) {
-        Vec3 spring = rotated_spring(c, k, n, s.w[i], w2, dt);
-        spring += kt_ * dt * v_t;
-        const double ct = ct_given_ ? ct_ : cn;
-        tangential_force = spring + ct * v_t;
-        const double limit = mu_ * normal_force;
-        const double magnitude = tangential_force.norm();
-        const bool sliding = magnitude > limit;
-        if (sliding) {  // scale the total force and the spring alike
-          const double ratio = magnitude > 0.0 ? limit / magnitude : 0.0;
-          tangential_force *= ratio;
-          spring *= ratio;
-        }
-        for (int d = 0; d < 3; ++d) c.history(spring_[d])[k] = spring[d];
-        c.sliding[k] = sliding;
-        if (step.needs.energy) (sliding ? c.power_sliding : c.power_tangential)[k] = tangential_force.dot(v_t);
+      if (p.tangential) {
+        Vec3 spring = spring_.rotated(c, k, s.w[c.a[k]], p.w2, dt) + kt_ * dt * p.v_t;
+        tangential_force = spring + (ct_given_ ? ct_ : cn) * p.v_t;
+        c.sliding[k] = coulomb_limit(tangential_force, spring, mu_ * normal_force);
+        spring_.store(c, k, spring);
+        if (step.needs.energy) (c.sliding[k] ? c.power_sliding : c.power_tangential)[k] = tangential_force.dot(p.v_t);
       }
-      if (step.needs.energy) {
-        if (unclamped >= 0.0) c.power_normal[k] = cn * v_n * v_n;
-        else c.power_clamp[k] = -kn_ * c.overlap[k] * v_n;  // the spring empties without pushing
-      }
-      for (int d = 0; d < 3; ++d) c.history(previous_normal_[d])[k] = n[d];
-
-      const Vec3 force = normal_force * n + tangential_force;  // on body b
-      c.force[k] = force;
-      c.torque_a[k] = -c1.cross(force);
-      c.torque_b[k] = c2.cross(force);
+      if (step.needs.energy) book_normal_energy(c, k, elastic, cn, p.v_n);
+      store_force(c, k, p, normal_force, tangential_force);
     }
   }
 
  private:
-  /// The stored spring, turned with the contact: by the change of the normal since the last
-  /// step, then by the pair's mean spin about the normal; finally kept in the tangent plane.
-  Vec3 rotated_spring(const ContactList& c, std::size_t k, const Vec3& n, const Vec3& w1, const Vec3& w2,
-                      double dt) const {
-    if (c.is_new[k]) return Vec3::Zero();
-    Vec3 spring(c.history(spring_[0])[k], c.history(spring_[1])[k], c.history(spring_[2])[k]);
-    const Vec3 old_normal(c.history(previous_normal_[0])[k], c.history(previous_normal_[1])[k],
-                          c.history(previous_normal_[2])[k]);
-    spring = Eigen::Quaterniond::FromTwoVectors(old_normal, n) * spring;
-    const double twist = 0.5 * dt * n.dot(w1 + w2);
-    spring = Eigen::AngleAxisd(twist, n) * spring;
-    return spring - n.dot(spring) * n;
-  }
-
   double kn_ = 0.0, kt_ = 0.0, cn_ = 0.0, ct_ = 0.0, mu_ = 0.0;
   double restitution_ = 1.0;
   bool ct_given_ = false;
   bool per_contact_damping_ = false;
-  int spring_[3] = {-1, -1, -1};
-  int previous_normal_[3] = {-1, -1, -1};
+  TangentialSpring spring_;
 };
 
 namespace {

@@ -1,0 +1,120 @@
+#pragma once
+/// Pieces every contact law of SPEC 1.1's family shares, inline for the per-contact loop:
+/// relative kinematics at the contact point, the rotated tangential spring history, the Coulomb
+/// limit on the total tangential force, energy terms, and forces and torques on both bodies.
+#include <millsim/contacts.hpp>
+#include <millsim/plugin.hpp>
+#include <millsim/scene.hpp>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+
+namespace millsim {
+
+/// Relative motion at contact k: velocity of body a relative to body b at the contact point.
+struct PairKinematics {
+  Vec3 c1, c2;     ///< branch vectors from the centres (c2 only moves a boundary's point)
+  Vec3 w2;         ///< angular velocity of body b
+  double v_n;      ///< normal velocity, > 0 while approaching
+  Vec3 v_t;        ///< tangential velocity
+  double m_eff;    ///< m1 m2 / (m1 + m2), or m for a boundary
+  double r_eff;    ///< r1 r2 / (r1 + r2), or r for a boundary
+  bool tangential; ///< false against a boundary flagged no_tangential
+};
+
+inline PairKinematics pair_kinematics(const Scene& scene, const ContactList& c, std::size_t k, double time) {
+  const Spheres& s = scene.spheres;
+  const int i = c.a[k];
+  PairKinematics p{c.point[k] - s.x[i], Vec3::Zero(), Vec3::Zero(), 0.0, Vec3::Zero(), s.m[i], s.r[i], true};
+  Vec3 v2 = Vec3::Zero();
+  switch (c.kind[k]) {
+    case ContactKind::sphere_sphere: {
+      const int j = c.b[k];
+      p.c2 = c.point[k] - (s.x[j] + c.shift[k]);
+      v2 = s.v[j];
+      p.w2 = s.w[j];
+      p.m_eff = s.m[i] * s.m[j] / (s.m[i] + s.m[j]);
+      p.r_eff = s.r[i] * s.r[j] / (s.r[i] + s.r[j]);
+      break;
+    }
+    case ContactKind::sphere_facet: {
+      const Mesh& mesh = scene.meshes[c.body[k]];
+      v2 = mesh.motion.velocity_at(c.point[k] - c.shift[k], time);
+      p.w2 = mesh.motion.angular_velocity();
+      p.tangential = !mesh.no_tangential;
+      break;
+    }
+    case ContactKind::sphere_plane: {
+      const Plane& plane = scene.planes[c.b[k]];
+      v2 = plane.motion.velocity_at(c.point[k], time);
+      p.w2 = plane.motion.angular_velocity();
+      p.tangential = !plane.no_tangential;
+      break;
+    }
+  }
+  const Vec3 v_contact = (s.v[i] + s.w[i].cross(p.c1)) - (v2 + p.w2.cross(p.c2));
+  p.v_n = c.normal[k].dot(v_contact);
+  p.v_t = v_contact - p.v_n * c.normal[k];
+  return p;
+}
+
+/// The tangential spring F_s kept per contact, with the normal it was last stored in.
+class TangentialSpring {
+ public:
+  void declare(ContactList& contacts) {
+    const char* names[6] = {"tangential_spring_x", "tangential_spring_y", "tangential_spring_z",
+                            "normal_x",            "normal_y",            "normal_z"};
+    for (int d = 0; d < 6; ++d) column_[d] = contacts.add_history_column(names[d]);
+  }
+  /// The stored spring turned with the contact (SPEC 1.1, as YADE's ScGeom): by the change of
+  /// the normal since the last step, then by the pair's mean spin about the normal; kept in the
+  /// tangent plane. Zero for a new contact.
+  Vec3 rotated(const ContactList& c, std::size_t k, const Vec3& w1, const Vec3& w2, double dt) const {
+    if (c.is_new[k]) return Vec3::Zero();
+    const Vec3& n = c.normal[k];
+    Vec3 spring(c.history(column_[0])[k], c.history(column_[1])[k], c.history(column_[2])[k]);
+    const Vec3 old_normal(c.history(column_[3])[k], c.history(column_[4])[k], c.history(column_[5])[k]);
+    spring = Eigen::Quaterniond::FromTwoVectors(old_normal, n) * spring;
+    spring = Eigen::AngleAxisd(0.5 * dt * n.dot(w1 + w2), n) * spring;
+    return spring - n.dot(spring) * n;
+  }
+  void store(ContactList& c, std::size_t k, const Vec3& spring) const {
+    for (int d = 0; d < 3; ++d) {
+      c.history(column_[d])[k] = spring[d];
+      c.history(column_[3 + d])[k] = c.normal[k][d];
+    }
+  }
+
+ private:
+  int column_[6] = {-1, -1, -1, -1, -1, -1};
+};
+
+/// Coulomb limit on the total tangential force (spring + damper): when it is exceeded the
+/// contact slides, and force and spring are scaled by the same ratio. Returns whether it slides.
+inline bool coulomb_limit(Vec3& tangential_force, Vec3& spring, double limit) {
+  const double magnitude = tangential_force.norm();
+  if (magnitude <= limit) return false;
+  const double ratio = magnitude > 0.0 ? limit / magnitude : 0.0;
+  tangential_force *= ratio;
+  spring *= ratio;
+  return true;
+}
+
+/// Normal energy terms of SPEC 1.3: damper power while the force is not clamped, otherwise the
+/// elastic energy released without pushing (clamp loss). `elastic` is the spring force.
+inline void book_normal_energy(ContactList& c, std::size_t k, double elastic, double damping, double v_n) {
+  if (elastic + damping * v_n >= 0.0) c.power_normal[k] = damping * v_n * v_n;
+  else c.power_clamp[k] = -elastic * v_n;
+}
+
+/// Stores the total force on body b and the torques on both bodies (SPEC 1.1 signs).
+inline void store_force(ContactList& c, std::size_t k, const PairKinematics& p, double normal_force,
+                        const Vec3& tangential_force) {
+  const Vec3 force = normal_force * c.normal[k] + tangential_force;
+  c.force[k] = force;
+  c.torque_a[k] = -p.c1.cross(force);
+  c.torque_b[k] = p.c2.cross(force);
+}
+
+}  // namespace millsim
