@@ -1,4 +1,5 @@
 add_subdirectory(detector/brute_force)
 add_subdirectory(detector/grid)
+add_subdirectory(contact/hertz_mindlin)
 add_subdirectory(contact/linear_spring_slider_damper)
 add_subdirectory(recorder/sphere_csv)

@@ -1,0 +1,1 @@
+millsim_add_plugin(hertz_mindlin KIND contact_law SOURCES hertz_mindlin.cpp INSTALL)

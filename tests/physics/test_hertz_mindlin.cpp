@@ -1,0 +1,95 @@
+// The Hertz-Mindlin law: static overlap, maximum overlap matched to a linear spring, and
+// restitution that hardly depends on the impact speed.
+#include "physics_support.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace physics;
+using Catch::Matchers::Contains;
+
+namespace {
+
+std::string pair_impact(double speed, const std::string& law, double dt) {
+  return R"(
+materials: {steel: {density: 7640}}
+gravity: [0, 0, 0]
+time: {dt: )" + num(dt) + R"(, end: 0.01}
+bodies:
+  - {type: spheres, material: steel, radius: 0.0075, positions: [[0, 0, 0], [0.01501, 0, 0]],
+     velocities: [[)" + num(0.5 * speed) + ", 0, 0], [" + num(-0.5 * speed) + R"(, 0, 0]]}
+contact: )" + law + "\n";
+}
+
+struct Impact {
+  double restitution = 0.0, max_overlap = 0.0;
+};
+
+Impact collide(const std::string& yaml) {
+  Scenario s = scenario(yaml);
+  Simulation sim(s, registry(), test_support::scratch_dir("hertz_impact"));
+  Impact result;
+  bool touched = false;
+  for (std::int64_t k = 0; k < s.time.steps(); ++k) {
+    sim.step();
+    const bool touching = sim.contacts().size() > 0;
+    if (touching) result.max_overlap = std::max(result.max_overlap, sim.contacts().overlap[0]);
+    if (touched && !touching) break;
+    touched = touched || touching;
+  }
+  const Spheres& sp = sim.scene().spheres;
+  result.restitution = sp.v[1].x() - sp.v[0].x();  // separation speed; divide by the closing speed
+  return result;
+}
+
+}  // namespace
+
+TEST_CASE("Hertz-Mindlin: a resting sphere has the Hertz static overlap", "[physics][hertz]") {
+  const double e_modulus = 1e8, nu = 0.3;
+  Scenario s = scenario(R"(
+materials: {steel: {density: 7640}}
+time: {dt: 2.0e-6, end: 0.3}
+bodies:
+  - {type: spheres, material: steel, radius: 0.0075, positions: [[0, 0, 0.0075]]}
+  - {type: plane, material: steel, point: [0, 0, 0], normal: [0, 0, 1]}
+contact: {type: hertz_mindlin, youngs_modulus: )" + num(e_modulus) + R"(, restitution: 0.3, mu: 0.5}
+)");
+  Simulation sim(s, registry(), test_support::scratch_dir("hertz_rest"));
+  sim.run(s.time.steps());
+  const double e_star = e_modulus / (2 * (1 - nu * nu));
+  const double expected = std::pow(3 * mass * 9.81 / (4 * e_star * std::sqrt(radius)), 2.0 / 3.0);
+  CHECK(radius - sim.scene().spheres.x[0].z() == Approx(expected).epsilon(1e-6));
+}
+
+TEST_CASE("Hertz-Mindlin with equivalent_kn overlaps as deep as the linear law at the design speed",
+          "[physics][hertz]") {
+  const Impact linear = collide(pair_impact(5.0, "{type: linear_spring_slider_damper, kn: 1.0e5, restitution: 1, mu: 0}", 1e-6));
+  const Impact hertz = collide(pair_impact(
+      5.0, "{type: hertz_mindlin, equivalent_kn: 1.0e5, design_speed: 5, restitution: 1, mu: 0}", 1e-6));
+  INFO("linear " << linear.max_overlap << ", hertz " << hertz.max_overlap);
+  CHECK(hertz.max_overlap == Approx(linear.max_overlap).epsilon(2e-3));
+  CHECK(hertz.restitution / 5.0 == Approx(1.0).epsilon(1e-3));  // elastic: all energy returns
+}
+
+TEST_CASE("Hertz-Mindlin restitution barely depends on the impact speed", "[physics][hertz]") {
+  const std::string law = "{type: hertz_mindlin, youngs_modulus: 1.0e8, restitution: 0.5, mu: 0}";
+  const double slow = collide(pair_impact(0.5, law, 2e-7)).restitution / 0.5;
+  const double fast = collide(pair_impact(5.0, law, 2e-7)).restitution / 5.0;
+  INFO("e_eff at 0.5 m/s " << slow << ", at 5 m/s " << fast);
+  CHECK(slow == Approx(fast).epsilon(0.01));
+  CHECK(slow > 0.5);  // the clamp makes it a little bouncier than e, as for the linear law
+  CHECK(slow < 0.6);
+}
+
+TEST_CASE("the Hertz-Mindlin law needs exactly one way to set its modulus", "[physics][hertz]") {
+  const std::string message = test_support::input_error_of(
+      [] { scenario(pair_impact(1.0, "{type: hertz_mindlin, restitution: 0.5, mu: 0}", 1e-6)); });
+  CHECK_THAT(message, Contains("give exactly one of youngs_modulus or equivalent_kn"));
+}
+
+TEST_CASE("dt: auto is refused for Hertz-Mindlin, whose contact time depends on the speed", "[physics][hertz]") {
+  std::string yaml = pair_impact(1.0, "{type: hertz_mindlin, youngs_modulus: 1.0e8, restitution: 0.5, mu: 0}", 1e-6);
+  const auto at = yaml.find("dt: ");
+  yaml.replace(at, yaml.find(',', at) - at, "dt: auto");
+  const std::string message = test_support::input_error_of([&] { scenario(yaml); });
+  CHECK_THAT(message, Contains("dt: auto needs the linear_spring_slider_damper contact law"));
+}
