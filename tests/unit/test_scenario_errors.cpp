@@ -92,7 +92,7 @@ TEST_CASE("an unknown plugin in a scenario lists the valid ones", "[scenario-err
   const std::string message =
       errors_of(replace(minimal_scenario, "type: linear_spring_slider_damper", "type: linear_spring"));
   CHECK_THAT(message, Contains("s.yaml:15:9: contact.type: unknown contact_law plugin 'linear_spring'; valid names: "
-                               "linear_spring_slider_damper"));
+                               "hertz_mindlin, linear_spring_slider_damper"));
 }
 
 TEST_CASE("a plugin's own cross-parameter checks run at load time", "[scenario-errors]") {
