@@ -198,7 +198,7 @@ std::vector<double> Params::numbers(const std::string& name) const {
 YAML::Node Params::node(const std::string& name) const { return value(name); }
 SourceLocation Params::location(const std::string& name) const {
   auto it = locations_.find(name);
-  return it == locations_.end() ? SourceLocation{} : it->second;
+  return it == locations_.end() ? block_location_ : it->second;
 }
 
 void BlockValidator::error(const YAML::Node& node, const std::string& path, const std::string& message) const {
@@ -319,7 +319,8 @@ Params BlockValidator::validate(YAML::Node block, const std::string& path, const
                                 const std::vector<std::string>& extra_keys) const {
   Params params;
   params.path_ = path;
-  params.context_ = &context_;
+  params.context_ = shared_context_;
+  params.block_location_ = context_.locate(block, path);
   if (block.IsNull() || !block.IsDefined()) block = YAML::Node(YAML::NodeType::Map);
   if (!expect_map(block, path)) return params;
 

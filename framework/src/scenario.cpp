@@ -104,7 +104,7 @@ const std::vector<std::string> top_level_keys{"scenario", "description", "plugin
 /// Validates a plugin block `{type: name, ...}` against the selected plugin's own schema.
 std::optional<PluginSelection> read_plugin_block(const BlockValidator& check, YAML::Node block,
                                                  const std::string& path, PluginKind kind,
-                                                 const PluginRegistry& registry,
+                                                 const PluginRegistry& registry, const Scene& scene,
                                                  const std::string& default_type = "") {
   if (!block.IsDefined() || block.IsNull()) {
     if (default_type.empty()) {
@@ -151,19 +151,19 @@ std::optional<PluginSelection> read_plugin_block(const BlockValidator& check, YA
   selection.name = name;
   selection.path = path;
   const PluginInfo& info = registry.info(kind, name);
-  const std::size_t errors_before = check.diagnostics().size();
   selection.params = check.validate(block, path, info.params, {"type"});
-  if (info.check != nullptr && check.diagnostics().size() == errors_before)
-    info.check(selection.params, check.diagnostics());
+  // Runs also after schema errors, so that all problems show at once; values that failed the
+  // schema are simply absent from the params.
+  if (info.check != nullptr) info.check(selection.params, scene, check.diagnostics());
   return selection;
 }
 
 void read_plugin_list(const BlockValidator& check, YAML::Node list, const std::string& path, PluginKind kind,
-                      const PluginRegistry& registry, std::vector<PluginSelection>& out) {
+                      const PluginRegistry& registry, const Scene& scene, std::vector<PluginSelection>& out) {
   if (!list.IsDefined() || list.IsNull()) return;
   if (!check.expect_sequence(list, path)) return;
   for (std::size_t i = 0; i < list.size(); ++i)
-    if (auto selection = read_plugin_block(check, list[i], join_path(path, std::to_string(i)), kind, registry))
+    if (auto selection = read_plugin_block(check, list[i], join_path(path, std::to_string(i)), kind, registry, scene))
       out.push_back(std::move(*selection));
 }
 
@@ -302,16 +302,17 @@ Scenario read_scenario(YAML::Node root, Scenario scenario, PluginRegistry& regis
   read_checks(check, child_map(root, "checks"), scenario.checks);
   read_bodies(check, root["bodies"], scenario.dir, scenario.scene);
 
-  if (auto d = read_plugin_block(check, child_map(root, "detector"), "detector", PluginKind::detector, registry,
+  const Scene& scene = scenario.scene;
+  if (auto d = read_plugin_block(check, child_map(root, "detector"), "detector", PluginKind::detector, registry, scene,
                                  "brute_force"))
     scenario.detector = *d;
-  if (auto law = read_plugin_block(check, root["contact"], "contact", PluginKind::contact_law, registry))
+  if (auto law = read_plugin_block(check, root["contact"], "contact", PluginKind::contact_law, registry, scene))
     scenario.contact_law = *law;
   if (check.diagnostics().empty()) choose_time_step(check, root, scenario, registry);
-  read_plugin_list(check, root["recorders"], "recorders", PluginKind::recorder, registry, scenario.recorders);
-  read_plugin_list(check, root["wear"], "wear", PluginKind::wear_model, registry, scenario.wear_models);
+  read_plugin_list(check, root["recorders"], "recorders", PluginKind::recorder, registry, scene, scenario.recorders);
+  read_plugin_list(check, root["wear"], "wear", PluginKind::wear_model, registry, scene, scenario.wear_models);
   if (root["smoother"].IsDefined() && !root["smoother"].IsNull())
-    scenario.smoother = read_plugin_block(check, root["smoother"], "smoother", PluginKind::smoother, registry);
+    scenario.smoother = read_plugin_block(check, root["smoother"], "smoother", PluginKind::smoother, registry, scene);
 
   static const ParamSpecs output_specs{
       ParamSpec::string("dir", "output folder, relative to the working directory (default runs/<scenario>)")

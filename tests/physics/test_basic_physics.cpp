@@ -174,3 +174,61 @@ contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.5, dampin
   CHECK(sp.w[0].y() >= spin_full_arm * (1 - 0.5 * max_overlap / r));
   CHECK(std::abs(sp.v[0].y()) < 1e-15);
 }
+
+TEST_CASE("per-material elementary values combine in series, friction takes the smaller", "[physics]") {
+  const char* yaml = R"(
+materials: {steel: {density: 7640}, rubber: {density: 1200}}
+time: {dt: 1.0e-5, end: 0.5}
+bodies:
+  - {type: spheres, material: steel, radius: 0.0075, positions: [[0, 0, 0.0076]]}
+  - {type: plane, material: rubber, point: [0, 0, 0], normal: [0, 0, 1]}
+contact:
+  type: linear_spring_slider_damper
+  restitution: 0.3
+  damping_mass: per_contact
+  materials:
+    steel: {kn: 2.0e5, mu: 0.75}
+    rubber: {kn: 6.0e4, mu: 0.4}
+)";
+  Scenario s = scenario_from(yaml);
+  Simulation sim(s, registry(), scratch_dir("elementary"));
+  sim.run(s.time.steps());
+  const Spheres& sp = sim.scene().spheres;
+  const double pair_kn = 2e5 * 6e4 / (2e5 + 6e4);
+  CHECK(sp.r[0] - sp.x[0].z() == Approx(sp.m[0] * 9.81 / pair_kn).epsilon(1e-6));
+
+  // sliding along the rubber: decelerates at the smaller friction coefficient
+  Scenario slide = load_scenario_text(yaml, "elementary.yaml", {"bodies.0.velocities=[[1, 0, 0]]"}, registry(),
+                                      source_dir);
+  Simulation sliding(slide, registry(), scratch_dir("elementary_slide"));
+  for (int k = 0; k < 3000; ++k) sliding.step();  // rests on the plane first
+  const double v0 = sliding.scene().spheres.v[0].x();
+  for (int k = 0; k < 100; ++k) {
+    sliding.scene().spheres.w[0].setZero();  // no rolling: pure sliding
+    sliding.step();
+  }
+  const double deceleration = (v0 - sliding.scene().spheres.v[0].x()) / (100 * 1e-5);
+  CHECK(deceleration == Approx(0.4 * 9.81).epsilon(0.02));
+}
+
+TEST_CASE("elementary values must cover every material and exclude pair values", "[physics]") {
+  const std::string message = input_error_of([] {
+    scenario_from(R"(
+materials: {steel: {density: 7640}, rubber: {density: 1200}}
+time: {dt: 1.0e-5, end: 0.5}
+bodies:
+  - {type: spheres, material: steel, radius: 0.0075, positions: [[0, 0, 0.0076]]}
+  - {type: plane, material: rubber, point: [0, 0, 0], normal: [0, 0, 1]}
+contact:
+  type: linear_spring_slider_damper
+  kn: 1.0e5
+  restitution: 0.3
+  materials:
+    steel: {kn: 2.0e5, mu: 0.75}
+    rubbr: {kn: 6.0e4, mu: 0.4}
+)");
+  });
+  CHECK_THAT(message, Catch::Matchers::Contains("contact.materials.rubbr: unknown key; did you mean 'rubber'?"));
+  CHECK_THAT(message, Catch::Matchers::Contains("contact.materials.rubber: missing elementary values"));
+  CHECK_THAT(message, Catch::Matchers::Contains("contact.kn: pair values and per-material elementary values"));
+}

@@ -83,7 +83,7 @@ TEST_CASE("millsim plugins lists every plugin with its parameters and units", "[
   auto all = run(cli + " plugins");
   REQUIRE(all.exit_code == 0);
   for (const char* text : {"detector:", "contact_law:", "wear_model:", "smoother:", "recorder:", "brute_force",
-                           "linear_spring_slider_damper", "sphere_csv", "kn                 number, N/m, required",
+                           "linear_spring_slider_damper", "sphere_csv", "kn                 number, N/m, optional",
                            "interval           number, s, required, > 0"})
     CHECK_THAT(all.output, Contains(text));
   auto recorders = run(cli + " plugins --kind recorder");

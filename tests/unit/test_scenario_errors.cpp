@@ -69,7 +69,7 @@ TEST_CASE("non-finite numbers are refused", "[scenario-errors]") {
 
 TEST_CASE("missing required blocks and keys are reported", "[scenario-errors]") {
   const std::string message = errors_of(replace(minimal_scenario, "  mu: 0.75\n", ""));
-  CHECK_THAT(message, Contains("contact.mu: missing required key (number: friction coefficient)"));
+  CHECK_THAT(message, Contains("contact.mu: missing required key (number: friction coefficient), or give per-material values"));
   const std::string no_time = errors_of(replace(minimal_scenario, "time: {dt: 1.0e-5, end: 1.0e-3}\n", ""));
   CHECK_THAT(no_time, Contains("time: missing required block"));
 }

@@ -9,6 +9,7 @@
 
 #include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -74,6 +75,7 @@ class MILLSIM_API Params {
   Eigen::Vector3d vec3(const std::string& name) const;
   std::vector<double> numbers(const std::string& name) const;
   YAML::Node node(const std::string& name) const;
+  /// Where a parameter's value is; for a parameter that was not given, where its block is.
   SourceLocation location(const std::string& name) const;
   const std::string& path() const { return path_; }
   const YamlContext& context() const { return *context_; }
@@ -84,14 +86,15 @@ class MILLSIM_API Params {
   std::map<std::string, YAML::Node> values_;
   std::map<std::string, SourceLocation> locations_;
   std::string path_;
-  const YamlContext* context_ = nullptr;
+  SourceLocation block_location_;
+  std::shared_ptr<const YamlContext> context_ = std::make_shared<const YamlContext>();  // outlives the scenario
 };
 
 /// Validates YAML blocks against schemas, collecting every error instead of stopping at the first.
 class MILLSIM_API BlockValidator {
  public:
   BlockValidator(const YamlContext& context, Diagnostics& diagnostics)
-      : context_(context), diagnostics_(diagnostics) {}
+      : context_(context), shared_context_(std::make_shared<const YamlContext>(context)), diagnostics_(diagnostics) {}
 
   /// Checks `block` (a map at `path`) against `specs`, reporting unknown keys (with a suggestion),
   /// missing required keys, wrong types and out-of-range values. Missing optional keys get their
@@ -113,6 +116,7 @@ class MILLSIM_API BlockValidator {
  private:
   bool check_value(const YAML::Node& node, const std::string& path, const ParamSpec& spec) const;
   const YamlContext& context_;
+  std::shared_ptr<const YamlContext> shared_context_;  ///< what Params keep
   Diagnostics& diagnostics_;
 };
 

@@ -130,9 +130,10 @@ struct MILLSIM_API PluginInfo {
   std::string summary;  ///< one line for `millsim plugins`
   ParamSpecs params;    ///< its YAML block's parameters
   std::unique_ptr<Plugin> (*create)(const PluginArgs& args) = nullptr;
-  /// Optional checks across parameters (e.g. "give cn or restitution, not both"), run when the
-  /// scenario is loaded so that `millsim check` reports them; add one diagnostic per problem.
-  void (*check)(const Params& params, Diagnostics& diagnostics) = nullptr;
+  /// Optional checks across parameters (e.g. "give cn or restitution, not both") and against the
+  /// scene (e.g. every material has values), run when the scenario is loaded so that
+  /// `millsim check` reports them; add one diagnostic per problem.
+  void (*check)(const Params& params, const Scene& scene, Diagnostics& diagnostics) = nullptr;
   bool stub = false;    ///< placeholder implementations say so
 };
 

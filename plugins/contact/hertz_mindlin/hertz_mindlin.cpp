@@ -84,7 +84,7 @@ namespace {
 
 std::unique_ptr<Plugin> create(const PluginArgs& args) { return std::make_unique<HertzMindlin>(args); }
 
-void check(const Params& p, Diagnostics& diagnostics) {
+void check(const Params& p, const Scene&, Diagnostics& diagnostics) {
   if (p.has("youngs_modulus") == p.has("equivalent_kn"))
     diagnostics.add(p.location(p.has("youngs_modulus") ? "youngs_modulus" : "mu"),
                     join_path(p.path(), "youngs_modulus"),

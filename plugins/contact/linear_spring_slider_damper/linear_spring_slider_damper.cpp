@@ -1,12 +1,12 @@
 // Contact law `linear_spring_slider_damper` (SPEC 1.1): linear normal spring and damper without
 // attraction, incremental tangential spring rotated with the contact, tangential damper, and a
-// Coulomb limit on the total tangential force.
+// Coulomb limit on the total tangential force. Pair values are given directly, or as
+// elementary values per material combined in series (friction: the smaller).
 #include <millsim/contact_law_kit.hpp>
 #include <millsim/plugin.hpp>
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <numbers>
 
 namespace millsim::plugins {
@@ -15,30 +15,93 @@ namespace {
 
 /// Normal damping coefficient for restitution e and effective mass m_eff (SPEC 1.1).
 double damping_from_restitution(double e, double m_eff, double kn) {
+  if (e >= 1.0) return 0.0;
   const double log_e = std::log(e);
   return -2.0 * log_e * std::sqrt(m_eff * kn) / std::sqrt(std::numbers::pi * std::numbers::pi + log_e * log_e);
+}
+
+/// Two elementary springs or dampers in series; 0 if either is 0.
+double series(double a, double b) { return a > 0.0 && b > 0.0 ? a * b / (a + b) : 0.0; }
+
+struct PairValues {
+  double kn = 0.0, kt = 0.0, cn = 0.0, ct = 0.0, mu = 0.0;
+  bool ct_follows_cn = true;  ///< no ct given: the tangential damper equals the normal one
+};
+
+const std::vector<std::string> pair_keys{"kn", "kt", "cn", "ct", "mu"};
+
+const ParamSpecs& elementary_specs() {
+  static const ParamSpecs specs{
+      ParamSpec::number("kn", "N/m", "elementary normal stiffness (a pair of equal materials has half)").positive(),
+      ParamSpec::number("kt", "N/m", "elementary tangential stiffness (default: kn)").with_default("null").non_negative(),
+      ParamSpec::number("cn", "N s/m", "elementary normal damping (ignored with restitution)").with_default("0").non_negative(),
+      ParamSpec::number("ct", "N s/m", "elementary tangential damping (default: cn)").with_default("null").non_negative(),
+      ParamSpec::number("mu", "-", "friction coefficient; a pair takes the smaller").non_negative()};
+  return specs;
+}
+
+/// Elementary values of every scene material from the `materials` block (reporting problems).
+std::vector<PairValues> read_elementary(const Params& p, const Scene& scene, Diagnostics& diagnostics) {
+  std::vector<PairValues> values(scene.materials.size());
+  const YAML::Node block = p.node("materials");
+  const std::string path = join_path(p.path(), "materials");
+  BlockValidator check(p.context(), diagnostics);
+  if (!check.expect_map(block, path)) return values;
+  std::vector<std::string> names;
+  for (const auto& m : scene.materials) names.push_back(m.name);
+  check.reject_unknown_keys(block, path, names);
+  for (std::size_t m = 0; m < scene.materials.size(); ++m) {
+    const std::string& name = scene.materials[m].name;
+    if (!block[name].IsDefined()) {
+      check.error(block, join_path(path, name), "missing elementary values {kn, kt, cn, ct, mu} of this material");
+      continue;
+    }
+    Params e = check.validate(block[name], join_path(path, name), elementary_specs());
+    if (!e.has("kn") || !e.has("mu")) continue;
+    values[m].kn = e.number("kn");
+    values[m].kt = e.has("kt") ? e.number("kt") : values[m].kn;
+    values[m].cn = e.number("cn");
+    values[m].ct = e.has("ct") ? e.number("ct") : values[m].cn;
+    values[m].ct_follows_cn = !e.has("ct");
+    values[m].mu = e.number("mu");
+  }
+  return values;
 }
 
 }  // namespace
 
 class LinearSpringSliderDamper final : public ContactLaw {
  public:
-  explicit LinearSpringSliderDamper(const PluginArgs& args) {
+  explicit LinearSpringSliderDamper(const PluginArgs& args) : materials_(args.scene.materials.size()) {
     const Params& p = args.params;
-    kn_ = p.number("kn");
-    kt_ = p.has("kt") ? p.number("kt") : kn_;
-    mu_ = p.number("mu");
-    if (p.has("restitution")) {
-      restitution_ = p.number("restitution");
-      per_contact_damping_ = p.string("damping_mass") == "per_contact";
-      const auto& m = args.scene.spheres.m;
-      const double lightest = m.empty() ? 0.0 : *std::min_element(m.begin(), m.end());
-      cn_ = restitution_ >= 1.0 ? 0.0 : damping_from_restitution(restitution_, 0.5 * lightest, kn_);
-    } else {
-      cn_ = p.number("cn");
+    const auto& m = args.scene.spheres.m;
+    const double lightest = m.empty() ? 0.0 : *std::min_element(m.begin(), m.end());
+    restitution_ = p.has("restitution") ? p.number("restitution") : -1.0;
+    per_contact_damping_ = restitution_ > 0.0 && p.string("damping_mass") == "per_contact";
+    Diagnostics diagnostics;
+    std::vector<PairValues> elementary;
+    if (p.has("materials")) elementary = read_elementary(p, args.scene, diagnostics);
+    diagnostics.throw_if_any();
+    pairs_.resize(materials_ * materials_);
+    for (std::size_t a = 0; a < materials_; ++a) {
+      for (std::size_t b = 0; b < materials_; ++b) {
+        PairValues& v = pairs_[a * materials_ + b];
+        if (p.has("materials")) {
+          const PairValues &x = elementary[a], &y = elementary[b];
+          v = {series(x.kn, y.kn), series(x.kt, y.kt), series(x.cn, y.cn), series(x.ct, y.ct), std::min(x.mu, y.mu),
+               x.ct_follows_cn && y.ct_follows_cn};
+        } else {
+          v.kn = p.number("kn");
+          v.kt = p.has("kt") ? p.number("kt") : v.kn;
+          v.cn = p.has("cn") ? p.number("cn") : 0.0;
+          v.ct = p.has("ct") ? p.number("ct") : 0.0;
+          v.ct_follows_cn = !p.has("ct");
+          v.mu = p.number("mu");
+        }
+        if (restitution_ > 0.0) v.cn = damping_from_restitution(restitution_, 0.5 * lightest, v.kn);
+        if (v.ct_follows_cn) v.ct = v.cn;
+      }
     }
-    ct_given_ = p.has("ct");
-    ct_ = ct_given_ ? p.number("ct") : cn_;
   }
 
   void declare_history(ContactList& contacts) override { spring_.declare(contacts); }
@@ -48,14 +111,16 @@ class LinearSpringSliderDamper final : public ContactLaw {
     const double dt = step.dt;
     for (std::size_t k = 0; k < c.size(); ++k) {
       const PairKinematics p = pair_kinematics(scene, c, k, step.time);
-      const double cn = per_contact_damping_ ? damping_from_restitution(restitution_, p.m_eff, kn_) : cn_;
-      const double elastic = kn_ * c.overlap[k];
+      const PairValues& v = pairs_[s.material[c.a[k]] * materials_ + other_material(scene, c, k)];
+      const double cn = per_contact_damping_ ? damping_from_restitution(restitution_, p.m_eff, v.kn) : v.cn;
+      const double ct = v.ct_follows_cn ? cn : v.ct;
+      const double elastic = v.kn * c.overlap[k];
       const double normal_force = std::max(0.0, elastic + cn * p.v_n);  // no attraction
       Vec3 tangential_force = Vec3::Zero();
       if (p.tangential) {
-        Vec3 spring = spring_.rotated(c, k, s.w[c.a[k]], p.w2, dt) + kt_ * dt * p.v_t;
-        tangential_force = spring + (ct_given_ ? ct_ : cn) * p.v_t;
-        c.sliding[k] = coulomb_limit(tangential_force, spring, mu_ * normal_force);
+        Vec3 spring = spring_.rotated(c, k, s.w[c.a[k]], p.w2, dt) + v.kt * dt * p.v_t;
+        tangential_force = spring + ct * p.v_t;
+        c.sliding[k] = coulomb_limit(tangential_force, spring, v.mu * normal_force);
         spring_.store(c, k, spring);
         if (step.needs.energy) (c.sliding[k] ? c.power_sliding : c.power_tangential)[k] = tangential_force.dot(p.v_t);
       }
@@ -65,9 +130,18 @@ class LinearSpringSliderDamper final : public ContactLaw {
   }
 
  private:
-  double kn_ = 0.0, kt_ = 0.0, cn_ = 0.0, ct_ = 0.0, mu_ = 0.0;
-  double restitution_ = 1.0;
-  bool ct_given_ = false;
+  static int other_material(const Scene& scene, const ContactList& c, std::size_t k) {
+    switch (c.kind[k]) {
+      case ContactKind::sphere_sphere: return scene.spheres.material[c.b[k]];
+      case ContactKind::sphere_facet: return scene.meshes[c.body[k]].material;
+      case ContactKind::sphere_plane: return scene.planes[c.b[k]].material;
+    }
+    return 0;
+  }
+
+  std::size_t materials_;
+  std::vector<PairValues> pairs_;  ///< [material a * materials_ + material b]
+  double restitution_ = -1.0;      ///< > 0: cn from restitution
   bool per_contact_damping_ = false;
   TangentialSpring spring_;
 };
@@ -76,9 +150,25 @@ namespace {
 
 std::unique_ptr<Plugin> create(const PluginArgs& args) { return std::make_unique<LinearSpringSliderDamper>(args); }
 
-void check(const Params& p, Diagnostics& diagnostics) {
-  if (p.has("cn") == p.has("restitution"))
-    diagnostics.add(p.location(p.has("cn") ? "cn" : "kn"), join_path(p.path(), p.has("cn") ? "cn" : "restitution"),
+void check(const Params& p, const Scene& scene, Diagnostics& diagnostics) {
+  if (p.has("cn") && p.has("restitution"))
+    diagnostics.add(p.location("cn"), join_path(p.path(), "cn"), "give exactly one of cn (damping coefficient) or restitution");
+  if (p.has("materials")) {
+    for (const auto& key : pair_keys)
+      if (p.has(key))
+        diagnostics.add(p.location(key), join_path(p.path(), key),
+                        "pair values and per-material elementary values (materials) exclude each other");
+    read_elementary(p, scene, diagnostics);
+    return;
+  }
+  for (const char* key : {"kn", "mu"})
+    if (!p.has(key))
+      diagnostics.add(p.location(key), join_path(p.path(), key),
+                      std::string("missing required key (") +
+                          (key[0] == 'k' ? "number in N/m: normal stiffness of a pair" : "number: friction coefficient") +
+                          "), or give per-material values in `materials`");
+  if (!p.has("cn") && !p.has("restitution"))
+    diagnostics.add(p.location("restitution"), join_path(p.path(), "restitution"),
                     "give exactly one of cn (damping coefficient) or restitution");
 }
 
@@ -88,18 +178,25 @@ const PluginInfo& info() {
       PluginKind::contact_law,
       "linear_spring_slider_damper",
       "linear spring-slider-damper (SPEC 1.1): kn dx + cn v_n without attraction, rotated tangential spring, "
-      "Coulomb limit on spring + damper; pair (equivalent) values",
-      {ParamSpec::number("kn", "N/m", "normal stiffness of a pair").positive(),
+      "Coulomb limit on spring + damper; pair values, or elementary values per material in series",
+      {ParamSpec::number("kn", "N/m", "normal stiffness of a pair (required unless `materials` is given)")
+           .with_default("null").positive(),
        ParamSpec::number("kt", "N/m", "tangential stiffness of a pair (default: kn)").with_default("null").non_negative(),
-       ParamSpec::number("cn", "N s/m", "normal damping coefficient (or give restitution)").with_default("null").non_negative(),
+       ParamSpec::number("cn", "N s/m", "normal damping coefficient of a pair (or give restitution)")
+           .with_default("null").non_negative(),
        ParamSpec::number("restitution", "-", "nominal restitution coefficient e; cn from e (SPEC 1.1)")
            .with_default("null").above(0.0).at_most(1.0),
        ParamSpec::choice("damping_mass", {"lightest_sphere_pair", "per_contact"},
                          "m_eff for cn from e: half the lightest sphere's mass for every contact (the thesis' "
-                         "convention), or each contact's own m_eff")
+                         "convention), or each contact's own m_eff (m for a wall)")
            .with_default("lightest_sphere_pair"),
-       ParamSpec::number("ct", "N s/m", "tangential damping coefficient (default: equal to cn)").with_default("null").non_negative(),
-       ParamSpec::number("mu", "-", "friction coefficient").non_negative()},
+       ParamSpec::number("ct", "N s/m", "tangential damping coefficient of a pair (default: equal to cn)")
+           .with_default("null").non_negative(),
+       ParamSpec::number("mu", "-", "friction coefficient of a pair (required unless `materials` is given)")
+           .with_default("null").non_negative(),
+       ParamSpec::node("materials", "instead of pair values: material name -> elementary {kn, kt, cn, ct, mu}; a "
+                                    "pair's springs and dampers act in series, its friction is the smaller mu")
+           .with_default("null")},
       &create,
       &check,
       false};
