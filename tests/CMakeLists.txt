@@ -30,7 +30,7 @@ function(add_millsim_tests target label)
     MILLSIM_TEST_PLUGIN_SETS="${TEST_PLUGIN_SETS}"
     MILLSIM_CMAKE_COMMAND="${CMAKE_COMMAND}")
   set_target_properties(${target} PROPERTIES BUILD_RPATH "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
-  add_dependencies(${target} millsim_cli ${TEST_PLUGINS} brute_force grid hertz_mindlin linear_spring_slider_damper sphere_csv)
+  add_dependencies(${target} millsim_cli ${TEST_PLUGINS} brute_force grid hertz_mindlin linear_spring_slider_damper energy_csv sphere_csv)
   catch_discover_tests(${target} TEST_PREFIX "${label}: " PROPERTIES LABELS ${label}
     WORKING_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
 endfunction()
@@ -50,7 +50,8 @@ add_millsim_tests(millsim_physics_tests physics
   physics/test_stability.cpp
   physics/test_hertz_mindlin.cpp)
 add_millsim_tests(millsim_scenario_tests scenario
-  scenario/test_cli.cpp)
+  scenario/test_cli.cpp
+  scenario/test_energy_balance.cpp)
 add_millsim_tests(millsim_slow_tests slow
   slow/test_out_of_tree.cpp
   slow/test_column.cpp)

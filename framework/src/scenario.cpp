@@ -208,16 +208,11 @@ void read_time(const BlockValidator& check, YAML::Node block, TimeSettings& time
     check.error(block, "time", "missing required block {dt: <s>, end: <s>}");
     return;
   }
-  YAML::Node checked = block;
-  if (block.IsMap() && block["dt"].IsScalar() && block["dt"].Scalar() == "auto") {
-    time.dt_auto = true;
-    checked = YAML::Clone(block);
-    checked["dt"] = 1.0;  // stands in for the advisor's value during validation
-  }
-  Params params = check.validate(checked, "time", specs);
-  if (time.dt_auto)
-    for (const char* key : {"energy_budget", "impact_speed"}) block[key] = checked[key];
-  if (params.has("dt")) time.dt = params.number("dt");
+  time.dt_auto = block.IsMap() && block["dt"].IsScalar() && block["dt"].Scalar() == "auto";
+  ParamSpecs active = specs;
+  if (time.dt_auto) active[0] = ParamSpec::string("dt", "auto: chosen by the time-step advisor");
+  Params params = check.validate(block, "time", active);
+  if (params.has("dt") && !time.dt_auto) time.dt = params.number("dt");
   if (params.has("end")) time.end = params.number("end");
   if (params.has("energy_budget")) time.energy_budget = params.number("energy_budget");
   if (params.has("impact_speed")) time.impact_speed = params.number("impact_speed");

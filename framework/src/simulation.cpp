@@ -79,6 +79,19 @@ void Simulation::enable_energy() {
   context_.energy = &ledger_;
   ledger_.mesh_drive.assign(scenario_.scene.meshes.size(), 0.0);
   ledger_.plane_drive.assign(scenario_.scene.planes.size(), 0.0);
+  account_sphere_energy();  // so that a record at t = 0 has the initial energies
+}
+
+void Simulation::account_sphere_energy() {
+  const Scene& scene = scenario_.scene;
+  const Spheres& s = scene.spheres;
+  double kinetic = 0.0, potential = 0.0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    kinetic += 0.5 * (s.m[i] * s.v[i].squaredNorm() + s.inertia[i] * s.w[i].squaredNorm());
+    potential -= s.m[i] * scene.gravity.dot(s.x[i]);
+  }
+  ledger_.kinetic = kinetic;
+  ledger_.potential = potential;
 }
 
 Simulation::~Simulation() {
@@ -151,14 +164,7 @@ void Simulation::account_energy() {
   ledger_.work.tangential += p.tangential * dt;
   ledger_.work.sliding += p.sliding * dt;
   ledger_.work.clamp += p.clamp * dt;
-  const Spheres& s = scene.spheres;
-  double kinetic = 0.0, potential = 0.0;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    kinetic += 0.5 * (s.m[i] * s.v[i].squaredNorm() + s.inertia[i] * s.w[i].squaredNorm());
-    potential -= s.m[i] * scene.gravity.dot(s.x[i]);
-  }
-  ledger_.kinetic = kinetic;
-  ledger_.potential = potential;
+  account_sphere_energy();
 }
 
 void Simulation::integrate() {

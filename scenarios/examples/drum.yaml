@@ -10,7 +10,7 @@ materials:
 gravity: [0, 0, -9.81]
 
 time:
-  dt: 2.0e-5
+  dt: auto            # the time-step advisor: 1 % artificial energy (millsim timestep)
   end: 0.5
 
 bodies:
@@ -52,6 +52,7 @@ contact:
 
 recorders:
   - {type: sphere_csv, interval: 0.05}
+  - {type: energy_csv, interval: 0.01}
 
 output:
   dir: runs/drum

@@ -44,7 +44,7 @@ TEST_CASE("millsim check accepts the example and rejects an unknown key with its
 TEST_CASE("millsim run writes the resolved scenario, the summary and recorder output", "[cli]") {
   const fs::path out = scratch_dir("run");
   auto result = run(cli + " run " + quoted(example("drum.yaml")) + " -o " + quoted(out) +
-                    " --set time.end=0.01 --set recorders.0.interval=0.005 --threads 1");
+                    " --set time.end=0.01 --set time.dt=2e-5 --set recorders.0.interval=0.005 --threads 1");
   INFO(result.output);
   REQUIRE(result.exit_code == 0);
   CHECK_THAT(result.output, Contains("selecting contact_law linear_spring_slider_damper from"));
@@ -56,6 +56,7 @@ TEST_CASE("millsim run writes the resolved scenario, the summary and recorder ou
     CHECK_THAT(summary, Contains(key));
   const std::string resolved = read_text(out / "scenario.resolved.yaml");
   CHECK_THAT(resolved, Contains("# --set time.end=0.01"));
+  CHECK(fs::exists(out / "energy.csv"));
   CHECK_THAT(resolved, Contains("end: 0.01"));
   CHECK_THAT(resolved, Contains("damping_mass: lightest_sphere_pair"));  // defaults are written out
   const std::string csv = read_text(out / "spheres.csv");

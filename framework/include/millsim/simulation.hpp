@@ -43,6 +43,7 @@ class MILLSIM_API Simulation {
   void compute_forces();
   void gather_forces();
   void account_energy();
+  void account_sphere_energy();
   void integrate();
   void check_state() const;
   void check_overlaps() const;
