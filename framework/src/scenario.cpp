@@ -299,7 +299,7 @@ Scenario read_scenario(YAML::Node root, Scenario scenario, PluginRegistry& regis
 
   const Scene& scene = scenario.scene;
   if (auto d = read_plugin_block(check, child_map(root, "detector"), "detector", PluginKind::detector, registry, scene,
-                                 "brute_force"))
+                                 "grid"))
     scenario.detector = *d;
   if (auto law = read_plugin_block(check, root["contact"], "contact", PluginKind::contact_law, registry, scene))
     scenario.contact_law = *law;

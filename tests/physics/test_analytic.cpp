@@ -80,6 +80,9 @@ TEST_CASE("SPEC 1.4 case 1: a damped sphere-sphere impact follows the closed for
   const ImpactError e1 = sphere_sphere_impact(1e-6, cn, 0.3, "case1_trajectory.csv");
   const ImpactError e2 = sphere_sphere_impact(5e-7, cn, 0.3);
   const ImpactError e4 = sphere_sphere_impact(2.5e-7, cn, 0.3);
+  DataFile data("case1_convergence.csv", "dt_s,damped_error,undamped_error");
+  for (double dt : {4e-6, 2e-6, 1e-6, 5e-7, 2.5e-7})
+    data.row(dt, sphere_sphere_impact(dt, cn, 0.3).position, sphere_sphere_impact(dt, 0.0, 0.3).position);
   INFO("errors " << e1.position << " " << e2.position << " " << e4.position);
   CHECK(e1.position < 5e-3);
   CHECK(order(e1.position, e2.position) == Approx(1.0).margin(0.25));

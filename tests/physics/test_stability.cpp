@@ -8,27 +8,17 @@
 
 using namespace physics;
 using Catch::Matchers::Contains;
+namespace fs = std::filesystem;
 
 namespace {
 
 const double bound = 0.22 * std::sqrt(mass / kn);  // SPEC 1.2 for kn = kt = 1e5 and 15 mm balls
 
-/// 360 balls poured into a 94.5 mm square box: a dense bed after a few tenths of a second.
-std::string dense_bed(double dt, double end) {
-  return R"(
-materials: {steel: {density: 7640}}
-time: {dt: )" + num(dt) + ", end: " + num(end) + R"(}
-bodies:
-  - {type: lattice, material: steel, radius: 0.0075, low: [0, 0, 0], high: [0.0945, 0.0945, 0.3], jitter: 0.04}
-  - {type: plane, material: steel, point: [0, 0, 0], normal: [0, 0, 1]}
-  - {type: plane, material: steel, point: [0, 0, 0], normal: [1, 0, 0]}
-  - {type: plane, material: steel, point: [0.0945, 0, 0], normal: [-1, 0, 0]}
-  - {type: plane, material: steel, point: [0, 0, 0], normal: [0, 1, 0]}
-  - {type: plane, material: steel, point: [0, 0.0945, 0], normal: [0, -1, 0]}
-detector: {type: grid}
-contact: {type: linear_spring_slider_damper, kn: 1.0e5, kt: 1.0e5, restitution: 0.3, mu: 0.75}
-recorders: [{type: sphere_csv, interval: 0.05}]
-)";
+/// scenarios/examples/dense-bed.yaml: 360 balls poured into a 94.5 mm square box.
+const fs::path dense_bed = test_support::source_dir / "scenarios" / "examples" / "dense-bed.yaml";
+
+std::vector<std::string> bed_overrides(double dt, double end) {
+  return {"time.dt=" + num(dt), "time.end=" + num(end)};
 }
 
 struct CliRun {
@@ -37,12 +27,15 @@ struct CliRun {
   std::string summary;
 };
 
-CliRun run_cli(const std::string& yaml, const std::string& name) {
+CliRun run_cli(const std::string& yaml, const std::string& name, const std::vector<std::string>& overrides = {}) {
   const auto dir = test_support::scratch_dir(name);
-  test_support::write_text(dir / "scene.yaml", yaml);
+  const fs::path file = yaml.empty() ? dense_bed : dir / "scene.yaml";
+  if (!yaml.empty()) test_support::write_text(file, yaml);
+  std::string sets;
+  for (const auto& o : overrides) sets += " --set " + o;
   CliRun run;
-  run.result = test_support::run(test_support::cli + " run '" + (dir / "scene.yaml").string() + "' -q -o '" +
-                                 (dir / "out").string() + "'");
+  run.result = test_support::run(test_support::cli + " run '" + file.string() + "' -q -o '" + (dir / "out").string() +
+                                 "'" + sets);
   run.csv = test_support::read_text(dir / "out" / "spheres.csv");
   run.summary = test_support::read_text(dir / "out" / "summary.json");
   return run;
@@ -51,7 +44,7 @@ CliRun run_cli(const std::string& yaml, const std::string& name) {
 }  // namespace
 
 TEST_CASE("just below the stability bound a dense bed stays bounded and comes to rest", "[physics][stability]") {
-  Scenario s = scenario(dense_bed(0.9 * bound, 1.0));
+  Scenario s = load_scenario(dense_bed, bed_overrides(0.9 * bound, 1.0), registry());
   Simulation sim(s, registry(), test_support::scratch_dir("bed_stable"));
   double fastest = 0.0;
   for (std::int64_t k = 0; k < s.time.steps(); ++k) {
@@ -68,8 +61,9 @@ TEST_CASE("just below the stability bound a dense bed stays bounded and comes to
 
 TEST_CASE("well beyond the stability limit a dense bed stops with exit code 3 and no NaN written",
           "[physics][stability]") {
-  // Measured on this bed: stable at 2x the bound, unstable from about 3x (docs/physics.md).
-  const CliRun run = run_cli(dense_bed(4.0 * bound, 2.0), "bed_unstable");
+  // Measured on this bed (tools/bench/stability-limit.sh): stable up to 2.5x the bound,
+  // unstable from 3x (docs/physics.md).
+  const CliRun run = run_cli("", "bed_unstable", bed_overrides(4.0 * bound, 2.0));
   CHECK(run.result.exit_code == 3);
   CHECK_THAT(run.result.output, Contains("Likely cause"));
   CHECK_THAT(run.summary, Contains("\"status\": \"numerical_failure\""));

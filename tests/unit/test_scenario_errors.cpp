@@ -33,7 +33,7 @@ TEST_CASE("the minimal scenario is valid", "[scenario-errors]") {
   CHECK(s.scene.spheres.size() == 2);
   CHECK(s.scene.planes.size() == 1);
   CHECK(s.time.steps() == 100);
-  CHECK(s.detector.name == "brute_force");  // the default
+  CHECK(s.detector.name == "grid");  // the default
   CHECK(s.root["gravity"].IsDefined());     // defaults appear in the resolved scenario
   CHECK(s.root["contact"]["damping_mass"].as<std::string>() == "lightest_sphere_pair");
 }
