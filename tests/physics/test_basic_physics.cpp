@@ -232,3 +232,29 @@ contact:
   CHECK_THAT(message, Catch::Matchers::Contains("contact.materials.rubber: missing elementary values"));
   CHECK_THAT(message, Catch::Matchers::Contains("contact.kn: pair values and per-material elementary values"));
 }
+
+TEST_CASE("spheres meet across a periodic boundary as they would without it", "[physics]") {
+  // Two spheres approach each other through the periodic ends y = -0.05 / 0.05; the same pair in
+  // open space, shifted by the period, must collide identically.
+  auto run = [](bool periodic) {
+    const std::string b_y = periodic ? "-0.0424" : "0.0576";
+    std::string yaml = R"(
+materials: {steel: {density: 7640}}
+gravity: [0, 0, 0]
+time: {dt: 1.0e-6, end: 0.004}
+bodies:
+  - {type: spheres, material: steel, radius: 0.0075, positions: [[0, 0.0424, 0], [0.002, )" + b_y + R"(, 0]],
+     velocities: [[0, 1, 0], [0, -1, 0.2]]}
+contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.5, mu: 0.5}
+)";
+    if (periodic) yaml += "periodic: {axis: y, low: -0.05, high: 0.05}\n";
+    Scenario s = scenario_from(yaml);
+    Simulation sim(s, registry(), scratch_dir("periodic_pair"));
+    sim.run(s.time.steps());
+    return std::make_pair(sim.scene().spheres.v[0], sim.scene().spheres.v[1]);
+  };
+  const auto open = run(false), wrapped = run(true);
+  REQUIRE(open.first.y() < 0.0);  // they collided and bounced
+  CHECK((open.first - wrapped.first).norm() < 1e-12);
+  CHECK((open.second - wrapped.second).norm() < 1e-12);
+}
