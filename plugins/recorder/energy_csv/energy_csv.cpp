@@ -2,26 +2,19 @@
 // (rotation) power per kinematic body, normal / tangential / sliding dissipation and clamp
 // loss, as instantaneous values and as averages over each interval, plus their integrals and
 // the spheres' kinetic and potential energy.
-#include <millsim/error.hpp>
 #include <millsim/plugin.hpp>
-
-#include <cmath>
-#include <fstream>
-#include <iomanip>
+#include <millsim/recording.hpp>
 
 namespace millsim::plugins {
 
 class EnergyCsv final : public Recorder {
  public:
-  explicit EnergyCsv(const PluginArgs& args)
-      : interval_(args.params.number("interval")), path_(args.output_dir / args.params.string("file")) {
-    out_.open(path_);
-    if (!out_) throw InputError("energy_csv: cannot write " + path_.string());
-    out_ << std::setprecision(static_cast<int>(args.params.integer("precision")));
-    out_ << "time_s,drive_W";
-    for (const Mesh& mesh : args.scene.meshes) out_ << ",drive_" << mesh.name << "_W";
-    for (const Plane& plane : args.scene.planes) out_ << ",drive_" << plane.name << "_W";
-    out_ << ",normal_W,tangential_W,sliding_W,clamp_W,dissipation_W,"
+  explicit EnergyCsv(const PluginArgs& args) : schedule_(args.params.number("interval")), table_(args, "energy_csv") {
+    std::ofstream& out = table_.out();
+    out << "time_s,drive_W";
+    for (const Mesh& mesh : args.scene.meshes) out << ",drive_" << mesh.name << "_W";
+    for (const Plane& plane : args.scene.planes) out << ",drive_" << plane.name << "_W";
+    out << ",normal_W,tangential_W,sliding_W,clamp_W,dissipation_W,"
             "drive_avg_W,normal_avg_W,tangential_avg_W,sliding_avg_W,clamp_avg_W,dissipation_avg_W,artificial_avg_W,"
             "drive_J,normal_J,tangential_J,sliding_J,clamp_J,kinetic_J,potential_J\n";
   }
@@ -29,40 +22,34 @@ class EnergyCsv final : public Recorder {
   Needs needs() const override { return {true, false}; }
 
   void record(const Scene&, const ContactList&, const StepContext& step) override {
-    if (step.time + 0.5 * step.dt < next_time_ || step.energy == nullptr) return;
-    next_time_ = (std::floor(step.time / interval_ + 0.5) + 1.0) * interval_;
+    if (step.energy == nullptr || !schedule_.due(step)) return;
+    std::ofstream& out = table_.out();
     const EnergyLedger& e = *step.energy;
     const PowerTerms& p = e.power;
-    out_ << step.time << ',' << p.drive;
-    for (double d : e.mesh_drive) out_ << ',' << d;
-    for (double d : e.plane_drive) out_ << ',' << d;
-    out_ << ',' << p.normal << ',' << p.tangential << ',' << p.sliding << ',' << p.clamp << ',' << p.dissipation();
+    out << step.time << ',' << p.drive;
+    for (double d : e.mesh_drive) out << ',' << d;
+    for (double d : e.plane_drive) out << ',' << d;
+    out << ',' << p.normal << ',' << p.tangential << ',' << p.sliding << ',' << p.clamp << ',' << p.dissipation();
     const double span = step.time - last_time_;
     const PowerTerms& w = e.work;
     auto average = [&](double now, double before) { return span > 0.0 ? (now - before) / span : 0.0; };
     const double drive = average(w.drive, last_.drive), dissipation = average(w.dissipation(), last_.dissipation());
-    out_ << ',' << drive << ',' << average(w.normal, last_.normal) << ',' << average(w.tangential, last_.tangential)
+    out << ',' << drive << ',' << average(w.normal, last_.normal) << ',' << average(w.tangential, last_.tangential)
          << ',' << average(w.sliding, last_.sliding) << ',' << average(w.clamp, last_.clamp) << ',' << dissipation
          << ',' << drive - dissipation;
-    out_ << ',' << w.drive << ',' << w.normal << ',' << w.tangential << ',' << w.sliding << ',' << w.clamp << ','
+    out << ',' << w.drive << ',' << w.normal << ',' << w.tangential << ',' << w.sliding << ',' << w.clamp << ','
          << e.kinetic << ',' << e.potential << '\n';
     last_ = w;
     last_time_ = step.time;
   }
 
-  void finish() override {
-    out_.flush();
-    if (!out_) throw std::runtime_error("energy_csv: error while writing " + path_.string());
-    out_.close();
-  }
+  void finish() override { table_.close(); }
 
  private:
-  double interval_;
-  double next_time_ = 0.0;
+  RecordSchedule schedule_;
+  CsvTable table_;
   double last_time_ = 0.0;
   PowerTerms last_;
-  std::filesystem::path path_;
-  std::ofstream out_;
 };
 
 namespace {
@@ -76,9 +63,7 @@ const PluginInfo& info() {
       "energy_csv",
       "power and energy time series (SPEC 1.3): drive power per body, dissipation by kind and clamp loss, "
       "instantaneous and averaged over each interval, with their integrals and the kinetic and potential energy",
-      {ParamSpec::number("interval", "s", "time between records (the first is at t = 0)").positive(),
-       ParamSpec::string("file", "file name in the output folder").with_default("energy.csv"),
-       ParamSpec::integer("precision", "significant digits").with_default("10").at_least(1).at_most(17)},
+      table_recorder_params("energy.csv", 10),
       &create,
       nullptr,
       false};
