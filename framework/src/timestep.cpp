@@ -2,6 +2,9 @@
 #include <millsim/scenario.hpp>
 #include <millsim/simulation.hpp>
 #include <millsim/timestep.hpp>
+#include <millsim/version.hpp>
+
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -101,8 +104,9 @@ const std::vector<ArtificialEnergyPoint>& artificial_energy_table(const PluginRe
   if (auto it = tables.find(key); it != tables.end()) return it->second;
 
   const fs::path folder = cache_folder();
-  const fs::path file = folder.empty() ? fs::path() : folder / ("restitution-" + std::string(integrator_version) + "-e" +
-                                                                 key + ".csv");
+  const fs::path file = folder.empty() ? fs::path()
+                                       : folder / ("restitution-" + std::string(MILLSIM_VERSION) + "-" +
+                                                   integrator_version + "-e" + key + ".csv");
   std::vector<ArtificialEnergyPoint> table;
   if (!file.empty()) {
     std::ifstream in(file);
@@ -122,12 +126,17 @@ const std::vector<ArtificialEnergyPoint>& artificial_energy_table(const PluginRe
       }
       table.push_back(worst);
     }
-    if (!file.empty()) {
+    if (!file.empty()) {  // written aside, then renamed: concurrent runs never read half a file
       std::error_code error;
       fs::create_directories(folder, error);
-      std::ofstream out(file);
-      out << std::setprecision(17);
-      for (const auto& p : table) out << p.steps_per_contact << ',' << p.p_n << ',' << p.e_eff_worst << '\n';
+      const fs::path partial = file.string() + "." + std::to_string(::getpid()) + ".tmp";
+      {
+        std::ofstream out(partial);
+        out << std::setprecision(17);
+        for (const auto& p : table) out << p.steps_per_contact << ',' << p.p_n << ',' << p.e_eff_worst << '\n';
+      }
+      fs::rename(partial, file, error);
+      if (error) fs::remove(partial, error);
     }
   }
   return tables.emplace(key, std::move(table)).first->second;
