@@ -12,6 +12,9 @@ function(millsim_add_plugin target)
   else()
     target_link_libraries(${target} PRIVATE millsim)
   endif()
+  if(TARGET OpenMP::OpenMP_CXX)
+    target_link_libraries(${target} PRIVATE OpenMP::OpenMP_CXX)
+  endif()
   set_target_properties(${target} PROPERTIES
     PREFIX ""
     OUTPUT_NAME millsim_plugin_${P_KIND}_${target}

@@ -55,6 +55,26 @@ void ContactList::add(ContactKind contact_kind, int sphere, int other, int mesh,
   for (auto& column : history_) column.push_back(0.0);
 }
 
+void ContactList::append(const ContactList& other) {
+  const auto offset = static_cast<std::uint32_t>(share_facet.size());
+  a.insert(a.end(), other.a.begin(), other.a.end());
+  b.insert(b.end(), other.b.begin(), other.b.end());
+  body.insert(body.end(), other.body.begin(), other.body.end());
+  kind.insert(kind.end(), other.kind.begin(), other.kind.end());
+  normal.insert(normal.end(), other.normal.begin(), other.normal.end());
+  overlap.insert(overlap.end(), other.overlap.begin(), other.overlap.end());
+  point.insert(point.end(), other.point.begin(), other.point.end());
+  shift.insert(shift.end(), other.shift.begin(), other.shift.end());
+  is_new.insert(is_new.end(), other.is_new.begin(), other.is_new.end());
+  for (std::uint32_t begin : other.share_begin) share_begin.push_back(begin + offset);
+  share_facet.insert(share_facet.end(), other.share_facet.begin(), other.share_facet.end());
+  share_weight.insert(share_weight.end(), other.share_weight.begin(), other.share_weight.end());
+  for (auto* column : {&force, &torque_a, &torque_b}) column->resize(a.size(), Vec3::Zero());
+  for (auto* column : {&power_normal, &power_tangential, &power_sliding, &power_clamp}) column->resize(a.size(), 0.0);
+  sliding.resize(a.size(), 0);
+  for (auto& column : history_) column.resize(a.size(), 0.0);
+}
+
 int ContactList::add_history_column(const std::string& name) {
   int existing = history_column(name);
   if (existing >= 0) return existing;

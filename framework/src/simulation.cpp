@@ -177,7 +177,7 @@ void Simulation::integrate() {
   const std::int64_t n = static_cast<std::int64_t>(s.size());
   const Vec3 g = scene.gravity;
   const Periodicity periodic = scene.periodic;
-#pragma omp parallel for schedule(static) if (n > 50000)
+#pragma omp parallel for schedule(static) if (n > 4096)
   for (std::int64_t i = 0; i < n; ++i) {
     s.v[i] += (s.f[i] / s.m[i] + g) * kick;
     s.w[i] += s.torque[i] / s.inertia[i] * kick;

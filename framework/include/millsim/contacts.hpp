@@ -69,6 +69,10 @@ class MILLSIM_API ContactList {
   void add(ContactKind contact_kind, int sphere, int other, int mesh, const Vec3& n, double dx,
            const Vec3& contact_point, const Vec3& image_shift = Vec3::Zero());
 
+  /// Appends every contact of `other` (identity, geometry, shares; results and history zero).
+  /// Detectors fill one list per thread and append them in a fixed order.
+  void append(const ContactList& other);
+
   /// History columns, owned here and carried across steps by the kernel (a law registers them).
   int add_history_column(const std::string& name);
   int history_column(const std::string& name) const;  ///< -1 if absent

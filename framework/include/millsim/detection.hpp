@@ -52,22 +52,32 @@ inline int boundary_images(const Periodicity& periodic, const Vec3& x, double r,
   return 2;
 }
 
+/// A plane's point and normal in the world frame at one time.
+struct WorldPlane {
+  Vec3 point;
+  Vec3 normal;
+};
+
+inline WorldPlane world_plane(const Plane& plane, double time) {
+  const Eigen::Isometry3d pose = plane.motion.pose(time);
+  return {pose * plane.point, pose.linear() * plane.normal};
+}
+
+/// Adds sphere i's contact with plane p, if they touch.
+inline void add_plane_contact(const Scene& scene, int p, const WorldPlane& plane, int i, ContactList& contacts) {
+  const Spheres& s = scene.spheres;
+  const double signed_distance = plane.normal.dot(s.x[i] - plane.point);
+  const double distance = std::abs(signed_distance);
+  if (distance >= s.r[i]) return;
+  const Vec3 n = signed_distance > 0.0 ? Vec3(-plane.normal) : plane.normal;  // from the sphere to the plane
+  const double overlap = s.r[i] - distance;
+  contacts.add(ContactKind::sphere_plane, i, p, -1, n, overlap, s.x[i] + (s.r[i] - 0.5 * overlap) * n);
+}
+
 /// Adds every sphere's contact with plane p.
 inline void add_plane_contacts(const Scene& scene, int p, ContactList& contacts) {
-  const Plane& plane = scene.planes[p];
-  const Eigen::Isometry3d pose = plane.motion.pose(scene.time);
-  const Vec3 normal = pose.linear() * plane.normal;
-  const Vec3 point = pose * plane.point;
-  const Spheres& s = scene.spheres;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const double signed_distance = normal.dot(s.x[i] - point);
-    const double distance = std::abs(signed_distance);
-    if (distance >= s.r[i]) continue;
-    const Vec3 n = signed_distance > 0.0 ? Vec3(-normal) : normal;  // from the sphere to the plane
-    const double overlap = s.r[i] - distance;
-    contacts.add(ContactKind::sphere_plane, static_cast<int>(i), p, -1, n, overlap,
-                 s.x[i] + (s.r[i] - 0.5 * overlap) * n);
-  }
+  const WorldPlane plane = world_plane(scene.planes[p], scene.time);
+  for (std::size_t i = 0; i < scene.spheres.size(); ++i) add_plane_contact(scene, p, plane, static_cast<int>(i), contacts);
 }
 
 /// Offers facet f to the resolver if sphere centre q (mesh frame) is within r of it.

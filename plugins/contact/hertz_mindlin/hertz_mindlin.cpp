@@ -54,7 +54,10 @@ class HertzMindlin final : public ContactLaw {
     const Spheres& s = scene.spheres;
     const double dt = step.dt;
     const double damping_factor = -2.0 * std::sqrt(5.0 / 6.0) * beta_;
-    for (std::size_t k = 0; k < c.size(); ++k) {
+    const std::int64_t n = static_cast<std::int64_t>(c.size());
+    // contacts are independent: each writes only its own row
+#pragma omp parallel for schedule(static) if (n > 4096)
+    for (std::int64_t k = 0; k < n; ++k) {
       const PairKinematics p = pair_kinematics(scene, c, k, step.time);
       const double root = std::sqrt(p.r_eff * c.overlap[k]);
       const double s_n = 2.0 * e_star_ * root;  // normal contact stiffness dF/ddx

@@ -109,7 +109,10 @@ class LinearSpringSliderDamper final : public ContactLaw {
   void compute(const Scene& scene, ContactList& c, const StepContext& step) override {
     const Spheres& s = scene.spheres;
     const double dt = step.dt;
-    for (std::size_t k = 0; k < c.size(); ++k) {
+    const std::int64_t n = static_cast<std::int64_t>(c.size());
+    // contacts are independent: each writes only its own row
+#pragma omp parallel for schedule(static) if (n > 4096)
+    for (std::int64_t k = 0; k < n; ++k) {
       const PairKinematics p = pair_kinematics(scene, c, k, step.time);
       const PairValues& v = pairs_[s.material[c.a[k]] * materials_ + other_material(scene, c, k)];
       const double cn = per_contact_damping_ ? damping_from_restitution(restitution_, p.m_eff, v.kn) : v.cn;

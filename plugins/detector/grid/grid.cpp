@@ -5,6 +5,8 @@
 #include <millsim/error.hpp>
 #include <millsim/plugin.hpp>
 
+#include <omp.h>
+
 #include <algorithm>
 #include <array>
 
@@ -56,13 +58,36 @@ class Grid final : public Detector {
     for (const Mesh& mesh : args.scene.meshes) build_facet_grid(mesh);
   }
 
+  /// Spheres are split into one contiguous range per thread; each thread lists the contacts of
+  /// its spheres (pairs, facets, planes, sphere by sphere) and the lists are appended in range
+  /// order, so the contact list is the same for any number of threads.
   void detect(const Scene& scene, ContactList& contacts) override {
     set_contact_identity(contacts, resolver_.rules());
-    if (scene.spheres.size() == 0) return;
+    const int n = static_cast<int>(scene.spheres.size());
+    if (n == 0) return;
     bin_spheres(scene);
-    detect_sphere_pairs(scene, contacts);
-    for (std::size_t m = 0; m < scene.meshes.size(); ++m) detect_facets(scene, static_cast<int>(m), contacts);
-    for (std::size_t p = 0; p < scene.planes.size(); ++p) add_plane_contacts(scene, static_cast<int>(p), contacts);
+    mesh_poses_.clear();
+    to_mesh_.clear();
+    for (const Mesh& mesh : scene.meshes) {
+      mesh_poses_.push_back(mesh.motion.pose(scene.time));
+      to_mesh_.push_back(mesh_poses_.back().inverse());
+    }
+    planes_.clear();
+    for (const Plane& plane : scene.planes) planes_.push_back(world_plane(plane, scene.time));
+    const int threads = n >= 4096 ? omp_get_max_threads() : 1;
+    if (static_cast<int>(parts_.size()) < threads) {
+      parts_.resize(threads);
+      resolvers_.resize(threads, resolver_);
+    }
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+    for (int t = 0; t < threads; ++t) {
+      ContactList& part = parts_[t];
+      part.clear();
+      const int begin = static_cast<int>(static_cast<long long>(n) * t / threads);
+      const int end = static_cast<int>(static_cast<long long>(n) * (t + 1) / threads);
+      for (int i = begin; i < end; ++i) contacts_of(scene, i, resolvers_[t], part);
+    }
+    for (int t = 0; t < threads; ++t) contacts.append(parts_[t]);
   }
 
  private:
@@ -143,45 +168,47 @@ class Grid final : public Detector {
     return static_cast<int>(std::unique(out.begin(), out.begin() + count) - out.begin());
   }
 
-  void detect_sphere_pairs(const Scene& scene, ContactList& contacts) {
+  void contacts_of(const Scene& scene, int i, MeshContactResolver& resolver, ContactList& contacts) const {
     const Spheres& s = scene.spheres;
     std::array<int, 27> cells{};
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      const int count = neighbour_cells(scene, spheres_.coordinates(s.x[i]), cells);
-      for (int k = 0; k < count; ++k)
-        for (std::uint32_t q = spheres_.start[cells[k]]; q < spheres_.start[cells[k] + 1]; ++q) {
-          const int j = spheres_.items[q];
-          if (j > static_cast<int>(i)) add_sphere_pair_contact(scene, static_cast<int>(i), j, contacts);
-        }
-    }
+    const int count = neighbour_cells(scene, spheres_.coordinates(s.x[i]), cells);
+    for (int k = 0; k < count; ++k)
+      for (std::uint32_t q = spheres_.start[cells[k]]; q < spheres_.start[cells[k] + 1]; ++q) {
+        const int j = spheres_.items[q];
+        if (j > i) add_sphere_pair_contact(scene, i, j, contacts);
+      }
+    for (std::size_t m = 0; m < scene.meshes.size(); ++m) facet_contacts_of(scene, static_cast<int>(m), i, resolver, contacts);
+    for (std::size_t p = 0; p < scene.planes.size(); ++p)
+      add_plane_contact(scene, static_cast<int>(p), planes_[p], i, contacts);
   }
 
-  void detect_facets(const Scene& scene, int m, ContactList& contacts) {
+  void facet_contacts_of(const Scene& scene, int m, int i, MeshContactResolver& resolver, ContactList& contacts) const {
     const Mesh& mesh = scene.meshes[m];
     const CellGrid& grid = facet_grids_[m];
-    const Eigen::Isometry3d pose = mesh.motion.pose(scene.time);
-    const Eigen::Isometry3d to_body = pose.inverse();
+    const Eigen::Isometry3d& pose = mesh_poses_[m];
     const Spheres& s = scene.spheres;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      Vec3 shifts[2];
-      const int images = boundary_images(scene.periodic, s.x[i], s.r[i], shifts);
-      for (int k = 0; k < images; ++k) {
-        const Vec3 q = to_body * (s.x[i] + shifts[k]);
-        bool outside = false;
-        for (int d = 0; d < 3; ++d)
-          outside = outside || q[d] < grid.origin[d] || q[d] > grid.origin[d] + grid.cell[d] * grid.dims[d];
-        if (outside) continue;
-        const Eigen::Vector3i c = grid.coordinates(q);
-        const int cell = grid.flat(c.x(), c.y(), c.z());
-        resolver_.begin();
-        for (std::uint32_t p = grid.start[cell]; p < grid.start[cell + 1]; ++p)
-          offer_facet(mesh, grid.items[p], q, s.r[i], resolver_);
-        resolver_.emit(mesh, m, static_cast<int>(i), q, s.x[i], s.r[i], pose, shifts[k], contacts);
-      }
+    Vec3 shifts[2];
+    const int images = boundary_images(scene.periodic, s.x[i], s.r[i], shifts);
+    for (int k = 0; k < images; ++k) {
+      const Vec3 q = to_mesh_[m] * (s.x[i] + shifts[k]);  // the sphere comes into the mesh's frame
+      bool outside = false;
+      for (int d = 0; d < 3; ++d)
+        outside = outside || q[d] < grid.origin[d] || q[d] > grid.origin[d] + grid.cell[d] * grid.dims[d];
+      if (outside) continue;
+      const Eigen::Vector3i c = grid.coordinates(q);
+      const int cell = grid.flat(c.x(), c.y(), c.z());
+      resolver.begin();
+      for (std::uint32_t p = grid.start[cell]; p < grid.start[cell + 1]; ++p) offer_facet(mesh, grid.items[p], q, s.r[i], resolver);
+      resolver.emit(mesh, m, i, q, s.x[i], s.r[i], pose, shifts[k], contacts);
     }
   }
 
-  MeshContactResolver resolver_;
+  MeshContactResolver resolver_;  // the rules; each thread works with a copy
+  std::vector<MeshContactResolver> resolvers_;
+  std::vector<ContactList> parts_;
+  std::vector<Eigen::Isometry3d> mesh_poses_;  // mesh frame to world, this step
+  std::vector<Eigen::Isometry3d> to_mesh_;     // world to mesh frame
+  std::vector<WorldPlane> planes_;
   double max_radius_ = 0.0;
   CellGrid spheres_;
   std::vector<int> cell_of_;
