@@ -2,6 +2,7 @@
 
 #include <millsim/geometry.hpp>
 #include <millsim/registry.hpp>
+#include <millsim/simulation.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -70,5 +71,54 @@ TEST_CASE("the grid detector finds exactly the contacts brute force finds", "[de
       CHECK(reference.size() > 100);
       CHECK(grid == reference);
     }
+  }
+}
+
+TEST_CASE("the grid's Verlet lists miss no contact while spheres and the liner move", "[detectors]") {
+  PluginRegistry registry;
+  load_plugins(registry);
+  for (const std::string periodic : {"", "periodic: {axis: y, low: -0.02, high: 0.02}\n"}) {
+    Scenario s = load_scenario_text(R"(
+materials: {steel: {density: 7640}}
+time: {dt: 2.0e-5, end: 1.0}
+bodies:
+  - {type: lattice, material: steel, radius: 0.005, low: [-0.09, -0.02, -0.09], high: [0.09, 0.02, 0.03],
+     cylinder_radius: 0.095, jitter: 0.04, count: 300}
+  - {type: mesh, material: steel, cylinder: {radius: 0.1, length: 0.04, segments: 48, rows: 2},
+     motion: {axis: [0, 1, 0], rpm: -60}}
+detector: {type: grid, skin: 0.002}
+contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.8, mu: 0.75}
+)" + periodic, "verlet.yaml", {}, registry, source_dir);
+    if (periodic.empty()) {
+      s.scene.planes.push_back({});
+      s.scene.planes.back().point = Vec3(0, -0.02, 0);
+      s.scene.planes.back().normal = Vec3(0, 1, 0);
+    }
+    Diagnostics diagnostics;
+    Params brute_params = BlockValidator(s.context, diagnostics)
+                              .validate(YAML::Node(YAML::NodeType::Map), "detector",
+                                        registry.info(PluginKind::detector, "brute_force").params);
+    PluginArgs args{brute_params, s.scene, source_dir, scratch_dir("verlet")};
+    auto brute = registry.create<Detector>(PluginKind::detector, "brute_force", args);
+    Simulation sim(s, registry, scratch_dir("verlet"));
+    int compared = 0;
+    for (int k = 0; k < 6000; ++k) {
+      ContactList reference;
+      const bool check = k % 20 == 0;
+      if (check) brute->detect(sim.scene(), reference);
+      sim.step();
+      if (!check) continue;
+      auto keys = [](const ContactList& list) {
+        std::set<ContactKey> out;
+        for (std::size_t c = 0; c < list.size(); ++c)
+          out.emplace(static_cast<int>(list.kind[c]), list.a[c], list.body[c], list.b[c],
+                      std::llround(list.overlap[c] * 1e9));
+        return out;
+      };
+      const auto expected = keys(reference), found = keys(sim.contacts());
+      REQUIRE(found == expected);
+      compared += static_cast<int>(expected.size());
+    }
+    CHECK(compared > 5000);  // plenty of contacts were compared
   }
 }

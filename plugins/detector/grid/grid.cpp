@@ -55,17 +55,50 @@ class Grid final : public Detector {
   explicit Grid(const PluginArgs& args) : resolver_(mesh_contact_rules(args.params)) {
     const auto& r = args.scene.spheres.r;
     max_radius_ = r.empty() ? 0.0 : *std::max_element(r.begin(), r.end());
+    skin_ = args.params.has("skin") ? args.params.number("skin") : 0.25 * max_radius_;
     for (const Mesh& mesh : args.scene.meshes) build_facet_grid(mesh);
   }
 
-  /// Spheres are split into one contiguous range per thread; each thread lists the contacts of
-  /// its spheres (pairs, facets, planes, sphere by sphere) and the lists are appended in range
-  /// order, so the contact list is the same for any number of threads.
+  /// Verlet lists: candidate pairs and facets within the skin are listed when some sphere has
+  /// moved more than half the skin (in the world or in a mesh's frame) since the last listing;
+  /// each step tests only the candidates. Spheres are split into one contiguous range per
+  /// thread and the per-thread lists are appended in range order, so the contact list is the
+  /// same for any number of threads.
   void detect(const Scene& scene, ContactList& contacts) override {
     set_contact_identity(contacts, resolver_.rules());
     const int n = static_cast<int>(scene.spheres.size());
     if (n == 0) return;
-    bin_spheres(scene);
+    update_frames(scene);
+    const int threads = n >= 4096 ? omp_get_max_threads() : 1;
+    if (static_cast<int>(parts_.size()) < threads) {
+      parts_.resize(threads);
+      resolvers_.resize(threads, resolver_);
+      lists_.resize(threads);
+    }
+    if (!listed_ || moved_beyond_half_skin(scene)) list_candidates(scene, threads);
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+    for (int t = 0; t < threads; ++t) {
+      ContactList& part = parts_[t];
+      part.clear();
+      for (int i = range_begin(n, t, threads); i < range_begin(n, t + 1, threads); ++i)
+        contacts_of(scene, i, resolvers_[t], part);
+    }
+    for (int t = 0; t < threads; ++t) contacts.append(parts_[t]);
+  }
+
+ private:
+  /// Candidates of a range of spheres, as one thread lists them.
+  struct CandidateLists {
+    std::vector<int> pair_count, pair_j;                 // per sphere: count; then partners
+    std::vector<std::vector<int>> facet_count, facet;    // per mesh
+    std::vector<std::vector<std::int8_t>> image;         // per mesh: periodic image of each facet entry
+  };
+
+  static int range_begin(int n, int t, int threads) {
+    return static_cast<int>(static_cast<long long>(n) * t / threads);
+  }
+
+  void update_frames(const Scene& scene) {
     mesh_poses_.clear();
     to_mesh_.clear();
     for (const Mesh& mesh : scene.meshes) {
@@ -74,26 +107,24 @@ class Grid final : public Detector {
     }
     planes_.clear();
     for (const Plane& plane : scene.planes) planes_.push_back(world_plane(plane, scene.time));
-    const int threads = n >= 4096 ? omp_get_max_threads() : 1;
-    if (static_cast<int>(parts_.size()) < threads) {
-      parts_.resize(threads);
-      resolvers_.resize(threads, resolver_);
-    }
-#pragma omp parallel for schedule(static, 1) num_threads(threads)
-    for (int t = 0; t < threads; ++t) {
-      ContactList& part = parts_[t];
-      part.clear();
-      const int begin = static_cast<int>(static_cast<long long>(n) * t / threads);
-      const int end = static_cast<int>(static_cast<long long>(n) * (t + 1) / threads);
-      for (int i = begin; i < end; ++i) contacts_of(scene, i, resolvers_[t], part);
-    }
-    for (int t = 0; t < threads; ++t) contacts.append(parts_[t]);
   }
 
- private:
+  bool moved_beyond_half_skin(const Scene& scene) const {
+    const Spheres& s = scene.spheres;
+    const double limit2 = 0.25 * skin_ * skin_;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      Vec3 d = s.x[i] - x_listed_[i];
+      d += minimum_image(scene.periodic, d);
+      if (d.squaredNorm() > limit2) return true;
+      for (std::size_t m = 0; m < to_mesh_.size(); ++m)
+        if ((to_mesh_[m] * s.x[i] - q_listed_[m][i]).squaredNorm() > limit2) return true;
+    }
+    return false;
+  }
+
   void build_facet_grid(const Mesh& mesh) {
     CellGrid grid;
-    const double reach = std::max(max_radius_, 1e-12);
+    const double reach = std::max(max_radius_ + skin_, 1e-12);
     Vec3 low = Vec3::Constant(1e300), high = Vec3::Constant(-1e300);
     for (const Vec3& v : mesh.vertices) {
       low = low.cwiseMin(v);
@@ -102,8 +133,8 @@ class Grid final : public Detector {
     low -= Vec3::Constant(reach);
     high += Vec3::Constant(reach);
     shape_grid(grid, low, high, 2.0 * reach, 1u << 22);
-    // each facet goes to every cell its box, grown by the largest radius, overlaps: the cell of
-    // a sphere's centre then lists every facet the sphere can touch
+    // each facet goes to every cell its box, grown by the reach, overlaps: the cell of a
+    // sphere's centre then lists every facet the sphere can touch before the next listing
     std::vector<std::pair<int, int>> pairs;  // (cell, facet)
     for (std::size_t f = 0; f < mesh.facets(); ++f) {
       const auto& t = mesh.triangles[f];
@@ -131,7 +162,7 @@ class Grid final : public Detector {
       low = low.cwiseMin(x);
       high = high.cwiseMax(x);
     }
-    const double size = 2.0 * max_radius_;
+    const double size = 2.0 * max_radius_ + skin_;
     if (scene.periodic.enabled()) {
       low[scene.periodic.axis] = scene.periodic.low;
       high[scene.periodic.axis] = scene.periodic.high;
@@ -168,64 +199,186 @@ class Grid final : public Detector {
     return static_cast<int>(std::unique(out.begin(), out.begin() + count) - out.begin());
   }
 
-  void contacts_of(const Scene& scene, int i, MeshContactResolver& resolver, ContactList& contacts) const {
+  /// Image shift codes of sphere i near the periodic ends: 0, and +1 or -1 (times the period).
+  static int image_codes(const Scene& scene, const Vec3& x, double reach, std::int8_t out[2]) {
+    out[0] = 0;
+    Vec3 shifts[2];
+    const int count = boundary_images(scene.periodic, x, reach, shifts);
+    if (count == 2) out[1] = shifts[1][scene.periodic.axis] > 0.0 ? 1 : -1;
+    return count;
+  }
+
+  void list_candidates(const Scene& scene, int threads) {
     const Spheres& s = scene.spheres;
-    std::array<int, 27> cells{};
-    const int count = neighbour_cells(scene, spheres_.coordinates(s.x[i]), cells);
-    for (int k = 0; k < count; ++k)
-      for (std::uint32_t q = spheres_.start[cells[k]]; q < spheres_.start[cells[k] + 1]; ++q) {
-        const int j = spheres_.items[q];
-        if (j > i) add_sphere_pair_contact(scene, i, j, contacts);
+    const int n = static_cast<int>(s.size());
+    const std::size_t meshes = scene.meshes.size();
+    bin_spheres(scene);
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+    for (int t = 0; t < threads; ++t) {
+      CandidateLists& l = lists_[t];
+      l.pair_count.clear();
+      l.pair_j.clear();
+      l.facet_count.resize(meshes);
+      l.facet.resize(meshes);
+      l.image.resize(meshes);
+      for (std::size_t m = 0; m < meshes; ++m) {
+        l.facet_count[m].clear();
+        l.facet[m].clear();
+        l.image[m].clear();
       }
+      std::array<int, 27> cells{};
+      for (int i = range_begin(n, t, threads); i < range_begin(n, t + 1, threads); ++i) {
+        const std::size_t before = l.pair_j.size();
+        const int count = neighbour_cells(scene, spheres_.coordinates(s.x[i]), cells);
+        for (int k = 0; k < count; ++k)
+          for (std::uint32_t q = spheres_.start[cells[k]]; q < spheres_.start[cells[k] + 1]; ++q) {
+            const int j = spheres_.items[q];
+            if (j <= i) continue;
+            Vec3 d = s.x[j] - s.x[i];
+            d += minimum_image(scene.periodic, d);
+            const double reach = s.r[i] + s.r[j] + skin_;
+            if (d.squaredNorm() < reach * reach) l.pair_j.push_back(j);
+          }
+        std::sort(l.pair_j.begin() + static_cast<std::ptrdiff_t>(before), l.pair_j.end());
+        l.pair_count.push_back(static_cast<int>(l.pair_j.size() - before));
+        for (std::size_t m = 0; m < meshes; ++m) list_facets(scene, static_cast<int>(m), i, l);
+      }
+    }
+    gather_lists(n, threads, meshes);
+    x_listed_ = s.x;
+    q_listed_.resize(meshes);
+    for (std::size_t m = 0; m < meshes; ++m) {
+      q_listed_[m].resize(s.size());
+      for (std::size_t i = 0; i < s.size(); ++i) q_listed_[m][i] = to_mesh_[m] * s.x[i];
+    }
+    listed_ = true;
+  }
+
+  void list_facets(const Scene& scene, int m, int i, CandidateLists& l) const {
+    const Mesh& mesh = scene.meshes[m];
+    const CellGrid& grid = facet_grids_[m];
+    const Spheres& s = scene.spheres;
+    const double reach = s.r[i] + skin_;
+    std::int8_t codes[2];
+    const int images = image_codes(scene, s.x[i], reach, codes);
+    int count = 0;
+    for (int k = 0; k < images; ++k) {
+      Vec3 shift = Vec3::Zero();
+      if (codes[k] != 0) shift[scene.periodic.axis] = codes[k] * scene.periodic.length();
+      const Vec3 q = to_mesh_[m] * (s.x[i] + shift);
+      if (!inside(grid, q)) continue;
+      const Eigen::Vector3i c = grid.coordinates(q);
+      const int cell = grid.flat(c.x(), c.y(), c.z());
+      for (std::uint32_t p = grid.start[cell]; p < grid.start[cell + 1]; ++p) {
+        const int f = grid.items[p];
+        const auto& t = mesh.triangles[f];
+        const ClosestPoint cp = closest_point_on_triangle(q, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
+        if ((cp.point - q).squaredNorm() >= reach * reach) continue;
+        l.facet[m].push_back(f);
+        l.image[m].push_back(codes[k]);
+        ++count;
+      }
+    }
+    l.facet_count[m].push_back(count);
+  }
+
+  static bool inside(const CellGrid& grid, const Vec3& q) {
+    for (int d = 0; d < 3; ++d)
+      if (q[d] < grid.origin[d] || q[d] > grid.origin[d] + grid.cell[d] * grid.dims[d]) return false;
+    return true;
+  }
+
+  /// Joins the per-thread lists into per-sphere ranges (CSR), in thread order.
+  void gather_lists(int n, int threads, std::size_t meshes) {
+    pair_begin_.assign(static_cast<std::size_t>(n) + 1, 0);
+    pair_j_.clear();
+    facet_begin_.assign(meshes, std::vector<std::uint32_t>(static_cast<std::size_t>(n) + 1, 0));
+    facet_.assign(meshes, {});
+    image_.assign(meshes, {});
+    int i = 0;
+    for (int t = 0; t < threads; ++t) {
+      const CandidateLists& l = lists_[t];
+      pair_j_.insert(pair_j_.end(), l.pair_j.begin(), l.pair_j.end());
+      for (std::size_t m = 0; m < meshes; ++m) {
+        facet_[m].insert(facet_[m].end(), l.facet[m].begin(), l.facet[m].end());
+        image_[m].insert(image_[m].end(), l.image[m].begin(), l.image[m].end());
+      }
+      for (std::size_t k = 0; k < l.pair_count.size(); ++k, ++i) {
+        pair_begin_[i + 1] = pair_begin_[i] + l.pair_count[k];
+        for (std::size_t m = 0; m < meshes; ++m) facet_begin_[m][i + 1] = facet_begin_[m][i] + l.facet_count[m][k];
+      }
+    }
+  }
+
+  void contacts_of(const Scene& scene, int i, MeshContactResolver& resolver, ContactList& contacts) const {
+    for (std::uint32_t k = pair_begin_[i]; k < pair_begin_[i + 1]; ++k) add_sphere_pair_contact(scene, i, pair_j_[k], contacts);
     for (std::size_t m = 0; m < scene.meshes.size(); ++m) facet_contacts_of(scene, static_cast<int>(m), i, resolver, contacts);
     for (std::size_t p = 0; p < scene.planes.size(); ++p)
       add_plane_contact(scene, static_cast<int>(p), planes_[p], i, contacts);
   }
 
   void facet_contacts_of(const Scene& scene, int m, int i, MeshContactResolver& resolver, ContactList& contacts) const {
+    const std::uint32_t begin = facet_begin_[m][i], end = facet_begin_[m][i + 1];
+    if (begin == end) return;
     const Mesh& mesh = scene.meshes[m];
-    const CellGrid& grid = facet_grids_[m];
-    const Eigen::Isometry3d& pose = mesh_poses_[m];
     const Spheres& s = scene.spheres;
-    Vec3 shifts[2];
-    const int images = boundary_images(scene.periodic, s.x[i], s.r[i], shifts);
-    for (int k = 0; k < images; ++k) {
-      const Vec3 q = to_mesh_[m] * (s.x[i] + shifts[k]);  // the sphere comes into the mesh's frame
-      bool outside = false;
-      for (int d = 0; d < 3; ++d)
-        outside = outside || q[d] < grid.origin[d] || q[d] > grid.origin[d] + grid.cell[d] * grid.dims[d];
-      if (outside) continue;
-      const Eigen::Vector3i c = grid.coordinates(q);
-      const int cell = grid.flat(c.x(), c.y(), c.z());
+    // entries come grouped by image: one resolver pass per image
+    for (std::uint32_t k = begin; k < end;) {
+      const std::int8_t code = image_[m][k];
+      Vec3 shift = Vec3::Zero();
+      if (code != 0) shift[scene.periodic.axis] = code * scene.periodic.length();
+      const Vec3 q = to_mesh_[m] * (s.x[i] + shift);  // the sphere comes into the mesh's frame
       resolver.begin();
-      for (std::uint32_t p = grid.start[cell]; p < grid.start[cell + 1]; ++p) offer_facet(mesh, grid.items[p], q, s.r[i], resolver);
-      resolver.emit(mesh, m, i, q, s.x[i], s.r[i], pose, shifts[k], contacts);
+      for (; k < end && image_[m][k] == code; ++k) offer_facet(mesh, facet_[m][k], q, s.r[i], resolver);
+      resolver.emit(mesh, m, i, q, s.x[i], s.r[i], mesh_poses_[m], shift, contacts);
     }
   }
 
   MeshContactResolver resolver_;  // the rules; each thread works with a copy
   std::vector<MeshContactResolver> resolvers_;
   std::vector<ContactList> parts_;
+  std::vector<CandidateLists> lists_;
   std::vector<Eigen::Isometry3d> mesh_poses_;  // mesh frame to world, this step
   std::vector<Eigen::Isometry3d> to_mesh_;     // world to mesh frame
   std::vector<WorldPlane> planes_;
   double max_radius_ = 0.0;
+  double skin_ = 0.0;
+  bool listed_ = false;
   CellGrid spheres_;
   std::vector<int> cell_of_;
   std::vector<std::uint32_t> fill_;
   std::vector<CellGrid> facet_grids_;
+  // Verlet lists: partners j > i of sphere i in pair_j_[pair_begin_[i], pair_begin_[i + 1]),
+  // candidate facets of mesh m in facet_[m][facet_begin_[m][i] ...] with their periodic image
+  std::vector<std::uint32_t> pair_begin_;
+  std::vector<int> pair_j_;
+  std::vector<std::vector<std::uint32_t>> facet_begin_;
+  std::vector<std::vector<int>> facet_;
+  std::vector<std::vector<std::int8_t>> image_;
+  std::vector<Vec3> x_listed_;               // positions at the last listing
+  std::vector<std::vector<Vec3>> q_listed_;  // and in each mesh's frame
 };
 
 namespace {
 
 std::unique_ptr<Plugin> create(const PluginArgs& args) { return std::make_unique<Grid>(args); }
 
+ParamSpecs grid_params() {
+  ParamSpecs specs = mesh_contact_param_specs();
+  specs.push_back(ParamSpec::number("skin", "m",
+                                    "Verlet skin: candidates within this distance beyond touching are listed; 0 lists "
+                                    "every step (default: a quarter of the largest radius)")
+                      .with_default("null")
+                      .non_negative());
+  return specs;
+}
+
 const PluginInfo& info() {
   static const PluginInfo plugin_info{
       plugin_api_version, PluginKind::detector, "grid",
-      "uniform cell grid for sphere pairs (rebuilt each step) and a static facet grid per mesh in the mesh's frame; "
-      "O(n). Verlet lists come with the speed work",
-      mesh_contact_param_specs(), &create, nullptr, false};
+      "cell grid with Verlet lists (pairs and facets within a skin, listed again when a sphere has moved half the "
+      "skin), and a static facet grid per mesh in the mesh's own frame; O(n), threads over sphere ranges",
+      grid_params(), &create, nullptr, false};
   return plugin_info;
 }
 
