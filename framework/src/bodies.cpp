@@ -2,7 +2,9 @@
 
 #include <millsim/meshes.hpp>
 
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <numbers>
 #include <random>
@@ -158,21 +160,9 @@ void read_lattice(const BlockValidator& check, YAML::Node block, const std::stri
       }
 }
 
-void read_sphere_file(const BlockValidator& check, YAML::Node block, const std::string& path,
-                      const fs::path& dir, Scene& scene) {
-  static const ParamSpecs specs{
-      ParamSpec::string("type", "sphere_file"), material_spec(),
-      ParamSpec::string("file", "text file, one sphere per line: x y z r [vx vy vz] (m, m/s), "
-                                "separated by spaces or commas; '#' starts a comment")};
-  Params params = check.validate(block, path, specs);
-  int material = find_material(check, params, block, path, scene);
-  if (!params.has("file") || material < 0) return;
-  const fs::path file = dir / params.string("file");
-  std::ifstream in(file);
-  if (!in) {
-    check.error(block["file"], join_path(path, "file"), "cannot open sphere file " + file.string());
-    return;
-  }
+/// One sphere per line, "x y z r [vx vy vz]" (spaces or commas, '#' comments).
+void read_xyzr_lines(const BlockValidator& check, std::ifstream& in, const fs::path& file, const std::string& path,
+                     int material, Scene& scene) {
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
     if (auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
@@ -191,6 +181,67 @@ void read_sphere_file(const BlockValidator& check, YAML::Node block, const std::
     Vec3 v = values.size() == 7 ? Vec3(values[4], values[5], values[6]) : Vec3::Zero();
     scene.spheres.add({values[0], values[1], values[2]}, values[3], scene.materials[material].density, material, v);
   }
+}
+
+/// A LIGGGHTS/LAMMPS data file of atom_style sphere: the "Atoms" section, one line
+/// "id type diameter density x y z" per sphere; the file's density gives the mass.
+void read_liggghts_data(const BlockValidator& check, std::ifstream& in, const fs::path& file, const std::string& path,
+                        int material, Scene& scene) {
+  std::string line;
+  int number = 0;
+  bool in_atoms = false;
+  long long declared = -1, read = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+    std::istringstream words(line);
+    std::string first, second;
+    words >> first >> second;
+    if (first.empty()) continue;
+    if (!in_atoms) {
+      if (second == "atoms") declared = std::atoll(first.c_str());
+      if (first == "Atoms") in_atoms = true;
+      continue;
+    }
+    std::istringstream fields(line);
+    double id = 0, type = 0, diameter = 0, density = 0, x = 0, y = 0, z = 0;
+    if (!(fields >> id >> type >> diameter >> density >> x >> y >> z) || !(diameter > 0.0) || !(density > 0.0)) {
+      if (std::isalpha(static_cast<unsigned char>(first[0]))) break;  // the next section
+      check.diagnostics().add({file.string(), number, 1}, join_path(path, "file"),
+                              "expected 'id type diameter density x y z' (atom_style sphere) with positive sizes");
+      continue;
+    }
+    scene.spheres.add({x, y, z}, 0.5 * diameter, density, material);
+    ++read;
+  }
+  if (!in_atoms) check.diagnostics().add({file.string(), 0, 0}, join_path(path, "file"), "no 'Atoms' section found");
+  else if (declared >= 0 && declared != read)
+    check.diagnostics().add({file.string(), 0, 0}, join_path(path, "file"),
+                            "the header declares " + std::to_string(declared) + " atoms, the Atoms section has " +
+                                std::to_string(read));
+}
+
+void read_sphere_file(const BlockValidator& check, YAML::Node block, const std::string& path,
+                      const fs::path& dir, Scene& scene) {
+  static const ParamSpecs specs{
+      ParamSpec::string("type", "sphere_file"), material_spec(),
+      ParamSpec::string("file", "sphere file, relative to the scenario"),
+      ParamSpec::choice("format", {"xyzr", "liggghts_data"},
+                        "xyzr: one sphere per line, x y z r [vx vy vz] (m, m/s), spaces or commas, '#' comments; "
+                        "liggghts_data: a LIGGGHTS data file (atom_style sphere: id type diameter density x y z), "
+                        "masses from its densities")
+          .with_default("xyzr")};
+  Params params = check.validate(block, path, specs);
+  int material = find_material(check, params, block, path, scene);
+  if (!params.has("file") || material < 0) return;
+  const fs::path file = dir / params.string("file");
+  std::ifstream in(file);
+  if (!in) {
+    check.error(block["file"], join_path(path, "file"), "cannot open sphere file " + file.string());
+    return;
+  }
+  if (params.string("format") == "liggghts_data") read_liggghts_data(check, in, file, path, material, scene);
+  else read_xyzr_lines(check, in, file, path, material, scene);
 }
 
 bool read_inline_mesh(const BlockValidator& check, const Params& params, const std::string& path, Mesh& mesh) {

@@ -90,16 +90,19 @@ int ContactList::history_column(const std::string& name) const {
 
 void ContactList::carry_history_from(const ContactList& previous, std::vector<std::uint32_t>& scratch) {
   const bool per_mesh = facet_identity_per_mesh;
+  // Keys lead with the sphere: detectors that list contacts sphere by sphere (pairs, facets,
+  // planes) produce them already in key order, and then no sort is needed.
   auto key = [per_mesh](const ContactList& list, std::uint32_t i) {
     const bool by_mesh = per_mesh && list.kind[i] == ContactKind::sphere_facet;
-    return std::make_tuple(list.kind[i], list.a[i], list.body[i], by_mesh ? 0 : list.b[i]);
+    return std::make_tuple(list.a[i], list.kind[i], list.body[i], by_mesh ? 0 : list.b[i]);
   };
   scratch.resize(previous.size());
   for (std::uint32_t i = 0; i < scratch.size(); ++i) scratch[i] = i;
-  std::sort(scratch.begin(), scratch.end(), [&](std::uint32_t i, std::uint32_t j) {
-    const auto ki = key(previous, i), kj = key(previous, j);
-    return ki != kj ? ki < kj : i < j;
-  });
+  bool sorted = true;
+  for (std::uint32_t i = 1; i < scratch.size() && sorted; ++i) sorted = !(key(previous, i) < key(previous, i - 1));
+  if (!sorted)
+    std::stable_sort(scratch.begin(), scratch.end(),
+                     [&](std::uint32_t i, std::uint32_t j) { return key(previous, i) < key(previous, j); });
   for (std::uint32_t i = 0; i < size(); ++i) {
     const auto wanted = key(*this, i);
     auto it = std::lower_bound(scratch.begin(), scratch.end(), wanted,

@@ -251,10 +251,9 @@ void Simulation::run(std::int64_t steps, const std::function<void(std::int64_t)>
   if (scenario_.scene.step == 0) {
     for (auto& recorder : recorders_) recorder->record(scenario_.scene, contacts_, context_);
   }
-  const std::int64_t report_every = std::max<std::int64_t>(1, std::min<std::int64_t>(1000, steps / 100));
   for (std::int64_t k = 0; k < steps; ++k) {
     step();
-    if (progress && ((k + 1) % report_every == 0 || k + 1 == steps)) progress(k + 1);
+    if (progress) progress(k + 1);
   }
 }
 
@@ -322,8 +321,12 @@ void write_summary_json(const fs::path& file, const RunSummary& s) {
       << "  \"wall_s\": " << json_number(s.wall_s) << ",\n"
       << "  \"particle_steps_per_s\": " << json_number(s.particle_steps_per_s) << ",\n"
       << "  \"contacts_final\": " << s.contacts_final << ",\n"
-      << "  \"threads\": " << s.threads << "\n"
-      << "}\n";
+      << "  \"threads\": " << s.threads << ",\n"
+      << "  \"timing\": [";
+  for (std::size_t i = 0; i < s.timing.size(); ++i)
+    out << (i ? ", " : "") << "{\"step\": " << s.timing[i].step << ", \"time_s\": " << json_number(s.timing[i].time_s)
+        << ", \"wall_s\": " << json_number(s.timing[i].wall_s) << "}";
+  out << "]\n}\n";
   if (!out) throw std::runtime_error("cannot write " + file.string());
 }
 
@@ -360,12 +363,14 @@ RunSummary run_scenario(Scenario& scenario, const PluginRegistry& registry, cons
   summary.dt_s = scenario.time.dt;
   summary.threads = omp_get_max_threads();
   const std::int64_t steps = scenario.time.steps();
+  const std::int64_t timing_every = std::max<std::int64_t>(1, options.timing_every);
 
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   double last_report = -1.0;
   auto progress = [&](std::int64_t done) {
-    if (!options.progress || options.log == nullptr) return;
+    if (done % timing_every == 0 || done == steps) summary.timing.push_back({done, scenario.scene.time, elapsed()});
+    if (!options.progress || options.log == nullptr || done % 64 != 0) return;
     const double wall = elapsed();
     if (wall - last_report < 0.25 && done < steps) return;  // a terminal needs a few updates per second
     last_report = wall;

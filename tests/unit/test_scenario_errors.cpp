@@ -176,3 +176,24 @@ TEST_CASE("a scenario can add plugin folders of its own", "[scenario-errors]") {
   REQUIRE(s.wear_models.size() == 1);
   CHECK(s.wear_models[0].name == "test_wear");
 }
+
+TEST_CASE("sphere files in LIGGGHTS data format are read, with clear errors", "[scenario-errors]") {
+  const fs::path dir = scratch_dir("liggghts_data");
+  write_text(dir / "balls.data", "LIGGGHTS data file\n\n2 atoms\n1 atom types\n\n-1 1 xlo xhi\n\nAtoms\n\n"
+                                 "1 1 0.015 7640 0.0 0.1 0.2\n2 1 0.02 8000 0.05 0.1 0.2\n");
+  std::string yaml = replace(minimal_scenario, "  - type: spheres\n    material: steel\n    radius: 0.0075\n"
+                                               "    positions: [[0, 0, 0.1], [0.02, 0, 0.1]]\n",
+                             "  - {type: sphere_file, material: steel, file: balls.data, format: liggghts_data}\n");
+  PluginRegistry registry;
+  load_plugins(registry);
+  Scenario s = load_scenario_text(yaml, "s.yaml", {}, registry, dir);
+  REQUIRE(s.scene.spheres.size() == 2);
+  CHECK(s.scene.spheres.r[1] == 0.01);
+  CHECK(s.scene.spheres.m[1] == Approx(4.0 / 3.0 * 3.14159265358979 * 8000 * 1e-6));  // the file's density
+  CHECK(s.scene.spheres.x[1] == Vec3(0.05, 0.1, 0.2));
+
+  write_text(dir / "balls.data", "3 atoms\n\nAtoms\n\n1 1 0.015 7640 0.0 0.1 0.2\n2 1 -0.02 8000 0.05 0.1 0.2\n");
+  const std::string message = input_error_of([&] { load_scenario_text(yaml, "s.yaml", {}, registry, dir); });
+  CHECK_THAT(message, Contains((dir / "balls.data").string() + ":6:1"));
+  CHECK_THAT(message, Contains("the header declares 3 atoms, the Atoms section has 1"));
+}

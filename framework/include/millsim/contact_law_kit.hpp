@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <cmath>
 
 namespace millsim {
 
@@ -75,8 +76,14 @@ class TangentialSpring {
     const Vec3& n = c.normal[k];
     Vec3 spring(c.history(column_[0])[k], c.history(column_[1])[k], c.history(column_[2])[k]);
     const Vec3 old_normal(c.history(column_[3])[k], c.history(column_[4])[k], c.history(column_[5])[k]);
-    spring = Eigen::Quaterniond::FromTwoVectors(old_normal, n) * spring;
-    spring = Eigen::AngleAxisd(0.5 * dt * n.dot(w1 + w2), n) * spring;
+    // Rodrigues' rotation taking old_normal to n: a = old x n (sin times axis), c = cos
+    const Vec3 a = old_normal.cross(n);
+    const double cosine = old_normal.dot(n);
+    if (cosine > -0.999999) spring = cosine * spring + a.cross(spring) + a * (a.dot(spring) / (1.0 + cosine));
+    // the pair's mean spin about the normal
+    const double twist = 0.5 * dt * n.dot(w1 + w2);
+    const double sin_t = std::sin(twist), cos_t = std::cos(twist);
+    spring = cos_t * spring + sin_t * n.cross(spring) + (1.0 - cos_t) * n.dot(spring) * n;
     return spring - n.dot(spring) * n;
   }
   void store(ContactList& c, std::size_t k, const Vec3& spring) const {

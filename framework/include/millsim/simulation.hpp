@@ -82,6 +82,11 @@ struct MILLSIM_API RunSummary {
   std::size_t contacts_final = 0;
   int threads = 1;
   int exit_code = 0;
+  struct Mark {
+    std::int64_t step;
+    double time_s, wall_s;
+  };
+  std::vector<Mark> timing;  ///< wall time since the start every RunOptions::timing_every steps, and at the end
 };
 
 struct MILLSIM_API RunOptions {
@@ -89,6 +94,7 @@ struct MILLSIM_API RunOptions {
   int threads = 0;                   ///< 0: OpenMP's default (OMP_NUM_THREADS)
   bool progress = false;             ///< a live progress line (for terminals)
   std::ostream* log = nullptr;       ///< progress and messages
+  std::int64_t timing_every = 10000; ///< steps between the wall-time marks of summary.json
 };
 
 /// Runs a loaded scenario end to end, writing scenario.resolved.yaml, summary.json and what the
