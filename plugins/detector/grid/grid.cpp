@@ -75,7 +75,8 @@ class Grid final : public Detector {
       resolvers_.resize(threads, resolver_);
       lists_.resize(threads);
     }
-    if (!listed_ || moved_beyond_half_skin(scene)) list_candidates(scene, threads);
+    const Relist relist = listed_ ? what_to_relist(scene) : Relist::all;
+    if (relist != Relist::none) list_candidates(scene, threads, relist == Relist::all);
 #pragma omp parallel for schedule(static, 1) num_threads(threads)
     for (int t = 0; t < threads; ++t) {
       ContactList& part = parts_[t];
@@ -109,17 +110,24 @@ class Grid final : public Detector {
     for (const Plane& plane : scene.planes) planes_.push_back(world_plane(plane, scene.time));
   }
 
-  bool moved_beyond_half_skin(const Scene& scene) const {
+  enum class Relist { none, facets, all };
+
+  /// Pairs: two spheres may close the skin once each has moved half of it. Facets do not move in
+  /// their mesh's frame: a sphere closes the skin to an unlisted facet only after moving a whole
+  /// skin in that frame - which a turning liner makes every sphere do, so facets alone are
+  /// listed again far more often than pairs.
+  Relist what_to_relist(const Scene& scene) const {
     const Spheres& s = scene.spheres;
-    const double limit2 = 0.25 * skin_ * skin_;
+    const double half2 = 0.25 * skin_ * skin_, whole2 = skin_ * skin_;
+    bool facets = false;
     for (std::size_t i = 0; i < s.size(); ++i) {
       Vec3 d = s.x[i] - x_listed_[i];
       d += minimum_image(scene.periodic, d);
-      if (d.squaredNorm() > limit2) return true;
-      for (std::size_t m = 0; m < to_mesh_.size(); ++m)
-        if ((to_mesh_[m] * s.x[i] - q_listed_[m][i]).squaredNorm() > limit2) return true;
+      if (d.squaredNorm() > half2) return Relist::all;
+      for (std::size_t m = 0; m < to_mesh_.size() && !facets; ++m)
+        facets = (to_mesh_[m] * s.x[i] - q_listed_[m][i]).squaredNorm() > whole2;
     }
-    return false;
+    return facets ? Relist::facets : Relist::none;
   }
 
   void build_facet_grid(const Mesh& mesh) {
@@ -208,11 +216,11 @@ class Grid final : public Detector {
     return count;
   }
 
-  void list_candidates(const Scene& scene, int threads) {
+  void list_candidates(const Scene& scene, int threads, bool with_pairs) {
     const Spheres& s = scene.spheres;
     const int n = static_cast<int>(s.size());
     const std::size_t meshes = scene.meshes.size();
-    bin_spheres(scene);
+    if (with_pairs) bin_spheres(scene);
 #pragma omp parallel for schedule(static, 1) num_threads(threads)
     for (int t = 0; t < threads; ++t) {
       CandidateLists& l = lists_[t];
@@ -228,6 +236,8 @@ class Grid final : public Detector {
       }
       std::array<int, 27> cells{};
       for (int i = range_begin(n, t, threads); i < range_begin(n, t + 1, threads); ++i) {
+        for (std::size_t m = 0; m < meshes; ++m) list_facets(scene, static_cast<int>(m), i, l);
+        if (!with_pairs) continue;
         const std::size_t before = l.pair_j.size();
         const int count = neighbour_cells(scene, spheres_.coordinates(s.x[i]), cells);
         for (int k = 0; k < count; ++k)
@@ -241,11 +251,10 @@ class Grid final : public Detector {
           }
         std::sort(l.pair_j.begin() + static_cast<std::ptrdiff_t>(before), l.pair_j.end());
         l.pair_count.push_back(static_cast<int>(l.pair_j.size() - before));
-        for (std::size_t m = 0; m < meshes; ++m) list_facets(scene, static_cast<int>(m), i, l);
       }
     }
-    gather_lists(n, threads, meshes);
-    x_listed_ = s.x;
+    gather_lists(n, threads, meshes, with_pairs);
+    if (with_pairs) x_listed_ = s.x;
     q_listed_.resize(meshes);
     for (std::size_t m = 0; m < meshes; ++m) {
       q_listed_[m].resize(s.size());
@@ -289,22 +298,25 @@ class Grid final : public Detector {
   }
 
   /// Joins the per-thread lists into per-sphere ranges (CSR), in thread order.
-  void gather_lists(int n, int threads, std::size_t meshes) {
-    pair_begin_.assign(static_cast<std::size_t>(n) + 1, 0);
-    pair_j_.clear();
+  void gather_lists(int n, int threads, std::size_t meshes, bool with_pairs) {
+    if (with_pairs) {
+      pair_begin_.assign(static_cast<std::size_t>(n) + 1, 0);
+      pair_j_.clear();
+    }
     facet_begin_.assign(meshes, std::vector<std::uint32_t>(static_cast<std::size_t>(n) + 1, 0));
     facet_.assign(meshes, {});
     image_.assign(meshes, {});
     int i = 0;
     for (int t = 0; t < threads; ++t) {
       const CandidateLists& l = lists_[t];
-      pair_j_.insert(pair_j_.end(), l.pair_j.begin(), l.pair_j.end());
+      if (with_pairs) pair_j_.insert(pair_j_.end(), l.pair_j.begin(), l.pair_j.end());
       for (std::size_t m = 0; m < meshes; ++m) {
         facet_[m].insert(facet_[m].end(), l.facet[m].begin(), l.facet[m].end());
         image_[m].insert(image_[m].end(), l.image[m].begin(), l.image[m].end());
       }
-      for (std::size_t k = 0; k < l.pair_count.size(); ++k, ++i) {
-        pair_begin_[i + 1] = pair_begin_[i] + l.pair_count[k];
+      const int spheres = range_begin(n, t + 1, threads) - range_begin(n, t, threads);
+      for (int k = 0; k < spheres; ++k, ++i) {
+        if (with_pairs) pair_begin_[i + 1] = pair_begin_[i] + l.pair_count[k];
         for (std::size_t m = 0; m < meshes; ++m) facet_begin_[m][i + 1] = facet_begin_[m][i] + l.facet_count[m][k];
       }
     }
