@@ -103,10 +103,21 @@ void ContactList::carry_history_from(const ContactList& previous, std::vector<st
   if (!sorted)
     std::stable_sort(scratch.begin(), scratch.end(),
                      [&](std::uint32_t i, std::uint32_t j) { return key(previous, i) < key(previous, j); });
+  // Both lists are usually in key order (detectors list sphere by sphere): then a merge walk
+  // finds each contact's predecessor in O(1); otherwise a binary search.
+  bool current_sorted = true;
+  for (std::uint32_t i = 1; i < size() && current_sorted; ++i) current_sorted = !(key(*this, i) < key(*this, i - 1));
+  auto first_not_below = scratch.begin();
   for (std::uint32_t i = 0; i < size(); ++i) {
     const auto wanted = key(*this, i);
-    auto it = std::lower_bound(scratch.begin(), scratch.end(), wanted,
-                               [&](std::uint32_t j, const auto& k) { return key(previous, j) < k; });
+    auto it = current_sorted ? first_not_below : scratch.begin();
+    if (current_sorted) {
+      while (it != scratch.end() && key(previous, *it) < wanted) ++it;
+      first_not_below = it;
+    } else {
+      it = std::lower_bound(scratch.begin(), scratch.end(), wanted,
+                            [&](std::uint32_t j, const auto& k) { return key(previous, j) < k; });
+    }
     std::int64_t match = -1;
     if (per_mesh && kind[i] == ContactKind::sphere_facet) {
       double best = identity_cos;  // the previous contact of this sphere and mesh with the closest normal
