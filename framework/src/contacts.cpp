@@ -104,35 +104,41 @@ void ContactList::carry_history_from(const ContactList& previous, std::vector<st
     std::stable_sort(scratch.begin(), scratch.end(),
                      [&](std::uint32_t i, std::uint32_t j) { return key(previous, i) < key(previous, j); });
   // Both lists are usually in key order (detectors list sphere by sphere): then a merge walk
-  // finds each contact's predecessor in O(1); otherwise a binary search.
+  // finds each contact's predecessor in O(1), in chunks that threads take independently (each
+  // chunk starts with a binary search); otherwise a binary search per contact.
+  const std::int64_t n = static_cast<std::int64_t>(size());
   bool current_sorted = true;
-  for (std::uint32_t i = 1; i < size() && current_sorted; ++i) current_sorted = !(key(*this, i) < key(*this, i - 1));
-  auto first_not_below = scratch.begin();
-  for (std::uint32_t i = 0; i < size(); ++i) {
-    const auto wanted = key(*this, i);
-    auto it = current_sorted ? first_not_below : scratch.begin();
-    if (current_sorted) {
+  for (std::int64_t i = 1; i < n && current_sorted; ++i) current_sorted = !(key(*this, i) < key(*this, i - 1));
+  const std::int64_t chunk = current_sorted ? 2048 : 1;
+  const std::int64_t chunks = (n + chunk - 1) / chunk;
+  auto search = [&](const auto& wanted) {
+    return std::lower_bound(scratch.begin(), scratch.end(), wanted,
+                            [&](std::uint32_t j, const auto& k) { return key(previous, j) < k; });
+  };
+#pragma omp parallel for schedule(static) if (n > 8192)
+  for (std::int64_t c = 0; c < chunks; ++c) {
+    auto first_not_below = scratch.begin();
+    for (std::int64_t i = c * chunk; i < std::min(n, (c + 1) * chunk); ++i) {
+      const auto wanted = key(*this, static_cast<std::uint32_t>(i));
+      auto it = i == c * chunk ? search(wanted) : first_not_below;
       while (it != scratch.end() && key(previous, *it) < wanted) ++it;
       first_not_below = it;
-    } else {
-      it = std::lower_bound(scratch.begin(), scratch.end(), wanted,
-                            [&](std::uint32_t j, const auto& k) { return key(previous, j) < k; });
-    }
-    std::int64_t match = -1;
-    if (per_mesh && kind[i] == ContactKind::sphere_facet) {
-      double best = identity_cos;  // the previous contact of this sphere and mesh with the closest normal
-      for (; it != scratch.end() && key(previous, *it) == wanted; ++it) {
-        const double alignment = normal[i].dot(previous.normal[*it]);
-        if (alignment >= best) {
-          best = alignment;
-          match = *it;
+      std::int64_t match = -1;
+      if (per_mesh && kind[i] == ContactKind::sphere_facet) {
+        double best = identity_cos;  // the previous contact of this sphere and mesh with the closest normal
+        for (; it != scratch.end() && key(previous, *it) == wanted; ++it) {
+          const double alignment = normal[i].dot(previous.normal[*it]);
+          if (alignment >= best) {
+            best = alignment;
+            match = *it;
+          }
         }
+      } else if (it != scratch.end() && key(previous, *it) == wanted) {
+        match = *it;
       }
-    } else if (it != scratch.end() && key(previous, *it) == wanted) {
-      match = *it;
+      is_new[i] = match < 0;
+      for (std::size_t h = 0; h < history_.size(); ++h) history_[h][i] = match < 0 ? 0.0 : previous.history_[h][match];
     }
-    is_new[i] = match < 0;
-    for (std::size_t c = 0; c < history_.size(); ++c) history_[c][i] = match < 0 ? 0.0 : previous.history_[c][match];
   }
 }
 

@@ -82,7 +82,15 @@ class TangentialSpring {
     if (cosine > -0.999999) spring = cosine * spring + a.cross(spring) + a * (a.dot(spring) / (1.0 + cosine));
     // the pair's mean spin about the normal
     const double twist = 0.5 * dt * n.dot(w1 + w2);
-    const double sin_t = std::sin(twist), cos_t = std::cos(twist);
+    double sin_t, cos_t;
+    if (std::abs(twist) < 1e-2) {  // the usual case: series exact to rounding (next terms < 1e-18)
+      const double t2 = twist * twist;
+      sin_t = twist * (1.0 - t2 / 6.0 * (1.0 - t2 / 20.0));
+      cos_t = 1.0 - 0.5 * t2 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0));
+    } else {
+      sin_t = std::sin(twist);
+      cos_t = std::cos(twist);
+    }
     spring = cos_t * spring + sin_t * n.cross(spring) + (1.0 - cos_t) * n.dot(spring) * n;
     return spring - n.dot(spring) * n;
   }
