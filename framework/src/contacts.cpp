@@ -46,13 +46,15 @@ void ContactList::add(ContactKind contact_kind, int sphere, int other, int mesh,
   point.push_back(contact_point);
   shift.push_back(image_shift);
   is_new.push_back(1);
-  force.push_back(Vec3::Zero());
-  torque_a.push_back(Vec3::Zero());
-  torque_b.push_back(Vec3::Zero());
-  for (auto* column : {&power_normal, &power_tangential, &power_sliding, &power_clamp}) column->push_back(0.0);
-  sliding.push_back(0);
   share_begin.push_back(static_cast<std::uint32_t>(share_facet.size()));
-  for (auto& column : history_) column.push_back(0.0);
+}
+
+void ContactList::prepare_results() {
+  const std::size_t n = size();
+  for (auto* column : {&force, &torque_a, &torque_b}) column->assign(n, Vec3::Zero());
+  for (auto* column : {&power_normal, &power_tangential, &power_sliding, &power_clamp}) column->assign(n, 0.0);
+  sliding.assign(n, 0);
+  for (auto& column : history_) column.resize(n, 0.0);
 }
 
 void ContactList::append(const ContactList& other) {
@@ -69,10 +71,6 @@ void ContactList::append(const ContactList& other) {
   for (std::uint32_t begin : other.share_begin) share_begin.push_back(begin + offset);
   share_facet.insert(share_facet.end(), other.share_facet.begin(), other.share_facet.end());
   share_weight.insert(share_weight.end(), other.share_weight.begin(), other.share_weight.end());
-  for (auto* column : {&force, &torque_a, &torque_b}) column->resize(a.size(), Vec3::Zero());
-  for (auto* column : {&power_normal, &power_tangential, &power_sliding, &power_clamp}) column->resize(a.size(), 0.0);
-  sliding.resize(a.size(), 0);
-  for (auto& column : history_) column.resize(a.size(), 0.0);
 }
 
 int ContactList::add_history_column(const std::string& name) {
@@ -107,6 +105,7 @@ void ContactList::carry_history_from(const ContactList& previous, std::vector<st
   // finds each contact's predecessor in O(1), in chunks that threads take independently (each
   // chunk starts with a binary search); otherwise a binary search per contact.
   const std::int64_t n = static_cast<std::int64_t>(size());
+  for (auto& column : history_) column.resize(size(), 0.0);
   bool current_sorted = true;
   for (std::int64_t i = 1; i < n && current_sorted; ++i) current_sorted = !(key(*this, i) < key(*this, i - 1));
   const std::int64_t chunk = current_sorted ? 2048 : 1;

@@ -110,6 +110,7 @@ void Simulation::compute_forces() {
   contacts_.clear();
   detector_->detect(scene, contacts_);
   check_overlaps();
+  contacts_.prepare_results();
   contacts_.carry_history_from(previous_, scratch_);
   law_->compute(scene, contacts_, context_);
   gather_forces();

@@ -65,11 +65,16 @@ class MILLSIM_API ContactList {
   }
   /// Removes every contact but keeps capacity and history column names.
   void clear();
-  /// Appends a contact's identity and geometry; results and history start at zero.
+  /// Appends a contact's identity and geometry (detectors); results and history are sized by
+  /// prepare_results() and carry_history_from().
   void add(ContactKind contact_kind, int sphere, int other, int mesh, const Vec3& n, double dx,
            const Vec3& contact_point, const Vec3& image_shift = Vec3::Zero());
 
-  /// Appends every contact of `other` (identity, geometry, shares; results and history zero).
+  /// Sizes the result columns (force, torques, powers, sliding) and history to the contacts,
+  /// zeroed; the kernel calls it once detection is done, before the law.
+  void prepare_results();
+
+  /// Appends every contact of `other` (identity, geometry, shares).
   /// Detectors fill one list per thread and append them in a fixed order.
   void append(const ContactList& other);
 
