@@ -201,7 +201,17 @@ void Simulation::check_state() const {
   const Spheres& s = scenario_.scene.spheres;
   const double dt = context_.dt;
   const double travel = scenario_.checks.max_step_travel;
-  for (std::size_t i = 0; i < s.size(); ++i) {
+  // A parallel scan for the first suspect sphere; the message comes from the serial pass below.
+  const std::int64_t n = static_cast<std::int64_t>(s.size());
+  if (n == 0) return;
+  const double fastest = std::min(speed_limit_, travel * *std::min_element(s.r.begin(), s.r.end()) / dt);
+  std::int64_t first = n;
+#pragma omp parallel for reduction(min : first) schedule(static) if (n > 4096)
+  for (std::int64_t i = 0; i < n; ++i) {
+    const double speed = s.v[i].norm();
+    if (!(speed <= fastest && s.x[i].allFinite() && s.w[i].allFinite())) first = std::min(first, i);
+  }
+  for (std::size_t i = static_cast<std::size_t>(first); i < s.size(); ++i) {
     if (!(s.x[i].allFinite() && s.v[i].allFinite() && s.w[i].allFinite()))
       fail("non-finite state of sphere " + std::to_string(i) + ": x = " + vector_text(s.x[i]) +
                ", v = " + vector_text(s.v[i]) + ", force = " + vector_text(s.f[i]),

@@ -119,15 +119,17 @@ class Grid final : public Detector {
   Relist what_to_relist(const Scene& scene) const {
     const Spheres& s = scene.spheres;
     const double half2 = 0.25 * skin_ * skin_, whole2 = skin_ * skin_;
-    bool facets = false;
-    for (std::size_t i = 0; i < s.size(); ++i) {
+    const std::int64_t n = static_cast<std::int64_t>(s.size());
+    int pairs = 0, facets = 0;
+#pragma omp parallel for reduction(max : pairs, facets) schedule(static) if (n > 4096)
+    for (std::int64_t i = 0; i < n; ++i) {
       Vec3 d = s.x[i] - x_listed_[i];
       d += minimum_image(scene.periodic, d);
-      if (d.squaredNorm() > half2) return Relist::all;
-      for (std::size_t m = 0; m < to_mesh_.size() && !facets; ++m)
-        facets = (to_mesh_[m] * s.x[i] - q_listed_[m][i]).squaredNorm() > whole2;
+      if (d.squaredNorm() > half2) pairs = 1;
+      for (std::size_t m = 0; m < to_mesh_.size(); ++m)
+        if ((to_mesh_[m] * s.x[i] - q_listed_[m][i]).squaredNorm() > whole2) facets = 1;
     }
-    return facets ? Relist::facets : Relist::none;
+    return pairs ? Relist::all : facets ? Relist::facets : Relist::none;
   }
 
   void build_facet_grid(const Mesh& mesh) {
