@@ -17,7 +17,7 @@ TEST_CASE("millsim --version and --help of every command", "[cli]") {
   auto version = run(cli + " --version");
   CHECK(version.exit_code == 0);
   CHECK_THAT(version.output, Contains("millsim 0."));
-  for (const std::string command : {"", " run", " check", " plugins"}) {
+  for (const std::string command : {"", " run", " check", " plugins", " timestep"}) {
     auto help = run(cli + command + " --help");
     CHECK(help.exit_code == 0);
     CHECK_THAT(help.output, Contains("Usage"));
@@ -103,4 +103,13 @@ TEST_CASE("docs/plugins.md is what millsim plugins --markdown prints", "[cli]") 
   REQUIRE(markdown.exit_code == 0);
   INFO("regenerate with: build/bin/millsim plugins --markdown > docs/plugins.md");
   CHECK(markdown.output == read_text(source_dir / "docs" / "plugins.md"));
+}
+
+TEST_CASE("millsim timestep prints the advice for a scenario", "[cli]") {
+  auto advice = run(cli + " timestep " + quoted(example("drum.yaml")) + " --energy-budget 0.02");
+  REQUIRE(advice.exit_code == 0);
+  for (const char* text : {"sphere-sphere", "sphere-wall", "damping coefficient cn", "contact time",
+                           "restitution effective", "max overlap", "stability bound", "recommended dt"})
+    CHECK_THAT(advice.output, Contains(text));
+  CHECK_THAT(advice.output, Contains("steps per contact for 2 % artificial energy"));
 }
