@@ -123,7 +123,7 @@ TEST_CASE("a sphere dropped onto a facet edge bounces like one dropped on a plan
   CHECK(std::abs(yade.z() - plane.z()) > 1e-3 * plane.norm());  // double stiffness: another bounce
 }
 
-TEST_CASE("near-coplanar contacts merge into one; a real corner keeps two", "[physics][mesh]") {
+TEST_CASE("near-coplanar contacts merge into one and a real corner keeps two", "[physics][mesh]") {
   auto corner = [](double kink_degrees) {
     // floor z = 0 for x > 0, and a second face rising at the kink angle for x < 0
     const double a = kink_degrees * std::numbers::pi / 180.0, l = 0.05;
