@@ -57,20 +57,49 @@ void ContactList::prepare_results() {
   for (auto& column : history_) column.resize(n, 0.0);
 }
 
-void ContactList::append(const ContactList& other) {
-  const auto offset = static_cast<std::uint32_t>(share_facet.size());
-  a.insert(a.end(), other.a.begin(), other.a.end());
-  b.insert(b.end(), other.b.begin(), other.b.end());
-  body.insert(body.end(), other.body.begin(), other.body.end());
-  kind.insert(kind.end(), other.kind.begin(), other.kind.end());
-  normal.insert(normal.end(), other.normal.begin(), other.normal.end());
-  overlap.insert(overlap.end(), other.overlap.begin(), other.overlap.end());
-  point.insert(point.end(), other.point.begin(), other.point.end());
-  shift.insert(shift.end(), other.shift.begin(), other.shift.end());
-  is_new.insert(is_new.end(), other.is_new.begin(), other.is_new.end());
-  for (std::uint32_t begin : other.share_begin) share_begin.push_back(begin + offset);
-  share_facet.insert(share_facet.end(), other.share_facet.begin(), other.share_facet.end());
-  share_weight.insert(share_weight.end(), other.share_weight.begin(), other.share_weight.end());
+void ContactList::append(const ContactList& other) { append_parts(&other, 1); }
+
+void ContactList::append_parts(const ContactList* parts, int count) {
+  // Offsets first, then every part copied to its place, in parallel: the result is the same as
+  // appending the parts one after the other.
+  thread_local std::vector<std::size_t> at_buffer, share_buffer;  // reused: no allocation per step
+  at_buffer.assign(static_cast<std::size_t>(count) + 1, size());
+  share_buffer.assign(static_cast<std::size_t>(count) + 1, share_facet.size());
+  // plain pointers: inside the parallel loop a thread_local name would be each thread's own copy
+  std::size_t* const at = at_buffer.data();
+  std::size_t* const share_at = share_buffer.data();
+  for (int t = 0; t < count; ++t) {
+    at[t + 1] = at[t] + parts[t].size();
+    share_at[t + 1] = share_at[t] + parts[t].share_facet.size();
+  }
+  const std::size_t n = at[count], shares = share_at[count];
+  for (auto* column : {&a, &b, &body}) column->resize(n);
+  kind.resize(n);
+  for (auto* column : {&normal, &point, &shift}) column->resize(n);
+  overlap.resize(n);
+  is_new.resize(n);
+  share_begin.resize(n);
+  share_facet.resize(shares);
+  share_weight.resize(shares);
+#pragma omp parallel for schedule(static, 1) if (count > 1 && n > 8192)
+  for (int t = 0; t < count; ++t) {
+    const ContactList& p = parts[t];
+    const auto to = static_cast<std::ptrdiff_t>(at[t]);
+    std::copy(p.a.begin(), p.a.end(), a.begin() + to);
+    std::copy(p.b.begin(), p.b.end(), b.begin() + to);
+    std::copy(p.body.begin(), p.body.end(), body.begin() + to);
+    std::copy(p.kind.begin(), p.kind.end(), kind.begin() + to);
+    std::copy(p.normal.begin(), p.normal.end(), normal.begin() + to);
+    std::copy(p.overlap.begin(), p.overlap.end(), overlap.begin() + to);
+    std::copy(p.point.begin(), p.point.end(), point.begin() + to);
+    std::copy(p.shift.begin(), p.shift.end(), shift.begin() + to);
+    std::copy(p.is_new.begin(), p.is_new.end(), is_new.begin() + to);
+    const auto offset = static_cast<std::uint32_t>(share_at[t]);
+    for (std::size_t k = 0; k < p.size(); ++k) share_begin[at[t] + k] = p.share_begin[k] + offset;
+    std::copy(p.share_facet.begin(), p.share_facet.end(), share_facet.begin() + static_cast<std::ptrdiff_t>(share_at[t]));
+    std::copy(p.share_weight.begin(), p.share_weight.end(),
+              share_weight.begin() + static_cast<std::ptrdiff_t>(share_at[t]));
+  }
 }
 
 int ContactList::add_history_column(const std::string& name) {

@@ -77,6 +77,8 @@ class MILLSIM_API ContactList {
   /// Appends every contact of `other` (identity, geometry, shares).
   /// Detectors fill one list per thread and append them in a fixed order.
   void append(const ContactList& other);
+  /// The same for `count` lists in a row, copied in parallel (detectors' per-thread parts).
+  void append_parts(const ContactList* parts, int count);
 
   /// History columns, owned here and carried across steps by the kernel (a law registers them).
   int add_history_column(const std::string& name);

@@ -84,7 +84,7 @@ class Grid final : public Detector {
       for (int i = range_begin(n, t, threads); i < range_begin(n, t + 1, threads); ++i)
         contacts_of(scene, i, resolvers_[t], part);
     }
-    for (int t = 0; t < threads; ++t) contacts.append(parts_[t]);
+    contacts.append_parts(parts_.data(), threads);
   }
 
  private:
