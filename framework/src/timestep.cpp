@@ -96,6 +96,15 @@ contact: {type: linear_spring_slider_damper, kn: )" + text(reference_kn) + R"(, 
   return (s.v[1].x() - s.v[0].x()) / closing;
 }
 
+double converged_restitution(const PluginRegistry& registry, double e) {
+  static std::mutex mutex;
+  static std::map<std::string, double> values;
+  std::lock_guard lock(mutex);
+  const std::string key = text(e);
+  if (auto it = values.find(key); it != values.end()) return it->second;
+  return values[key] = measure_effective_restitution(registry, e, 10000.0, 0.5);
+}
+
 const std::vector<ArtificialEnergyPoint>& artificial_energy_table(const PluginRegistry& registry, double e) {
   static std::mutex mutex;
   static std::map<std::string, std::vector<ArtificialEnergyPoint>> tables;
@@ -116,7 +125,7 @@ const std::vector<ArtificialEnergyPoint>& artificial_energy_table(const PluginRe
     if (table.size() != table_steps().size()) table.clear();
   }
   if (table.empty()) {
-    const double converged = measure_effective_restitution(registry, e, 10000.0, 0.5);
+    const double converged = converged_restitution(registry, e);
     for (double n : table_steps()) {
       ArtificialEnergyPoint worst{n, -1e300, converged};
       for (int k = 0; k < 16; ++k) {
@@ -200,7 +209,7 @@ TimestepAdvice advise_timestep(const PluginRegistry& registry, const Scene& scen
     k.max_overlap = impact_speed * std::sqrt(m_eff / advice.kn);
     if (k.e_nominal > 0.0) {
       const auto& table = artificial_energy_table(registry, k.e_nominal);
-      k.e_effective = measure_effective_restitution(registry, k.e_nominal, 10000.0, 0.5);
+      k.e_effective = converged_restitution(registry, k.e_nominal);
       k.steps_needed = steps_for_budget(table, k.e_effective, energy_budget);
     } else {
       k.steps_needed = table_steps().front();  // overdamped: no rebound, no growth

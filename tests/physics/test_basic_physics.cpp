@@ -1,8 +1,6 @@
 // First physics checks of the kernel's integrator and the linear law; the full analytic suite
 // of SPEC 1.4 lives with the physics issue.
-#include "../support.hpp"
-
-#include <millsim/simulation.hpp>
+#include "physics_support.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -11,19 +9,7 @@ using namespace test_support;
 
 namespace {
 
-PluginRegistry& registry() {
-  static PluginRegistry r;
-  static bool loaded = false;
-  if (!loaded) {
-    load_plugins(r);
-    loaded = true;
-  }
-  return r;
-}
-
-Scenario scenario_from(const std::string& yaml) {
-  return load_scenario_text(yaml, "physics.yaml", {}, registry(), source_dir);
-}
+using physics::registry;
 
 const char* two_spheres = R"(
 materials: {steel: {density: 7640}}
@@ -42,7 +28,7 @@ contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.6, mu: 0.
 }  // namespace
 
 TEST_CASE("free fall is exact: the first kick is half a step", "[physics]") {
-  Scenario s = scenario_from(R"(
+  Scenario s = physics::scenario(R"(
 materials: {steel: {density: 7640}}
 time: {dt: 1.0e-3, end: 0.1}
 bodies: [{type: spheres, material: steel, radius: 0.01, positions: [[0, 0, 1]]}]
@@ -57,7 +43,7 @@ contact: {type: linear_spring_slider_damper, kn: 1.0e5, cn: 0, mu: 0}
 }
 
 TEST_CASE("an oblique frictional sphere-sphere impact conserves linear and angular momentum", "[physics]") {
-  Scenario s = scenario_from(two_spheres);
+  Scenario s = physics::scenario(two_spheres);
   Simulation sim(s, registry(), scratch_dir("momentum"));
   auto momenta = [&](Vec3& linear, Vec3& angular) {
     const Spheres& sp = sim.scene().spheres;
@@ -85,7 +71,7 @@ TEST_CASE("an oblique frictional sphere-sphere impact conserves linear and angul
 }
 
 TEST_CASE("a sphere resting on a plane settles at the static overlap m g / kn", "[physics]") {
-  Scenario s = scenario_from(R"(
+  Scenario s = physics::scenario(R"(
 materials: {steel: {density: 7640}}
 time: {dt: 1.0e-5, end: 0.5}
 bodies:
@@ -102,7 +88,7 @@ contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.3, dampin
 }
 
 TEST_CASE("the normal force never pulls: a fast separation leaves no attraction", "[physics]") {
-  Scenario s = scenario_from(two_spheres);
+  Scenario s = physics::scenario(two_spheres);
   Simulation sim(s, registry(), scratch_dir("attraction"));
   for (int k = 0; k < 2000; ++k) {
     sim.step();
@@ -112,7 +98,7 @@ TEST_CASE("the normal force never pulls: a fast separation leaves no attraction"
 }
 
 TEST_CASE("with e = 1 and mu = 0 the total energy is conserved over many bounces", "[physics]") {
-  Scenario s = scenario_from(R"(
+  Scenario s = physics::scenario(R"(
 materials: {steel: {density: 7640}}
 time: {dt: 2.0e-5, end: 3.0}
 bodies:
@@ -145,7 +131,7 @@ contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 1.0, mu: 0}
 TEST_CASE("an oblique impact that slides throughout matches the impulse solution", "[physics]") {
   // v_n = 1 m/s into the plane, v_t = 3 m/s along it, mu = 0.1, no spin: the contact slides the
   // whole time, so the tangential impulse is mu times the normal impulse, step by step.
-  Scenario s = scenario_from(R"(
+  Scenario s = physics::scenario(R"(
 materials: {steel: {density: 7640}}
 gravity: [0, 0, 0]
 time: {dt: 1.0e-6, end: 0.003}
@@ -190,7 +176,7 @@ contact:
     steel: {kn: 2.0e5, mu: 0.75}
     rubber: {kn: 6.0e4, mu: 0.4}
 )";
-  Scenario s = scenario_from(yaml);
+  Scenario s = physics::scenario(yaml);
   Simulation sim(s, registry(), scratch_dir("elementary"));
   sim.run(s.time.steps());
   const Spheres& sp = sim.scene().spheres;
@@ -213,7 +199,7 @@ contact:
 
 TEST_CASE("elementary values must cover every material and exclude pair values", "[physics]") {
   const std::string message = input_error_of([] {
-    scenario_from(R"(
+    physics::scenario(R"(
 materials: {steel: {density: 7640}, rubber: {density: 1200}}
 time: {dt: 1.0e-5, end: 0.5}
 bodies:
@@ -248,7 +234,7 @@ bodies:
 contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.5, mu: 0.5}
 )";
     if (periodic) yaml += "periodic: {axis: y, low: -0.05, high: 0.05}\n";
-    Scenario s = scenario_from(yaml);
+    Scenario s = physics::scenario(yaml);
     Simulation sim(s, registry(), scratch_dir("periodic_pair"));
     sim.run(s.time.steps());
     return std::make_pair(sim.scene().spheres.v[0], sim.scene().spheres.v[1]);

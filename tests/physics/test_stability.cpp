@@ -92,7 +92,7 @@ contact: {type: linear_spring_slider_damper, kn: )" + num(stiff) + ", restitutio
   CHECK(std::abs(sp.m[0] * sp.v[0].x() + sp.m[1] * sp.v[1].x()) < 1e-12 * mass * 10);
   const double e_eff = (sp.v[1].x() - sp.v[0].x()) / 20.0;
   const auto& table = artificial_energy_table(registry(), e);
-  const double converged = measure_effective_restitution(registry(), e, 10000, 0.5);
+  const double converged = converged_restitution(registry(), e);
   const double tc = std::numbers::pi / std::sqrt(stiff / (0.5 * mass) * (1 - std::pow(std::log(e), 2) /
                                                    (std::pow(std::log(e), 2) + std::numbers::pi * std::numbers::pi)));
   const double n = tc / s.time.dt;

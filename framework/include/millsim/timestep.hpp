@@ -29,6 +29,10 @@ struct ArtificialEnergyPoint {
 MILLSIM_API double measure_effective_restitution(const PluginRegistry& registry, double e, double steps_per_contact,
                                                  double phase);
 
+/// The effective restitution at 10,000 steps per contact (the converged reference), measured
+/// once per e and process.
+MILLSIM_API double converged_restitution(const PluginRegistry& registry, double e);
+
 /// p_n at steps per contact 4 ... 1000 for nominal restitution e. Cached in memory and in
 /// $XDG_CACHE_HOME/millsim (or ~/.cache/millsim), keyed by e and the integrator version.
 MILLSIM_API const std::vector<ArtificialEnergyPoint>& artificial_energy_table(const PluginRegistry& registry, double e);
