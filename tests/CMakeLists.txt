@@ -53,7 +53,8 @@ add_millsim_tests(millsim_physics_tests physics
 add_millsim_tests(millsim_scenario_tests scenario
   scenario/test_cli.cpp
   scenario/test_energy_balance.cpp
-  scenario/test_threads.cpp)
+  scenario/test_threads.cpp
+  scenario/test_state.cpp)
 add_millsim_tests(millsim_slow_tests slow
   slow/test_out_of_tree.cpp
   slow/test_column.cpp)

@@ -44,7 +44,7 @@ int command_check(const Options& o) {
   Scenario scenario = load_scenario(o.scenario, o.overrides, registry);
   std::cout << o.scenario << ": ok (" << scenario.scene.spheres.size() << " spheres, "
             << scenario.scene.facet_count() << " facets, " << scenario.scene.planes.size() << " planes, "
-            << scenario.time.steps() << " steps of " << scenario.time.dt << " s)\n";
+            << scenario.time.steps(scenario.scene.time) << " steps of " << scenario.time.dt << " s)\n";
   return exit_ok;
 }
 
@@ -61,7 +61,7 @@ int command_run(const Options& o) {
   options.log = &std::cout;
   if (!o.quiet)
     std::cout << "running " << scenario.name << ": " << scenario.scene.spheres.size() << " spheres, "
-              << scenario.scene.facet_count() << " facets, " << scenario.time.steps() << " steps\n";
+              << scenario.scene.facet_count() << " facets, " << scenario.time.steps(scenario.scene.time) << " steps\n";
   RunSummary summary = run_scenario(scenario, registry, options);
   const std::string out = (o.output_dir.empty() ? scenario.output_dir.string() : o.output_dir);
   if (summary.exit_code == exit_numerical) {

@@ -4,6 +4,7 @@
 
 #include <millsim/registry.hpp>
 #include <millsim/scenario.hpp>
+#include <millsim/state.hpp>
 
 #include <cmath>
 #include <fstream>
@@ -13,8 +14,8 @@ namespace millsim {
 
 namespace fs = std::filesystem;
 
-std::int64_t TimeSettings::steps() const {
-  return static_cast<std::int64_t>(std::llround(std::ceil(end / dt - 1e-9)));
+std::int64_t TimeSettings::steps(double start) const {
+  return static_cast<std::int64_t>(std::llround(std::ceil((end - start) / dt - 1e-9)));
 }
 
 YAML::Node load_yaml_file(const fs::path& file) {
@@ -99,7 +100,7 @@ YAML::Node child_map(YAML::Node root, const std::string& key) {
 
 const std::vector<std::string> top_level_keys{"scenario", "description", "plugins", "materials", "gravity",
                                               "periodic", "time", "checks", "bodies", "detector", "contact",
-                                              "recorders", "wear", "smoother", "output"};
+                                              "recorders", "wear", "smoother", "output", "initial_state"};
 
 /// Validates a plugin block `{type: name, ...}` against the selected plugin's own schema.
 std::optional<PluginSelection> read_plugin_block(const BlockValidator& check, YAML::Node block,
@@ -220,6 +221,37 @@ void read_time(const BlockValidator& check, YAML::Node block, TimeSettings& time
     check.error(block["dt"], "time.dt", "the time step is longer than the run (time.end)");
 }
 
+/// A saved state replaces the spheres' state; its contacts' history is kept for the simulation.
+/// A file named in the scenario resolves against the scenario's folder, one given with --set
+/// against the working directory (where runs/ is).
+void read_initial_state(const BlockValidator& check, YAML::Node root, Scenario& scenario) {
+  YAML::Node block = root["initial_state"];
+  if (!block.IsDefined() || block.IsNull()) return;
+  static const ParamSpecs specs{
+      ParamSpec::string("file", "state file (HDF5) written by a run, e.g. runs/<scenario>/final_state.h5"),
+      ParamSpec::choice("contact_history", {"keep", "drop"},
+                        "keep: contacts continue with their tangential springs (the same contact law); drop: "
+                        "they start afresh (another law)")
+          .with_default("keep")};
+  Params params = check.validate(block, "initial_state", specs);
+  if (!params.has("file")) return;
+  const bool from_command_line = check.context().overrides.count("initial_state.file") ||
+                                 check.context().overrides.count("initial_state");
+  const fs::path file = from_command_line ? fs::path(params.string("file")) : scenario.dir / params.string("file");
+  try {
+    SavedState state = read_state(file, scenario.scene);
+    state.keep_contact_history = params.string("contact_history") == "keep";
+    scenario.initial_state = std::move(state);
+  } catch (const InputError& e) {
+    check.error(block["file"], "initial_state.file", e.what());
+    return;
+  }
+  if (scenario.time.end > 0.0 && scenario.time.end <= scenario.scene.time)
+    check.error(root["time"]["end"], "time.end",
+                "the run ends at " + std::to_string(scenario.time.end) + " s, not after the state's time " +
+                    std::to_string(scenario.scene.time) + " s (time.end is the simulated time, not a duration)");
+}
+
 /// dt: auto, once the scene and the contact law are known.
 void choose_time_step(const BlockValidator& check, YAML::Node root, Scenario& scenario, const PluginRegistry& registry) {
   if (!scenario.time.dt_auto) return;
@@ -296,6 +328,7 @@ Scenario read_scenario(YAML::Node root, Scenario scenario, PluginRegistry& regis
   read_time(check, root["time"], scenario.time);
   read_checks(check, child_map(root, "checks"), scenario.checks);
   read_bodies(check, root["bodies"], scenario.dir, scenario.scene);
+  if (check.diagnostics().empty()) read_initial_state(check, root, scenario);
 
   const Scene& scene = scenario.scene;
   if (auto d = read_plugin_block(check, child_map(root, "detector"), "detector", PluginKind::detector, registry, scene,
@@ -311,9 +344,12 @@ Scenario read_scenario(YAML::Node root, Scenario scenario, PluginRegistry& regis
 
   static const ParamSpecs output_specs{
       ParamSpec::string("dir", "output folder, relative to the working directory (default runs/<scenario>)")
-          .with_default("null")};
+          .with_default("null"),
+      ParamSpec::boolean("final_state", "write final_state.h5 at the end, to continue the run with initial_state")
+          .with_default("true")};
   Params output = check.validate(child_map(root, "output"), "output", output_specs);
   scenario.output_dir = output.has("dir") ? fs::path(output.string("dir")) : fs::path("runs") / scenario.name;
+  scenario.write_final_state = output.boolean("final_state");
 
   diagnostics.throw_if_any();
   scenario.root = root;

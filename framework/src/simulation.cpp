@@ -1,5 +1,6 @@
 #include <millsim/geometry.hpp>
 #include <millsim/simulation.hpp>
+#include <millsim/state.hpp>
 #include <millsim/version.hpp>
 
 #include <omp.h>
@@ -42,12 +43,47 @@ Simulation::Simulation(Scenario& scenario, const PluginRegistry& registry, const
   law_->declare_history(contacts_);
   law_->declare_history(previous_);
   context_.dt = scenario.time.dt;
+  if (scenario.initial_state) adopt_state(*scenario.initial_state);
   context_.needs = detector_->needs();
   context_.needs |= law_->needs();
   for (const auto& r : recorders_) context_.needs |= r->needs();
   for (const auto& w : wear_models_) context_.needs |= w->needs();
   if (context_.needs.energy) enable_energy();
   speed_limit_ = scenario.checks.max_speed > 0.0 ? scenario.checks.max_speed : plausible_speed_limit();
+}
+
+void Simulation::adopt_state(const SavedState& state) {
+  staggered_ = state.header.staggered;
+  Scene& scene = scenario_.scene;
+  // with the saved run's dt its clock continues as it was (the same rounding: an exact
+  // continuation); with another dt the new clock starts at the saved time
+  const bool same_dt = state.header.dt == context_.dt;
+  scene.time_origin = same_dt ? state.header.time_origin : state.header.time;
+  scene.step_origin = same_dt ? state.header.step_origin : state.header.step;
+  if (!state.keep_contact_history) return;
+  const ContactList& saved = state.contacts;
+  for (const std::string& name : saved.history_names())
+    if (contacts_.history_column(name) < 0)
+      throw InputError(state.file.string() + ": the state's contacts have history '" + name + "', which the contact "
+                       "law '" + scenario_.contact_law.name + "' does not keep: it was saved with another law (set "
+                       "initial_state.contact_history: drop to start the contacts afresh)");
+  for (std::size_t k = 0; k < saved.size(); ++k)
+    contacts_.add(saved.kind[k], saved.a[k], saved.b[k], saved.body[k], saved.normal[k], 0.0, Vec3::Zero());
+  contacts_.facet_identity_per_mesh = saved.facet_identity_per_mesh;
+  for (std::size_t h = 0; h < contacts_.history_names().size(); ++h) {
+    const int from = saved.history_column(contacts_.history_names()[h]);
+    if (from < 0)
+      throw InputError(state.file.string() + ": the state's contacts have no history '" + contacts_.history_names()[h] +
+                       "', which the contact law '" + scenario_.contact_law.name + "' needs: it was saved with "
+                       "another law (set initial_state.contact_history: drop to start the contacts afresh)");
+    contacts_.history(static_cast<int>(h)) = saved.history(from);
+  }
+}
+
+void Simulation::save_state(const fs::path& file) const {
+  const Scene& scene = scenario_.scene;
+  write_state(file, scene, contacts_,
+              {scenario_.name, scene.time, scene.step, context_.dt, staggered_, scene.time_origin, scene.step_origin});
 }
 
 double Simulation::plausible_speed_limit() const {
@@ -186,7 +222,7 @@ void Simulation::integrate() {
     if (periodic.enabled())
       s.x[i][periodic.axis] = wrap_periodic(s.x[i][periodic.axis], periodic.low, periodic.length());
   }
-  scene.time = static_cast<double>(scene.step + 1) * dt;  // no drift from repeated additions
+  scene.time = scene.time_origin + static_cast<double>(scene.step + 1 - scene.step_origin) * dt;  // no drift
   scene.step += 1;
 }
 
@@ -259,7 +295,10 @@ void Simulation::step() {
 }
 
 void Simulation::run(std::int64_t steps, const std::function<void(std::int64_t)>& progress) {
-  if (scenario_.scene.step == 0) {
+  if (!started_) {
+    started_ = true;
+    context_.time = scenario_.scene.time;
+    context_.step = scenario_.scene.step;
     for (auto& recorder : recorders_) recorder->record(scenario_.scene, contacts_, context_);
   }
   for (std::int64_t k = 0; k < steps; ++k) {
@@ -327,6 +366,8 @@ void write_summary_json(const fs::path& file, const RunSummary& s) {
       << "  \"facets\": " << s.facets << ",\n"
       << "  \"planes\": " << s.planes << ",\n"
       << "  \"steps\": " << s.steps << ",\n"
+      << "  \"initial_state\": " << json_string(s.initial_state) << ",\n"
+      << "  \"start_s\": " << json_number(s.start_s) << ",\n"
       << "  \"dt_s\": " << json_number(s.dt_s) << ",\n"
       << "  \"simulated_s\": " << json_number(s.simulated_s) << ",\n"
       << "  \"wall_s\": " << json_number(s.wall_s) << ",\n"
@@ -372,8 +413,11 @@ RunSummary run_scenario(Scenario& scenario, const PluginRegistry& registry, cons
   summary.facets = scenario.scene.facet_count();
   summary.planes = scenario.scene.planes.size();
   summary.dt_s = scenario.time.dt;
+  summary.start_s = scenario.scene.time;
+  if (scenario.initial_state) summary.initial_state = scenario.initial_state->file.string();
   summary.threads = omp_get_max_threads();
-  const std::int64_t steps = scenario.time.steps();
+  const std::int64_t first_step = scenario.scene.step;
+  const std::int64_t steps = scenario.time.steps(scenario.scene.time);
   const std::int64_t timing_every = std::max<std::int64_t>(1, options.timing_every);
 
   const auto start = std::chrono::steady_clock::now();
@@ -404,10 +448,11 @@ RunSummary run_scenario(Scenario& scenario, const PluginRegistry& registry, cons
     }
     simulation.finish();
     summary.contacts_final = simulation.contacts().size();
+    if (summary.exit_code == 0 && scenario.write_final_state) simulation.save_state(output_dir / "final_state.h5");
   }
   if (options.progress && options.log) *options.log << "\n";
   summary.wall_s = elapsed();
-  summary.steps = scenario.scene.step;
+  summary.steps = scenario.scene.step - first_step;
   summary.simulated_s = scenario.scene.time;
   summary.particle_steps_per_s =
       summary.wall_s > 0 ? static_cast<double>(summary.balls) * summary.steps / summary.wall_s : 0.0;

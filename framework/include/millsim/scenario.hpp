@@ -5,6 +5,7 @@
 #include <millsim/params.hpp>
 #include <millsim/plugin.hpp>
 #include <millsim/scene.hpp>
+#include <millsim/state.hpp>
 
 #include <yaml-cpp/yaml.h>
 
@@ -31,7 +32,7 @@ struct MILLSIM_API TimeSettings {
   bool dt_auto = false;         ///< dt chosen by the time-step advisor
   double energy_budget = 0.01;  ///< artificial energy budget of the advisor
   double impact_speed = 5.0;    ///< m/s, for the advisor's overlap estimate
-  std::int64_t steps() const;  ///< number of steps to reach `end`
+  std::int64_t steps(double start = 0.0) const;  ///< number of steps from `start` to `end`
 };
 
 /// Limits beyond which a run is stopped as numerically invalid (exit code 3).
@@ -56,6 +57,8 @@ struct MILLSIM_API Scenario {
   std::vector<PluginSelection> wear_models;
   std::optional<PluginSelection> smoother;
   std::filesystem::path output_dir;  ///< as the scenario gives it (relative to the working dir)
+  bool write_final_state = true;     ///< output.final_state
+  std::optional<SavedState> initial_state;  ///< initial_state: the spheres are already in `scene`
 };
 
 /// Parses a YAML file; a syntax error becomes an InputError with file:line:col.

@@ -107,6 +107,10 @@ struct MILLSIM_API Scene {
   Periodicity periodic;
   double time = 0.0;
   std::int64_t step = 0;
+  /// time = time_origin + (step - step_origin) dt: a run continued from a saved state may use
+  /// another dt than the run that saved it
+  double time_origin = 0.0;
+  std::int64_t step_origin = 0;
 
   std::size_t facet_count() const;
   int material_index(const std::string& name) const;  ///< -1 if unknown

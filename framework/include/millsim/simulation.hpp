@@ -38,8 +38,11 @@ class MILLSIM_API Simulation {
   const EnergyLedger& energy() const { return ledger_; }
   /// Turns on the energy bookkeeping even if no plugin asks for it (tests, tools).
   void enable_energy();
+  /// Writes the state that continues this run exactly (docs/state.md).
+  void save_state(const std::filesystem::path& file) const;
 
  private:
+  void adopt_state(const SavedState& state);
   void compute_forces();
   void gather_forces();
   void account_energy();
@@ -62,6 +65,7 @@ class MILLSIM_API Simulation {
   EnergyLedger ledger_;
   std::filesystem::path output_dir_;
   bool finished_ = false;
+  bool started_ = false;
   bool staggered_ = false;  ///< velocities are at half steps (false until the first kick)
   double speed_limit_ = 0.0;
 };
@@ -75,6 +79,8 @@ struct MILLSIM_API RunSummary {
   std::size_t facets = 0;
   std::size_t planes = 0;
   std::int64_t steps = 0;
+  std::string initial_state;  ///< the state file the run continued, if any
+  double start_s = 0.0;       ///< simulated time at the start
   double dt_s = 0.0;
   double simulated_s = 0.0;
   double wall_s = 0.0;

@@ -1,0 +1,117 @@
+// Saved state and restart: a run continued from its saved state is the run that did not stop.
+#include "../support.hpp"
+
+#include <millsim/simulation.hpp>
+#include <millsim/state.hpp>
+
+#include <catch2/catch.hpp>
+
+using namespace test_support;
+using namespace millsim;
+
+namespace {
+
+const fs::path drum = source_dir / "scenarios" / "examples" / "drum.yaml";
+
+/// Positions and velocities equal to the last bit.
+bool same_spheres(const Scene& a, const Scene& b) {
+  return a.spheres.x == b.spheres.x && a.spheres.v == b.spheres.v && a.spheres.w == b.spheres.w;
+}
+
+}  // namespace
+
+TEST_CASE("a run continued from its saved state is bitwise the uninterrupted run", "[state]") {
+  const fs::path dir = scratch_dir("state_restart");
+  PluginRegistry registry;
+  load_plugins(registry);
+  const std::vector<std::string> no_recorders{"recorders=[]"};
+  Scenario whole = load_scenario(drum, no_recorders, registry);
+  Simulation uninterrupted(whole, registry, dir / "whole");
+  uninterrupted.run(25000);  // the charge is moving: thousands of contacts have tangential history
+  REQUIRE(uninterrupted.contacts().size() > 50);
+  const fs::path file = dir / "state.h5";
+  uninterrupted.save_state(file);
+
+  auto overrides = no_recorders;
+  overrides.push_back("initial_state.file=" + file.string());
+  Scenario continued_scenario = load_scenario(drum, overrides, registry);
+  REQUIRE(continued_scenario.scene.step == 25000);
+  CHECK(continued_scenario.scene.time == whole.scene.time);
+  CHECK(same_spheres(continued_scenario.scene, whole.scene));
+  REQUIRE(continued_scenario.time.dt == whole.time.dt);
+  Simulation continued(continued_scenario, registry, dir / "continued");
+  for (int k = 0; k < 2000; ++k) {
+    uninterrupted.step();
+    continued.step();
+    INFO("step " << whole.scene.step);
+    REQUIRE(uninterrupted.contacts().size() == continued.contacts().size());
+    REQUIRE(same_spheres(continued_scenario.scene, whole.scene));
+  }
+  CHECK(continued_scenario.scene.time == whole.scene.time);
+}
+
+namespace {
+
+/// A state of the drum example after `steps` steps, written to `file`.
+void save_drum_state(PluginRegistry& registry, const fs::path& file, int steps, const std::string& extra_history = "") {
+  Scenario scenario = load_scenario(drum, {"recorders=[]"}, registry);
+  Simulation simulation(scenario, registry, file.parent_path() / "run");
+  simulation.run(steps);
+  if (extra_history.empty()) {
+    simulation.save_state(file);
+    return;
+  }
+  ContactList contacts = simulation.contacts();
+  contacts.history(contacts.add_history_column(extra_history)).assign(contacts.size(), 1.0);
+  write_state(file, scenario.scene, contacts, {scenario.name, scenario.scene.time, scenario.scene.step, scenario.time.dt, true});
+}
+
+std::string load_error(PluginRegistry& registry, std::vector<std::string> overrides) {
+  return input_error_of([&] {
+    Scenario s = load_scenario(drum, overrides, registry);
+    Simulation simulation(s, registry, scratch_dir("state_errors_run"));
+  });
+}
+
+}  // namespace
+
+TEST_CASE("a state that does not fit the scenario is refused with a clear message", "[state]") {
+  const fs::path dir = scratch_dir("state_errors");
+  PluginRegistry registry;
+  load_plugins(registry);
+  const fs::path file = dir / "state.h5";
+  save_drum_state(registry, file, 200);
+  const std::string with_state = "initial_state.file=" + file.string();
+
+  CHECK_THAT(load_error(registry, {with_state, "bodies.0.count=150"}),
+             Catch::Contains("initial_state.file") && Catch::Contains("holds 200 spheres, the scenario's bodies 150"));
+  CHECK_THAT(load_error(registry, {"initial_state.file=" + drum.string()}), Catch::Contains("not an HDF5 file"));
+  CHECK_THAT(load_error(registry, {"initial_state.file=" + (dir / "missing.h5").string()}),
+             Catch::Contains("missing.h5: file not found"));
+  CHECK_THAT(load_error(registry, {with_state, "time.end=0.0001"}),
+             Catch::Contains("time.end") && Catch::Contains("not after the state's time"));
+  CHECK(load_error(registry, {with_state}).empty());
+
+  const fs::path other_law = dir / "other_law.h5";
+  save_drum_state(registry, other_law, 200, "spin_history");
+  const std::string with_other = "initial_state.file=" + other_law.string();
+  CHECK_THAT(load_error(registry, {with_other}),
+             Catch::Contains("history 'spin_history'") && Catch::Contains("contact_history: drop"));
+  CHECK(load_error(registry, {with_other, "initial_state.contact_history=drop"}).empty());
+}
+
+TEST_CASE("a continued run writes the uninterrupted run's files byte for byte", "[state]") {
+  // HDF5 without object timestamps: the same state gives the same bytes
+  const fs::path dir = scratch_dir("state_cli");
+  const std::string run_drum = cli + " run '" + drum.string() + "' -q --set recorders=[] ";
+  const fs::path whole = dir / "whole", first = dir / "first", second = dir / "second";
+  REQUIRE(run(run_drum + "-o '" + whole.string() + "' --set time.end=0.2").exit_code == 0);
+  REQUIRE(run(run_drum + "-o '" + first.string() + "' --set time.end=0.1").exit_code == 0);
+  auto r = run(run_drum + "-o '" + second.string() + "' --set time.end=0.2 --set initial_state.file='" +
+               (first / "final_state.h5").string() + "'");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK(read_text(whole / "final_state.h5") == read_text(second / "final_state.h5"));
+  const std::string summary = read_text(second / "summary.json");
+  CHECK_THAT(summary, Catch::Contains("\"start_s\": 0.1") && Catch::Contains("first/final_state.h5"));
+}
