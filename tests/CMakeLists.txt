@@ -55,6 +55,9 @@ add_millsim_tests(millsim_scenario_tests scenario
   scenario/test_energy_balance.cpp
   scenario/test_threads.cpp
   scenario/test_state.cpp)
+add_millsim_tests(millsim_allocation_tests scenario
+  scenario/test_allocation.cpp)
+target_link_libraries(millsim_allocation_tests PRIVATE OpenMP::OpenMP_CXX)
 add_millsim_tests(millsim_slow_tests slow
   slow/test_out_of_tree.cpp
   slow/test_column.cpp)

@@ -35,6 +35,22 @@ void ContactList::clear() {
   for (auto& column : history_) column.clear();
 }
 
+void ContactList::keep_headroom() {
+  const std::size_t n = size();
+  if (a.capacity() >= n + n / 4 && share_facet.capacity() >= share_facet.size() + share_facet.size() / 4) return;
+  const std::size_t want = n + n / 2, shares = share_facet.size() + share_facet.size() / 2;
+  for (auto* column : {&a, &b, &body}) column->reserve(want);
+  kind.reserve(want);
+  for (auto* column : {&normal, &point, &shift, &force, &torque_a, &torque_b}) column->reserve(want);
+  for (auto* column : {&overlap, &power_normal, &power_tangential, &power_sliding, &power_clamp}) column->reserve(want);
+  is_new.reserve(want);
+  sliding.reserve(want);
+  share_begin.reserve(want);
+  share_facet.reserve(shares);
+  share_weight.reserve(shares);
+  for (auto& column : history_) column.reserve(want);
+}
+
 void ContactList::add(ContactKind contact_kind, int sphere, int other, int mesh, const Vec3& n, double dx,
                       const Vec3& contact_point, const Vec3& image_shift) {
   a.push_back(sphere);

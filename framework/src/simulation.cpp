@@ -60,6 +60,7 @@ void Simulation::adopt_state(const SavedState& state) {
   const bool same_dt = state.header.dt == context_.dt;
   scene.time_origin = same_dt ? state.header.time_origin : state.header.time;
   scene.step_origin = same_dt ? state.header.step_origin : state.header.step;
+  contacts_.clear();
   if (!state.keep_contact_history) return;
   const ContactList& saved = state.contacts;
   for (const std::string& name : saved.history_names())
@@ -78,6 +79,11 @@ void Simulation::adopt_state(const SavedState& state) {
                        "another law (set initial_state.contact_history: drop to start the contacts afresh)");
     contacts_.history(static_cast<int>(h)) = saved.history(from);
   }
+}
+
+void Simulation::load_state(const fs::path& file) {
+  SavedState state = read_state(file, scenario_.scene);
+  adopt_state(state);
 }
 
 void Simulation::save_state(const fs::path& file) const {
@@ -145,6 +151,7 @@ void Simulation::compute_forces() {
   std::swap(previous_, contacts_);
   contacts_.clear();
   detector_->detect(scene, contacts_);
+  contacts_.keep_headroom();
   check_overlaps();
   contacts_.prepare_results();
   contacts_.carry_history_from(previous_, scratch_);

@@ -65,6 +65,9 @@ class MILLSIM_API ContactList {
   }
   /// Removes every contact but keeps capacity and history column names.
   void clear();
+  /// Reserves spare capacity in every column when little is left, so that a contact count
+  /// fluctuating around a capacity does not reallocate step after step.
+  void keep_headroom();
   /// Appends a contact's identity and geometry (detectors); results and history are sized by
   /// prepare_results() and carry_history_from().
   void add(ContactKind contact_kind, int sphere, int other, int mesh, const Vec3& n, double dx,

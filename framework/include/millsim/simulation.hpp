@@ -40,6 +40,8 @@ class MILLSIM_API Simulation {
   void enable_energy();
   /// Writes the state that continues this run exactly (docs/state.md).
   void save_state(const std::filesystem::path& file) const;
+  /// Goes back (or forward) to a state saved from this scene: spheres, time and contacts.
+  void load_state(const std::filesystem::path& file);
 
  private:
   void adopt_state(const SavedState& state);

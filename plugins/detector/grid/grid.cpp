@@ -177,7 +177,10 @@ class Grid final : public Detector {
       low[scene.periodic.axis] = scene.periodic.low;
       high[scene.periodic.axis] = scene.periodic.high;
     }
-    shape_grid(spheres_, low, high, size, std::max<std::size_t>(64, 8 * s.size()));
+    const std::size_t max_cells = std::max<std::size_t>(64, 8 * s.size());
+    shape_grid(spheres_, low, high, size, max_cells);
+    spheres_.start.reserve(max_cells + 1);  // the grid's box changes as spheres move: no allocation
+    fill_.reserve(max_cells);
     cell_of_.resize(s.size());
     spheres_.start.assign(spheres_.cells() + 1, 0);
     for (std::size_t i = 0; i < s.size(); ++i) {
@@ -255,7 +258,20 @@ class Grid final : public Detector {
         l.pair_count.push_back(static_cast<int>(l.pair_j.size() - before));
       }
     }
+    for (int t = 0; t < threads; ++t) {
+      CandidateLists& l = lists_[t];
+      keep_headroom(l.pair_j);
+      for (std::size_t m = 0; m < meshes; ++m) {
+        keep_headroom(l.facet[m]);
+        keep_headroom(l.image[m]);
+      }
+    }
     gather_lists(n, threads, meshes, with_pairs);
+    keep_headroom(pair_j_);
+    for (std::size_t m = 0; m < meshes; ++m) {
+      keep_headroom(facet_[m]);
+      keep_headroom(image_[m]);
+    }
     if (with_pairs) x_listed_ = s.x;
     q_listed_.resize(meshes);
     for (std::size_t m = 0; m < meshes; ++m) {
@@ -305,9 +321,15 @@ class Grid final : public Detector {
       pair_begin_.assign(static_cast<std::size_t>(n) + 1, 0);
       pair_j_.clear();
     }
-    facet_begin_.assign(meshes, std::vector<std::uint32_t>(static_cast<std::size_t>(n) + 1, 0));
-    facet_.assign(meshes, {});
-    image_.assign(meshes, {});
+    // resized and cleared in place: the buffers keep their capacity from listing to listing
+    facet_begin_.resize(meshes);
+    facet_.resize(meshes);
+    image_.resize(meshes);
+    for (std::size_t m = 0; m < meshes; ++m) {
+      facet_begin_[m].assign(static_cast<std::size_t>(n) + 1, 0);
+      facet_[m].clear();
+      image_[m].clear();
+    }
     int i = 0;
     for (int t = 0; t < threads; ++t) {
       const CandidateLists& l = lists_[t];
