@@ -65,12 +65,22 @@ void ContactList::add(ContactKind contact_kind, int sphere, int other, int mesh,
   share_begin.push_back(static_cast<std::uint32_t>(share_facet.size()));
 }
 
+// History columns are only sized: carry_history_from() writes every row.
 void ContactList::prepare_results() {
   const std::size_t n = size();
-  for (auto* column : {&force, &torque_a, &torque_b}) column->assign(n, Vec3::Zero());
-  for (auto* column : {&power_normal, &power_tangential, &power_sliding, &power_clamp}) column->assign(n, 0.0);
-  sliding.assign(n, 0);
-  for (auto& column : history_) column.resize(n, 0.0);
+  for (auto* column : {&force, &torque_a, &torque_b}) column->resize(n);
+  for (auto* column : {&power_normal, &power_tangential, &power_sliding, &power_clamp}) column->resize(n);
+  sliding.resize(n);
+  for (auto& column : history_) column.resize(n);
+  const std::int64_t count = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(static) if (count > 8192)
+  for (std::int64_t k = 0; k < count; ++k) {
+    force[k].setZero();
+    torque_a[k].setZero();
+    torque_b[k].setZero();
+    power_normal[k] = power_tangential[k] = power_sliding[k] = power_clamp[k] = 0.0;
+    sliding[k] = 0;
+  }
 }
 
 void ContactList::append(const ContactList& other) { append_parts(&other, 1); }

@@ -127,13 +127,25 @@ void Simulation::enable_energy() {
 void Simulation::account_sphere_energy() {
   const Scene& scene = scenario_.scene;
   const Spheres& s = scene.spheres;
-  double kinetic = 0.0, potential = 0.0;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    kinetic += 0.5 * (s.m[i] * s.v[i].squaredNorm() + s.inertia[i] * s.w[i].squaredNorm());
-    potential -= s.m[i] * scene.gravity.dot(s.x[i]);
+  const std::int64_t n = static_cast<std::int64_t>(s.size());
+  const std::int64_t chunks = (n + energy_chunk - 1) / energy_chunk;
+  chunk_sphere_energy_.assign(2 * static_cast<std::size_t>(chunks), 0.0);  // kinetic, potential per chunk
+#pragma omp parallel for schedule(static) if (n > 4096)
+  for (std::int64_t chunk = 0; chunk < chunks; ++chunk) {
+    double kinetic = 0.0, potential = 0.0;
+    for (std::int64_t i = chunk * energy_chunk; i < std::min(n, (chunk + 1) * energy_chunk); ++i) {
+      kinetic += 0.5 * (s.m[i] * s.v[i].squaredNorm() + s.inertia[i] * s.w[i].squaredNorm());
+      potential -= s.m[i] * scene.gravity.dot(s.x[i]);
+    }
+    chunk_sphere_energy_[2 * chunk] = kinetic;
+    chunk_sphere_energy_[2 * chunk + 1] = potential;
   }
-  ledger_.kinetic = kinetic;
-  ledger_.potential = potential;
+  ledger_.kinetic = 0.0;
+  ledger_.potential = 0.0;
+  for (std::int64_t chunk = 0; chunk < chunks; ++chunk) {
+    ledger_.kinetic += chunk_sphere_energy_[2 * chunk];
+    ledger_.potential += chunk_sphere_energy_[2 * chunk + 1];
+  }
 }
 
 Simulation::~Simulation() {
@@ -163,41 +175,126 @@ void Simulation::compute_forces() {
 
 void Simulation::gather_forces() {
   Spheres& s = scenario_.scene.spheres;
-  const std::size_t n = s.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    s.f[i].setZero();
-    s.torque[i].setZero();
-  }
-  // A fixed, serial order: the same sums for any thread count.
   const ContactList& c = contacts_;
-  for (std::size_t k = 0; k < c.size(); ++k) {
-    s.f[c.a[k]] -= c.force[k];
-    s.torque[c.a[k]] += c.torque_a[k];
-    if (c.kind[k] == ContactKind::sphere_sphere) {
+  const std::int64_t n = static_cast<std::int64_t>(s.size()), m = static_cast<std::int64_t>(c.size());
+  // Each sphere sums its contacts in one fixed order - as body a in contact order, then as body
+  // b in contact order - so the sums are the same for any thread count, with no atomics.
+  if (omp_get_max_threads() == 1 || m <= 4096) {
+    for (std::int64_t i = 0; i < n; ++i) {
+      s.f[i].setZero();
+      s.torque[i].setZero();
+    }
+    for (std::int64_t k = 0; k < m; ++k) {
+      s.f[c.a[k]] -= c.force[k];
+      s.torque[c.a[k]] += c.torque_a[k];
+    }
+    for (std::int64_t k = 0; k < m; ++k) {
+      if (c.kind[k] != ContactKind::sphere_sphere) continue;
       s.f[c.b[k]] += c.force[k];
       s.torque[c.b[k]] += c.torque_b[k];
     }
+    return;
   }
+  index_contacts_by_sphere();
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    Vec3 f = Vec3::Zero(), torque = Vec3::Zero();
+    for (std::uint32_t q = a_begin_[i]; q < a_begin_[i + 1]; ++q) {
+      const std::uint32_t k = a_order_.empty() ? q : a_order_[q];
+      f -= c.force[k];
+      torque += c.torque_a[k];
+    }
+    for (std::uint32_t q = b_begin_[i]; q < b_begin_[i + 1]; ++q) {
+      f += c.force[b_order_[q]];
+      torque += c.torque_b[b_order_[q]];
+    }
+    s.f[i] = f;
+    s.torque[i] = torque;
+  }
+}
+
+namespace {
+
+/// Counting sort of the contacts `counted` selects by `key`: begin[i]..begin[i + 1] of `order`
+/// are the contacts with key i, in contact order. `begin` comes zeroed, sized keys + 1.
+template <class Counted>
+void counting_sort(const std::vector<int>& key, Counted counted, std::vector<std::uint32_t>& begin,
+                   std::vector<std::uint32_t>& order, std::vector<std::uint32_t>& fill) {
+  const std::size_t m = key.size();
+  for (std::size_t k = 0; k < m; ++k)
+    if (counted(k)) ++begin[key[k] + 1];
+  for (std::size_t i = 1; i < begin.size(); ++i) begin[i] += begin[i - 1];
+  order.resize(begin.back());
+  fill.assign(begin.begin(), begin.end() - 1);
+  for (std::size_t k = 0; k < m; ++k)
+    if (counted(k)) order[fill[key[k]]++] = static_cast<std::uint32_t>(k);
+}
+
+}  // namespace
+
+void Simulation::index_contacts_by_sphere() {
+  const ContactList& c = contacts_;
+  const std::size_t n = scenario_.scene.spheres.size(), m = c.size();
+  // detectors list contacts sphere by sphere: then body a's contacts are one range each, found
+  // in one parallel pass; otherwise a counting sort
+  const bool sorted = std::is_sorted(c.a.begin(), c.a.end());
+  a_begin_.assign(n + 1, 0);
+  a_order_.clear();
+  if (sorted) {
+    const std::int64_t count = static_cast<std::int64_t>(m);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t k = 0; k <= count; ++k) {
+      const int here = k < count ? c.a[k] : static_cast<int>(n);
+      const int before = k > 0 ? c.a[k - 1] : -1;
+      for (int i = before + 1; i <= here; ++i) a_begin_[i] = static_cast<std::uint32_t>(k);
+    }
+  } else {
+    counting_sort(c.a, [](std::size_t) { return true; }, a_begin_, a_order_, fill_);
+  }
+  b_begin_.assign(n + 1, 0);
+  counting_sort(c.b, [&c](std::size_t k) { return c.kind[k] == ContactKind::sphere_sphere; }, b_begin_, b_order_, fill_);
 }
 
 void Simulation::account_energy() {
   const Scene& scene = scenario_.scene;
   const ContactList& c = contacts_;
+  const std::size_t meshes = scene.meshes.size(), planes = scene.planes.size();
+  // partial sums over fixed chunks of contacts, added in chunk order: the same sums for any
+  // thread count
+  const std::int64_t m = static_cast<std::int64_t>(c.size());
+  const std::int64_t chunks = (m + energy_chunk - 1) / energy_chunk;
+  chunk_power_.assign(static_cast<std::size_t>(chunks), PowerTerms{});
+  chunk_drive_.assign(static_cast<std::size_t>(chunks) * (meshes + planes), 0.0);
+#pragma omp parallel for schedule(static) if (m > 4096)
+  for (std::int64_t chunk = 0; chunk < chunks; ++chunk) {
+    PowerTerms& p = chunk_power_[chunk];
+    double* drive = chunk_drive_.data() + chunk * (meshes + planes);
+    for (std::int64_t k = chunk * energy_chunk; k < std::min(m, (chunk + 1) * energy_chunk); ++k) {
+      p.normal += c.power_normal[k];
+      p.tangential += c.power_tangential[k];
+      p.sliding += c.power_sliding[k];
+      p.clamp += c.power_clamp[k];
+      // Drive power: the work rate of the ball's contact force on the moving boundary's velocity.
+      if (c.kind[k] == ContactKind::sphere_facet) {
+        const Kinematics& motion = scene.meshes[c.body[k]].motion;
+        drive[c.body[k]] -= c.force[k].dot(motion.velocity_at(c.point[k] - c.shift[k], scene.time));
+      } else if (c.kind[k] == ContactKind::sphere_plane) {
+        drive[meshes + c.b[k]] -= c.force[k].dot(scene.planes[c.b[k]].motion.velocity_at(c.point[k], scene.time));
+      }
+    }
+  }
   PowerTerms p;
   std::fill(ledger_.mesh_drive.begin(), ledger_.mesh_drive.end(), 0.0);
   std::fill(ledger_.plane_drive.begin(), ledger_.plane_drive.end(), 0.0);
-  for (std::size_t k = 0; k < c.size(); ++k) {
-    p.normal += c.power_normal[k];
-    p.tangential += c.power_tangential[k];
-    p.sliding += c.power_sliding[k];
-    p.clamp += c.power_clamp[k];
-    // Drive power: the work rate of the ball's contact force on the moving boundary's velocity.
-    if (c.kind[k] == ContactKind::sphere_facet) {
-      const Kinematics& motion = scene.meshes[c.body[k]].motion;
-      ledger_.mesh_drive[c.body[k]] -= c.force[k].dot(motion.velocity_at(c.point[k] - c.shift[k], scene.time));
-    } else if (c.kind[k] == ContactKind::sphere_plane) {
-      ledger_.plane_drive[c.b[k]] -= c.force[k].dot(scene.planes[c.b[k]].motion.velocity_at(c.point[k], scene.time));
-    }
+  for (std::int64_t chunk = 0; chunk < chunks; ++chunk) {
+    const PowerTerms& q = chunk_power_[chunk];
+    p.normal += q.normal;
+    p.tangential += q.tangential;
+    p.sliding += q.sliding;
+    p.clamp += q.clamp;
+    const double* drive = chunk_drive_.data() + chunk * (meshes + planes);
+    for (std::size_t b = 0; b < meshes; ++b) ledger_.mesh_drive[b] += drive[b];
+    for (std::size_t b = 0; b < planes; ++b) ledger_.plane_drive[b] += drive[meshes + b];
   }
   for (double d : ledger_.mesh_drive) p.drive += d;
   for (double d : ledger_.plane_drive) p.drive += d;

@@ -108,8 +108,9 @@ class TangentialSpring {
 /// Coulomb limit on the total tangential force (spring + damper): when it is exceeded the
 /// contact slides, and force and spring are scaled by the same ratio. Returns whether it slides.
 inline bool coulomb_limit(Vec3& tangential_force, Vec3& spring, double limit) {
-  const double magnitude = tangential_force.norm();
-  if (magnitude <= limit) return false;
+  const double magnitude2 = tangential_force.squaredNorm();  // no square root while sticking
+  if (magnitude2 <= limit * limit) return false;
+  const double magnitude = std::sqrt(magnitude2);
   const double ratio = magnitude > 0.0 ? limit / magnitude : 0.0;
   tangential_force *= ratio;
   spring *= ratio;

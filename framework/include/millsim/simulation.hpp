@@ -47,6 +47,7 @@ class MILLSIM_API Simulation {
   void adopt_state(const SavedState& state);
   void compute_forces();
   void gather_forces();
+  void index_contacts_by_sphere();
   void account_energy();
   void account_sphere_energy();
   void integrate();
@@ -63,6 +64,12 @@ class MILLSIM_API Simulation {
   ContactList contacts_;
   ContactList previous_;
   std::vector<std::uint32_t> scratch_;
+  // contacts of each sphere: as body a in a_begin_ ranges (of a_order_, or of the list itself
+  // when it is in sphere order), as body b (sphere pairs) in b_order_[b_begin_[i], b_begin_[i + 1])
+  std::vector<std::uint32_t> a_begin_, a_order_, b_begin_, b_order_, fill_;
+  static constexpr std::int64_t energy_chunk = 2048;  ///< fixed: sums independent of the thread count
+  std::vector<PowerTerms> chunk_power_;
+  std::vector<double> chunk_drive_, chunk_sphere_energy_;
   StepContext context_;
   EnergyLedger ledger_;
   std::filesystem::path output_dir_;

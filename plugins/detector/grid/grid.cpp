@@ -77,12 +77,12 @@ class Grid final : public Detector {
     }
     const Relist relist = listed_ ? what_to_relist(scene) : Relist::all;
     if (relist != Relist::none) list_candidates(scene, threads, relist == Relist::all);
+    if (work_begin_.size() != static_cast<std::size_t>(threads) + 1) balance_work(n, threads, scene.meshes.size());
 #pragma omp parallel for schedule(static, 1) num_threads(threads)
     for (int t = 0; t < threads; ++t) {
       ContactList& part = parts_[t];
       part.clear();
-      for (int i = range_begin(n, t, threads); i < range_begin(n, t + 1, threads); ++i)
-        contacts_of(scene, i, resolvers_[t], part);
+      for (int i = work_begin_[t]; i < work_begin_[t + 1]; ++i) contacts_of(scene, i, resolvers_[t], part);
     }
     contacts.append_parts(parts_.data(), threads);
   }
@@ -267,6 +267,7 @@ class Grid final : public Detector {
       }
     }
     gather_lists(n, threads, meshes, with_pairs);
+    balance_work(n, threads, meshes);
     keep_headroom(pair_j_);
     for (std::size_t m = 0; m < meshes; ++m) {
       keep_headroom(facet_[m]);
@@ -346,6 +347,25 @@ class Grid final : public Detector {
     }
   }
 
+  /// Sphere ranges of equal work for the per-step tests: a charge lies in the lower part of a mill,
+  /// so equal counts of spheres would give one thread most of the candidates. The contact list
+  /// is the same for any split (ranges are appended in sphere order).
+  void balance_work(int n, int threads, std::size_t meshes) {
+    auto work_before = [&](int i) {  // candidates of spheres [0, i), plus one per sphere for planes
+      double w = static_cast<double>(pair_begin_[i]) + i;
+      for (std::size_t m = 0; m < meshes; ++m) w += 4.0 * facet_begin_[m][i];  // a facet test costs more
+      return w;
+    };
+    const double total = work_before(n);
+    work_begin_.assign(static_cast<std::size_t>(threads) + 1, n);
+    work_begin_[0] = 0;
+    int i = 0;
+    for (int t = 1; t < threads; ++t) {
+      while (i < n && work_before(i) < total * t / threads) ++i;
+      work_begin_[t] = i;
+    }
+  }
+
   void contacts_of(const Scene& scene, int i, MeshContactResolver& resolver, ContactList& contacts) const {
     for (std::uint32_t k = pair_begin_[i]; k < pair_begin_[i + 1]; ++k) add_sphere_pair_contact(scene, i, pair_j_[k], contacts);
     for (std::size_t m = 0; m < scene.meshes.size(); ++m) facet_contacts_of(scene, static_cast<int>(m), i, resolver, contacts);
@@ -386,6 +406,7 @@ class Grid final : public Detector {
   std::vector<CellGrid> facet_grids_;
   // Verlet lists: partners j > i of sphere i in pair_j_[pair_begin_[i], pair_begin_[i + 1]),
   // candidate facets of mesh m in facet_[m][facet_begin_[m][i] ...] with their periodic image
+  std::vector<int> work_begin_;  // sphere ranges of the threads' per-step tests
   std::vector<std::uint32_t> pair_begin_;
   std::vector<int> pair_j_;
   std::vector<std::vector<std::uint32_t>> facet_begin_;
