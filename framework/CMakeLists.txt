@@ -13,6 +13,7 @@ add_library(millsim SHARED
   src/scene.cpp
   src/simulation.cpp
   src/state.cpp
+  src/verlet_detector.cpp
   src/hdf5.cpp
   src/timestep.cpp)
 add_library(millsim::millsim ALIAS millsim)

@@ -16,7 +16,6 @@ MILLSIM_API MeshContactRules mesh_contact_rules(const Params& params);
 /// Tells the kernel how facet contacts keep their identity under these rules.
 MILLSIM_API void set_contact_identity(ContactList& contacts, const MeshContactRules& rules);
 
-/// Shift that brings b's image closest to a, given d = x_b - x_a (zero without periodicity).
 /// Keeps a quarter of spare capacity above a buffer's size (reserving half when less is left):
 /// buffers refilled every listing then stop allocating once the scene's sizes settle, instead
 /// of reallocating whenever a count creeps past the last capacity.
@@ -25,6 +24,7 @@ void keep_headroom(Vector& v) {
   if (v.capacity() < v.size() + v.size() / 4) v.reserve(v.size() + v.size() / 2);
 }
 
+/// Shift that brings b's image closest to a, given d = x_b - x_a (zero without periodicity).
 inline Vec3 minimum_image(const Periodicity& periodic, const Vec3& d) {
   Vec3 shift = Vec3::Zero();
   if (!periodic.enabled()) return shift;

@@ -1,0 +1,179 @@
+#include <millsim/verlet_detector.hpp>
+
+#include <omp.h>
+
+#include <algorithm>
+
+namespace millsim {
+
+int image_codes(const Periodicity& periodic, const Vec3& x, double reach, std::int8_t out[2]) {
+  out[0] = 0;
+  Vec3 shifts[2];
+  const int count = boundary_images(periodic, x, reach, shifts);
+  if (count == 2) out[1] = shifts[1][periodic.axis] > 0.0 ? 1 : -1;
+  return count;
+}
+
+Vec3 image_shift(const Periodicity& periodic, std::int8_t code) {
+  Vec3 shift = Vec3::Zero();
+  if (code != 0) shift[periodic.axis] = code * periodic.length();
+  return shift;
+}
+
+int equal_range_begin(int n, int t, int threads) { return static_cast<int>(static_cast<long long>(n) * t / threads); }
+
+void join_candidate_parts(int n, const std::vector<CandidatePart>& parts, int threads, CandidateTable& table) {
+  table.begin.assign(static_cast<std::size_t>(n) + 1, 0);
+  table.items.clear();
+  table.image.clear();
+  int i = 0;
+  for (int t = 0; t < threads; ++t) {
+    const CandidatePart& part = parts[t];
+    table.items.insert(table.items.end(), part.items.begin(), part.items.end());
+    table.image.insert(table.image.end(), part.image.begin(), part.image.end());
+    for (int count : part.count) {
+      table.begin[i + 1] = table.begin[i] + static_cast<std::uint32_t>(count);
+      ++i;
+    }
+  }
+}
+
+ParamSpecs VerletDetector::verlet_param_specs() {
+  ParamSpecs specs = mesh_contact_param_specs();
+  specs.push_back(ParamSpec::number("skin", "m",
+                                    "Verlet skin: candidates within this distance beyond touching are listed; 0 lists "
+                                    "every step (default: a quarter of the largest radius)")
+                      .with_default("null")
+                      .non_negative());
+  return specs;
+}
+
+VerletDetector::VerletDetector(const PluginArgs& args) : resolver_(mesh_contact_rules(args.params)) {
+  const auto& r = args.scene.spheres.r;
+  max_radius_ = r.empty() ? 0.0 : *std::max_element(r.begin(), r.end());
+  skin_ = args.params.has("skin") ? args.params.number("skin") : 0.25 * max_radius_;
+}
+
+void VerletDetector::detect(const Scene& scene, ContactList& contacts) {
+  set_contact_identity(contacts, resolver_.rules());
+  const int n = static_cast<int>(scene.spheres.size());
+  if (n == 0) return;
+  update_frames(scene);
+  const int threads = n >= 4096 ? omp_get_max_threads() : 1;
+  if (static_cast<int>(parts_.size()) < threads) {
+    parts_.resize(threads);
+    resolvers_.resize(threads, resolver_);
+  }
+  const Relist relist = listed_ ? what_to_relist(scene) : Relist::all;
+  if (relist != Relist::none) list_candidates(scene, threads, relist == Relist::all);
+  if (work_begin_.size() != static_cast<std::size_t>(threads) + 1) balance_work(n, threads);
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+  for (int t = 0; t < threads; ++t) {
+    ContactList& part = parts_[t];
+    part.clear();
+    for (int i = work_begin_[t]; i < work_begin_[t + 1]; ++i) contacts_of(scene, i, resolvers_[t], part);
+  }
+  contacts.append_parts(parts_.data(), threads);
+}
+
+void VerletDetector::update_frames(const Scene& scene) {
+  mesh_poses_.clear();
+  to_mesh_.clear();
+  for (const Mesh& mesh : scene.meshes) {
+    mesh_poses_.push_back(mesh.motion.pose(scene.time));
+    to_mesh_.push_back(mesh_poses_.back().inverse());
+  }
+  planes_.clear();
+  for (const Plane& plane : scene.planes) planes_.push_back(world_plane(plane, scene.time));
+}
+
+/// Pairs: two spheres may close the skin once each has moved half of it. Facets do not move in
+/// their mesh's frame: a sphere closes the skin to an unlisted facet only after moving a whole
+/// skin in that frame - which a turning liner makes every sphere do, so facets alone are listed
+/// again far more often than pairs.
+VerletDetector::Relist VerletDetector::what_to_relist(const Scene& scene) const {
+  const Spheres& s = scene.spheres;
+  const double half2 = 0.25 * skin_ * skin_, whole2 = skin_ * skin_;
+  const std::int64_t n = static_cast<std::int64_t>(s.size());
+  int pairs = 0, facets = 0;
+#pragma omp parallel for reduction(max : pairs, facets) schedule(static) if (n > 4096)
+  for (std::int64_t i = 0; i < n; ++i) {
+    Vec3 d = s.x[i] - x_listed_[i];
+    d += minimum_image(scene.periodic, d);
+    if (d.squaredNorm() > half2) pairs = 1;
+    for (std::size_t m = 0; m < to_mesh_.size(); ++m)
+      if ((to_mesh_[m] * s.x[i] - q_listed_[m][i]).squaredNorm() > whole2) facets = 1;
+  }
+  return pairs ? Relist::all : facets ? Relist::facets : Relist::none;
+}
+
+void VerletDetector::list_candidates(const Scene& scene, int threads, bool with_pairs) {
+  const Spheres& s = scene.spheres;
+  const std::int64_t n = static_cast<std::int64_t>(s.size());
+  if (with_pairs) {
+    list_pairs(scene, threads, pairs_);
+    keep_headroom(pairs_.items);
+    x_listed_ = s.x;
+  }
+  const std::size_t meshes = scene.meshes.size();
+  q_listed_.resize(meshes);
+  facets_.resize(meshes);
+  for (std::size_t m = 0; m < meshes; ++m) {
+    std::vector<Vec3>& q = q_listed_[m];
+    q.resize(s.size());
+    const Eigen::Isometry3d to = to_mesh_[m];
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::int64_t i = 0; i < n; ++i) q[i] = to * s.x[i];
+    list_facets(scene, static_cast<int>(m), q, threads, facets_[m]);
+    keep_headroom(facets_[m].items);
+    keep_headroom(facets_[m].image);
+  }
+  balance_work(static_cast<int>(n), threads);
+  listed_ = true;
+}
+
+/// Sphere ranges of equal work for the per-step tests: a charge lies in the lower part of a mill,
+/// so equal counts of spheres would give one thread most of the candidates. The contact list is
+/// the same for any split (ranges are appended in sphere order).
+void VerletDetector::balance_work(int n, int threads) {
+  auto work_before = [&](int i) {  // candidates of spheres [0, i), plus one per sphere for planes
+    double w = static_cast<double>(pairs_.begin[i]) + i;
+    for (const CandidateTable& f : facets_) w += 4.0 * f.begin[i];  // a facet test costs more
+    return w;
+  };
+  const double total = work_before(n);
+  work_begin_.assign(static_cast<std::size_t>(threads) + 1, n);
+  work_begin_[0] = 0;
+  int i = 0;
+  for (int t = 1; t < threads; ++t) {
+    while (i < n && work_before(i) < total * t / threads) ++i;
+    work_begin_[t] = i;
+  }
+}
+
+void VerletDetector::contacts_of(const Scene& scene, int i, MeshContactResolver& resolver, ContactList& contacts) const {
+  for (std::uint32_t k = pairs_.begin[i]; k < pairs_.begin[i + 1]; ++k)
+    add_sphere_pair_contact(scene, i, pairs_.items[k], contacts);
+  for (std::size_t m = 0; m < scene.meshes.size(); ++m) facet_contacts_of(scene, static_cast<int>(m), i, resolver, contacts);
+  for (std::size_t p = 0; p < scene.planes.size(); ++p) add_plane_contact(scene, static_cast<int>(p), planes_[p], i, contacts);
+}
+
+void VerletDetector::facet_contacts_of(const Scene& scene, int m, int i, MeshContactResolver& resolver,
+                                       ContactList& contacts) const {
+  const CandidateTable& table = facets_[m];
+  const std::uint32_t begin = table.begin[i], end = table.begin[i + 1];
+  if (begin == end) return;
+  const Mesh& mesh = scene.meshes[m];
+  const Spheres& s = scene.spheres;
+  // entries come grouped by image: one resolver pass per image
+  for (std::uint32_t k = begin; k < end;) {
+    const std::int8_t code = table.image[k];
+    const Vec3 shift = image_shift(scene.periodic, code);
+    const Vec3 q = to_mesh_[m] * (s.x[i] + shift);  // the sphere comes into the mesh's frame
+    resolver.begin();
+    for (; k < end && table.image[k] == code; ++k) offer_facet(mesh, table.items[k], q, s.r[i], resolver);
+    resolver.emit(mesh, m, i, q, s.x[i], s.r[i], mesh_poses_[m], shift, contacts);
+  }
+}
+
+}  // namespace millsim
