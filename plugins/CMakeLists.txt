@@ -1,5 +1,6 @@
 add_subdirectory(detector/brute_force)
 add_subdirectory(detector/grid)
+add_subdirectory(detector/sweep_and_prune)
 add_subdirectory(contact/hertz_mindlin)
 add_subdirectory(contact/linear_spring_slider_damper)
 add_subdirectory(recorder/energy_csv)

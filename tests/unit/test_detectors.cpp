@@ -59,22 +59,24 @@ contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.5, mu: 0.
 
 }  // namespace
 
-TEST_CASE("the grid detector finds exactly the contacts brute force finds", "[detectors]") {
+TEST_CASE("grid and sweep and prune find exactly the contacts brute force finds", "[detectors]") {
+  const std::string detector = GENERATE("grid", "sweep_and_prune");
   PluginRegistry registry;
   load_plugins(registry);
   for (bool periodic : {false, true}) {
     for (unsigned seed : {1u, 2u}) {
       Scenario s = random_cloud(registry, periodic, seed);
       const auto reference = contacts_of("brute_force", s, registry);
-      const auto grid = contacts_of("grid", s, registry);
-      INFO("periodic " << periodic << ", seed " << seed << ": " << reference.size() << " contacts");
+      const auto found = contacts_of(detector, s, registry);
+      INFO(detector << ", periodic " << periodic << ", seed " << seed << ": " << reference.size() << " contacts");
       CHECK(reference.size() > 100);
-      CHECK(grid == reference);
+      CHECK(found == reference);
     }
   }
 }
 
-TEST_CASE("the grid's Verlet lists miss no contact while spheres and the liner move", "[detectors]") {
+TEST_CASE("the Verlet lists miss no contact while spheres and the liner move", "[detectors]") {
+  const std::string detector = GENERATE("grid", "sweep_and_prune");
   PluginRegistry registry;
   load_plugins(registry);
   for (const std::string periodic : {"", "periodic: {axis: y, low: -0.02, high: 0.02}\n"}) {
@@ -86,9 +88,8 @@ bodies:
      cylinder_radius: 0.095, jitter: 0.04, count: 300}
   - {type: mesh, material: steel, cylinder: {radius: 0.1, length: 0.04, segments: 48, rows: 2},
      motion: {axis: [0, 1, 0], rpm: -60}}
-detector: {type: grid, skin: 0.002}
 contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.8, mu: 0.75}
-)" + periodic, "verlet.yaml", {}, registry, source_dir);
+)" + periodic, "verlet.yaml", {"detector={type: " + detector + ", skin: 0.002}"}, registry, source_dir);
     if (periodic.empty()) {
       s.scene.planes.push_back({});
       s.scene.planes.back().point = Vec3(0, -0.02, 0);
@@ -121,4 +122,28 @@ contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.8, mu: 0.
     }
     CHECK(compared > 5000);  // plenty of contacts were compared
   }
+}
+
+TEST_CASE("grid and sweep and prune give bitwise the same run", "[detectors]") {
+  // the same candidates in the same order: the same contact list, step after step
+  PluginRegistry registry;
+  load_plugins(registry);
+  const fs::path drum = source_dir / "scenarios" / "examples" / "drum.yaml";
+  Scenario with_grid = load_scenario(drum, {"recorders=[]", "detector.type=grid"}, registry);
+  Scenario with_sap = load_scenario(drum, {"recorders=[]", "detector.type=sweep_and_prune"}, registry);
+  Simulation a(with_grid, registry, scratch_dir("same_run_grid"));
+  Simulation b(with_sap, registry, scratch_dir("same_run_sap"));
+  std::size_t contacts = 0;
+  for (int k = 0; k < 20000; ++k) {
+    a.step();
+    b.step();
+    contacts += a.contacts().size();
+    if (k % 100 != 0) continue;
+    INFO("step " << k);
+    REQUIRE(a.contacts().a == b.contacts().a);
+    REQUIRE(a.contacts().b == b.contacts().b);
+    REQUIRE(with_grid.scene.spheres.x == with_sap.scene.spheres.x);
+  }
+  CHECK(contacts > 100000);
+  CHECK(with_grid.scene.spheres.v == with_sap.scene.spheres.v);
 }
