@@ -4,6 +4,7 @@
 #include <millsim/version.hpp>
 
 #include <omp.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <cmath>
@@ -391,6 +392,8 @@ void Simulation::check_overlaps() const {
 
 void Simulation::step() {
   compute_forces();
+  contact_sum_ += static_cast<double>(contacts_.size());
+  ++steps_taken_;
   integrate();
   check_state();
   context_.time = scenario_.scene.time;
@@ -477,6 +480,8 @@ void write_summary_json(const fs::path& file, const RunSummary& s) {
       << "  \"wall_s\": " << json_number(s.wall_s) << ",\n"
       << "  \"particle_steps_per_s\": " << json_number(s.particle_steps_per_s) << ",\n"
       << "  \"contacts_final\": " << s.contacts_final << ",\n"
+      << "  \"contacts_mean\": " << json_number(s.contacts_mean) << ",\n"
+      << "  \"peak_memory_mib\": " << json_number(s.peak_memory_mib) << ",\n"
       << "  \"threads\": " << s.threads << ",\n"
       << "  \"timing\": [";
   for (std::size_t i = 0; i < s.timing.size(); ++i)
@@ -552,10 +557,13 @@ RunSummary run_scenario(Scenario& scenario, const PluginRegistry& registry, cons
     }
     simulation.finish();
     summary.contacts_final = simulation.contacts().size();
+    summary.contacts_mean = simulation.mean_contacts();
     if (summary.exit_code == 0 && scenario.write_final_state) simulation.save_state(output_dir / "final_state.h5");
   }
   if (options.progress && options.log) *options.log << "\n";
   summary.wall_s = elapsed();
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) == 0) summary.peak_memory_mib = static_cast<double>(usage.ru_maxrss) / 1024.0;
   summary.steps = scenario.scene.step - first_step;
   summary.simulated_s = scenario.scene.time;
   summary.particle_steps_per_s =

@@ -33,6 +33,8 @@ class MILLSIM_API Simulation {
 
   Scene& scene() { return scenario_.scene; }
   const ContactList& contacts() const { return contacts_; }
+  /// Mean number of contacts over the steps taken so far.
+  double mean_contacts() const { return steps_taken_ ? contact_sum_ / static_cast<double>(steps_taken_) : 0.0; }
   const StepContext& step_context() const { return context_; }
   /// Energy bookkeeping (meaningful when some plugin needs energy, or after enable_energy()).
   const EnergyLedger& energy() const { return ledger_; }
@@ -75,6 +77,8 @@ class MILLSIM_API Simulation {
   std::filesystem::path output_dir_;
   bool finished_ = false;
   bool started_ = false;
+  double contact_sum_ = 0.0;
+  std::int64_t steps_taken_ = 0;
   bool staggered_ = false;  ///< velocities are at half steps (false until the first kick)
   double speed_limit_ = 0.0;
 };
@@ -95,6 +99,8 @@ struct MILLSIM_API RunSummary {
   double wall_s = 0.0;
   double particle_steps_per_s = 0.0;
   std::size_t contacts_final = 0;
+  double contacts_mean = 0.0;  ///< over the run's steps
+  double peak_memory_mib = 0.0;  ///< the process's peak resident memory
   int threads = 1;
   int exit_code = 0;
   struct Mark {

@@ -1,0 +1,1 @@
+millsim_add_plugin(centre_of_gravity_csv KIND recorder SOURCES centre_of_gravity_csv.cpp INSTALL)

@@ -1,0 +1,56 @@
+// Recorder `centre_of_gravity_csv`: the charge's centre of gravity (mass-weighted mean position
+// of the spheres) as a time series - the quantity a pseudo-steady state is detected from and
+// whose window average runs at different settings are compared by.
+#include <millsim/plugin.hpp>
+#include <millsim/recording.hpp>
+
+namespace millsim::plugins {
+
+class CentreOfGravityCsv final : public Recorder {
+ public:
+  explicit CentreOfGravityCsv(const PluginArgs& args)
+      : schedule_(args.params.number("interval")), table_(args, "centre_of_gravity_csv") {
+    table_.out() << "time_s,x_m,y_m,z_m,mass_kg\n";
+  }
+
+  void record(const Scene& scene, const ContactList&, const StepContext& step) override {
+    if (!schedule_.due(step)) return;
+    const Spheres& s = scene.spheres;
+    Vec3 moment = Vec3::Zero();
+    double mass = 0.0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      moment += s.m[i] * s.x[i];
+      mass += s.m[i];
+    }
+    const Vec3 centre = mass > 0.0 ? Vec3(moment / mass) : Vec3::Zero();
+    table_.out() << step.time << ',' << centre.x() << ',' << centre.y() << ',' << centre.z() << ',' << mass << '\n';
+  }
+
+  void finish() override { table_.close(); }
+
+ private:
+  RecordSchedule schedule_;
+  CsvTable table_;
+};
+
+namespace {
+
+std::unique_ptr<Plugin> create(const PluginArgs& args) { return std::make_unique<CentreOfGravityCsv>(args); }
+
+const PluginInfo& info() {
+  static const PluginInfo plugin_info{
+      plugin_api_version,
+      PluginKind::recorder,
+      "centre_of_gravity_csv",
+      "the spheres' centre of gravity (mass-weighted mean position) and total mass as a time series",
+      table_recorder_params("centre_of_gravity.csv", 10),
+      &create,
+      nullptr,
+      false};
+  return plugin_info;
+}
+
+}  // namespace
+}  // namespace millsim::plugins
+
+MILLSIM_PLUGIN(millsim::plugins::info)
