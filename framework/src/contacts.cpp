@@ -15,6 +15,7 @@ const char* to_string(ContactKind kind) {
 }
 
 void ContactList::clear() {
+  keys_.clear();
   a.clear();
   b.clear();
   body.clear();
@@ -141,7 +142,88 @@ int ContactList::history_column(const std::string& name) const {
   return it == history_names_.end() ? -1 : static_cast<int>(it - history_names_.begin());
 }
 
+namespace {
+
+// key layout: sphere a (32 bits) | kind (2 bits) | other (30 bits): the other body is sphere b, or
+// the plane, or the mesh (identity per mesh), or mesh and facet (identity per facet: 6 + 24 bits)
+constexpr std::uint64_t kind_shift = 30;
+constexpr int facet_bits = 24, mesh_bits = 6;
+
+}  // namespace
+
+bool ContactList::compute_keys() const {
+  const std::int64_t n = static_cast<std::int64_t>(size());
+  keys_.resize(size());
+  int fits = 1;
+#pragma omp parallel for schedule(static) reduction(min : fits) if (n > 8192)
+  for (std::int64_t k = 0; k < n; ++k) {
+    std::uint64_t other = static_cast<std::uint64_t>(b[k]);
+    if (kind[k] == ContactKind::sphere_facet) {
+      if (!facet_identity_per_mesh && (body[k] >= (1 << mesh_bits) || b[k] >= (1 << facet_bits))) fits = 0;
+      other = facet_identity_per_mesh ? static_cast<std::uint64_t>(body[k])
+                                      : (static_cast<std::uint64_t>(body[k]) << facet_bits) | other;
+    }
+    if (a[k] < 0 || b[k] < 0 || b[k] >= (1 << 30)) fits = 0;
+    keys_[k] = (static_cast<std::uint64_t>(a[k]) << 32) | (static_cast<std::uint64_t>(kind[k]) << kind_shift) | other;
+  }
+  if (!fits) keys_.clear();
+  return fits;
+}
+
 void ContactList::carry_history_from(const ContactList& previous, std::vector<std::uint32_t>& scratch) {
+  for (auto& column : history_) column.resize(size(), 0.0);
+  // the previous list's keys were computed when it was the current list, or are computed now
+  const bool packed = facet_identity_per_mesh == previous.facet_identity_per_mesh && compute_keys() &&
+                      (previous.keys_.size() == previous.size() || previous.compute_keys());
+  if (!packed) {
+    keys_.clear();
+    carry_history_by_fields(previous, scratch);
+    return;
+  }
+  const std::vector<std::uint64_t>& old_keys = previous.keys_;
+  // Keys lead with the sphere: detectors that list contacts sphere by sphere produce them in key
+  // order; then a merge walk finds each contact's predecessor in O(1), in chunks that threads
+  // take independently (each chunk starts with a binary search). Otherwise a sorted index and a
+  // binary search per contact.
+  const bool old_sorted = std::is_sorted(old_keys.begin(), old_keys.end());
+  scratch.resize(previous.size());
+  for (std::uint32_t i = 0; i < scratch.size(); ++i) scratch[i] = i;
+  if (!old_sorted)
+    std::stable_sort(scratch.begin(), scratch.end(), [&](std::uint32_t i, std::uint32_t j) { return old_keys[i] < old_keys[j]; });
+  const std::int64_t n = static_cast<std::int64_t>(size());
+  const std::int64_t chunk = std::is_sorted(keys_.begin(), keys_.end()) ? 2048 : 1;
+  const std::int64_t chunks = (n + chunk - 1) / chunk;
+  const bool per_mesh = facet_identity_per_mesh;
+#pragma omp parallel for schedule(static) if (n > 8192)
+  for (std::int64_t c = 0; c < chunks; ++c) {
+    std::size_t at = 0;
+    for (std::int64_t i = c * chunk; i < std::min(n, (c + 1) * chunk); ++i) {
+      const std::uint64_t wanted = keys_[i];
+      if (i == c * chunk)
+        at = static_cast<std::size_t>(std::lower_bound(scratch.begin(), scratch.end(), wanted,
+                                                       [&](std::uint32_t j, std::uint64_t key) { return old_keys[j] < key; }) -
+                                      scratch.begin());
+      while (at < scratch.size() && old_keys[scratch[at]] < wanted) ++at;
+      std::int64_t match = -1;
+      if (per_mesh && kind[i] == ContactKind::sphere_facet) {
+        double best = identity_cos;  // the previous contact of this sphere and mesh with the closest normal
+        for (std::size_t it = at; it < scratch.size() && old_keys[scratch[it]] == wanted; ++it) {
+          const double alignment = normal[i].dot(previous.normal[scratch[it]]);
+          if (alignment >= best) {
+            best = alignment;
+            match = scratch[it];
+          }
+        }
+      } else if (at < scratch.size() && old_keys[scratch[at]] == wanted) {
+        match = scratch[at];
+      }
+      is_new[i] = match < 0;
+      for (std::size_t h = 0; h < history_.size(); ++h) history_[h][i] = match < 0 ? 0.0 : previous.history_[h][match];
+    }
+  }
+}
+
+void ContactList::carry_history_by_fields(const ContactList& previous, std::vector<std::uint32_t>& scratch) {
   const bool per_mesh = facet_identity_per_mesh;
   // Keys lead with the sphere: detectors that list contacts sphere by sphere (pairs, facets,
   // planes) produce them already in key order, and then no sort is needed.

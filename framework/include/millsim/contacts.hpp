@@ -95,6 +95,12 @@ class MILLSIM_API ContactList {
   void carry_history_from(const ContactList& previous, std::vector<std::uint32_t>& scratch);
 
  private:
+  /// Identity keys, one per contact, computed by carry_history_from() (and then reused when this
+  /// list is the previous one): 64-bit packed when the indices fit, so that matching compares one
+  /// integer instead of four fields.
+  bool compute_keys() const;  ///< false when some index does not fit the packed layout
+  void carry_history_by_fields(const ContactList& previous, std::vector<std::uint32_t>& scratch);
+  mutable std::vector<std::uint64_t> keys_;
   std::vector<std::string> history_names_;
   std::vector<std::vector<double>> history_;
 };
