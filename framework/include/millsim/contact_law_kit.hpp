@@ -24,7 +24,7 @@ struct PairKinematics {
   bool tangential; ///< false against a boundary flagged no_tangential
 };
 
-inline PairKinematics pair_kinematics(const Scene& scene, const ContactList& c, std::size_t k, double time) {
+MILLSIM_HOT_INLINE PairKinematics pair_kinematics(const Scene& scene, const ContactList& c, std::size_t k, double time) {
   const Spheres& s = scene.spheres;
   const int i = c.a[k];
   PairKinematics p{c.point[k] - s.x[i], Vec3::Zero(), Vec3::Zero(), 0.0, Vec3::Zero(), s.m[i], s.r[i], true};
@@ -71,7 +71,7 @@ class TangentialSpring {
   /// The stored spring turned with the contact (SPEC 1.1, as YADE's ScGeom): by the change of
   /// the normal since the last step, then by the pair's mean spin about the normal; kept in the
   /// tangent plane. Zero for a new contact.
-  Vec3 rotated(const ContactList& c, std::size_t k, const Vec3& w1, const Vec3& w2, double dt) const {
+  MILLSIM_HOT_INLINE Vec3 rotated(const ContactList& c, std::size_t k, const Vec3& w1, const Vec3& w2, double dt) const {
     if (c.is_new[k]) return Vec3::Zero();
     const Vec3& n = c.normal[k];
     Vec3 spring(c.history(column_[0])[k], c.history(column_[1])[k], c.history(column_[2])[k]);
@@ -94,7 +94,7 @@ class TangentialSpring {
     spring = cos_t * spring + sin_t * n.cross(spring) + (1.0 - cos_t) * n.dot(spring) * n;
     return spring - n.dot(spring) * n;
   }
-  void store(ContactList& c, std::size_t k, const Vec3& spring) const {
+  MILLSIM_HOT_INLINE void store(ContactList& c, std::size_t k, const Vec3& spring) const {
     for (int d = 0; d < 3; ++d) {
       c.history(column_[d])[k] = spring[d];
       c.history(column_[3 + d])[k] = c.normal[k][d];
@@ -107,7 +107,7 @@ class TangentialSpring {
 
 /// Coulomb limit on the total tangential force (spring + damper): when it is exceeded the
 /// contact slides, and force and spring are scaled by the same ratio. Returns whether it slides.
-inline bool coulomb_limit(Vec3& tangential_force, Vec3& spring, double limit) {
+MILLSIM_HOT_INLINE bool coulomb_limit(Vec3& tangential_force, Vec3& spring, double limit) {
   const double magnitude2 = tangential_force.squaredNorm();  // no square root while sticking
   if (magnitude2 <= limit * limit) return false;
   const double magnitude = std::sqrt(magnitude2);
@@ -119,13 +119,13 @@ inline bool coulomb_limit(Vec3& tangential_force, Vec3& spring, double limit) {
 
 /// Normal energy terms of SPEC 1.3: damper power while the force is not clamped, otherwise the
 /// elastic energy released without pushing (clamp loss). `elastic` is the spring force.
-inline void book_normal_energy(ContactList& c, std::size_t k, double elastic, double damping, double v_n) {
+MILLSIM_HOT_INLINE void book_normal_energy(ContactList& c, std::size_t k, double elastic, double damping, double v_n) {
   if (elastic + damping * v_n >= 0.0) c.power_normal[k] = damping * v_n * v_n;
   else c.power_clamp[k] = -elastic * v_n;
 }
 
 /// Stores the total force on body b and the torques on both bodies (SPEC 1.1 signs).
-inline void store_force(ContactList& c, std::size_t k, const PairKinematics& p, double normal_force,
+MILLSIM_HOT_INLINE void store_force(ContactList& c, std::size_t k, const PairKinematics& p, double normal_force,
                         const Vec3& tangential_force) {
   const Vec3 force = normal_force * c.normal[k] + tangential_force;
   c.force[k] = force;

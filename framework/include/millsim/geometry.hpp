@@ -1,5 +1,6 @@
 #pragma once
 /// Closest-point queries shared by collision detectors (inline: they sit in hot loops).
+#include <millsim/export.hpp>
 #include <millsim/scene.hpp>
 
 #include <cmath>
@@ -17,7 +18,7 @@ struct ClosestPoint {
 
 /// Closest point of triangle (p0, p1, p2) to q, by the Voronoi regions of its vertices, edges
 /// and face (barycentric tests; no square roots).
-inline ClosestPoint closest_point_on_triangle(const Vec3& q, const Vec3& p0, const Vec3& p1, const Vec3& p2) {
+MILLSIM_HOT_INLINE ClosestPoint closest_point_on_triangle(const Vec3& q, const Vec3& p0, const Vec3& p1, const Vec3& p2) {
   const Vec3 e01 = p1 - p0, e02 = p2 - p0, d0 = q - p0;
   const double s1 = e01.dot(d0), s2 = e02.dot(d0);
   if (s1 <= 0.0 && s2 <= 0.0) return {p0, TriangleRegion::vertex0};
