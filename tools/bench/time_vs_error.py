@@ -82,15 +82,13 @@ def main(folder, plot):
     except ImportError:
         print("# no matplotlib: plot skipped (tools/install-deps.sh --docs)")
         return
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
-    for r in results[1:]:
-        marker = "o" if "skin" not in r["label"] and "sweep" not in r["label"] else "s"
-        axes[0].errorbar(r["wall_s"], r["power_error_pct"], yerr=2 * r["power_error_se_pct"], fmt=marker, capsize=3)
-        axes[0].annotate(r["label"], (r["wall_s"], r["power_error_pct"]), fontsize=7, xytext=(4, 4),
-                         textcoords="offset points")
-        axes[1].errorbar(r["wall_s"], r["cog_z_error_mm"], yerr=2 * r["cog_z_error_se_mm"], fmt=marker, capsize=3)
-        axes[1].annotate(r["label"], (r["wall_s"], r["cog_z_error_mm"]), fontsize=7, xytext=(4, 4),
-                         textcoords="offset points")
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.6))
+    markers = "osD^v<>p"
+    for n, r in enumerate(results[1:]):
+        style = dict(fmt=markers[n % len(markers)], capsize=3, label=r["label"])
+        axes[0].errorbar(r["wall_s"], r["power_error_pct"], yerr=2 * r["power_error_se_pct"], **style)
+        axes[1].errorbar(r["wall_s"], r["cog_z_error_mm"], yerr=2 * r["cog_z_error_se_mm"], **style)
+    axes[1].legend(fontsize=7, loc="lower right")
     axes[0].axhspan(-1, 1, color="0.9")
     axes[0].set_ylabel("rotation power - reference (%)")
     axes[1].set_ylabel("centre of gravity z - reference (mm)")
