@@ -5,6 +5,7 @@ add_library(millsim SHARED
   src/contacts.cpp
   src/error.cpp
   src/meshes.cpp
+  src/liner.cpp
   src/mesh_contacts.cpp
   src/params.cpp
   src/plugin.cpp

@@ -1,5 +1,6 @@
 #include "bodies.hpp"
 
+#include <millsim/liner.hpp>
 #include <millsim/meshes.hpp>
 
 #include <cctype>
@@ -277,6 +278,41 @@ bool read_inline_mesh(const BlockValidator& check, const Params& params, const s
   return true;
 }
 
+/// A liner mesh from a plate profile file (docs/liners.md).
+bool read_liner(const BlockValidator& check, YAML::Node block, const std::string& path, const fs::path& dir, Mesh& mesh) {
+  static const ParamSpecs specs{
+      ParamSpec::string("profile", "plate profile CSV (angle_deg,radius_m), relative to the scenario"),
+      ParamSpec::integer("plates", "plates per ring; the profile must span 360 / plates degrees").at_least(1),
+      ParamSpec::number("length", "m", "length along y").positive(),
+      ParamSpec::number("y_centre", "m", "y of the liner's middle").with_default("0"),
+      ParamSpec::integer("rows", "facet rows along the axis (2 triangles per segment and row)").with_default("1").at_least(1),
+      ParamSpec::choice("discretisation", {"as_given", "curvature", "equal"},
+                        "profile points as in the file; curvature-refined (tolerance and/or vertex budget); or equal "
+                        "segments of about `segment`")
+          .with_default("as_given"),
+      ParamSpec::number("tolerance", "m", "curvature: largest distance of the file's points from the facets")
+          .with_default("0.0002").non_negative(),
+      ParamSpec::integer("vertices", "curvature: at most this many vertices per plate (0: no limit)").with_default("0").at_least(0),
+      ParamSpec::number("segment", "m", "equal: target segment length").with_default("0.015").positive()};
+  Params p = check.validate(block, path, specs);
+  if (!p.has("profile") || !p.has("plates") || !p.has("length")) return false;
+  const ProfileCurve file = read_profile_csv(dir / p.string("profile"));
+  const int plates = static_cast<int>(p.integer("plates"));
+  const std::string problem = ring_problem(file, plates);
+  if (!problem.empty()) {
+    check.error(block["plates"], join_path(path, "plates"), p.string("profile") + ": " + problem);
+    return false;
+  }
+  const std::string method = p.string("discretisation");
+  const ProfileCurve plate = method == "curvature"
+                                 ? refine_by_curvature(file, p.number("tolerance"), static_cast<int>(p.integer("vertices")))
+                             : method == "equal" ? split_equal_segments(file, p.number("segment"))
+                                                 : file;
+  const double y = p.number("y_centre"), half = 0.5 * p.number("length");
+  mesh = build_liner_mesh(plate, {plates, y - half, y + half, static_cast<int>(p.integer("rows"))});
+  return true;
+}
+
 void read_mesh(const BlockValidator& check, YAML::Node block, const std::string& path, const fs::path& dir,
                Scene& scene) {
   static const ParamSpecs specs{
@@ -286,22 +322,26 @@ void read_mesh(const BlockValidator& check, YAML::Node block, const std::string&
       ParamSpec::number("scale", "-", "factor applied to STL coordinates (0.001 for mm)").with_default("1").positive(),
       ParamSpec::node("cylinder", "generated inner cylinder surface about y: {radius, length, segments, rows}")
           .with_default("null"),
+      ParamSpec::node("liner", "liner from a plate profile: {profile, plates, length, y_centre, rows, discretisation, "
+                               "tolerance, vertices, segment}, see docs/liners.md").with_default("null"),
       ParamSpec::node("vertices", "inline vertices [x, y, z], m (with `triangles`)").with_default("null"),
       ParamSpec::node("triangles", "inline triangles [i, j, k], 0-based indices into `vertices`").with_default("null"),
       ParamSpec::node("motion", "prescribed rigid motion: {axis, point, rpm | omega, velocity}").with_default("null"),
       ParamSpec::boolean("no_tangential", "contacts with this mesh get only the normal force").with_default("false")};
   Params params = check.validate(block, path, specs);
   int material = find_material(check, params, block, path, scene);
-  const bool has_stl = params.has("stl"), has_cylinder = params.has("cylinder");
+  const bool has_stl = params.has("stl"), has_cylinder = params.has("cylinder"), has_liner = params.has("liner");
   const bool has_inline = params.has("vertices") || params.has("triangles");
-  if (int(has_stl) + int(has_cylinder) + int(has_inline) != 1) {
-    check.error(block, path, "a mesh needs exactly one of 'stl', 'cylinder' or 'vertices' with 'triangles'");
+  if (int(has_stl) + int(has_cylinder) + int(has_inline) + int(has_liner) != 1) {
+    check.error(block, path, "a mesh needs exactly one of 'stl', 'cylinder', 'liner' or 'vertices' with 'triangles'");
     return;
   }
   Mesh mesh;
-  const char* source = has_stl ? "stl" : has_cylinder ? "cylinder" : "triangles";
+  const char* source = has_stl ? "stl" : has_cylinder ? "cylinder" : has_liner ? "liner" : "triangles";
   try {
-    if (has_inline) {
+    if (has_liner) {
+      if (!read_liner(check, params.node("liner"), join_path(path, "liner"), dir, mesh)) return;
+    } else if (has_inline) {
       if (!read_inline_mesh(check, params, path, mesh)) return;
     } else if (has_stl) {
       mesh = read_stl(dir / params.string("stl"), params.number("scale"));

@@ -44,6 +44,7 @@ void Mesh::update_facet_geometry() {
   area.resize(triangles.size());
   plate.resize(triangles.size(), -1);
   row.resize(triangles.size(), -1);
+  segment.resize(triangles.size(), -1);
   for (std::size_t i = 0; i < triangles.size(); ++i) {
     const auto& t = triangles[i];
     for (int k = 0; k < 3; ++k)

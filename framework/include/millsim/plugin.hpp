@@ -19,7 +19,7 @@ namespace millsim {
 
 /// Bumped whenever an interface or PluginInfo changes; plugins built against another value are
 /// refused at load time.
-inline constexpr int plugin_api_version = 1;
+inline constexpr int plugin_api_version = 2;  // 2: saved state, time origin, facet segments, VerletDetector
 
 enum class PluginKind { detector, contact_law, wear_model, smoother, recorder };
 MILLSIM_API const char* to_string(PluginKind kind);

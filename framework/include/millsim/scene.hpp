@@ -66,6 +66,7 @@ struct MILLSIM_API Mesh {
   std::vector<double> area;   ///< per facet, m^2
   std::vector<int> plate;     ///< per facet plate index, -1 if the mesh has no plates
   std::vector<int> row;       ///< per facet axial row, -1 if unknown
+  std::vector<int> segment;   ///< per facet position along its plate's profile (segment index), -1 if unknown
 
   // topology, from update_facet_geometry()
   std::vector<Eigen::Vector3i> edge_neighbour;  ///< facet across edge 01, 12, 20 of each facet, -1 if none
