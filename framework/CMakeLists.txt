@@ -6,6 +6,7 @@ add_library(millsim SHARED
   src/error.cpp
   src/meshes.cpp
   src/liner.cpp
+  src/mill.cpp
   src/mesh_contacts.cpp
   src/params.cpp
   src/plugin.cpp

@@ -56,7 +56,8 @@ add_millsim_tests(millsim_scenario_tests scenario
   scenario/test_energy_balance.cpp
   scenario/test_threads.cpp
   scenario/test_state.cpp
-  scenario/test_recorders.cpp)
+  scenario/test_recorders.cpp
+  scenario/test_mill.cpp)
 add_millsim_tests(millsim_allocation_tests scenario
   scenario/test_allocation.cpp)
 target_link_libraries(millsim_allocation_tests PRIVATE OpenMP::OpenMP_CXX)

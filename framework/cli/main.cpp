@@ -38,6 +38,11 @@ struct Options {
   double impact_speed = 0.0;
 };
 
+/// The numbers a scene builder derived (a mill's mean diameter, rpm, balls), one per line.
+void print_derived(const Scene& scene) {
+  for (const auto& [key, value] : scene.derived) std::cout << "  " << key << " = " << value << "\n";
+}
+
 int command_check(const Options& o) {
   PluginRegistry registry;
   load_default_plugins(registry, o.plugin_folders);
@@ -45,6 +50,7 @@ int command_check(const Options& o) {
   std::cout << o.scenario << ": ok (" << scenario.scene.spheres.size() << " spheres, "
             << scenario.scene.facet_count() << " facets, " << scenario.scene.planes.size() << " planes, "
             << scenario.time.steps(scenario.scene.time) << " steps of " << scenario.time.dt << " s)\n";
+  print_derived(scenario.scene);
   return exit_ok;
 }
 
@@ -62,6 +68,7 @@ int command_run(const Options& o) {
   if (!o.quiet)
     std::cout << "running " << scenario.name << ": " << scenario.scene.spheres.size() << " spheres, "
               << scenario.scene.facet_count() << " facets, " << scenario.time.steps(scenario.scene.time) << " steps\n";
+  if (!o.quiet) print_derived(scenario.scene);
   RunSummary summary = run_scenario(scenario, registry, options);
   const std::string out = (o.output_dir.empty() ? scenario.output_dir.string() : o.output_dir);
   if (summary.exit_code == exit_numerical) {

@@ -1,8 +1,10 @@
 #include "bodies.hpp"
 
 #include <millsim/liner.hpp>
+#include <millsim/mill.hpp>
 #include <millsim/meshes.hpp>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
@@ -17,7 +19,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::vector<std::string> body_types{"spheres", "lattice", "sphere_file", "mesh", "plane"};
+const std::vector<std::string> body_types{"spheres", "lattice", "sphere_file", "mesh", "plane", "mill"};
 
 ParamSpec material_spec() { return ParamSpec::string("material", "name of a material of `materials`"); }
 
@@ -279,7 +281,8 @@ bool read_inline_mesh(const BlockValidator& check, const Params& params, const s
 }
 
 /// A liner mesh from a plate profile file (docs/liners.md).
-bool read_liner(const BlockValidator& check, YAML::Node block, const std::string& path, const fs::path& dir, Mesh& mesh) {
+bool read_liner(const BlockValidator& check, YAML::Node block, const std::string& path, const fs::path& dir, Mesh& mesh,
+                ProfileCurve* profile = nullptr, int* plate_count = nullptr) {
   static const ParamSpecs specs{
       ParamSpec::string("profile", "plate profile CSV (angle_deg,radius_m), relative to the scenario"),
       ParamSpec::integer("plates", "plates per ring; the profile must span 360 / plates degrees").at_least(1),
@@ -310,6 +313,8 @@ bool read_liner(const BlockValidator& check, YAML::Node block, const std::string
                                                  : file;
   const double y = p.number("y_centre"), half = 0.5 * p.number("length");
   mesh = build_liner_mesh(plate, {plates, y - half, y + half, static_cast<int>(p.integer("rows"))});
+  if (profile) *profile = file;
+  if (plate_count) *plate_count = plates;
   return true;
 }
 
@@ -393,11 +398,173 @@ void read_plane(const BlockValidator& check, YAML::Node block, const std::string
   scene.planes.push_back(plane);
 }
 
+/// The shell of a `mill` body: a liner from a profile, or a smooth cylinder of the shell
+/// diameter. Returns the mean and innermost radius (0 on error).
+std::pair<double, double> read_mill_shell(const BlockValidator& check, const Params& params, const std::string& path,
+                                          const fs::path& dir, Mesh& mesh) {
+  const double length = params.number("length"), y = params.number("y_centre");
+  if (params.has("liner") == params.has("shell_diameter")) {
+    check.error(params.node("liner"), path, "a mill needs exactly one of 'liner' (a plate profile) or 'shell_diameter' "
+                                            "(a smooth cylinder)");
+    return {0.0, 0.0};
+  }
+  if (params.has("shell_diameter")) {
+    const double radius = 0.5 * params.number("shell_diameter");
+    mesh = make_cylinder(radius, length, static_cast<int>(params.integer("cylinder_segments")), 1);
+    for (Vec3& v : mesh.vertices) v.y() += y;
+    mesh.update_facet_geometry();
+    // the polygon's own mean radius, as for a liner
+    const int n = static_cast<int>(params.integer("cylinder_segments"));
+    const double mean = radius * std::sqrt(n * std::sin(2.0 * std::numbers::pi / n) / (2.0 * std::numbers::pi));
+    return {mean, radius * std::cos(std::numbers::pi / n)};
+  }
+  YAML::Node liner = YAML::Clone(params.node("liner"));
+  if (!liner.IsMap()) {
+    check.error(params.node("liner"), join_path(path, "liner"), "expected a map {profile, plates, rows, discretisation, ...}");
+    return {0.0, 0.0};
+  }
+  for (const char* key : {"length", "y_centre"})
+    if (liner[key].IsDefined())
+      check.error(liner[key], join_path(join_path(path, "liner"), key), std::string("the mill's ") + key + " applies; remove it here");
+  liner["length"] = length;
+  liner["y_centre"] = y;
+  ProfileCurve profile;
+  int plates = 0;
+  try {
+    if (!read_liner(check, liner, join_path(path, "liner"), dir, mesh, &profile, &plates)) return {0.0, 0.0};
+  } catch (const InputError& e) {
+    check.error(params.node("liner"), join_path(path, "liner"), e.what());
+    return {0.0, 0.0};
+  }
+  const double inner = *std::min_element(profile.radius.begin(), profile.radius.end());
+  return {0.5 * mean_diameter(profile, plates), inner};
+}
+
+/// `type: mill`: shell or liner, end walls or a periodic axis, rotation, and the charge on its
+/// initial lattice (SPEC 2.1; docs/mills.md). Derived numbers go to scene.derived.
+void read_mill(const BlockValidator& check, YAML::Node block, const std::string& path, const fs::path& dir, Scene& scene) {
+  static const ParamSpecs specs{
+      ParamSpec::string("type", "mill"), ParamSpec::string("name", "name of the liner mesh; the end walls are <name>_front / <name>_back").with_default("mill"),
+      ParamSpec::string("material", "material of the liner and end walls"),
+      ParamSpec::number("length", "m", "inner length along y").positive(),
+      ParamSpec::number("y_centre", "m", "y of the mill's middle").with_default("0"),
+      ParamSpec::node("liner", "plate profile liner: {profile, plates, rows, discretisation, tolerance, vertices, segment}").with_default("null"),
+      ParamSpec::number("shell_diameter", "m", "instead of a liner: a smooth cylinder of this diameter").with_default("null").positive(),
+      ParamSpec::integer("cylinder_segments", "facets around a smooth cylinder").with_default("96").at_least(3),
+      ParamSpec::node("speed", "{rpm: N} or {critical_pct: P} (of sqrt(g / r_mean)); the mill turns negatively about +y"),
+      ParamSpec::choice("ends", {"rotating_walls", "frictionless_walls", "periodic"},
+                        "rotating_walls: end planes turning with the mill, with friction; frictionless_walls: planes "
+                        "without tangential force; periodic: a periodic axis (a slice of a long mill)")
+          .with_default("rotating_walls"),
+      ParamSpec::node("charge", "{material, ball_diameter, balls | filling_pct with bulk_density, gap, liner_clearance, jitter, seed}")};
+  Params params = check.validate(block, path, specs);
+  const int material = find_material(check, params, block, path, scene);
+  if (material < 0 || !params.has("length") || !params.has("speed") || !params.has("charge")) return;
+  Mesh mesh;
+  const auto [mean_radius, inner_radius] = read_mill_shell(check, params, path, dir, mesh);
+  if (!(mean_radius > 0.0)) return;
+  const double g = scene.gravity.norm();
+  static const ParamSpecs speed_specs{
+      ParamSpec::number("rpm", "1/min", "rotation speed").with_default("null").positive(),
+      ParamSpec::number("critical_pct", "%", "rotation speed as a percentage of the critical speed").with_default("null").positive()};
+  Params speed = check.validate(params.node("speed"), join_path(path, "speed"), speed_specs);
+  if (speed.has("rpm") == speed.has("critical_pct")) {
+    check.error(params.node("speed"), join_path(path, "speed"), "give exactly one of rpm or critical_pct");
+    return;
+  }
+  const double critical = critical_speed_rpm(mean_radius, g);
+  const double rpm = speed.has("rpm") ? speed.number("rpm") : speed.number("critical_pct") / 100.0 * critical;
+  Kinematics motion;
+  motion.axis = Vec3::UnitY();
+  motion.omega = -rpm * 2.0 * std::numbers::pi / 60.0;  // SPEC: negatively about +y
+  const std::string name = params.string("name");
+  const double length = params.number("length"), y = params.number("y_centre");
+
+  static const ParamSpecs charge_specs{
+      material_spec(), ParamSpec::number("ball_diameter", "m", "ball diameter").positive(),
+      ParamSpec::integer("balls", "number of balls (or give filling_pct and bulk_density)").with_default("null").positive(),
+      ParamSpec::number("filling_pct", "%", "filling ratio of pi r_mean^2 L by balls with their interstices").with_default("null").positive(),
+      ParamSpec::number("bulk_density", "kg/m^3", "bulk density of the charge (with filling_pct)").with_default("null").positive(),
+      ParamSpec::number("gap", "-", "lattice gap between balls, fraction of the radius").with_default("0.1").positive(),
+      ParamSpec::number("liner_clearance", "-", "gap to the liner's innermost point, in radii").with_default("4").non_negative(),
+      ParamSpec::number("jitter", "-", "seeded uniform offset of each coordinate, fraction of the radius").with_default("0.04").non_negative(),
+      ParamSpec::integer("seed", "seed of the offsets").with_default("1").non_negative()};
+  const std::string charge_path = join_path(path, "charge");
+  Params charge = check.validate(params.node("charge"), charge_path, charge_specs);
+  const int ball_material = find_material(check, charge, params.node("charge"), charge_path, scene);
+  if (ball_material < 0 || !charge.has("ball_diameter")) return;
+  const double ball_radius = 0.5 * charge.number("ball_diameter");
+  const double density = scene.materials[ball_material].density;
+  long long balls = 0;
+  if (charge.has("balls") == (charge.has("filling_pct") || charge.has("bulk_density"))) {
+    check.error(params.node("charge"), charge_path, "give either balls or filling_pct with bulk_density");
+    return;
+  }
+  if (charge.has("balls")) {
+    balls = charge.integer("balls");
+  } else if (!charge.has("filling_pct") || !charge.has("bulk_density")) {
+    check.error(params.node("charge"), charge_path, "filling_pct needs bulk_density, and the other way round");
+    return;
+  } else {
+    balls = ball_count(charge.number("filling_pct") / 100.0, mean_radius, length, charge.number("bulk_density"), density,
+                       ball_radius);
+  }
+  LatticeFill fill;
+  fill.ball_radius = ball_radius;
+  fill.gap = charge.number("gap");
+  fill.liner_clearance = charge.number("liner_clearance");
+  fill.inner_radius = inner_radius;
+  fill.y_low = y - 0.5 * length;
+  fill.y_high = y + 0.5 * length;
+  fill.count = balls;
+  fill.jitter = charge.number("jitter");
+  fill.seed = static_cast<std::uint64_t>(charge.integer("seed"));
+  std::vector<Vec3> sites;
+  try {
+    sites = fill_mill_lattice(fill);
+  } catch (const InputError& e) {
+    check.error(params.node("charge"), charge_path, e.what());
+    return;
+  }
+  for (const Vec3& p : sites) scene.spheres.add(p, ball_radius, density, ball_material);
+
+  mesh.name = name;
+  mesh.material = material;
+  mesh.motion = motion;
+  scene.meshes.push_back(std::move(mesh));
+  const std::string ends = params.string("ends");
+  if (ends == "periodic") {
+    if (scene.periodic.enabled())
+      check.error(block["ends"], join_path(path, "ends"), "the scenario's `periodic` block already sets a periodic axis");
+    scene.periodic = {1, y - 0.5 * length, y + 0.5 * length};
+  } else {
+    for (int side = 0; side < 2; ++side) {
+      Plane wall;
+      wall.name = name + (side == 0 ? "_front" : "_back");
+      wall.point = Vec3(0.0, y + (side == 0 ? -0.5 : 0.5) * length, 0.0);
+      wall.normal = Vec3(0.0, side == 0 ? 1.0 : -1.0, 0.0);
+      wall.material = material;
+      wall.no_tangential = ends == "frictionless_walls";
+      wall.motion = motion;
+      scene.planes.push_back(wall);
+    }
+  }
+  const double pi = std::numbers::pi;
+  scene.derived[name + ".mean_diameter_m"] = 2.0 * mean_radius;
+  scene.derived[name + ".critical_speed_rpm"] = critical;
+  scene.derived[name + ".rpm"] = rpm;
+  scene.derived[name + ".critical_pct"] = 100.0 * rpm / critical;
+  scene.derived[name + ".balls"] = static_cast<double>(balls);
+  if (charge.has("bulk_density"))  // the filling the whole number of balls gives
+    scene.derived[name + ".filling_pct"] = 100.0 * balls * 4.0 / 3.0 * pi * std::pow(ball_radius, 3) * density /
+                                            charge.number("bulk_density") / (pi * mean_radius * mean_radius * length);
+}
+
 }  // namespace
 
 void read_bodies(const BlockValidator& check, YAML::Node list, const fs::path& dir, Scene& scene) {
   if (!list.IsDefined() || list.IsNull()) {
-    check.error(list, "bodies", "missing required list of bodies (types: spheres, lattice, sphere_file, mesh, plane)");
+    check.error(list, "bodies", "missing required list of bodies (types: spheres, lattice, sphere_file, mesh, plane, mill)");
     return;
   }
   if (!check.expect_sequence(list, "bodies")) return;
@@ -412,11 +579,12 @@ void read_bodies(const BlockValidator& check, YAML::Node list, const fs::path& d
     else if (name == "sphere_file") read_sphere_file(check, block, path, dir, scene);
     else if (name == "mesh") read_mesh(check, block, path, dir, scene);
     else if (name == "plane") read_plane(check, block, path, scene);
+    else if (name == "mill") read_mill(check, block, path, dir, scene);
     else {
       std::string message = type.IsDefined() ? "unknown body type " + describe(type) : "missing required key";
       std::string suggestion = closest_match(name, body_types);
       if (!suggestion.empty()) message += "; did you mean '" + suggestion + "'?";
-      message += " (valid types: spheres, lattice, sphere_file, mesh, plane)";
+      message += " (valid types: spheres, lattice, sphere_file, mesh, plane, mill)";
       check.error(type.IsDefined() ? type : block, join_path(path, "type"), message);
     }
   }

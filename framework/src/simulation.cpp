@@ -474,6 +474,10 @@ void write_summary_json(const fs::path& file, const RunSummary& s) {
       << "  \"planes\": " << s.planes << ",\n"
       << "  \"steps\": " << s.steps << ",\n"
       << "  \"initial_state\": " << json_string(s.initial_state) << ",\n"
+      << "  \"derived\": {";
+  for (auto it = s.derived.begin(); it != s.derived.end(); ++it)
+    out << (it == s.derived.begin() ? "" : ", ") << json_string(it->first) << ": " << json_number(it->second);
+  out << "},\n"
       << "  \"start_s\": " << json_number(s.start_s) << ",\n"
       << "  \"dt_s\": " << json_number(s.dt_s) << ",\n"
       << "  \"simulated_s\": " << json_number(s.simulated_s) << ",\n"
@@ -523,6 +527,7 @@ RunSummary run_scenario(Scenario& scenario, const PluginRegistry& registry, cons
   summary.planes = scenario.scene.planes.size();
   summary.dt_s = scenario.time.dt;
   summary.start_s = scenario.scene.time;
+  summary.derived = scenario.scene.derived;
   if (scenario.initial_state) summary.initial_state = scenario.initial_state->file.string();
   summary.threads = omp_get_max_threads();
   const std::int64_t first_step = scenario.scene.step;

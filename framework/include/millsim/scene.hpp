@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -112,6 +113,9 @@ struct MILLSIM_API Scene {
   /// another dt than the run that saved it
   double time_origin = 0.0;
   std::int64_t step_origin = 0;
+  /// Numbers derived while building the scene (a mill's mean diameter, rpm, ball count...),
+  /// reported in summary.json.
+  std::map<std::string, double> derived;
 
   std::size_t facet_count() const;
   int material_index(const std::string& name) const;  ///< -1 if unknown

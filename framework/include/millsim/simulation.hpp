@@ -92,6 +92,7 @@ struct MILLSIM_API RunSummary {
   std::size_t facets = 0;
   std::size_t planes = 0;
   std::int64_t steps = 0;
+  std::map<std::string, double> derived;  ///< numbers derived while building the scene (Scene::derived)
   std::string initial_state;  ///< the state file the run continued, if any
   double start_s = 0.0;       ///< simulated time at the start
   double dt_s = 0.0;

@@ -1,0 +1,34 @@
+# Laboratory mill, case 4 (SPEC 3; ../shared/data/lab_mill_cases.yaml): duolift_eu liner,
+# 30 % filling, 70 % of the critical speed (from the liner's mean diameter). validation case: a prediction (measured power not in the repo).
+# SPEC 3's calibrated model: kn = kt = 1e5 N/m, e = 0.8 (gives cn), ct = cn, mu = 0.75 for
+# ball-ball and ball-wall, dt = 1e-5 s, 5 s simulated, samples every 0.01 s (averages over
+# 2.5-5 s). Rotating end walls with friction.
+scenario: case4
+description: lab mill case 4 (duolift_eu, 30 % filling, 70 % critical speed)
+
+materials:
+  steel: {density: 7640}
+
+time: {dt: 1.0e-5, end: 5.0}
+
+bodies:
+  - type: mill
+    name: liner
+    material: steel
+    length: 0.400
+    y_centre: 0.200
+    liner: {profile: liners/duolift_eu.csv, plates: 20, discretisation: curvature, tolerance: 0, vertices: 30, rows: 1}
+    speed: {critical_pct: 70}
+    ends: rotating_walls
+    charge: {material: steel, ball_diameter: 0.015, filling_pct: 30, bulk_density: 4580, jitter: 0.04, seed: 1}
+
+contact:
+  type: linear_spring_slider_damper
+  kn: 1.0e5
+  kt: 1.0e5
+  restitution: 0.8
+  mu: 0.75
+
+recorders:
+  - {type: energy_csv, interval: 0.01}
+  - {type: centre_of_gravity_csv, interval: 0.01}

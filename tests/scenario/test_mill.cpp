@@ -1,0 +1,116 @@
+// Ball-mill scenes (SPEC 2.1, 3): the numbers they are built from, the initial fill, and the
+// lab mill's smoke run.
+#include "../support.hpp"
+
+#include <millsim/liner.hpp>
+#include <millsim/mill.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+using namespace millsim;
+using namespace test_support;
+using Catch::Matchers::Contains;
+
+namespace {
+
+const fs::path lab = source_dir / "scenarios" / "lab-mill";
+
+double liner_mean_radius(const std::string& liner, int plates) {
+  return 0.5 * mean_diameter(read_profile_csv(lab / "liners" / (liner + ".csv")), plates);
+}
+
+}  // namespace
+
+TEST_CASE("ball counts and speeds of the four lab cases from their filling and % critical", "[mill]") {
+  // by hand, case 1: 0.30 * pi * 0.386^2 * 0.4 m^3 * 4580 / 7640 / (4/3 pi 0.0075^3) = 19,054.8 -> 19,054
+  const double by_hand = 0.30 * std::numbers::pi * 0.386 * 0.386 * 0.4 * 4580.0 / 7640.0 /
+                         (4.0 / 3.0 * std::numbers::pi * std::pow(0.0075, 3));
+  CHECK(by_hand == Approx(19054.8).margin(0.05));
+  CHECK(ball_count(0.30, 0.386, 0.4, 4580, 7640, 0.0075) == 19054);
+  const double perfecto = liner_mean_radius("perfecto_abab", 40), duolift = liner_mean_radius("duolift_eu", 20);
+  CHECK(ball_count(0.30, perfecto, 0.4, 4580, 7640, 0.0075) == 19054);  // case 1, 2
+  CHECK(ball_count(0.40, perfecto, 0.4, 4580, 7640, 0.0075) == 25406);  // case 3
+  CHECK(ball_count(0.30, duolift, 0.4, 4580, 7640, 0.0075) == 18642);   // case 4
+  // critical speed sqrt(g / r): N_c = 42.3 / sqrt(D) rpm in the practical formula
+  CHECK(critical_speed_rpm(0.386, 9.81) == Approx(42.3 / std::sqrt(0.772)).epsilon(1e-3));
+  CHECK(0.70 * critical_speed_rpm(perfecto, 9.81) == Approx(33.70).margin(0.005));
+  CHECK(0.80 * critical_speed_rpm(perfecto, 9.81) == Approx(38.51).margin(0.005));
+  CHECK(0.70 * critical_speed_rpm(duolift, 9.81) == Approx(33.88).margin(0.005));
+}
+
+TEST_CASE("the lattice fill touches nothing and is reproducible from its seed", "[mill]") {
+  LatticeFill fill;
+  fill.ball_radius = 0.0075;
+  fill.inner_radius = 0.4 - 0.0354;
+  fill.y_low = 0.0;
+  fill.y_high = 0.4;
+  fill.count = 19054;
+  const std::vector<Vec3> a = fill_mill_lattice(fill), b = fill_mill_lattice(fill);
+  REQUIRE(a.size() == 19054u);
+  CHECK(a == b);
+  fill.seed = 2;
+  CHECK(fill_mill_lattice(fill) != a);
+  double closest2 = 1e300, widest = 0.0, lowest = 1e300;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    widest = std::max(widest, std::hypot(a[i].x(), a[i].z()));
+    lowest = std::min(lowest, a[i].z());
+    // neighbours on the lattice are within two spacings in each coordinate
+    for (std::size_t j = i + 1; j < a.size() && j < i + 2000; ++j) closest2 = std::min(closest2, (a[i] - a[j]).squaredNorm());
+    CHECK((a[i].y() - 0.0075 > 0.0 && a[i].y() + 0.0075 < 0.4));
+  }
+  CHECK(std::sqrt(closest2) > 0.015);                         // no two balls touch
+  CHECK(std::sqrt(closest2) < 0.015 + 0.1 * 0.0075);          // the gap is 0.1 r less the jitter
+  CHECK(widest + 0.0075 + 4 * 0.0075 <= 0.4 - 0.0354 + 1e-12);  // 4 r from the liner's innermost point
+  CHECK(lowest < -0.3);                                        // filled from the bottom up
+  fill.count = 200000;
+  CHECK_THROWS_WITH(fill_mill_lattice(fill), Contains("holds only") && Contains("not the 200000 balls"));
+}
+
+TEST_CASE("a mill body reports what does not fit", "[mill]") {
+  PluginRegistry registry;
+  load_plugins(registry);
+  const fs::path scenario = lab / "case1-smoke.yaml";
+  auto error = [&](std::vector<std::string> overrides) {
+    return input_error_of([&] { load_scenario(scenario, overrides, registry); });
+  };
+  CHECK_THAT(error({"bodies.0.shell_diameter=0.8"}), Contains("exactly one of 'liner'"));
+  CHECK_THAT(error({"bodies.0.speed={rpm: 30, critical_pct: 70}"}), Contains("bodies.0.speed") && Contains("exactly one of rpm"));
+  CHECK_THAT(error({"bodies.0.charge.balls=100"}), Contains("bodies.0.charge") && Contains("either balls or filling_pct"));
+  CHECK_THAT(error({"bodies.0.charge.filling_pct=60"}), Contains("holds only"));
+  CHECK_THAT(error({"bodies.0.liner.plates=20"}), Contains("the profile spans 9 deg"));
+  Scenario smooth = load_scenario(scenario, {"bodies.0.liner=null", "bodies.0.shell_diameter=0.8", "bodies.0.charge={material: steel, ball_diameter: 0.015, balls: 1000}", "bodies.0.ends=periodic"}, registry);
+  CHECK(smooth.scene.spheres.size() == 1000u);
+  CHECK(smooth.scene.planes.empty());
+  CHECK(smooth.scene.periodic.axis == 1);
+  CHECK(smooth.scene.derived.at("liner.rpm") == Approx(0.7 * critical_speed_rpm(smooth.scene.derived.at("liner.mean_diameter_m") / 2, 9.81)));
+}
+
+TEST_CASE("the lab mill's smoke run: all 19,054 balls land and are lifted, every power finite", "[mill]") {
+  const fs::path out = scratch_dir("case1_smoke");
+  auto r = run(cli + " run '" + (lab / "case1-smoke.yaml").string() + "' -q -o '" + out.string() + "'");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const std::string summary = read_text(out / "summary.json");
+  CHECK_THAT(summary, Contains("\"balls\": 19054") && Contains("\"liner.balls\": 19054"));
+  const auto at = summary.find("\"liner.mean_diameter_m\": ");
+  REQUIRE(at != std::string::npos);
+  CHECK(std::stod(summary.substr(at + 25)) == Approx(0.772).epsilon(1e-9));
+  std::istringstream energy(read_text(out / "energy.csv"));
+  std::string header, line, last;
+  std::getline(energy, header);
+  CHECK_THAT(header, Contains("drive_avg_W") && Contains("artificial_avg_W") && Contains("sliding_avg_W"));
+  int rows = 0;
+  while (std::getline(energy, line)) {
+    std::istringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) CHECK(std::isfinite(std::stod(cell)));
+    last = line;
+    ++rows;
+  }
+  CHECK(rows == 16);  // t = 0, 0.01, ..., 0.15
+  const double drive = std::stod(last.substr(last.find(',') + 1));
+  CHECK(drive > 100.0);  // the liner drives the landed charge
+}
