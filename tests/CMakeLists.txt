@@ -30,7 +30,7 @@ function(add_millsim_tests target label)
     MILLSIM_TEST_PLUGIN_SETS="${TEST_PLUGIN_SETS}"
     MILLSIM_CMAKE_COMMAND="${CMAKE_COMMAND}")
   set_target_properties(${target} PROPERTIES BUILD_RPATH "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
-  add_dependencies(${target} millsim_cli ${TEST_PLUGINS} brute_force grid sweep_and_prune hertz_mindlin linear_spring_slider_damper energy_csv sphere_csv centre_of_gravity_csv)
+  add_dependencies(${target} millsim_cli ${TEST_PLUGINS} brute_force grid sweep_and_prune hertz_mindlin linear_spring_slider_damper energy_csv sphere_csv centre_of_gravity_csv vtk_snapshots)
   # --warn NoTests: a ctest entry whose name matches no case fails instead of passing silently
   catch_discover_tests(${target} TEST_PREFIX "${label}: " EXTRA_ARGS --warn NoTests PROPERTIES LABELS ${label}
     WORKING_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
@@ -58,6 +58,7 @@ add_millsim_tests(millsim_scenario_tests scenario
   scenario/test_state.cpp
   scenario/test_recorders.cpp
   scenario/test_mill.cpp)
+target_link_libraries(millsim_scenario_tests PRIVATE VTK::IOXML VTK::CommonDataModel VTK::CommonCore)
 add_millsim_tests(millsim_allocation_tests scenario
   scenario/test_allocation.cpp)
 target_link_libraries(millsim_allocation_tests PRIVATE OpenMP::OpenMP_CXX)

@@ -113,4 +113,7 @@ TEST_CASE("the lab mill's smoke run: all 19,054 balls land and are lifted, every
   CHECK(rows == 16);  // t = 0, 0.01, ..., 0.15
   const double drive = std::stod(last.substr(last.find(',') + 1));
   CHECK(drive > 100.0);  // the liner drives the landed charge
+  CHECK(fs::exists(out / "vtk" / "snapshot_spheres.pvd"));
+  CHECK(fs::exists(out / "vtk" / "snapshot_liner_3.vtp"));
+  CHECK(fs::exists(out / "centre_of_gravity.csv"));
 }

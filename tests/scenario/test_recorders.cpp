@@ -3,10 +3,20 @@
 
 #include <catch2/catch.hpp>
 
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLPolyDataReader.h>
+#include <vtkXMLUnstructuredGridReader.h>
+
 #include <cmath>
 #include <sstream>
 
 using namespace test_support;
+using Catch::Matchers::Contains;
 
 namespace {
 
@@ -53,4 +63,51 @@ recorders: [{type: centre_of_gravity_csv, interval: 0.05, precision: 17}]
     CHECK(row[4] == Approx(mass).epsilon(1e-12));
   }
   CHECK(rows.back()[0] == Approx(0.2));
+}
+
+TEST_CASE("vtk_snapshots writes files VTK's own readers read back, in the lab or the liner frame", "[recorders]") {
+  const fs::path dir = scratch_dir("vtk");
+  const fs::path drum = source_dir / "scenarios" / "examples" / "drum.yaml";
+  for (const std::string frame : {"lab", "shell"}) {
+    const fs::path out = dir / frame;
+    auto r = run(cli + " run '" + drum.string() + "' -q -o '" + out.string() +
+                 "' --set time.end=0.3 --set 'recorders=[{type: vtk_snapshots, interval: 0.1, frame: " + frame + "}]'");
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    const std::string pvd = read_text(out / "vtk" / "snapshot_spheres.pvd");
+    CHECK_THAT(pvd, Contains("snapshot_spheres_3.vtu") && Contains("timestep=\"0.3"));
+    CHECK_THAT(read_text(out / "vtk" / "snapshot_shell.pvd"), Contains("snapshot_shell_0.vtp"));
+    vtkNew<vtkXMLUnstructuredGridReader> spheres;
+    spheres->SetFileName((out / "vtk" / "snapshot_spheres_3.vtu").c_str());
+    spheres->Update();
+    vtkUnstructuredGrid* grid = spheres->GetOutput();
+    REQUIRE(grid->GetNumberOfPoints() == 200);
+    CHECK(grid->GetNumberOfCells() == 200);
+    vtkDataArray* radius = grid->GetPointData()->GetArray("radius");
+    REQUIRE(radius != nullptr);
+    CHECK(radius->GetTuple1(17) == Approx(0.005));
+    REQUIRE(grid->GetPointData()->GetArray("velocity") != nullptr);
+    CHECK(grid->GetPointData()->GetArray("velocity")->GetNumberOfComponents() == 3);
+    vtkNew<vtkXMLPolyDataReader> shell;
+    shell->SetFileName((out / "vtk" / "snapshot_shell_3.vtp").c_str());
+    shell->Update();
+    vtkPolyData* mesh = shell->GetOutput();
+    CHECK(mesh->GetNumberOfCells() == 192);
+    for (const char* field : {"plate", "segment", "row", "area", "contacts"})
+      CHECK(mesh->GetCellData()->GetArray(field) != nullptr);
+    double contacts = 0.0;
+    for (vtkIdType f = 0; f < mesh->GetNumberOfCells(); ++f) contacts += mesh->GetCellData()->GetArray("contacts")->GetTuple1(f);
+    CHECK(contacts > 10);  // the charge lies on the shell
+    // in the lab frame the shell has turned by omega t; in its own frame it has not
+    double p[3];
+    mesh->GetPoint(0, p);
+    const double angle = std::atan2(p[2], p[0]);
+    // rpm -40 about +y: the angle rises by 40 rpm t, t the snapshot's time as the collection lists it
+    const auto entry = pvd.rfind("timestep=\"");
+    const double t = std::stod(pvd.substr(entry + 10));
+    CHECK(t == Approx(0.3).margin(1e-5));
+    const double turned = -40.0 * 2 * M_PI / 60.0 * t;
+    if (frame == "lab") CHECK(std::remainder(angle - (-turned), 2 * M_PI) == Approx(0).margin(1e-6));
+    else CHECK(angle == Approx(0).margin(1e-9));
+  }
 }

@@ -1,0 +1,236 @@
+// Recorder `vtk_snapshots`: sphere and mesh snapshots for ParaView, written with VTK's own XML
+// writers - spheres as .vtu points (radius, velocity, angular velocity, id), each mesh as .vtp
+// triangles with per-facet fields (plate, segment, row, area, contacts on the facet this step) -
+// and a .pvd collection per series so that ParaView opens the whole run as one time series.
+// Snapshots are in the lab frame or in a mesh's frame (the liner stands still, the charge moves).
+#include <millsim/error.hpp>
+#include <millsim/plugin.hpp>
+#include <millsim/recording.hpp>
+
+#include <vtkCellArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkIntArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkCellData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLPolyDataWriter.h>
+#include <vtkXMLUnstructuredGridWriter.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+namespace millsim::plugins {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+vtkNew<vtkDoubleArray> vector_array(const char* name, vtkIdType count) {
+  vtkNew<vtkDoubleArray> a;
+  a->SetName(name);
+  a->SetNumberOfComponents(3);
+  a->SetNumberOfTuples(count);
+  return a;
+}
+
+template <class Array>
+vtkNew<Array> scalar_array(const char* name, vtkIdType count) {
+  vtkNew<Array> a;
+  a->SetName(name);
+  a->SetNumberOfTuples(count);
+  return a;
+}
+
+/// A ParaView collection (.pvd) listing the snapshots of one series with their times.
+class Collection {
+ public:
+  void add(double time, const std::string& file) { entries_.emplace_back(time, file); }
+  void write(const fs::path& file) const {
+    std::ofstream out(file);
+    out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n"
+        << std::setprecision(12);
+    for (const auto& [time, name] : entries_)
+      out << "    <DataSet timestep=\"" << time << "\" group=\"\" part=\"0\" file=\"" << name << "\"/>\n";
+    out << "  </Collection>\n</VTKFile>\n";
+    if (!out) throw std::runtime_error("vtk_snapshots: cannot write " + file.string());
+  }
+
+ private:
+  std::vector<std::pair<double, std::string>> entries_;
+};
+
+}  // namespace
+
+class VtkSnapshots final : public Recorder {
+ public:
+  explicit VtkSnapshots(const PluginArgs& args)
+      : schedule_(args.params.number("interval")), dir_(args.output_dir / args.params.string("folder")),
+        prefix_(args.params.string("prefix")), with_meshes_(args.params.boolean("meshes")) {
+    const std::string frame = args.params.string("frame");
+    if (frame != "lab") {
+      for (std::size_t m = 0; m < args.scene.meshes.size(); ++m)
+        if (args.scene.meshes[m].name == frame) frame_mesh_ = static_cast<int>(m);
+      if (frame_mesh_ < 0) {
+        std::string names;
+        for (const Mesh& mesh : args.scene.meshes) names += (names.empty() ? "" : ", ") + mesh.name;
+        throw InputError(join_path(args.params.path(), "frame") + ": no mesh named '" + frame +
+                         "' (expected 'lab' or one of: " + (names.empty() ? "none" : names) + ")");
+      }
+    }
+    fs::create_directories(dir_);
+    mesh_series_.resize(args.scene.meshes.size());
+    for (const Mesh& mesh : args.scene.meshes) mesh_names_.push_back(mesh.name);
+  }
+
+  void record(const Scene& scene, const ContactList& contacts, const StepContext& step) override {
+    if (!schedule_.due(step)) return;
+    // lab frame: meshes placed at their pose; mesh frame: spheres brought into that mesh's frame
+    const Eigen::Isometry3d to_frame =
+        frame_mesh_ < 0 ? Eigen::Isometry3d::Identity() : scene.meshes[frame_mesh_].motion.pose(scene.time).inverse();
+    const std::string number = std::to_string(count_++);
+    const std::string spheres = prefix_ + "_spheres_" + number + ".vtu";
+    write_spheres(scene, to_frame, dir_ / spheres);
+    sphere_series_.add(step.time, spheres);
+    if (!with_meshes_) return;
+    facet_contacts_.clear();
+    for (std::size_t k = 0; k < contacts.size(); ++k)
+      if (contacts.kind[k] == ContactKind::sphere_facet)
+        for (std::size_t s = contacts.share_begin[k]; s < contacts.share_end(k); ++s)
+          facet_contacts_.emplace_back(contacts.body[k], contacts.share_facet[s]);
+    for (std::size_t m = 0; m < scene.meshes.size(); ++m) {
+      const Mesh& mesh = scene.meshes[m];
+      const Eigen::Isometry3d placement = to_frame * mesh.motion.pose(scene.time);
+      const std::string file = prefix_ + "_" + mesh.name + "_" + number + ".vtp";
+      write_mesh(mesh, static_cast<int>(m), placement, dir_ / file);
+      mesh_series_[m].add(step.time, file);
+    }
+  }
+
+  void finish() override {
+    sphere_series_.write(dir_ / (prefix_ + "_spheres.pvd"));
+    if (!with_meshes_) return;
+    for (std::size_t m = 0; m < mesh_series_.size(); ++m)
+      mesh_series_[m].write(dir_ / (prefix_ + "_" + mesh_names_[m] + ".pvd"));
+  }
+
+ private:
+  static void write_spheres(const Scene& scene, const Eigen::Isometry3d& to_frame, const fs::path& file) {
+    const Spheres& s = scene.spheres;
+    const auto n = static_cast<vtkIdType>(s.size());
+    vtkNew<vtkPoints> points;
+    points->SetDataTypeToDouble();
+    points->SetNumberOfPoints(n);
+    auto velocity = vector_array("velocity", n);
+    auto spin = vector_array("angular_velocity", n);
+    auto radius = scalar_array<vtkDoubleArray>("radius", n);
+    auto id = scalar_array<vtkIntArray>("id", n);
+    vtkNew<vtkCellArray> cells;
+    const Eigen::Matrix3d rotation = to_frame.linear();
+    for (vtkIdType i = 0; i < n; ++i) {
+      const Vec3 x = to_frame * s.x[i], v = rotation * s.v[i], w = rotation * s.w[i];
+      points->SetPoint(i, x.data());
+      velocity->SetTuple(i, v.data());
+      spin->SetTuple(i, w.data());
+      radius->SetValue(i, s.r[i]);
+      id->SetValue(i, static_cast<int>(i));
+      cells->InsertNextCell(1, &i);
+    }
+    vtkNew<vtkUnstructuredGrid> grid;
+    grid->SetPoints(points);
+    grid->SetCells(1 /* VTK_VERTEX */, cells);
+    grid->GetPointData()->AddArray(velocity);
+    grid->GetPointData()->AddArray(spin);
+    grid->GetPointData()->AddArray(radius);
+    grid->GetPointData()->AddArray(id);
+    grid->GetPointData()->SetActiveScalars("radius");
+    vtkNew<vtkXMLUnstructuredGridWriter> writer;
+    writer->SetFileName(file.c_str());
+    writer->SetInputData(grid);
+    writer->SetDataModeToBinary();
+    if (writer->Write() != 1) throw std::runtime_error("vtk_snapshots: cannot write " + file.string());
+  }
+
+  void write_mesh(const Mesh& mesh, int m, const Eigen::Isometry3d& placement, const fs::path& file) {
+    vtkNew<vtkPoints> points;
+    points->SetDataTypeToDouble();
+    for (const Vec3& v : mesh.vertices) {
+      const Vec3 p = placement * v;
+      points->InsertNextPoint(p.data());
+    }
+    vtkNew<vtkCellArray> triangles;
+    const auto facets = static_cast<vtkIdType>(mesh.facets());
+    auto plate = scalar_array<vtkIntArray>("plate", facets);
+    auto segment = scalar_array<vtkIntArray>("segment", facets);
+    auto row = scalar_array<vtkIntArray>("row", facets);
+    auto area = scalar_array<vtkDoubleArray>("area", facets);
+    auto touching = scalar_array<vtkIntArray>("contacts", facets);
+    for (vtkIdType f = 0; f < facets; ++f) {
+      const vtkIdType ids[3] = {mesh.triangles[f][0], mesh.triangles[f][1], mesh.triangles[f][2]};
+      triangles->InsertNextCell(3, ids);
+      plate->SetValue(f, mesh.plate[f]);
+      segment->SetValue(f, mesh.segment[f]);
+      row->SetValue(f, mesh.row[f]);
+      area->SetValue(f, mesh.area[f]);
+      touching->SetValue(f, 0);
+    }
+    for (const auto& [body, facet] : facet_contacts_)
+      if (body == m) touching->SetValue(facet, touching->GetValue(facet) + 1);
+    vtkNew<vtkPolyData> data;
+    data->SetPoints(points);
+    data->SetPolys(triangles);
+    for (vtkDataArray* a : {static_cast<vtkDataArray*>(plate), static_cast<vtkDataArray*>(segment),
+                            static_cast<vtkDataArray*>(row), static_cast<vtkDataArray*>(area),
+                            static_cast<vtkDataArray*>(touching)})
+      data->GetCellData()->AddArray(a);
+    vtkNew<vtkXMLPolyDataWriter> writer;
+    writer->SetFileName(file.c_str());
+    writer->SetInputData(data);
+    writer->SetDataModeToBinary();
+    if (writer->Write() != 1) throw std::runtime_error("vtk_snapshots: cannot write " + file.string());
+  }
+
+  RecordSchedule schedule_;
+  fs::path dir_;
+  std::string prefix_;
+  bool with_meshes_;
+  int frame_mesh_ = -1;
+  int count_ = 0;
+  Collection sphere_series_;
+  std::vector<Collection> mesh_series_;
+  std::vector<std::string> mesh_names_;
+  std::vector<std::pair<int, int>> facet_contacts_;  // (mesh, facet) of this step's facet contacts
+};
+
+namespace {
+
+std::unique_ptr<Plugin> create(const PluginArgs& args) { return std::make_unique<VtkSnapshots>(args); }
+
+const PluginInfo& info() {
+  static const PluginInfo plugin_info{
+      plugin_api_version,
+      PluginKind::recorder,
+      "vtk_snapshots",
+      "ParaView snapshots with VTK's XML writers: spheres as .vtu (radius, velocity, angular velocity, id), meshes "
+      "as .vtp (plate, segment, row, area, contacts per facet), a .pvd time series each; lab or liner frame",
+      {ParamSpec::number("interval", "s", "time between snapshots (the first is at the start)").positive(),
+       ParamSpec::string("folder", "folder in the output folder").with_default("vtk"),
+       ParamSpec::string("prefix", "file name prefix").with_default("snapshot"),
+       ParamSpec::string("frame", "'lab', or the name of a mesh whose frame the snapshots are in (the liner stands "
+                                  "still, the charge moves through it)")
+           .with_default("lab"),
+       ParamSpec::boolean("meshes", "also write the meshes").with_default("true")},
+      &create,
+      nullptr,
+      false};
+  return plugin_info;
+}
+
+}  // namespace
+}  // namespace millsim::plugins
+
+MILLSIM_PLUGIN(millsim::plugins::info)
