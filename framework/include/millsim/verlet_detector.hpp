@@ -10,6 +10,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -73,6 +74,24 @@ class MILLSIM_API VerletDetector : public Detector {
   /// The world-to-mesh transform of mesh m this step.
   const Eigen::Isometry3d& to_mesh(int m) const { return to_mesh_[m]; }
 
+  /// The frame of a list_facets(): `near(i, q_i, part)` appends sphere i's candidates to its
+  /// thread's part and returns how many; threads take equal sphere ranges; the parts are joined.
+  template <class Near>
+  void list_facets_per_sphere(const std::vector<Vec3>& q, int threads, CandidateTable& facets, Near near) {
+    const int n = static_cast<int>(q.size());
+    facet_parts_.resize(std::max<std::size_t>(facet_parts_.size(), static_cast<std::size_t>(threads)));
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+    for (int t = 0; t < threads; ++t) {
+      CandidatePart& part = facet_parts_[t];
+      part.clear();
+      for (int i = equal_range_begin(n, t, threads); i < equal_range_begin(n, t + 1, threads); ++i)
+        part.count.push_back(near(i, q[i], part));
+      keep_headroom(part.items);
+      keep_headroom(part.image);
+    }
+    join_candidate_parts(n, facet_parts_, threads, facets);
+  }
+
  private:
   enum class Relist { none, facets, all };
   void update_frames(const Scene& scene);
@@ -82,6 +101,7 @@ class MILLSIM_API VerletDetector : public Detector {
   void contacts_of(const Scene& scene, int i, MeshContactResolver& resolver, ContactList& contacts) const;
   void facet_contacts_of(const Scene& scene, int m, int i, MeshContactResolver& resolver, ContactList& contacts) const;
 
+  std::vector<CandidatePart> facet_parts_;  // per thread, for list_facets_per_sphere
   MeshContactResolver resolver_;  // the rules; each thread works with a copy
   std::vector<MeshContactResolver> resolvers_;
   std::vector<ContactList> parts_;

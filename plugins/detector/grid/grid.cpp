@@ -89,18 +89,9 @@ class Grid final : public VerletDetector {
   }
 
   void list_facets(const Scene& scene, int m, const std::vector<Vec3>& q, int threads, CandidateTable& facets) override {
-    const int n = static_cast<int>(q.size());
-    parts_.resize(std::max<std::size_t>(parts_.size(), threads));
-#pragma omp parallel for schedule(static, 1) num_threads(threads)
-    for (int t = 0; t < threads; ++t) {
-      CandidatePart& part = parts_[t];
-      part.clear();
-      for (int i = equal_range_begin(n, t, threads); i < equal_range_begin(n, t + 1, threads); ++i)
-        part.count.push_back(facets_near(scene, m, i, q[i], part));
-      keep_headroom(part.items);
-      keep_headroom(part.image);
-    }
-    join_candidate_parts(n, parts_, threads, facets);
+    list_facets_per_sphere(q, threads, facets, [&](int i, const Vec3& qi, CandidatePart& part) {
+      return facets_near(scene, m, i, qi, part);
+    });
   }
 
  private:
