@@ -27,7 +27,7 @@ target_compile_definitions(millsim PUBLIC BOOST_DLL_USE_STD_FS)
 target_compile_options(millsim PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(millsim
   PUBLIC yaml-cpp Eigen3::Eigen Boost::headers ${CMAKE_DL_LIBS}
-  PRIVATE OpenMP::OpenMP_CXX HDF5::HDF5 VTK::IOGeometry VTK::CommonDataModel VTK::CommonCore)
+  PRIVATE OpenMP::OpenMP_CXX HDF5::HDF5 VTK::IOGeometry VTK::IOXML VTK::CommonDataModel VTK::CommonCore)
 set_target_properties(millsim PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 
 add_executable(millsim_cli cli/main.cpp)

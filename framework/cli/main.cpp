@@ -1,4 +1,5 @@
 // The `millsim` command line: run, check and plugins.
+#include <millsim/meshes.hpp>
 #include <millsim/registry.hpp>
 #include <millsim/scenario.hpp>
 #include <millsim/simulation.hpp>
@@ -36,6 +37,8 @@ struct Options {
   bool quiet = false;
   double energy_budget = 0.0;  // 0: the scenario's
   double impact_speed = 0.0;
+  std::string mesh_name;
+  std::string mesh_file;
 };
 
 /// The numbers a scene builder derived (a mill's mean diameter, rpm, balls), one per line.
@@ -78,6 +81,30 @@ int command_run(const Options& o) {
   if (!o.quiet)
     std::cout << "done: " << summary.steps << " steps in " << summary.wall_s << " s ("
               << summary.particle_steps_per_s << " particle-steps/s); output in " << out << "\n";
+  return exit_ok;
+}
+
+/// Writes a scenario's mesh (a built liner, say) to STL or VTK for CAD tools and ParaView.
+int command_mesh(const Options& o) {
+  PluginRegistry registry;
+  load_default_plugins(registry, o.plugin_folders);
+  Scenario scenario = load_scenario(o.scenario, o.overrides, registry);
+  const auto& meshes = scenario.scene.meshes;
+  std::string names;
+  for (const Mesh& mesh : meshes) names += (names.empty() ? "" : ", ") + mesh.name;
+  if (meshes.empty()) throw InputError(o.scenario + ": the scenario has no mesh");
+  const Mesh* chosen = o.mesh_name.empty() && meshes.size() == 1 ? &meshes.front() : nullptr;
+  for (const Mesh& mesh : meshes)
+    if (mesh.name == o.mesh_name) chosen = &mesh;
+  if (chosen == nullptr)
+    throw InputError(o.mesh_name.empty() ? "the scenario has several meshes: choose one with --name (" + names + ")"
+                                         : "no mesh named '" + o.mesh_name + "' (the scenario has: " + names + ")");
+  const std::filesystem::path file = o.mesh_file;
+  if (file.extension() == ".stl") write_stl(*chosen, file);
+  else if (file.extension() == ".vtp") write_vtp(*chosen, file);
+  else throw InputError(o.mesh_file + ": the file name must end in .stl or .vtp");
+  std::cout << "wrote mesh '" << chosen->name << "' (" << chosen->facets() << " facets, its own frame) to " << o.mesh_file
+            << "\n";
   return exit_ok;
 }
 
@@ -147,6 +174,14 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   timestep->add_option("--plugin-path", o.plugin_folders, "extra plugin folder (repeatable)");
 
+  auto* mesh = app.add_subcommand("mesh", "write a scenario's mesh (a built liner) to STL or VTK (.vtp, with plate, "
+                                           "segment, row and area per facet)");
+  mesh->add_option("scenario", o.scenario, "scenario YAML file")->required()->check(CLI::ExistingFile);
+  mesh->add_option("-o,--output", o.mesh_file, "output file, .stl or .vtp")->required();
+  mesh->add_option("--name", o.mesh_name, "which mesh (needed when the scenario has several)");
+  mesh->add_option("--set", o.overrides, "override a scenario key: a.b.c=value (repeatable)");
+  mesh->add_option("--plugin-path", o.plugin_folders, "extra plugin folder (repeatable)");
+
   auto* plugins = app.add_subcommand("plugins", "list the available plugins and their parameters");
   plugins->add_option("--kind", o.kind, "only this kind: detector, contact_law, wear_model, smoother, recorder");
   plugins->add_flag("--markdown", o.markdown, "print the reference in Markdown (docs/plugins.md)");
@@ -164,6 +199,7 @@ int main(int argc, char** argv) {
     if (*check) return command_check(o);
     if (*plugins) return command_plugins(o);
     if (*timestep) return command_timestep(o);
+    if (*mesh) return command_mesh(o);
   } catch (const InputError& e) {
     std::cerr << "millsim: error:\n" << e.what() << "\n";
     return exit_input;

@@ -2,6 +2,10 @@
 #include <millsim/meshes.hpp>
 
 #include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkDoubleArray.h>
+#include <vtkIntArray.h>
+#include <vtkXMLPolyDataWriter.h>
 #include <vtkIdList.h>
 #include <vtkNew.h>
 #include <vtkPoints.h>
@@ -57,6 +61,51 @@ void write_stl(const Mesh& mesh, const std::filesystem::path& file) {
   writer->SetInputData(data);
   writer->SetFileTypeToBinary();
   if (writer->Write() != 1) throw InputError(file.string() + ": cannot write STL file");
+}
+
+void write_vtp(const Mesh& mesh, const std::filesystem::path& file, const Eigen::Isometry3d& placement,
+               const std::vector<FacetField>& fields) {
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  for (const Vec3& v : mesh.vertices) {
+    const Vec3 p = placement * v;
+    points->InsertNextPoint(p.data());
+  }
+  vtkNew<vtkCellArray> cells;
+  for (const auto& t : mesh.triangles) {
+    const vtkIdType ids[3] = {t[0], t[1], t[2]};
+    cells->InsertNextCell(3, ids);
+  }
+  vtkNew<vtkPolyData> data;
+  data->SetPoints(points);
+  data->SetPolys(cells);
+  const auto facets = static_cast<vtkIdType>(mesh.facets());
+  auto add_int = [&](const char* name, const std::vector<int>& values) {
+    vtkNew<vtkIntArray> a;
+    a->SetName(name);
+    a->SetNumberOfTuples(facets);
+    for (vtkIdType f = 0; f < facets; ++f) a->SetValue(f, f < static_cast<vtkIdType>(values.size()) ? values[f] : -1);
+    data->GetCellData()->AddArray(a);
+  };
+  add_int("plate", mesh.plate);
+  add_int("segment", mesh.segment);
+  add_int("row", mesh.row);
+  std::vector<FacetField> all{{"area", mesh.area}};
+  all.insert(all.end(), fields.begin(), fields.end());
+  for (const FacetField& field : all) {
+    if (field.values.size() != mesh.facets())
+      throw std::invalid_argument("write_vtp: field " + field.name + " has not one value per facet");
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(field.name.c_str());
+    a->SetNumberOfTuples(facets);
+    for (vtkIdType f = 0; f < facets; ++f) a->SetValue(f, field.values[f]);
+    data->GetCellData()->AddArray(a);
+  }
+  vtkNew<vtkXMLPolyDataWriter> writer;
+  writer->SetFileName(file.c_str());
+  writer->SetInputData(data);
+  writer->SetDataModeToBinary();
+  if (writer->Write() != 1) throw InputError(file.string() + ": cannot write the VTK file (is the folder writable?)");
 }
 
 Mesh make_cylinder(double radius, double length, int segments, int rows) {

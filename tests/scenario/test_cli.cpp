@@ -113,3 +113,20 @@ TEST_CASE("millsim timestep prints the advice for a scenario", "[cli]") {
     CHECK_THAT(advice.output, Contains(text));
   CHECK_THAT(advice.output, Contains("steps per contact for 2 % artificial energy"));
 }
+
+TEST_CASE("millsim mesh writes a scenario's liner to STL or VTK, and says what it cannot", "[cli]") {
+  const fs::path out = scratch_dir("mesh_export");
+  const std::string scenario = quoted(source_dir / "scenarios" / "lab-mill" / "case1.yaml");
+  auto ok = run(cli + " mesh " + scenario + " -o " + quoted(out / "liner.vtp"));
+  INFO(ok.output);
+  CHECK(ok.exit_code == 0);
+  CHECK_THAT(ok.output, Contains("2320 facets"));
+  CHECK(fs::file_size(out / "liner.vtp") > 10000);
+  CHECK(run(cli + " mesh " + scenario + " -o " + quoted(out / "liner.stl")).exit_code == 0);
+  auto bad = run(cli + " mesh " + scenario + " -o " + quoted(out / "liner.obj"));
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.output, Contains("must end in .stl or .vtp"));
+  auto unknown = run(cli + " mesh " + scenario + " --name shell -o " + quoted(out / "x.stl"));
+  CHECK(unknown.exit_code == 2);
+  CHECK_THAT(unknown.output, Contains("no mesh named 'shell' (the scenario has: liner)"));
+}

@@ -2,6 +2,7 @@
 #include "../support.hpp"
 
 #include <millsim/liner.hpp>
+#include <millsim/meshes.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -207,4 +208,23 @@ contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.8, mu: 0.
   const std::string message = input_error_of(
       [&] { load_scenario_text(yaml, "liner.yaml", {"bodies.1.liner.plates=20"}, registry, source_dir); });
   CHECK_THAT(message, Contains("bodies.1.liner.plates") && Contains("perfecto_abab.csv: the profile spans 9 deg"));
+}
+
+TEST_CASE("a built liner exported to STL imports as the same mesh", "[liner]") {
+  const fs::path dir = scratch_dir("liner_stl");
+  const ProfileCurve plate = read_profile_csv(source_dir / "scenarios" / "lab-mill" / "liners" / "perfecto_abab.csv");
+  const Mesh liner = build_liner_mesh(refine_by_curvature(plate, 0.0, 15), {40, 0.0, 0.4, 2});
+  write_stl(liner, dir / "liner.stl");
+  const Mesh back = read_stl(dir / "liner.stl");
+  REQUIRE(back.facets() == liner.facets());
+  CHECK(back.vertices.size() == liner.vertices.size());  // coincident corners merged again
+  double worst = 0.0;  // STL stores 32-bit floats
+  for (std::size_t f = 0; f < liner.facets(); ++f)
+    for (int k = 0; k < 3; ++k)
+      worst = std::max(worst, (back.vertices[back.triangles[f][k]] - liner.vertices[liner.triangles[f][k]]).norm());
+  CHECK(worst < 1e-7);
+  int open_edges = 0;
+  for (const auto& n : back.edge_neighbour)
+    for (int k = 0; k < 3; ++k) open_edges += n[k] < 0;
+  CHECK(open_edges == 2 * 40 * 14);  // still closed around the axis
 }

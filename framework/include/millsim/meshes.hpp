@@ -4,6 +4,8 @@
 #include <millsim/scene.hpp>
 
 #include <filesystem>
+#include <string>
+#include <vector>
 
 namespace millsim {
 
@@ -13,6 +15,18 @@ MILLSIM_API Mesh read_stl(const std::filesystem::path& file, double scale = 1.0)
 
 /// Writes a mesh's body-frame geometry as binary STL (through VTK).
 MILLSIM_API void write_stl(const Mesh& mesh, const std::filesystem::path& file);
+
+/// A per-facet field for write_vtp.
+struct MILLSIM_API FacetField {
+  std::string name;
+  std::vector<double> values;  ///< one per facet
+};
+
+/// Writes a mesh as VTK XML PolyData (.vtp, VTK's writer, binary) with its per-facet plate,
+/// segment, row and area and any extra fields, its vertices placed by `placement`.
+MILLSIM_API void write_vtp(const Mesh& mesh, const std::filesystem::path& file,
+                           const Eigen::Isometry3d& placement = Eigen::Isometry3d::Identity(),
+                           const std::vector<FacetField>& fields = {});
 
 /// The inner surface of a cylinder about the y axis, centred on the origin: `segments` around,
 /// `rows` along y, facet normals pointing to the axis. Facet `row` and `plate` (segment) are set.

@@ -1,9 +1,11 @@
 // Recorder `vtk_snapshots`: sphere and mesh snapshots for ParaView, written with VTK's own XML
 // writers - spheres as .vtu points (radius, velocity, angular velocity, id), each mesh as .vtp
-// triangles with per-facet fields (plate, segment, row, area, contacts on the facet this step) -
+// triangles with per-facet fields (plate, segment, row, area, contacts on the facet this step,
+// through millsim::write_vtp) -
 // and a .pvd collection per series so that ParaView opens the whole run as one time series.
 // Snapshots are in the lab frame or in a mesh's frame (the liner stands still, the charge moves).
 #include <millsim/error.hpp>
+#include <millsim/meshes.hpp>
 #include <millsim/plugin.hpp>
 #include <millsim/recording.hpp>
 
@@ -12,11 +14,8 @@
 #include <vtkIntArray.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
-#include <vtkCellData.h>
 #include <vtkPoints.h>
-#include <vtkPolyData.h>
 #include <vtkUnstructuredGrid.h>
-#include <vtkXMLPolyDataWriter.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
 #include <filesystem>
@@ -156,42 +155,10 @@ class VtkSnapshots final : public Recorder {
   }
 
   void write_mesh(const Mesh& mesh, int m, const Eigen::Isometry3d& placement, const fs::path& file) {
-    vtkNew<vtkPoints> points;
-    points->SetDataTypeToDouble();
-    for (const Vec3& v : mesh.vertices) {
-      const Vec3 p = placement * v;
-      points->InsertNextPoint(p.data());
-    }
-    vtkNew<vtkCellArray> triangles;
-    const auto facets = static_cast<vtkIdType>(mesh.facets());
-    auto plate = scalar_array<vtkIntArray>("plate", facets);
-    auto segment = scalar_array<vtkIntArray>("segment", facets);
-    auto row = scalar_array<vtkIntArray>("row", facets);
-    auto area = scalar_array<vtkDoubleArray>("area", facets);
-    auto touching = scalar_array<vtkIntArray>("contacts", facets);
-    for (vtkIdType f = 0; f < facets; ++f) {
-      const vtkIdType ids[3] = {mesh.triangles[f][0], mesh.triangles[f][1], mesh.triangles[f][2]};
-      triangles->InsertNextCell(3, ids);
-      plate->SetValue(f, mesh.plate[f]);
-      segment->SetValue(f, mesh.segment[f]);
-      row->SetValue(f, mesh.row[f]);
-      area->SetValue(f, mesh.area[f]);
-      touching->SetValue(f, 0);
-    }
+    FacetField touching{"contacts", std::vector<double>(mesh.facets(), 0.0)};
     for (const auto& [body, facet] : facet_contacts_)
-      if (body == m) touching->SetValue(facet, touching->GetValue(facet) + 1);
-    vtkNew<vtkPolyData> data;
-    data->SetPoints(points);
-    data->SetPolys(triangles);
-    for (vtkDataArray* a : {static_cast<vtkDataArray*>(plate), static_cast<vtkDataArray*>(segment),
-                            static_cast<vtkDataArray*>(row), static_cast<vtkDataArray*>(area),
-                            static_cast<vtkDataArray*>(touching)})
-      data->GetCellData()->AddArray(a);
-    vtkNew<vtkXMLPolyDataWriter> writer;
-    writer->SetFileName(file.c_str());
-    writer->SetInputData(data);
-    writer->SetDataModeToBinary();
-    if (writer->Write() != 1) throw std::runtime_error("vtk_snapshots: cannot write " + file.string());
+      if (body == m) touching.values[facet] += 1.0;
+    write_vtp(mesh, file, placement, {touching});
   }
 
   RecordSchedule schedule_;
