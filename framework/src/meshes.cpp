@@ -12,6 +12,7 @@
 #include <vtkPolyData.h>
 #include <vtkSTLReader.h>
 #include <vtkSTLWriter.h>
+#include <vtkSmartPointer.h>
 
 #include <cmath>
 #include <numbers>
@@ -45,26 +46,10 @@ Mesh read_stl(const std::filesystem::path& file, double scale) {
   return mesh;
 }
 
-void write_stl(const Mesh& mesh, const std::filesystem::path& file) {
-  vtkNew<vtkPoints> points;
-  for (const auto& v : mesh.vertices) points->InsertNextPoint(v.x(), v.y(), v.z());
-  vtkNew<vtkCellArray> cells;
-  for (const auto& t : mesh.triangles) {
-    const vtkIdType ids[3] = {t[0], t[1], t[2]};
-    cells->InsertNextCell(3, ids);
-  }
-  vtkNew<vtkPolyData> data;
-  data->SetPoints(points);
-  data->SetPolys(cells);
-  vtkNew<vtkSTLWriter> writer;
-  writer->SetFileName(file.c_str());
-  writer->SetInputData(data);
-  writer->SetFileTypeToBinary();
-  if (writer->Write() != 1) throw InputError(file.string() + ": cannot write STL file");
-}
+namespace {
 
-void write_vtp(const Mesh& mesh, const std::filesystem::path& file, const Eigen::Isometry3d& placement,
-               const std::vector<FacetField>& fields) {
+/// The mesh's triangles as VTK polydata, vertices placed by `placement` (double precision).
+vtkSmartPointer<vtkPolyData> to_polydata(const Mesh& mesh, const Eigen::Isometry3d& placement) {
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
   for (const Vec3& v : mesh.vertices) {
@@ -76,9 +61,26 @@ void write_vtp(const Mesh& mesh, const std::filesystem::path& file, const Eigen:
     const vtkIdType ids[3] = {t[0], t[1], t[2]};
     cells->InsertNextCell(3, ids);
   }
-  vtkNew<vtkPolyData> data;
+  auto data = vtkSmartPointer<vtkPolyData>::New();
   data->SetPoints(points);
   data->SetPolys(cells);
+  return data;
+}
+
+}  // namespace
+
+void write_stl(const Mesh& mesh, const std::filesystem::path& file) {
+  const auto data = to_polydata(mesh, Eigen::Isometry3d::Identity());
+  vtkNew<vtkSTLWriter> writer;
+  writer->SetFileName(file.c_str());
+  writer->SetInputData(data);
+  writer->SetFileTypeToBinary();
+  if (writer->Write() != 1) throw InputError(file.string() + ": cannot write STL file");
+}
+
+void write_vtp(const Mesh& mesh, const std::filesystem::path& file, const Eigen::Isometry3d& placement,
+               const std::vector<FacetField>& fields) {
+  const auto data = to_polydata(mesh, placement);
   const auto facets = static_cast<vtkIdType>(mesh.facets());
   auto add_int = [&](const char* name, const std::vector<int>& values) {
     vtkNew<vtkIntArray> a;
