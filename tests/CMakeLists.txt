@@ -30,7 +30,7 @@ function(add_millsim_tests target label)
     MILLSIM_TEST_PLUGIN_SETS="${TEST_PLUGIN_SETS}"
     MILLSIM_CMAKE_COMMAND="${CMAKE_COMMAND}")
   set_target_properties(${target} PROPERTIES BUILD_RPATH "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
-  add_dependencies(${target} millsim_cli ${TEST_PLUGINS} brute_force grid sweep_and_prune hertz_mindlin linear_spring_slider_damper energy_csv sphere_csv centre_of_gravity_csv vtk_snapshots)
+  add_dependencies(${target} millsim_cli ${TEST_PLUGINS} brute_force grid sweep_and_prune hertz_mindlin linear_spring_slider_damper energy_csv sphere_csv centre_of_gravity_csv vtk_snapshots timeseries_hdf5)
   # --warn NoTests: a ctest entry whose name matches no case fails instead of passing silently
   catch_discover_tests(${target} TEST_PREFIX "${label}: " EXTRA_ARGS --warn NoTests PROPERTIES LABELS ${label}
     WORKING_DIRECTORY ${PROJECT_BINARY_DIR}/tests)

@@ -1,6 +1,8 @@
 // Recorders against analytic values.
 #include "../support.hpp"
 
+#include <millsim/hdf5.hpp>
+
 #include <catch2/catch.hpp>
 
 #include <vtkCellData.h>
@@ -12,6 +14,7 @@
 #include <vtkXMLPolyDataReader.h>
 #include <vtkXMLUnstructuredGridReader.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -110,4 +113,42 @@ TEST_CASE("vtk_snapshots writes files VTK's own readers read back, in the lab or
     if (frame == "lab") CHECK(std::remainder(angle - (-turned), 2 * M_PI) == Approx(0).margin(1e-6));
     else CHECK(angle == Approx(0).margin(1e-9));
   }
+}
+
+TEST_CASE("timeseries_hdf5 holds the values energy_csv and centre_of_gravity_csv write", "[recorders]") {
+  const fs::path out = scratch_dir("timeseries");
+  const fs::path drum = source_dir / "scenarios" / "examples" / "drum.yaml";
+  auto r = run(cli + " run '" + drum.string() + "' -q -o '" + out.string() +
+               "' --set time.end=0.2 --set 'recorders=[{type: timeseries_hdf5, interval: 0.02}, "
+               "{type: energy_csv, interval: 0.02, precision: 17}, {type: centre_of_gravity_csv, interval: 0.02, "
+               "precision: 17}]'");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const millsim::H5File h5 = millsim::H5File::open(out / "timeseries.h5");
+  const auto energy = read_csv_rows(out / "energy.csv");
+  const auto cog = read_csv_rows(out / "centre_of_gravity.csv");
+  const auto time = h5.read_doubles("/time_s");
+  const auto drive_avg = h5.read_doubles("/drive_avg_W");
+  const auto shell = h5.read_doubles("/drive_shell_W");
+  const auto z = h5.read_doubles("/centre_of_gravity_z_m");
+  REQUIRE(time.size() == energy.size());
+  REQUIRE(time.size() == 11u);
+  // the CSV's columns by name
+  std::istringstream header_line(read_text(out / "energy.csv"));
+  std::string header;
+  std::getline(header_line, header);
+  std::vector<std::string> names;
+  std::istringstream cells(header);
+  for (std::string name; std::getline(cells, name, ',');) names.push_back(name);
+  auto at = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+  };
+  REQUIRE(at("drive_avg_W") < names.size());
+  for (std::size_t k = 0; k < time.size(); ++k) {
+    CHECK(time[k] == Approx(energy[k][0]).epsilon(1e-15));
+    CHECK(shell[k] == Approx(energy[k][at("drive_shell_W")]).epsilon(1e-15));
+    CHECK(drive_avg[k] == Approx(energy[k][at("drive_avg_W")]).epsilon(1e-15));
+    CHECK(z[k] == Approx(cog[k][3]).epsilon(1e-15));
+  }
+  CHECK(drive_avg.back() > 0.0);
 }

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iomanip>
 #include <string>
+#include <utility>
 
 namespace millsim {
 
@@ -25,6 +26,44 @@ class RecordSchedule {
   double interval_;
   double next_time_ = 0.0;
 };
+
+/// Averages of the power terms over each record interval, from the work integrals (so that the
+/// mean of a run of intervals is the energy over their duration).
+class IntervalAverages {
+ public:
+  /// The averages since the last call (zero at the first), then starts the next interval.
+  PowerTerms next(const EnergyLedger& e, double time) {
+    const double span = time - last_time_;
+    auto average = [&](double now, double before) { return started_ && span > 0.0 ? (now - before) / span : 0.0; };
+    const PowerTerms& w = e.work;
+    PowerTerms a;
+    a.drive = average(w.drive, last_.drive);
+    a.normal = average(w.normal, last_.normal);
+    a.tangential = average(w.tangential, last_.tangential);
+    a.sliding = average(w.sliding, last_.sliding);
+    a.clamp = average(w.clamp, last_.clamp);
+    last_ = w;
+    last_time_ = time;
+    started_ = true;
+    return a;
+  }
+
+ private:
+  PowerTerms last_;
+  double last_time_ = 0.0;
+  bool started_ = false;
+};
+
+/// The spheres' centre of gravity (mass-weighted mean position) and total mass.
+inline std::pair<Vec3, double> centre_of_gravity(const Spheres& s) {
+  Vec3 moment = Vec3::Zero();
+  double mass = 0.0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    moment += s.m[i] * s.x[i];
+    mass += s.m[i];
+  }
+  return {mass > 0.0 ? Vec3(moment / mass) : Vec3::Zero(), mass};
+}
 
 /// The parameters of a table recorder: interval, file name, significant digits.
 inline ParamSpecs table_recorder_params(const std::string& default_file, int default_precision) {

@@ -15,14 +15,7 @@ class CentreOfGravityCsv final : public Recorder {
 
   void record(const Scene& scene, const ContactList&, const StepContext& step) override {
     if (!schedule_.due(step)) return;
-    const Spheres& s = scene.spheres;
-    Vec3 moment = Vec3::Zero();
-    double mass = 0.0;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      moment += s.m[i] * s.x[i];
-      mass += s.m[i];
-    }
-    const Vec3 centre = mass > 0.0 ? Vec3(moment / mass) : Vec3::Zero();
+    const auto [centre, mass] = centre_of_gravity(scene.spheres);
     table_.out() << step.time << ',' << centre.x() << ',' << centre.y() << ',' << centre.z() << ',' << mass << '\n';
   }
 

@@ -30,17 +30,12 @@ class EnergyCsv final : public Recorder {
     for (double d : e.mesh_drive) out << ',' << d;
     for (double d : e.plane_drive) out << ',' << d;
     out << ',' << p.normal << ',' << p.tangential << ',' << p.sliding << ',' << p.clamp << ',' << p.dissipation();
-    const double span = step.time - last_time_;
     const PowerTerms& w = e.work;
-    auto average = [&](double now, double before) { return span > 0.0 ? (now - before) / span : 0.0; };
-    const double drive = average(w.drive, last_.drive), dissipation = average(w.dissipation(), last_.dissipation());
-    out << ',' << drive << ',' << average(w.normal, last_.normal) << ',' << average(w.tangential, last_.tangential)
-         << ',' << average(w.sliding, last_.sliding) << ',' << average(w.clamp, last_.clamp) << ',' << dissipation
-         << ',' << drive - dissipation;
+    const PowerTerms a = averages_.next(e, step.time);
+    out << ',' << a.drive << ',' << a.normal << ',' << a.tangential << ',' << a.sliding << ',' << a.clamp << ','
+        << a.dissipation() << ',' << a.drive - a.dissipation();
     out << ',' << w.drive << ',' << w.normal << ',' << w.tangential << ',' << w.sliding << ',' << w.clamp << ','
          << e.kinetic << ',' << e.potential << '\n';
-    last_ = w;
-    last_time_ = step.time;
   }
 
   void finish() override { table_.close(); }
@@ -48,8 +43,7 @@ class EnergyCsv final : public Recorder {
  private:
   RecordSchedule schedule_;
   CsvTable table_;
-  double last_time_ = 0.0;
-  PowerTerms last_;
+  IntervalAverages averages_;
 };
 
 namespace {

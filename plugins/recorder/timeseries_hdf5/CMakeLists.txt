@@ -1,0 +1,1 @@
+millsim_add_plugin(timeseries_hdf5 KIND recorder SOURCES timeseries_hdf5.cpp INSTALL)
