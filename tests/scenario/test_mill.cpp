@@ -116,4 +116,5 @@ TEST_CASE("the lab mill's smoke run: all 19,054 balls land and are lifted, every
   CHECK(fs::exists(out / "vtk" / "snapshot_spheres.pvd"));
   CHECK(fs::exists(out / "vtk" / "snapshot_liner_3.vtp"));
   CHECK(fs::exists(out / "centre_of_gravity.csv"));
+  CHECK(fs::exists(out / "timeseries.h5"));
 }
