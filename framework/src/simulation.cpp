@@ -170,7 +170,6 @@ void Simulation::compute_forces() {
   contacts_.carry_history_from(previous_, scratch_);
   law_->compute(scene, contacts_, context_);
   gather_forces();
-  if (context_.needs.energy) account_energy();
   for (auto& wear : wear_models_) wear->accumulate(scene, contacts_, context_);
 }
 
@@ -256,6 +255,43 @@ void Simulation::index_contacts_by_sphere() {
   counting_sort(c.b, [&c](std::size_t k) { return c.kind[k] == ContactKind::sphere_sphere; }, b_begin_, b_order_, fill_);
 }
 
+/// The law books F_t . v_t with the velocities of the half step before the forces' time; the
+/// work F_t does over the step is F_t . (v_t before + v_t after) / 2, the leapfrog's velocity at
+/// the forces' time. Booked so, the artificial power of a mill falls as dt^2 instead of dt.
+void Simulation::book_tangential_power_at_force_time() {
+  const Scene& scene = scenario_.scene;
+  const Spheres& s = scene.spheres;
+  ContactList& c = contacts_;
+  const std::int64_t m = static_cast<std::int64_t>(c.size());
+  const double time = context_.time;
+#pragma omp parallel for schedule(static) if (m > 4096)
+  for (std::int64_t k = 0; k < m; ++k) {
+    double& booked = c.sliding[k] ? c.power_sliding[k] : c.power_tangential[k];
+    const Vec3& n = c.normal[k];
+    const Vec3 tangential_force = c.force[k] - n.dot(c.force[k]) * n;
+    if (tangential_force.isZero(0.0)) continue;
+    const int i = c.a[k];
+    Vec3 v = s.v[i] + s.w[i].cross(c.point[k] - x_before_[i]);
+    switch (c.kind[k]) {
+      case ContactKind::sphere_sphere: {
+        const int j = c.b[k];
+        v -= s.v[j] + s.w[j].cross(c.point[k] - (x_before_[j] + c.shift[k]));
+        break;
+      }
+      case ContactKind::sphere_facet: {
+        const Kinematics& motion = scene.meshes[c.body[k]].motion;
+        v -= motion.velocity_at(c.point[k] - c.shift[k], time);
+        break;
+      }
+      case ContactKind::sphere_plane:
+        v -= scene.planes[c.b[k]].motion.velocity_at(c.point[k], time);
+        break;
+    }
+    const Vec3 v_t_after = v - n.dot(v) * n;
+    booked = 0.5 * (booked + tangential_force.dot(v_t_after));
+  }
+}
+
 void Simulation::account_energy() {
   const Scene& scene = scenario_.scene;
   const ContactList& c = contacts_;
@@ -264,6 +300,7 @@ void Simulation::account_energy() {
   // thread count
   const std::int64_t m = static_cast<std::int64_t>(c.size());
   const std::int64_t chunks = (m + energy_chunk - 1) / energy_chunk;
+  const double force_time = context_.time;  // the forces' time: the integrator has moved the scene on
   chunk_power_.assign(static_cast<std::size_t>(chunks), PowerTerms{});
   chunk_drive_.assign(static_cast<std::size_t>(chunks) * (meshes + planes), 0.0);
 #pragma omp parallel for schedule(static) if (m > 4096)
@@ -278,9 +315,9 @@ void Simulation::account_energy() {
       // Drive power: the work rate of the ball's contact force on the moving boundary's velocity.
       if (c.kind[k] == ContactKind::sphere_facet) {
         const Kinematics& motion = scene.meshes[c.body[k]].motion;
-        drive[c.body[k]] -= c.force[k].dot(motion.velocity_at(c.point[k] - c.shift[k], scene.time));
+        drive[c.body[k]] -= c.force[k].dot(motion.velocity_at(c.point[k] - c.shift[k], force_time));
       } else if (c.kind[k] == ContactKind::sphere_plane) {
-        drive[meshes + c.b[k]] -= c.force[k].dot(scene.planes[c.b[k]].motion.velocity_at(c.point[k], scene.time));
+        drive[meshes + c.b[k]] -= c.force[k].dot(scene.planes[c.b[k]].motion.velocity_at(c.point[k], force_time));
       }
     }
   }
@@ -394,7 +431,12 @@ void Simulation::step() {
   compute_forces();
   contact_sum_ += static_cast<double>(contacts_.size());
   ++steps_taken_;
+  if (context_.needs.energy) x_before_ = scenario_.scene.spheres.x;  // reuses its capacity
   integrate();
+  if (context_.needs.energy) {
+    book_tangential_power_at_force_time();
+    account_energy();
+  }
   check_state();
   context_.time = scenario_.scene.time;
   context_.step = scenario_.scene.step;

@@ -164,8 +164,10 @@ contact: {type: linear_spring_slider_damper, kn: 1.0e5, kt: )" + num(kt) + R"(, 
         sim(scenario, registry(), test_support::scratch_dir("plane_slide")) {
     sim.enable_energy();
   }
-  /// One step with the overlap held (the normal degree of freedom is fixed), optionally no spin.
+  /// One step with the overlap held (the normal degree of freedom is fixed), optionally no spin
+  /// (a huge moment of inertia: the step's own power bookkeeping then sees no spin either).
   void step(bool block_rotation) {
+    if (block_rotation) sim.scene().spheres.inertia[0] = 1e300;
     sim.step();
     Spheres& s = sim.scene().spheres;
     s.x[0].z() = radius - overlap;
@@ -247,10 +249,11 @@ TEST_CASE("SPEC 1.4 case 4: sliding with blocked rotation decelerates at mu kn d
     const double t = run.sim.scene().time;
     const double x = run.sim.scene().spheres.x[0].x();
     const double x_exact = v0 * t - force * t * t / (2.0 * mass);
-    // power at the force time t - dt with the velocity of t - 3 dt / 2
-    const double p_exact = force * (v0 - force * (t - 1.5 * dt) / mass);
+    // the power at the forces' time t - dt, booked with the leapfrog's velocity at that time (the
+    // mean of the half steps around it): exactly the analytic F v(t - dt)
+    const double p_exact = force * (v0 - force * (t - dt) / mass);
     worst_x = std::max(worst_x, std::abs(x - x_exact));
-    if (run.sim.scene().step == 1) continue;  // the first force used v(0), not v(-dt/2)
+    if (run.sim.scene().step == 1) continue;  // the first step's half kick starts from v(0)
     worst_p = std::max(worst_p, std::abs(run.sim.energy().power.sliding - p_exact) / (force * v0));
     CHECK(run.sim.contacts().sliding[0] == 1);
     data.row(t, x, x_exact, run.sim.energy().power.sliding, p_exact);

@@ -37,6 +37,9 @@ TEST_CASE("a rotating drum's energy balance closes up to artificial energy that 
   const double coarse = relative_imbalance(2e-5);
   const double fine = relative_imbalance(5e-6);
   INFO("relative imbalance " << coarse << " at dt = 2e-5 s, " << fine << " at 5e-6 s");
-  CHECK(std::abs(fine) < 0.03);
-  CHECK(std::abs(fine) < std::abs(coarse) / 2.5);  // first order
+  // tangential power booked at the forces' time: -0.49 % at 2e-5 s, -0.10 % at 5e-6 s (half-step
+  // velocities gave 9.8 % and 2.3 %)
+  CHECK(std::abs(coarse) < 0.01);
+  CHECK(std::abs(fine) < 0.003);
+  CHECK(std::abs(fine) < std::abs(coarse) / 2.5);  // falls with dt
 }

@@ -37,8 +37,9 @@ class MILLSIM_API ContactList {
   std::vector<Vec3> torque_b;
   // energy terms of SPEC 1.3, filled by the law only when StepContext::needs.energy is set (W)
   std::vector<double> power_normal;      ///< cn v_n^2 while the normal force is not clamped
-  std::vector<double> power_tangential;  ///< F_t . v_t while not sliding
-  std::vector<double> power_sliding;     ///< F_t . v_t while sliding
+  std::vector<double> power_tangential;  ///< F_t . v_t while not sliding (the kernel rebooks it after the kick
+                                         ///< with the velocity at the forces' time)
+  std::vector<double> power_sliding;     ///< F_t . v_t while sliding (likewise)
   std::vector<double> power_clamp;       ///< spring energy released while the normal force is clamped to 0
   std::vector<std::uint8_t> sliding;     ///< 1 if the Coulomb limit was reached this step
   // facets a facet contact involves, with the share of the contact each gets (wear splitting):

@@ -51,6 +51,7 @@ class MILLSIM_API Simulation {
   void gather_forces();
   void index_contacts_by_sphere();
   void account_energy();
+  void book_tangential_power_at_force_time();
   void account_sphere_energy();
   void integrate();
   void check_state() const;
@@ -71,6 +72,7 @@ class MILLSIM_API Simulation {
   std::vector<std::uint32_t> a_begin_, a_order_, b_begin_, b_order_, fill_;
   static constexpr std::int64_t energy_chunk = 2048;  ///< fixed: sums independent of the thread count
   std::vector<PowerTerms> chunk_power_;
+  std::vector<Vec3> x_before_;  ///< positions at the forces' time, while energy is booked
   std::vector<double> chunk_drive_, chunk_sphere_energy_;
   StepContext context_;
   EnergyLedger ledger_;
