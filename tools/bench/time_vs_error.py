@@ -1,31 +1,20 @@
 #!/usr/bin/env python3
 """Analysis of tools/bench/time-vs-error.sh's runs: window averages with standard errors, errors
 relative to the reference (the first run), a JSON line per run, a table and a plot.
-
-Standard errors are batch means: the window's samples are cut into 10 consecutive batches and
-the standard error is the standard deviation of the batch means over sqrt(10), which allows for
-the correlation of neighbouring samples."""
-import csv
+Standard errors are batch means (tools/window_stats.py)."""
 import json
 import math
 import os
 import sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from window_stats import mean_and_error, window_rows  # noqa: E402
+
 START, END = 0.6, 0.8
-BATCHES = 10
 
 
 def column(path, name):
-    rows = [r for r in csv.DictReader(open(path)) if START < float(r["time_s"]) <= END + 1e-9]
-    return [float(r[name]) for r in rows]
-
-
-def mean_and_error(values):
-    size = len(values) // BATCHES
-    means = [sum(values[b * size:(b + 1) * size]) / size for b in range(BATCHES)]
-    mean = sum(means) / BATCHES
-    spread = math.sqrt(sum((m - mean) ** 2 for m in means) / (BATCHES - 1))
-    return mean, spread / math.sqrt(BATCHES)
+    return [float(r[name]) for r in window_rows(path, START, END)]
 
 
 def analyse(run):

@@ -8,26 +8,12 @@ mean of the interval averages (the *_avg_W columns) whose intervals lie in the w
 mean is the window's energy over its duration; standard errors are batch means (10 consecutive
 batches), which allow for the correlation of neighbouring samples. Prints a table and one JSON
 line. A stand-in for the coming `millsim report` (steady-state detection, density plots)."""
-import csv
 import json
-import math
 import os
 import sys
 
-BATCHES = 10
-
-
-def window_rows(path, start, end):
-    return [r for r in csv.DictReader(open(path)) if start < float(r["time_s"]) <= end + 1e-9]
-
-
-def mean_and_error(values):
-    size = len(values) // BATCHES
-    if size == 0:
-        return float("nan"), float("nan")
-    means = [sum(values[b * size:(b + 1) * size]) / size for b in range(BATCHES)]
-    mean = sum(means) / BATCHES
-    return mean, math.sqrt(sum((m - mean) ** 2 for m in means) / (BATCHES - 1)) / math.sqrt(BATCHES)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from window_stats import mean_and_error, window_rows  # noqa: E402
 
 
 def main():
