@@ -8,6 +8,7 @@
 #include <iomanip>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace millsim {
 
@@ -52,6 +53,44 @@ class IntervalAverages {
   PowerTerms last_;
   double last_time_ = 0.0;
   bool started_ = false;
+};
+
+/// The energy bookkeeping's columns as the recorders write them (energy_csv, timeseries_hdf5):
+/// names with their SI unit, then per record the values in the same order - time; drive power
+/// in total and per body; normal, tangential, sliding, clamp and total dissipation; the same as
+/// averages over the record interval, plus the artificial power; the work integrals; kinetic and
+/// potential energy.
+class EnergyColumns {
+ public:
+  explicit EnergyColumns(const Scene& scene) {
+    names_ = {"time_s", "drive_W"};
+    for (const Mesh& mesh : scene.meshes) names_.push_back("drive_" + mesh.name + "_W");
+    for (const Plane& plane : scene.planes) names_.push_back("drive_" + plane.name + "_W");
+    for (const char* name : {"normal_W", "tangential_W", "sliding_W", "clamp_W", "dissipation_W", "drive_avg_W",
+                             "normal_avg_W", "tangential_avg_W", "sliding_avg_W", "clamp_avg_W", "dissipation_avg_W",
+                             "artificial_avg_W", "drive_J", "normal_J", "tangential_J", "sliding_J", "clamp_J",
+                             "kinetic_J", "potential_J"})
+      names_.push_back(name);
+  }
+  const std::vector<std::string>& names() const { return names_; }
+
+  /// This record's values; the averages cover the time since the previous call.
+  const std::vector<double>& values(const EnergyLedger& e, double time) {
+    const PowerTerms &p = e.power, &w = e.work;
+    const PowerTerms a = averages_.next(e, time);
+    values_ = {time, p.drive};
+    values_.insert(values_.end(), e.mesh_drive.begin(), e.mesh_drive.end());
+    values_.insert(values_.end(), e.plane_drive.begin(), e.plane_drive.end());
+    values_.insert(values_.end(), {p.normal, p.tangential, p.sliding, p.clamp, p.dissipation(), a.drive, a.normal,
+                                   a.tangential, a.sliding, a.clamp, a.dissipation(), a.drive - a.dissipation(), w.drive,
+                                   w.normal, w.tangential, w.sliding, w.clamp, e.kinetic, e.potential});
+    return values_;
+  }
+
+ private:
+  std::vector<std::string> names_;
+  std::vector<double> values_;
+  IntervalAverages averages_;
 };
 
 /// The spheres' centre of gravity (mass-weighted mean position) and total mass.

@@ -9,41 +9,31 @@ namespace millsim::plugins {
 
 class EnergyCsv final : public Recorder {
  public:
-  explicit EnergyCsv(const PluginArgs& args) : schedule_(args.params.number("interval")), table_(args, "energy_csv") {
-    std::ofstream& out = table_.out();
-    out << "time_s,drive_W";
-    for (const Mesh& mesh : args.scene.meshes) out << ",drive_" << mesh.name << "_W";
-    for (const Plane& plane : args.scene.planes) out << ",drive_" << plane.name << "_W";
-    out << ",normal_W,tangential_W,sliding_W,clamp_W,dissipation_W,"
-            "drive_avg_W,normal_avg_W,tangential_avg_W,sliding_avg_W,clamp_avg_W,dissipation_avg_W,artificial_avg_W,"
-            "drive_J,normal_J,tangential_J,sliding_J,clamp_J,kinetic_J,potential_J\n";
+  explicit EnergyCsv(const PluginArgs& args)
+      : schedule_(args.params.number("interval")), table_(args, "energy_csv"), columns_(args.scene) {
+    write_row(columns_.names());
   }
 
   Needs needs() const override { return {true, false}; }
 
   void record(const Scene&, const ContactList&, const StepContext& step) override {
     if (step.energy == nullptr || !schedule_.due(step)) return;
-    std::ofstream& out = table_.out();
-    const EnergyLedger& e = *step.energy;
-    const PowerTerms& p = e.power;
-    out << step.time << ',' << p.drive;
-    for (double d : e.mesh_drive) out << ',' << d;
-    for (double d : e.plane_drive) out << ',' << d;
-    out << ',' << p.normal << ',' << p.tangential << ',' << p.sliding << ',' << p.clamp << ',' << p.dissipation();
-    const PowerTerms& w = e.work;
-    const PowerTerms a = averages_.next(e, step.time);
-    out << ',' << a.drive << ',' << a.normal << ',' << a.tangential << ',' << a.sliding << ',' << a.clamp << ','
-        << a.dissipation() << ',' << a.drive - a.dissipation();
-    out << ',' << w.drive << ',' << w.normal << ',' << w.tangential << ',' << w.sliding << ',' << w.clamp << ','
-         << e.kinetic << ',' << e.potential << '\n';
+    write_row(columns_.values(*step.energy, step.time));
   }
 
   void finish() override { table_.close(); }
 
  private:
+  template <class Row>
+  void write_row(const Row& row) {
+    std::ofstream& out = table_.out();
+    for (std::size_t k = 0; k < row.size(); ++k) out << (k ? "," : "") << row[k];
+    out << '\n';
+  }
+
   RecordSchedule schedule_;
   CsvTable table_;
-  IntervalAverages averages_;
+  EnergyColumns columns_;
 };
 
 namespace {

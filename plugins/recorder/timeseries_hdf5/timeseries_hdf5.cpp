@@ -14,41 +14,19 @@ namespace millsim::plugins {
 class TimeseriesHdf5 final : public Recorder {
  public:
   explicit TimeseriesHdf5(const PluginArgs& args)
-      : schedule_(args.params.number("interval")), file_(args.output_dir / args.params.string("file")) {
-    for (const Mesh& mesh : args.scene.meshes) bodies_.push_back("drive_" + mesh.name + "_W");
-    for (const Plane& plane : args.scene.planes) bodies_.push_back("drive_" + plane.name + "_W");
-  }
+      : schedule_(args.params.number("interval")), file_(args.output_dir / args.params.string("file")),
+        energy_(args.scene) {}
 
   Needs needs() const override { return {true, false}; }
 
   void record(const Scene& scene, const ContactList&, const StepContext& step) override {
     if (step.energy == nullptr || !schedule_.due(step)) return;
-    const EnergyLedger& e = *step.energy;
-    const PowerTerms& p = e.power;
-    add("time_s", step.time);
-    add("drive_W", p.drive);
-    std::size_t body = 0;
-    for (double d : e.mesh_drive) add(bodies_[body++], d);
-    for (double d : e.plane_drive) add(bodies_[body++], d);
-    add("normal_W", p.normal);
-    add("tangential_W", p.tangential);
-    add("sliding_W", p.sliding);
-    add("clamp_W", p.clamp);
-    add("dissipation_W", p.dissipation());
-    const PowerTerms a = averages_.next(e, step.time);
-    add("drive_avg_W", a.drive);
-    add("normal_avg_W", a.normal);
-    add("tangential_avg_W", a.tangential);
-    add("sliding_avg_W", a.sliding);
-    add("clamp_avg_W", a.clamp);
-    add("dissipation_avg_W", a.dissipation());
-    add("artificial_avg_W", a.drive - a.dissipation());
-    add("kinetic_J", e.kinetic);
-    add("potential_J", e.potential);
+    const std::vector<double>& values = energy_.values(*step.energy, step.time);
+    for (std::size_t k = 0; k < values.size(); ++k) columns_[energy_.names()[k]].push_back(values[k]);
     const Vec3 centre = centre_of_gravity(scene.spheres).first;
-    add("centre_of_gravity_x_m", centre.x());
-    add("centre_of_gravity_y_m", centre.y());
-    add("centre_of_gravity_z_m", centre.z());
+    columns_["centre_of_gravity_x_m"].push_back(centre.x());
+    columns_["centre_of_gravity_y_m"].push_back(centre.y());
+    columns_["centre_of_gravity_z_m"].push_back(centre.z());
   }
 
   void finish() override {
@@ -58,13 +36,10 @@ class TimeseriesHdf5 final : public Recorder {
   }
 
  private:
-  void add(const std::string& name, double value) { columns_[name].push_back(value); }
-
   RecordSchedule schedule_;
   std::filesystem::path file_;
-  std::vector<std::string> bodies_;
+  EnergyColumns energy_;
   std::map<std::string, std::vector<double>> columns_;
-  IntervalAverages averages_;
 };
 
 namespace {
@@ -76,8 +51,8 @@ const PluginInfo& info() {
       plugin_api_version,
       PluginKind::recorder,
       "timeseries_hdf5",
-      "HDF5 time series of the power and energy bookkeeping (as energy_csv) and the centre of gravity, one dataset per "
-      "quantity, written at the end",
+      "HDF5 time series of the power and energy bookkeeping (energy_csv's columns) and the centre of gravity, one "
+      "dataset per quantity, written at the end",
       {ParamSpec::number("interval", "s", "time between records (the first is at the start)").positive(),
        ParamSpec::string("file", "file name in the output folder").with_default("timeseries.h5")},
       &create,
