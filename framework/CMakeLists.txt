@@ -11,6 +11,7 @@ add_library(millsim SHARED
   src/params.cpp
   src/plugin.cpp
   src/registry.cpp
+  src/report.cpp
   src/scenario.cpp
   src/scene.cpp
   src/simulation.cpp

@@ -43,7 +43,8 @@ add_millsim_tests(millsim_unit_tests unit
   unit/test_overrides.cpp
   unit/test_geometry.cpp
   unit/test_detectors.cpp
-  unit/test_liner.cpp)
+  unit/test_liner.cpp
+  unit/test_report.cpp)
 add_millsim_tests(millsim_physics_tests physics
   physics/test_basic_physics.cpp
   physics/test_analytic.cpp

@@ -1,6 +1,7 @@
 // The `millsim` command line: run, check and plugins.
 #include <millsim/meshes.hpp>
 #include <millsim/registry.hpp>
+#include <millsim/report.hpp>
 #include <millsim/scenario.hpp>
 #include <millsim/simulation.hpp>
 #include <millsim/timestep.hpp>
@@ -39,6 +40,9 @@ struct Options {
   double impact_speed = 0.0;
   std::string mesh_name;
   std::string mesh_file;
+  std::string run_dir;
+  ReportOptions report;
+  std::string report_output;
 };
 
 /// The numbers a scene builder derived (a mill's mean diameter, rpm, balls), one per line.
@@ -67,6 +71,7 @@ int command_run(const Options& o) {
   options.output_dir = o.output_dir;
   options.threads = o.threads;
   options.progress = terminal && !o.quiet;
+  options.progress_lines = !terminal && !o.quiet;  // a log file gets a line per 5 %
   options.log = &std::cout;
   if (!o.quiet)
     std::cout << "running " << scenario.name << ": " << scenario.scene.spheres.size() << " spheres, "
@@ -105,6 +110,25 @@ int command_mesh(const Options& o) {
   else throw InputError(o.mesh_file + ": the file name must end in .stl or .vtp");
   std::cout << "wrote mesh '" << chosen->name << "' (" << chosen->facets() << " facets, its own frame) to " << o.mesh_file
             << "\n";
+  return exit_ok;
+}
+
+/// Steady state, window averages, density and shoulder/toe of a finished run (docs/report.md).
+int command_report(Options& o) {
+  o.report.output = o.report_output;
+  const Report r = make_report(o.run_dir, o.report);
+  std::cout << "window " << r.window_start << "-" << r.window_end << " s, " << r.samples << " samples";
+  if (r.steady.found) std::cout << " (steady state from " << r.steady.start << " s)";
+  std::cout << "\n";
+  for (const char* name : {"drive_avg_W", "dissipation_avg_W", "artificial_avg_W"}) {
+    auto it = r.power.find(name);
+    if (it != r.power.end()) std::cout << "  " << name << " = " << it->second.mean << " +- " << it->second.error << "\n";
+  }
+  std::cout << "  artificial power " << r.artificial_pct.mean << " +- " << r.artificial_pct.error << " %\n";
+  if (r.has_density)
+    std::cout << "  shoulder " << r.angles.shoulder_deg << " deg, toe " << r.angles.toe_deg << " deg\n";
+  for (const std::string& note : r.notes) std::cout << "  note: " << note << "\n";
+  std::cout << "wrote " << (r.output / "report.json").string() << " and report.md\n";
   return exit_ok;
 }
 
@@ -182,6 +206,17 @@ int main(int argc, char** argv) {
   mesh->add_option("--set", o.overrides, "override a scenario key: a.b.c=value (repeatable)");
   mesh->add_option("--plugin-path", o.plugin_folders, "extra plugin folder (repeatable)");
 
+  auto* report = app.add_subcommand("report", "steady state, window averages with standard errors, artificial power, "
+                                               "position density, limit contour, shoulder and toe of a run");
+  report->add_option("run_dir", o.run_dir, "a run's output folder")->required()->check(CLI::ExistingDirectory);
+  report->add_option("--from", o.report.from, "window start, s (default: the detected steady state)")
+      ->check(CLI::NonNegativeNumber);
+  report->add_option("--to", o.report.to, "window end, s (default: the run's end)")->check(CLI::NonNegativeNumber);
+  report->add_option("--band", o.report.band, "width of the band just inside the lifter tips where shoulder and toe "
+                                              "are read, m (default: 5 % of the shell radius)")
+      ->check(CLI::NonNegativeNumber);
+  report->add_option("-o,--output", o.report_output, "output folder (default: RUN_DIR/report)");
+
   auto* plugins = app.add_subcommand("plugins", "list the available plugins and their parameters");
   plugins->add_option("--kind", o.kind, "only this kind: detector, contact_law, wear_model, smoother, recorder");
   plugins->add_flag("--markdown", o.markdown, "print the reference in Markdown (docs/plugins.md)");
@@ -200,6 +235,7 @@ int main(int argc, char** argv) {
     if (*plugins) return command_plugins(o);
     if (*timestep) return command_timestep(o);
     if (*mesh) return command_mesh(o);
+    if (*report) return command_report(o);
   } catch (const InputError& e) {
     std::cerr << "millsim: error:\n" << e.what() << "\n";
     return exit_input;

@@ -398,15 +398,20 @@ void read_plane(const BlockValidator& check, YAML::Node block, const std::string
   scene.planes.push_back(plane);
 }
 
+/// Radii of a mill's shell: mean (equal-area circle), innermost and outermost point.
+struct MillRadii {
+  double mean = 0.0, inner = 0.0, outer = 0.0;
+};
+
 /// The shell of a `mill` body: a liner from a profile, or a smooth cylinder of the shell
-/// diameter. Returns the mean and innermost radius (0 on error).
-std::pair<double, double> read_mill_shell(const BlockValidator& check, const Params& params, const std::string& path,
+/// diameter. Returns its radii (all 0 on error).
+MillRadii read_mill_shell(const BlockValidator& check, const Params& params, const std::string& path,
                                           const fs::path& dir, Mesh& mesh) {
   const double length = params.number("length"), y = params.number("y_centre");
   if (params.has("liner") == params.has("shell_diameter")) {
     check.error(params.node("liner"), path, "a mill needs exactly one of 'liner' (a plate profile) or 'shell_diameter' "
                                             "(a smooth cylinder)");
-    return {0.0, 0.0};
+    return {};
   }
   if (params.has("shell_diameter")) {
     const double radius = 0.5 * params.number("shell_diameter");
@@ -416,12 +421,12 @@ std::pair<double, double> read_mill_shell(const BlockValidator& check, const Par
     // the polygon's own mean radius, as for a liner
     const int n = static_cast<int>(params.integer("cylinder_segments"));
     const double mean = radius * std::sqrt(n * std::sin(2.0 * std::numbers::pi / n) / (2.0 * std::numbers::pi));
-    return {mean, radius * std::cos(std::numbers::pi / n)};
+    return {mean, radius * std::cos(std::numbers::pi / n), radius};
   }
   YAML::Node liner = YAML::Clone(params.node("liner"));
   if (!liner.IsMap()) {
     check.error(params.node("liner"), join_path(path, "liner"), "expected a map {profile, plates, rows, discretisation, ...}");
-    return {0.0, 0.0};
+    return {};
   }
   for (const char* key : {"length", "y_centre"})
     if (liner[key].IsDefined())
@@ -431,13 +436,13 @@ std::pair<double, double> read_mill_shell(const BlockValidator& check, const Par
   ProfileCurve profile;
   int plates = 0;
   try {
-    if (!read_liner(check, liner, join_path(path, "liner"), dir, mesh, &profile, &plates)) return {0.0, 0.0};
+    if (!read_liner(check, liner, join_path(path, "liner"), dir, mesh, &profile, &plates)) return {};
   } catch (const InputError& e) {
     check.error(params.node("liner"), join_path(path, "liner"), e.what());
-    return {0.0, 0.0};
+    return {};
   }
-  const double inner = *std::min_element(profile.radius.begin(), profile.radius.end());
-  return {0.5 * mean_diameter(profile, plates), inner};
+  const auto [inner, outer] = std::minmax_element(profile.radius.begin(), profile.radius.end());
+  return {0.5 * mean_diameter(profile, plates), *inner, *outer};
 }
 
 /// `type: mill`: shell or liner, end walls or a periodic axis, rotation, and the charge on its
@@ -461,7 +466,8 @@ void read_mill(const BlockValidator& check, YAML::Node block, const std::string&
   const int material = find_material(check, params, block, path, scene);
   if (material < 0 || !params.has("length") || !params.has("speed") || !params.has("charge")) return;
   Mesh mesh;
-  const auto [mean_radius, inner_radius] = read_mill_shell(check, params, path, dir, mesh);
+  const MillRadii radii = read_mill_shell(check, params, path, dir, mesh);
+  const double mean_radius = radii.mean, inner_radius = radii.inner;
   if (!(mean_radius > 0.0)) return;
   const double g = scene.gravity.norm();
   static const ParamSpecs speed_specs{
@@ -551,6 +557,10 @@ void read_mill(const BlockValidator& check, YAML::Node block, const std::string&
   }
   const double pi = std::numbers::pi;
   scene.derived[name + ".mean_diameter_m"] = 2.0 * mean_radius;
+  scene.derived[name + ".shell_diameter_m"] = 2.0 * radii.outer;  // the density plot's extent (SPEC 2.2)
+  scene.derived[name + ".inner_diameter_m"] = 2.0 * inner_radius;
+  scene.derived[name + ".length_m"] = length;
+  scene.derived[name + ".y_centre_m"] = y;
   scene.derived[name + ".critical_speed_rpm"] = critical;
   scene.derived[name + ".rpm"] = rpm;
   scene.derived[name + ".critical_pct"] = 100.0 * rpm / critical;

@@ -3,6 +3,8 @@
 #include <millsim/state.hpp>
 #include <millsim/version.hpp>
 
+#include "json.hpp"
+
 #include <omp.h>
 #include <sys/resource.h>
 
@@ -465,32 +467,6 @@ void Simulation::finish() {
 
 namespace {
 
-std::string json_string(const std::string& text) {
-  std::ostringstream out;
-  out << '"';
-  for (char c : text) {
-    switch (c) {
-      case '"': out << "\\\""; break;
-      case '\\': out << "\\\\"; break;
-      case '\n': out << "\\n"; break;
-      case '\t': out << "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) out << "\\u" << std::hex << std::setw(4) << std::setfill('0')
-                                                     << static_cast<int>(c) << std::dec;
-        else out << c;
-    }
-  }
-  out << '"';
-  return out.str();
-}
-
-std::string json_number(double value) {
-  if (!std::isfinite(value)) return "null";
-  std::ostringstream out;
-  out << std::setprecision(12) << value;
-  return out.str();
-}
-
 std::string format_duration(double seconds) {
   std::ostringstream out;
   if (!std::isfinite(seconds) || seconds < 0) return "?";
@@ -578,18 +554,23 @@ RunSummary run_scenario(Scenario& scenario, const PluginRegistry& registry, cons
 
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-  double last_report = -1.0;
+  double last_report = 0.0;
   auto progress = [&](std::int64_t done) {
     if (done % timing_every == 0 || done == steps) summary.timing.push_back({done, scenario.scene.time, elapsed()});
-    if (!options.progress || options.log == nullptr || done % 64 != 0) return;
+    if (options.log == nullptr) return;
+    const bool live = options.progress && done % 64 == 0;
+    const bool line_due = options.progress_lines && (done * 20) / steps != ((done - 1) * 20) / steps;
+    if (!live && !line_due) return;
     const double wall = elapsed();
-    if (wall - last_report < 0.25 && done < steps) return;  // a terminal needs a few updates per second
+    if (live && wall - last_report < 0.25 && done < steps) return;  // a terminal needs a few updates per second
+    if (!live && wall - last_report < 10.0) return;                 // a log file of a short run stays short
     last_report = wall;
     const double rate = done / std::max(wall, 1e-9);
     std::ostringstream line;
-    line << "\r  t = " << std::fixed << std::setprecision(4) << scenario.scene.time << " / " << scenario.time.end
-         << " s  " << std::setprecision(0) << rate << " steps/s  ETA " << format_duration((steps - done) / rate)
-         << "      ";
+    line << (live ? "\r" : "") << "  t = " << std::fixed << std::setprecision(4) << scenario.scene.time << " / "
+         << scenario.time.end << " s  " << std::setprecision(0) << rate << " steps/s ("
+         << std::setprecision(2) << std::scientific << rate * summary.balls << " particle-steps/s)  ETA "
+         << format_duration((steps - done) / rate) << (live ? "      " : "\n");
     *options.log << line.str() << std::flush;
   };
   {

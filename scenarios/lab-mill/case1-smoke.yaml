@@ -30,5 +30,6 @@ contact:
 recorders:
   - {type: energy_csv, interval: 0.01}
   - {type: centre_of_gravity_csv, interval: 0.01}
+  - {type: position_density, interval: 0.01, block: 0.05}   # millsim report: density, contour, shoulder, toe
   - {type: timeseries_hdf5, interval: 0.01}
   - {type: vtk_snapshots, interval: 0.05, frame: liner}    # ParaView: open vtk/snapshot_spheres.pvd and vtk/snapshot_liner.pvd

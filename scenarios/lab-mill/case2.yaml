@@ -32,3 +32,4 @@ contact:
 recorders:
   - {type: energy_csv, interval: 0.01}
   - {type: centre_of_gravity_csv, interval: 0.01}
+  - {type: position_density, interval: 0.01, block: 0.25}   # millsim report: density, contour, shoulder, toe

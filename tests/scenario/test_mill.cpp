@@ -4,6 +4,7 @@
 
 #include <millsim/liner.hpp>
 #include <millsim/mill.hpp>
+#include <millsim/report.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -117,4 +118,28 @@ TEST_CASE("the lab mill's smoke run: all 19,054 balls land and are lifted, every
   CHECK(fs::exists(out / "vtk" / "snapshot_liner_3.vtp"));
   CHECK(fs::exists(out / "centre_of_gravity.csv"));
   CHECK(fs::exists(out / "timeseries.h5"));
+
+  // the report: too short for a steady state (it says so), but every number present
+  auto report = run(cli + " report '" + out.string() + "'");
+  INFO(report.output);
+  REQUIRE(report.exit_code == 0);
+  CHECK_THAT(report.output, Contains("no pseudo-steady state detected"));
+  const Report rep = make_report(out, {});
+  CHECK(rep.samples == 15);
+  CHECK(std::isfinite(rep.artificial_pct.mean));
+  CHECK(rep.power.at("drive_avg_W").mean > 0.0);
+  REQUIRE(rep.has_density);
+  CHECK(rep.density.samples == 15);  // three whole blocks of 0.05 s, 5 samples each (t = 0.15 s opens a fourth)
+  // every ball is inside the shell diameter and the mill's length: counts per sample = balls
+  double xz = 0.0, xy = 0.0;
+  for (double v : rep.density.xz.values) xz += v;
+  for (double v : rep.density.xy.values) xy += v;
+  CHECK(xz == Approx(19054));
+  CHECK(xy == Approx(19054));
+  CHECK(rep.density.xz.columns == 150);
+  CHECK(rep.density.xy.rows == 75);  // 0.4 m of length over 0.8 m of diameter
+  CHECK(std::isfinite(rep.angles.shoulder_deg));
+  CHECK(std::isfinite(rep.angles.toe_deg));
+  for (const char* file : {"report.json", "report.md", "density_xz.csv", "density_xy.csv", "limit_contour_xz.csv"})
+    CHECK(fs::exists(out / "report" / file));
 }

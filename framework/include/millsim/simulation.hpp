@@ -117,6 +117,7 @@ struct MILLSIM_API RunOptions {
   std::filesystem::path output_dir;  ///< empty: the scenario's output.dir
   int threads = 0;                   ///< 0: OpenMP's default (OMP_NUM_THREADS)
   bool progress = false;             ///< a live progress line (for terminals)
+  bool progress_lines = false;       ///< a progress line per 5 % of the steps, 10 s apart at least (log files)
   std::ostream* log = nullptr;       ///< progress and messages
   std::int64_t timing_every = 10000; ///< steps between the wall-time marks of summary.json
 };

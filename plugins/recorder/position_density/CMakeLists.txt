@@ -1,0 +1,1 @@
+millsim_add_plugin(position_density KIND recorder SOURCES position_density.cpp INSTALL)
