@@ -65,4 +65,5 @@ add_millsim_tests(millsim_allocation_tests scenario
 target_link_libraries(millsim_allocation_tests PRIVATE OpenMP::OpenMP_CXX)
 add_millsim_tests(millsim_slow_tests slow
   slow/test_out_of_tree.cpp
-  slow/test_column.cpp)
+  slow/test_column.cpp
+  slow/test_mesh_resolution.cpp)

@@ -26,3 +26,36 @@ run_from_settled() {
   "$MILLSIM" run "$PEERS" -q -o "$out" --threads "$threads" --set "initial_state.file=$SETTLED" \
     --set "time.end=$end" --set output.final_state=false "$@"
 }
+
+# Lab-mill case 1 in its pseudo-steady state (the lab-mill issue's benchmark scene): the final
+# state of a full run (runs/lab-mill/case1, tools/lab-mill/study.sh) when there is one, else
+# case 1 run once to 2.5 s (about 15 minutes on 2 cores) -> runs/bench/case1-steady.h5, with its
+# time in case1-steady.time.
+CASE1=scenarios/lab-mill/case1.yaml
+CASE1_STATE=runs/bench/case1-steady.h5
+lab_case1_state() {
+  if [ -f "$CASE1_STATE" ] && [ -f "${CASE1_STATE%.h5}.time" ]; then return; fi
+  mkdir -p "$(dirname "$CASE1_STATE")"
+  if [ -f runs/lab-mill/case1/final_state.h5 ]; then
+    cp runs/lab-mill/case1/final_state.h5 "$CASE1_STATE"
+    "$PY" -c "import json; print(json.load(open('runs/lab-mill/case1/summary.json'))['simulated_s'])" \
+      > "${CASE1_STATE%.h5}.time"
+    return
+  fi
+  echo "bench: running lab-mill case 1 to its steady state at 2.5 s (once) -> $CASE1_STATE" >&2
+  "$MILLSIM" run "$CASE1" -q -o runs/bench/case1-settle --set time.end=2.5 --set recorders=[] \
+    --threads "${SETTLE_THREADS:-2}"
+  mv runs/bench/case1-settle/final_state.h5 "$CASE1_STATE"
+  echo 2.5 > "${CASE1_STATE%.h5}.time"
+}
+
+# Runs case 1 from its steady state for DURATION seconds: run_case1_from_steady OUT THREADS DURATION [--set ...]
+run_case1_from_steady() {
+  local out="$1" threads="$2" duration="$3"
+  shift 3
+  local start end
+  start=$(cat "${CASE1_STATE%.h5}.time")
+  end=$("$PY" -c "print(round($start + $duration, 9))")
+  "$MILLSIM" run "$CASE1" -q -o "$out" --threads "$threads" --set "initial_state.file=$CASE1_STATE" \
+    --set "time.end=$end" --set output.final_state=false "$@"
+}

@@ -10,11 +10,11 @@ import sys
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 from window_stats import mean_and_error, window_rows  # noqa: E402
 
-START, END = 0.6, 0.8
+WINDOW = [0.6, 0.8]  # simulated seconds; the command line may give another (the lab-mill scene's)
 
 
 def column(path, name):
-    return [float(r[name]) for r in window_rows(path, START, END)]
+    return [float(r[name]) for r in window_rows(path, WINDOW[0], WINDOW[1])]
 
 
 def analyse(run):
@@ -37,7 +37,7 @@ def compare(value, reference):
     return difference, error, abs(difference) < 2.0 * error
 
 
-def main(folder, plot):
+def main(folder, plot, scene="peers' drum, 0.60-0.80 s from the settled state"):
     runs = sorted((d for d in os.listdir(folder) if d.startswith("run")), key=lambda d: int(d[3:]))
     results = [analyse(os.path.join(folder, d)) for d in runs]
     reference = results[0]
@@ -83,8 +83,8 @@ def main(folder, plot):
     axes[1].set_ylabel("centre of gravity z - reference (mm)")
     for a in axes:
         a.axhline(0, color="k", lw=0.5)
-        a.set_xlabel(f"wall time of the 0.2 s window (s, {reference['threads']} threads)")
-    fig.suptitle(f"peers' drum, 0.60-0.80 s from the settled state; reference dt = {reference['dt_s']:g} s "
+        a.set_xlabel(f"wall time of the {WINDOW[1] - WINDOW[0]:g} s window (s, {reference['threads']} threads)")
+    fig.suptitle(f"{scene}; reference dt = {reference['dt_s']:g} s "
                  f"({reference['wall_s']:.0f} s); bars: 2 standard errors", fontsize=9)
     fig.tight_layout()
     fig.savefig(plot, dpi=110)
@@ -92,4 +92,7 @@ def main(folder, plot):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1], sys.argv[2])
+    # folder plot [start end "scene label"]
+    if len(sys.argv) > 4:
+        WINDOW[:] = [float(sys.argv[3]), float(sys.argv[4])]
+    main(sys.argv[1], sys.argv[2], *sys.argv[5:6])

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# The laboratory-mill study (SPEC 3, docs/lab-mill.md) from a clean checkout, one command:
+#   tools/lab-mill/study.sh [--threads N] [--report-only] [CASE ...]
+# Builds millsim if needed, runs each case (default: case1 case1-e03 case2 case3 case4; about
+# 30-40 min each on 2 cores) into runs/lab-mill/CASE, reports it over SPEC's window 2.5-5 s
+# (`millsim report`, which also detects the steady state), plots it, and writes docs/lab-mill.md
+# from every reported case found under runs/lab-mill. --report-only skips the runs (reports and
+# the document from runs already there). Needs tools/install-deps.sh --docs for the plots.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+threads=2
+report_only=0
+cases=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --threads) threads="$2"; shift 2 ;;
+    --report-only) report_only=1; shift ;;
+    -h|--help) sed -n 2,9p "$0"; exit 0 ;;
+    *) cases+=("$1"); shift ;;
+  esac
+done
+[ ${#cases[@]} -gt 0 ] || cases=(case1 case1-e03 case2 case3 case4)
+python=/usr/bin/python3
+[ -x "$python" ] || python=python3
+[ -x build/bin/millsim ] || tools/build.sh
+mkdir -p runs/lab-mill
+for c in "${cases[@]}"; do
+  run=runs/lab-mill/$c
+  if [ "$report_only" = 0 ]; then
+    echo "study: running $c (log in $run.log)"
+    build/bin/millsim run "scenarios/lab-mill/$c.yaml" -o "$run" --threads "$threads" > "$run.log" 2>&1
+  fi
+  [ -f "$run/summary.json" ] || { echo "study: $run has no run; skipped"; continue; }
+  build/bin/millsim report "$run" --from 2.5 --to 5
+  "$python" tools/lab-mill/plot_report.py "$run"
+done
+"$python" tools/lab-mill/write_study.py runs/lab-mill docs/lab-mill.md
