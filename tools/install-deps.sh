@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs millsim's build and test dependencies from Debian packages. Idempotent: packages
 # already present are left as they are, and nothing is fetched when all are there.
-# --docs also installs what the plotting tools need (python3-matplotlib).
+# --docs also installs what the plotting and study tools need (python3-matplotlib, numpy, yaml).
 set -euo pipefail
 
 packages=(
@@ -9,7 +9,7 @@ packages=(
   libyaml-cpp-dev libeigen3-dev libboost-dev libcli11-dev
   libhdf5-dev libvtk9-dev catch2
 )
-if [ "${1:-}" = "--docs" ]; then packages+=(python3-matplotlib python3-numpy); fi
+if [ "${1:-}" = "--docs" ]; then packages+=(python3-matplotlib python3-numpy python3-yaml); fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -1,5 +1,5 @@
-"""Window averages with standard errors, shared by tools/bench/time_vs_error.py and
-tools/lab-mill/averages.py.
+"""Window averages with standard errors for tools/bench/time_vs_error.py, computed as
+`millsim report` computes them (framework/src/report.cpp; docs/report.md).
 
 Standard errors are batch means: the window's samples are cut into `batches` consecutive
 batches and the standard error is the standard deviation of the batch means over
@@ -11,8 +11,16 @@ BATCHES = 10
 
 
 def window_rows(path, start, end):
-    """The rows of a recorder's CSV with start < time_s <= end."""
-    return [r for r in csv.DictReader(open(path)) if start < float(r["time_s"]) <= end + 1e-9]
+    """The rows of a recorder's CSV whose record interval (previous record, this record] has its
+    middle in [start, end] - as `millsim report` selects them (framework/src/report.cpp)."""
+    rows, previous = [], None
+    for r in csv.DictReader(open(path)):
+        t = float(r["time_s"])
+        middle = t if previous is None else 0.5 * (previous + t)
+        previous = t
+        if start - 1e-12 <= middle <= end + 1e-12:
+            rows.append(r)
+    return rows
 
 
 def mean_and_error(values, batches=BATCHES):

@@ -17,7 +17,7 @@ TEST_CASE("millsim --version and --help of every command", "[cli]") {
   auto version = run(cli + " --version");
   CHECK(version.exit_code == 0);
   CHECK_THAT(version.output, Contains("millsim 0."));
-  for (const std::string command : {"", " run", " check", " plugins", " timestep"}) {
+  for (const std::string command : {"", " run", " check", " plugins", " timestep", " mesh", " report"}) {
     auto help = run(cli + command + " --help");
     CHECK(help.exit_code == 0);
     CHECK_THAT(help.output, Contains("Usage"));
@@ -129,4 +129,24 @@ TEST_CASE("millsim mesh writes a scenario's liner to STL or VTK, and says what i
   auto unknown = run(cli + " mesh " + scenario + " --name shell -o " + quoted(out / "x.stl"));
   CHECK(unknown.exit_code == 2);
   CHECK_THAT(unknown.output, Contains("no mesh named 'shell' (the scenario has: liner)"));
+}
+
+TEST_CASE("millsim report says which file a run folder lacks, and reports a drum run", "[cli]") {
+  const fs::path empty = scratch_dir("report_empty");
+  auto missing = run(cli + " report '" + empty.string() + "'");
+  CHECK(missing.exit_code == 2);
+  CHECK_THAT(missing.output, Contains("centre_of_gravity.csv") && Contains("cannot read"));
+  CHECK(run(cli + " report '" + (empty / "nowhere").string() + "'").exit_code == 2);
+
+  const fs::path out = scratch_dir("report_drum");
+  auto r = run(cli + " run '" + (source_dir / "scenarios" / "examples" / "drum.yaml").string() + "' -q -o '" +
+               out.string() + "' --set time.end=0.2 --set 'recorders=[{type: energy_csv, interval: 0.01}, "
+               "{type: centre_of_gravity_csv, interval: 0.01}]'");
+  REQUIRE(r.exit_code == 0);
+  auto report = run(cli + " report '" + out.string() + "' --from 0.1");
+  INFO(report.output);
+  CHECK(report.exit_code == 0);
+  CHECK_THAT(report.output, Contains("window 0.1-0.19") && Contains(" s, 10 samples") && Contains("no position_density.h5"));
+  CHECK_THAT(read_text(out / "report" / "report.json"), Contains("\"drive_avg_W\": [") && Contains("\"window_s\": [0.1, 0.19"));
+  CHECK(run(cli + " report '" + out.string() + "' --from 0.3").exit_code == 2);  // an empty window
 }
