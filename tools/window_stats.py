@@ -12,14 +12,14 @@ BATCHES = 10
 
 def window_rows(path, start, end):
     """The rows of a recorder's CSV whose record interval (previous record, this record] has its
-    middle in [start, end] - as `millsim report` selects them (framework/src/report.cpp)."""
+    middle in [start, end] - as `millsim report` selects them (framework/src/report.cpp); the
+    first record closes no interval and belongs to no window."""
     rows, previous = [], None
     for r in csv.DictReader(open(path)):
         t = float(r["time_s"])
-        middle = t if previous is None else 0.5 * (previous + t)
-        previous = t
-        if start - 1e-12 <= middle <= end + 1e-12:
+        if previous is not None and start - 1e-12 <= 0.5 * (previous + t) <= end + 1e-12:
             rows.append(r)
+        previous = t
     return rows
 
 

@@ -374,12 +374,13 @@ MillInfo read_mill_info(const fs::path& run_dir) {
 
 /// The samples whose record interval (previous record, this record] has its middle inside
 /// [start, end]: an interval average belongs to the window it mostly covers, also when dt does
-/// not divide the record interval and a record falls just after the window's start.
+/// not divide the record interval and a record falls just after the window's start. The first
+/// record closes no interval and belongs to no window.
 std::vector<double> in_window(const std::vector<double>& time, const std::vector<double>& values, double start,
                               double end) {
   std::vector<double> kept;
-  for (std::size_t i = 0; i < time.size(); ++i) {
-    const double middle = i == 0 ? time[0] : 0.5 * (time[i - 1] + time[i]);
+  for (std::size_t i = 1; i < time.size(); ++i) {
+    const double middle = 0.5 * (time[i - 1] + time[i]);
     if (middle >= start - 1e-12 && middle <= end + 1e-12) kept.push_back(values[i]);
   }
   return kept;
