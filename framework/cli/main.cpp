@@ -1,4 +1,4 @@
-// The `millsim` command line: run, check and plugins.
+// The `millsim` command line: run, check, timestep, mesh, report and plugins.
 #include <millsim/meshes.hpp>
 #include <millsim/registry.hpp>
 #include <millsim/report.hpp>

@@ -409,6 +409,9 @@ void choose_window(Report& report, const CsvColumns& cog, const ReportOptions& o
 }
 
 void average_powers(Report& report, const CsvColumns& energy) {
+  for (const char* needed : {"drive_avg_W", "dissipation_avg_W", "artificial_avg_W"})
+    if (!energy.has(needed))
+      throw InputError(energy.file.string() + ": no column '" + needed + "' (expected the file of an energy_csv recorder)");
   const std::vector<double>& t = energy["time_s"];
   for (const std::string& name : energy.names) {
     const bool averaged = name.size() > 6 && name.compare(name.size() - 6, 6, "_avg_W") == 0;

@@ -137,6 +137,11 @@ TEST_CASE("millsim report says which file a run folder lacks, and reports a drum
   CHECK(missing.exit_code == 2);
   CHECK_THAT(missing.output, Contains("centre_of_gravity.csv") && Contains("cannot read"));
   CHECK(run(cli + " report '" + (empty / "nowhere").string() + "'").exit_code == 2);
+  write_text(empty / "centre_of_gravity.csv", "time_s,x_m,y_m,z_m,mass_kg\n0,0,0,0,1\n0.01,0,0,0,1\n");
+  write_text(empty / "energy.csv", "time_s,drive_W\n0,0\n0.01,1\n");
+  auto wrong = run(cli + " report '" + empty.string() + "'");
+  CHECK(wrong.exit_code == 2);
+  CHECK_THAT(wrong.output, Contains("energy.csv") && Contains("drive_avg_W"));
 
   const fs::path out = scratch_dir("report_drum");
   auto r = run(cli + " run '" + (source_dir / "scenarios" / "examples" / "drum.yaml").string() + "' -q -o '" +
