@@ -29,6 +29,10 @@ const std::vector<double>& CsvColumns::operator[](const std::string& name) const
 
 namespace {
 
+bool ends_with(const std::string& text, const std::string& suffix) {
+  return text.size() > suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
 /// A time or length for messages, as short as its value allows (2.5, not 2.500000).
 std::string short_number(double value) {
   std::ostringstream out;
@@ -351,38 +355,39 @@ namespace {
 /// The mill numbers of summary.json's `derived` map (JSON is YAML), by suffix.
 struct MillInfo {
   double shell_radius = 0.0, inner_radius = 0.0, mean_radius = 0.0, rpm = 0.0;
-  YAML::Node summary;
 };
 
 MillInfo read_mill_info(const fs::path& run_dir) {
   MillInfo info;
   const fs::path file = run_dir / "summary.json";
   if (!fs::exists(file)) return info;
-  info.summary = YAML::LoadFile(file.string());
-  for (const auto& item : info.summary["derived"]) {
+  for (const auto& item : YAML::LoadFile(file.string())["derived"]) {
     const std::string key = item.first.as<std::string>();
-    auto ends_with = [&](const std::string& suffix) {
-      return key.size() > suffix.size() && key.compare(key.size() - suffix.size(), suffix.size(), suffix) == 0;
-    };
-    if (ends_with(".shell_diameter_m")) info.shell_radius = 0.5 * item.second.as<double>();
-    if (ends_with(".inner_diameter_m")) info.inner_radius = 0.5 * item.second.as<double>();
-    if (ends_with(".mean_diameter_m")) info.mean_radius = 0.5 * item.second.as<double>();
-    if (ends_with(".rpm")) info.rpm = item.second.as<double>();
+    if (ends_with(key, ".shell_diameter_m")) info.shell_radius = 0.5 * item.second.as<double>();
+    if (ends_with(key, ".inner_diameter_m")) info.inner_radius = 0.5 * item.second.as<double>();
+    if (ends_with(key, ".mean_diameter_m")) info.mean_radius = 0.5 * item.second.as<double>();
+    if (ends_with(key, ".rpm")) info.rpm = item.second.as<double>();
   }
   return info;
 }
 
-/// The samples whose record interval (previous record, this record] has its middle inside
+/// The records whose interval (previous record, this record] has its middle inside
 /// [start, end]: an interval average belongs to the window it mostly covers, also when dt does
 /// not divide the record interval and a record falls just after the window's start. The first
 /// record closes no interval and belongs to no window.
-std::vector<double> in_window(const std::vector<double>& time, const std::vector<double>& values, double start,
-                              double end) {
-  std::vector<double> kept;
+std::vector<std::size_t> window_records(const std::vector<double>& time, double start, double end) {
+  std::vector<std::size_t> kept;
   for (std::size_t i = 1; i < time.size(); ++i) {
     const double middle = 0.5 * (time[i - 1] + time[i]);
-    if (middle >= start - 1e-12 && middle <= end + 1e-12) kept.push_back(values[i]);
+    if (middle >= start - 1e-12 && middle <= end + 1e-12) kept.push_back(i);
   }
+  return kept;
+}
+
+std::vector<double> picked(const std::vector<double>& values, const std::vector<std::size_t>& records) {
+  std::vector<double> kept;
+  kept.reserve(records.size());
+  for (std::size_t i : records) kept.push_back(values[i]);
   return kept;
 }
 
@@ -412,14 +417,14 @@ void average_powers(Report& report, const CsvColumns& energy) {
   for (const char* needed : {"drive_avg_W", "dissipation_avg_W", "artificial_avg_W"})
     if (!energy.has(needed))
       throw InputError(energy.file.string() + ": no column '" + needed + "' (expected the file of an energy_csv recorder)");
-  const std::vector<double>& t = energy["time_s"];
+  const std::vector<std::size_t> records = window_records(energy["time_s"], report.window_start, report.window_end);
   for (const std::string& name : energy.names) {
-    const bool averaged = name.size() > 6 && name.compare(name.size() - 6, 6, "_avg_W") == 0;
+    const bool averaged = ends_with(name, "_avg_W");
     const bool per_body = name.rfind("drive_", 0) == 0 && !averaged && name != "drive_W" && name != "drive_J";
     if (!averaged && !per_body) continue;
-    report.power[name] = batch_mean(in_window(t, energy[name], report.window_start, report.window_end));
+    report.power[name] = batch_mean(picked(energy[name], records));
   }
-  report.samples = static_cast<long>(in_window(t, t, report.window_start, report.window_end).size());
+  report.samples = static_cast<long>(records.size());
   const MeanError drive = report.power["drive_avg_W"], artificial = report.power["artificial_avg_W"];
   report.artificial_pct = {100.0 * artificial.mean / drive.mean, 100.0 * artificial.error / std::abs(drive.mean)};
   const double dissipation = report.power["dissipation_avg_W"].mean;
@@ -516,7 +521,7 @@ void write_markdown(const Report& r) {
   for (const auto& [name, label] : labels)
     if (r.power.count(name)) row(label, r.power.at(name));
   for (const auto& [name, value] : r.power)  // per body: means of the instantaneous samples
-    if (name.compare(name.size() - 6, 6, "_avg_W") != 0) row(name.substr(0, name.size() - 2) + " (samples)", value);
+    if (!ends_with(name, "_avg_W")) row(name.substr(0, name.size() - 2) + " (samples)", value);
   out << "| artificial power | " << format(r.artificial_pct.mean, 2) << " % | " << format(r.artificial_pct.error, 2) << " % |\n"
       << "| centre of gravity x | " << format(1000 * r.cog_x.mean, 2) << " mm | " << format(1000 * r.cog_x.error, 2) << " mm |\n"
       << "| centre of gravity z | " << format(1000 * r.cog_z.mean, 2) << " mm | " << format(1000 * r.cog_z.error, 2) << " mm |\n";
@@ -544,9 +549,9 @@ Report make_report(const fs::path& run_dir, const ReportOptions& options) {
   const MillInfo mill = read_mill_info(run_dir);
   choose_window(report, cog, options);
   average_powers(report, energy);
-  const std::vector<double>& t = cog["time_s"];
-  report.cog_x = batch_mean(in_window(t, cog["x_m"], report.window_start, report.window_end));
-  report.cog_z = batch_mean(in_window(t, cog["z_m"], report.window_start, report.window_end));
+  const std::vector<std::size_t> records = window_records(cog["time_s"], report.window_start, report.window_end);
+  report.cog_x = batch_mean(picked(cog["x_m"], records));
+  report.cog_z = batch_mean(picked(cog["z_m"], records));
   if (fs::exists(run_dir / "position_density.h5")) {
     if (!(mill.inner_radius > 0.0))
       report.notes.push_back("no mill body in summary.json's derived numbers: no shoulder and toe");
