@@ -57,6 +57,7 @@ add_millsim_tests(millsim_scenario_tests scenario
   scenario/test_energy_balance.cpp
   scenario/test_threads.cpp
   scenario/test_state.cpp
+  scenario/test_reorder.cpp
   scenario/test_recorders.cpp
   scenario/test_mill.cpp)
 target_link_libraries(millsim_scenario_tests PRIVATE VTK::IOXML VTK::CommonDataModel VTK::CommonCore)

@@ -129,6 +129,14 @@ void ContactList::append_parts(const ContactList* parts, int count) {
   }
 }
 
+void ContactList::renumber_spheres(const std::vector<std::uint32_t>& new_index) {
+  for (std::size_t k = 0; k < size(); ++k) {
+    a[k] = static_cast<int>(new_index[a[k]]);
+    if (kind[k] == ContactKind::sphere_sphere) b[k] = static_cast<int>(new_index[b[k]]);
+  }
+  keys_.clear();  // they were of the old indices
+}
+
 int ContactList::add_history_column(const std::string& name) {
   int existing = history_column(name);
   if (existing >= 0) return existing;
@@ -188,8 +196,10 @@ void ContactList::carry_history_from(const ContactList& previous, std::vector<st
   const bool old_sorted = std::is_sorted(old_keys.begin(), old_keys.end());
   scratch.resize(previous.size());
   for (std::uint32_t i = 0; i < scratch.size(); ++i) scratch[i] = i;
-  if (!old_sorted)
-    std::stable_sort(scratch.begin(), scratch.end(), [&](std::uint32_t i, std::uint32_t j) { return old_keys[i] < old_keys[j]; });
+  if (!old_sorted)  // ties in index order, as a stable sort would leave them but without its buffer
+    std::sort(scratch.begin(), scratch.end(), [&](std::uint32_t i, std::uint32_t j) {
+      return old_keys[i] < old_keys[j] || (old_keys[i] == old_keys[j] && i < j);
+    });
   const std::int64_t n = static_cast<std::int64_t>(size());
   const std::int64_t chunk = std::is_sorted(keys_.begin(), keys_.end()) ? 2048 : 1;
   const std::int64_t chunks = (n + chunk - 1) / chunk;
@@ -235,9 +245,10 @@ void ContactList::carry_history_by_fields(const ContactList& previous, std::vect
   for (std::uint32_t i = 0; i < scratch.size(); ++i) scratch[i] = i;
   bool sorted = true;
   for (std::uint32_t i = 1; i < scratch.size() && sorted; ++i) sorted = !(key(previous, i) < key(previous, i - 1));
-  if (!sorted)
-    std::stable_sort(scratch.begin(), scratch.end(),
-                     [&](std::uint32_t i, std::uint32_t j) { return key(previous, i) < key(previous, j); });
+  if (!sorted)  // ties in index order, without a stable sort's buffer
+    std::sort(scratch.begin(), scratch.end(), [&](std::uint32_t i, std::uint32_t j) {
+      return std::make_pair(key(previous, i), i) < std::make_pair(key(previous, j), j);
+    });
   // Both lists are usually in key order (detectors list sphere by sphere): then a merge walk
   // finds each contact's predecessor in O(1), in chunks that threads take independently (each
   // chunk starts with a binary search); otherwise a binary search per contact.

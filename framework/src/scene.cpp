@@ -2,6 +2,8 @@
 #include <millsim/scene.hpp>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 
@@ -23,6 +25,71 @@ void Spheres::reserve(std::size_t n) {
   for (auto* column : {&x, &v, &w, &f, &torque}) column->reserve(n);
   for (auto* column : {&r, &m, &inertia}) column->reserve(n);
   material.reserve(n);
+  id.reserve(n);
+}
+
+namespace {
+
+template <class T>
+void gather_into(const std::vector<T>& from, const std::vector<std::uint32_t>& order, std::vector<T>& to) {
+  to.resize(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) to[k] = from[order[k]];
+}
+
+}  // namespace
+
+void Spheres::permute(const std::vector<std::uint32_t>& order, Spheres& scratch) {
+  gather_into(x, order, scratch.x);
+  gather_into(v, order, scratch.v);
+  gather_into(w, order, scratch.w);
+  gather_into(f, order, scratch.f);
+  gather_into(torque, order, scratch.torque);
+  gather_into(r, order, scratch.r);
+  gather_into(m, order, scratch.m);
+  gather_into(inertia, order, scratch.inertia);
+  gather_into(material, order, scratch.material);
+  gather_into(id, order, scratch.id);
+  std::swap(*this, scratch);
+}
+
+namespace {
+
+/// The low 21 bits of v spread to every third bit.
+std::uint64_t spread_bits(std::uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+
+}  // namespace
+
+void morton_order(const Spheres& s, double cell, std::vector<std::pair<std::uint64_t, std::uint32_t>>& keys,
+                  std::vector<std::uint32_t>& order) {
+  Vec3 low = Vec3::Constant(std::numeric_limits<double>::infinity());
+  for (const Vec3& x : s.x) low = low.cwiseMin(x);
+  keys.resize(s.size());
+  constexpr double top = (1 << 21) - 1;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    std::uint64_t key = 0;
+    for (int d = 0; d < 3; ++d) {
+      const double c = std::clamp(std::floor((s.x[i][d] - low[d]) / cell), 0.0, top);
+      key |= spread_bits(static_cast<std::uint64_t>(c)) << d;
+    }
+    keys[i] = {key, static_cast<std::uint32_t>(i)};
+  }
+  std::sort(keys.begin(), keys.end());
+  order.resize(s.size());
+  for (std::size_t k = 0; k < s.size(); ++k) order[k] = keys[k].second;
+}
+
+std::vector<std::uint32_t> Spheres::indices_by_id() const {
+  std::vector<std::uint32_t> index(size());
+  for (std::size_t i = 0; i < size(); ++i) index[static_cast<std::size_t>(id[i])] = static_cast<std::uint32_t>(i);
+  return index;
 }
 
 void Spheres::add(const Vec3& position, double radius, double density, int material_index,
@@ -37,6 +104,7 @@ void Spheres::add(const Vec3& position, double radius, double density, int mater
   m.push_back(mass);
   inertia.push_back(0.4 * mass * radius * radius);
   material.push_back(material_index);
+  id.push_back(static_cast<int>(id.size()));
 }
 
 void Mesh::update_facet_geometry() {

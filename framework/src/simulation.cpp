@@ -85,8 +85,16 @@ void Simulation::adopt_state(const SavedState& state) {
 }
 
 void Simulation::load_state(const fs::path& file) {
+  const std::vector<int> ids_before = scenario_.scene.spheres.id;
   SavedState state = read_state(file, scenario_.scene);
   adopt_state(state);
+  // the state may have its spheres in another memory order than the detector's lists
+  const Spheres& s = scenario_.scene.spheres;
+  if (s.id == ids_before) return;
+  const std::vector<std::uint32_t> by_id = s.indices_by_id();
+  new_index_.resize(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) new_index_[i] = by_id[ids_before[i]];
+  detector_->spheres_reordered(new_index_);
 }
 
 void Simulation::save_state(const fs::path& file) const {
@@ -163,16 +171,52 @@ void Simulation::compute_forces() {
   Scene& scene = scenario_.scene;
   context_.time = scene.time;
   context_.step = scene.step;
+  const std::int64_t every = detector_->reorder_every();
+  if (every > 0 && scene.step % every == 0) reorder_spheres();
   std::swap(previous_, contacts_);
   contacts_.clear();
   detector_->detect(scene, contacts_);
   contacts_.keep_headroom();
+  phase_done(phase_detect);
   check_overlaps();
+  phase_done(phase_checks);
   contacts_.prepare_results();
   contacts_.carry_history_from(previous_, scratch_);
+  phase_done(phase_history);
   law_->compute(scene, contacts_, context_);
+  phase_done(phase_law);
   gather_forces();
+  phase_done(phase_gather);
   for (auto& wear : wear_models_) wear->accumulate(scene, contacts_, context_);
+  phase_done(phase_wear);
+}
+
+/// The spheres in Morton order of cells two radii wide, so that neighbours in space are
+/// neighbours in memory and the threads' index ranges are compact regions. At fixed step numbers
+/// only (every multiple of the detector's reorder_every): a run continued from a saved state
+/// reorders at the same steps as the run that saved it.
+void Simulation::reorder_spheres() {
+  Spheres& s = scenario_.scene.spheres;
+  if (s.size() < 2) return;
+  const double cell = 2.0 * *std::max_element(s.r.begin(), s.r.end());
+  morton_order(s, cell, morton_keys_, sphere_order_);
+  new_index_.resize(s.size());
+  for (std::size_t k = 0; k < s.size(); ++k) new_index_[sphere_order_[k]] = static_cast<std::uint32_t>(k);
+  s.permute(sphere_order_, spheres_scratch_);
+  contacts_.renumber_spheres(new_index_);
+  detector_->spheres_reordered(new_index_);
+}
+
+const std::vector<std::string>& Simulation::phase_names() {
+  static const std::vector<std::string> names = {"detect",    "checks", "history", "law",   "gather",
+                                                 "wear",      "integrate", "energy", "record"};
+  return names;
+}
+
+void Simulation::phase_done(int phase) {
+  const auto now = std::chrono::steady_clock::now();
+  phase_seconds_[phase] += std::chrono::duration<double>(now - phase_start_).count();
+  phase_start_ = now;
 }
 
 void Simulation::gather_forces() {
@@ -393,18 +437,18 @@ void Simulation::check_state() const {
   }
   for (std::size_t i = static_cast<std::size_t>(first); i < s.size(); ++i) {
     if (!(s.x[i].allFinite() && s.v[i].allFinite() && s.w[i].allFinite()))
-      fail("non-finite state of sphere " + std::to_string(i) + ": x = " + vector_text(s.x[i]) +
+      fail("non-finite state of sphere " + std::to_string(s.id[i]) + ": x = " + vector_text(s.x[i]) +
                ", v = " + vector_text(s.v[i]) + ", force = " + vector_text(s.f[i]),
            "the time step is too large for the contact stiffness and sphere mass, or a parameter is invalid");
     if (s.v[i].norm() > speed_limit_)
-      fail("sphere " + std::to_string(i) + " moves at " + std::to_string(s.v[i].norm()) +
+      fail("sphere " + std::to_string(s.id[i]) + " moves at " + std::to_string(s.v[i].norm()) +
                " m/s, faster than anything in this scene can plausibly move (" + std::to_string(speed_limit_) +
                " m/s, checks.max_speed): the energy is growing without bound",
            "an unstable time step: dt above the stability bound 0.22 sqrt(m/k) for the stiffest spring "
            "(see `millsim timestep`)");
     const double step_length = s.v[i].norm() * dt;
     if (step_length > travel * s.r[i])
-      fail("sphere " + std::to_string(i) + " moved " + std::to_string(step_length) + " m in one step, more than " +
+      fail("sphere " + std::to_string(s.id[i]) + " moved " + std::to_string(step_length) + " m in one step, more than " +
                std::to_string(travel) + " of its radius (" + std::to_string(s.r[i]) + " m); speed " +
                std::to_string(s.v[i].norm()) + " m/s",
            "forces exploding because dt is too large for the stiffness and mass (stability bound "
@@ -417,12 +461,16 @@ void Simulation::check_overlaps() const {
   const Spheres& s = scenario_.scene.spheres;
   const double limit = scenario_.checks.max_overlap;
   for (std::size_t k = 0; k < c.size(); ++k) {
+    if (c.kind[k] == ContactKind::sphere_sphere && !(s.id[c.a[k]] < s.id[c.b[k]]))
+      throw std::logic_error("detector '" + scenario_.detector.name + "' listed the pair of spheres " +
+                             std::to_string(s.id[c.a[k]]) + " and " + std::to_string(s.id[c.b[k]]) +
+                             " with body a the sphere of the larger id (a detector must follow pair_first())");
     if (c.overlap[k] <= limit * s.r[c.a[k]]) continue;
-    std::string other = c.kind[k] == ContactKind::sphere_sphere ? "sphere " + std::to_string(c.b[k])
+    std::string other = c.kind[k] == ContactKind::sphere_sphere ? "sphere " + std::to_string(s.id[c.b[k]])
                         : c.kind[k] == ContactKind::sphere_facet
                             ? "facet " + std::to_string(c.b[k]) + " of mesh '" + scenario_.scene.meshes[c.body[k]].name + "'"
                             : "plane '" + scenario_.scene.planes[c.b[k]].name + "'";
-    fail("overlap of sphere " + std::to_string(c.a[k]) + " with " + other + " is " + std::to_string(c.overlap[k]) +
+    fail("overlap of sphere " + std::to_string(s.id[c.a[k]]) + " with " + other + " is " + std::to_string(c.overlap[k]) +
              " m, more than " + std::to_string(limit) + " of the radius " + std::to_string(s.r[c.a[k]]) + " m",
          "the contact stiffness is too low for the impact speed and mass, or dt too large (a sphere moved deep "
          "into another body within one step)");
@@ -430,19 +478,24 @@ void Simulation::check_overlaps() const {
 }
 
 void Simulation::step() {
+  phase_start_ = std::chrono::steady_clock::now();
   compute_forces();
   contact_sum_ += static_cast<double>(contacts_.size());
   ++steps_taken_;
   if (context_.needs.energy) x_before_ = scenario_.scene.spheres.x;  // reuses its capacity
   integrate();
+  phase_done(phase_integrate);
   if (context_.needs.energy) {
     book_tangential_power_at_force_time();
     account_energy();
   }
+  phase_done(phase_energy);
   check_state();
+  phase_done(phase_checks);
   context_.time = scenario_.scene.time;
   context_.step = scenario_.scene.step;
   for (auto& recorder : recorders_) recorder->record(scenario_.scene, contacts_, context_);
+  phase_done(phase_record);
 }
 
 void Simulation::run(std::int64_t steps, const std::function<void(std::int64_t)>& progress) {
@@ -505,6 +558,10 @@ void write_summary_json(const fs::path& file, const RunSummary& s) {
       << "  \"contacts_mean\": " << json_number(s.contacts_mean) << ",\n"
       << "  \"peak_memory_mib\": " << json_number(s.peak_memory_mib) << ",\n"
       << "  \"threads\": " << s.threads << ",\n"
+      << "  \"phase_wall_s\": {";
+  for (std::size_t p = 0; p < s.phase_wall_s.size(); ++p)
+    out << (p ? ", " : "") << json_string(s.phase_wall_s[p].first) << ": " << json_number(s.phase_wall_s[p].second);
+  out << "},\n"
       << "  \"timing\": [";
   for (std::size_t i = 0; i < s.timing.size(); ++i)
     out << (i ? ", " : "") << "{\"step\": " << s.timing[i].step << ", \"time_s\": " << json_number(s.timing[i].time_s)
@@ -519,8 +576,8 @@ void write_sphere_state_csv(const fs::path& file, const Scene& scene) {
   out << "id,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,wx_rad_s,wy_rad_s,wz_rad_s,fx_N,fy_N,fz_N,tx_N_m,ty_N_m,tz_N_m,"
          "radius_m,mass_kg\n";
   const Spheres& s = scene.spheres;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    out << i;
+  for (const std::uint32_t i : s.indices_by_id()) {
+    out << s.id[i];
     for (const Vec3* v : {&s.x[i], &s.v[i], &s.w[i], &s.f[i], &s.torque[i]})
       out << ',' << v->x() << ',' << v->y() << ',' << v->z();
     out << ',' << s.r[i] << ',' << s.m[i] << '\n';
@@ -586,6 +643,8 @@ RunSummary run_scenario(Scenario& scenario, const PluginRegistry& registry, cons
     simulation.finish();
     summary.contacts_final = simulation.contacts().size();
     summary.contacts_mean = simulation.mean_contacts();
+    for (std::size_t p = 0; p < Simulation::phase_names().size(); ++p)
+      summary.phase_wall_s.emplace_back(Simulation::phase_names()[p], simulation.phase_seconds()[p]);
     if (summary.exit_code == 0 && scenario.write_final_state) simulation.save_state(output_dir / "final_state.h5");
   }
   if (options.progress && options.log) *options.log << "\n";

@@ -42,6 +42,25 @@ void write_contacts(H5File& h5, const ContactList& c) {
   h5.set_attribute("/contacts", "facet_identity_per_mesh", std::int64_t{c.facet_identity_per_mesh});
 }
 
+/// The spheres' ids: rows are in the saved run's memory order (format 2), or ids are the rows
+/// (format 1, before reordering).
+void read_ids(const H5File& h5, Spheres& s) {
+  if (!h5.has("/spheres/id")) {
+    for (std::size_t i = 0; i < s.size(); ++i) s.id[i] = static_cast<int>(i);
+    return;
+  }
+  const auto id = h5.read_ints("/spheres/id");
+  std::vector<char> seen(s.size(), 0);
+  for (std::size_t i = 0; i < id.size() && i < s.size(); ++i) {
+    if (id[i] < 0 || id[i] >= static_cast<long long>(s.size()) || seen[id[i]])
+      throw InputError(h5.path().string() + ": /spheres/id: row " + std::to_string(i) +
+                       " repeats an id or has one outside 0 .. " + std::to_string(s.size() - 1));
+    seen[id[i]] = 1;
+    s.id[i] = static_cast<int>(id[i]);
+  }
+  if (id.size() != s.size()) throw InputError(h5.path().string() + ": /spheres/id has the wrong length");
+}
+
 void read_spheres(const H5File& h5, Scene& scene) {
   Spheres& s = scene.spheres;
   const std::vector<Vec3> x = h5.read_vec3("/spheres/x");
@@ -60,6 +79,7 @@ void read_spheres(const H5File& h5, Scene& scene) {
   const auto m = h5.read_doubles("/spheres/mass");
   const auto v = h5.read_vec3("/spheres/v");
   const auto w = h5.read_vec3("/spheres/w");
+  read_ids(h5, s);
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (material[i] < 0 || material[i] >= static_cast<int>(names.size()))
       throw InputError(h5.path().string() + ": /spheres/material: sphere " + std::to_string(i) +
@@ -120,6 +140,7 @@ void write_state(const fs::path& file, const Scene& scene, const ContactList& co
   h5.write("/spheres/radius", s.r);
   h5.write("/spheres/mass", s.m);
   h5.write("/spheres/material", as_int32(s.material));
+  h5.write("/spheres/id", as_int32(s.id));
   h5.set_attribute("/spheres", "materials", material_list(scene));
   write_contacts(h5, contacts);
 }

@@ -45,6 +45,11 @@ ParamSpecs VerletDetector::verlet_param_specs() {
                                     "every step (default: a quarter of the largest radius)")
                       .with_default("null")
                       .non_negative());
+  specs.push_back(ParamSpec::integer("reorder_every",
+                                     "steps between reorderings of the spheres by position (cache locality, compact "
+                                     "thread regions); 0 never (default: 1000 from 4096 spheres up, else 0)")
+                      .with_default("null")
+                      .non_negative());
   return specs;
 }
 
@@ -52,6 +57,15 @@ VerletDetector::VerletDetector(const PluginArgs& args) : resolver_(mesh_contact_
   const auto& r = args.scene.spheres.r;
   max_radius_ = r.empty() ? 0.0 : *std::max_element(r.begin(), r.end());
   skin_ = args.params.has("skin") ? args.params.number("skin") : 0.25 * max_radius_;
+  // below some 4096 spheres the data stay in cache and one thread does the work: nothing to gain
+  reorder_every_ = args.params.has("reorder_every") ? args.params.integer("reorder_every")
+                   : r.size() >= 4096                 ? 1000
+                                                      : 0;
+}
+
+void VerletDetector::spheres_reordered(const std::vector<std::uint32_t>& new_index) {
+  (void)new_index;
+  listed_ = false;  // every list is by index: list again
 }
 
 void VerletDetector::detect(const Scene& scene, ContactList& contacts) {

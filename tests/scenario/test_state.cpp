@@ -6,6 +6,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 using namespace test_support;
 using namespace millsim;
 
@@ -24,7 +26,9 @@ TEST_CASE("a run continued from its saved state is bitwise the uninterrupted run
   const fs::path dir = scratch_dir("state_restart");
   PluginRegistry registry;
   load_plugins(registry);
-  const std::vector<std::string> no_recorders{"recorders=[]"};
+  // also with the spheres reordered by position every 997 steps: twice in the compared steps
+  const std::string reorder = GENERATE(std::string("0"), std::string("997"));
+  const std::vector<std::string> no_recorders{"recorders=[]", "detector.reorder_every=" + reorder};
   Scenario whole = load_scenario(drum, no_recorders, registry);
   Simulation uninterrupted(whole, registry, dir / "whole");
   uninterrupted.run(25000);  // the charge is moving: thousands of contacts have tangential history
@@ -43,11 +47,14 @@ TEST_CASE("a run continued from its saved state is bitwise the uninterrupted run
   for (int k = 0; k < 2000; ++k) {
     uninterrupted.step();
     continued.step();
-    INFO("step " << whole.scene.step);
+    INFO("reorder_every " << reorder << ", step " << whole.scene.step);
     REQUIRE(uninterrupted.contacts().size() == continued.contacts().size());
     REQUIRE(same_spheres(continued_scenario.scene, whole.scene));
   }
   CHECK(continued_scenario.scene.time == whole.scene.time);
+  const std::vector<int>& ids = whole.scene.spheres.id;
+  CHECK(std::is_sorted(ids.begin(), ids.end()) == (reorder == "0"));  // reordered, and the same order in both
+  CHECK(continued_scenario.scene.spheres.id == ids);
 }
 
 namespace {

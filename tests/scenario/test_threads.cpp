@@ -12,7 +12,8 @@ TEST_CASE("1 and 2 threads give bitwise identical results", "[threads]") {
   const fs::path dir = scratch_dir("threads");
   const fs::path scene = source_dir / "scenarios" / "examples" / "packed-drum.yaml";
   const std::string recorders = " --set 'recorders=[{type: sphere_csv, interval: 0.001, precision: 17}, "
-                                "{type: energy_csv, interval: 0.001, precision: 17}]'";
+                                "{type: energy_csv, interval: 0.001, precision: 17}]'"
+                                " --set detector.reorder_every=70";  // spheres reordered four times too
   std::string outputs[2];
   for (int threads : {1, 2}) {
     const fs::path out = dir / ("out" + std::to_string(threads));

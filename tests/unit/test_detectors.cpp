@@ -6,6 +6,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <numeric>
 #include <random>
 #include <set>
 #include <tuple>
@@ -24,9 +26,11 @@ std::set<ContactKey> contacts_of(const std::string& detector, Scenario& s, Plugi
   ContactList contacts;
   d->detect(s.scene, contacts);
   std::set<ContactKey> keys;
-  for (std::size_t k = 0; k < contacts.size(); ++k)
+  for (std::size_t k = 0; k < contacts.size(); ++k) {
+    if (contacts.kind[k] == ContactKind::sphere_sphere) REQUIRE(s.scene.spheres.id[contacts.a[k]] < s.scene.spheres.id[contacts.b[k]]);
     keys.emplace(static_cast<int>(contacts.kind[k]), contacts.a[k], contacts.body[k], contacts.b[k],
                  std::llround(contacts.overlap[k] * 1e9));
+  }
   REQUIRE(keys.size() == contacts.size());  // no contact twice
   return keys;
 }
@@ -66,6 +70,15 @@ TEST_CASE("grid and sweep and prune find exactly the contacts brute force finds"
   for (bool periodic : {false, true}) {
     for (unsigned seed : {1u, 2u}) {
       Scenario s = random_cloud(registry, periodic, seed);
+      // the second seed's spheres shuffled in memory, as the kernel's reordering leaves them:
+      // ids no longer follow indices, and a pair's a is still the sphere of the smaller id
+      if (seed == 2u) {
+        std::vector<std::uint32_t> order(s.scene.spheres.size());
+        std::iota(order.begin(), order.end(), 0u);
+        std::shuffle(order.begin(), order.end(), std::mt19937(seed));
+        Spheres scratch;
+        s.scene.spheres.permute(order, scratch);
+      }
       const auto reference = contacts_of("brute_force", s, registry);
       const auto found = contacts_of(detector, s, registry);
       INFO(detector << ", periodic " << periodic << ", seed " << seed << ": " << reference.size() << " contacts");

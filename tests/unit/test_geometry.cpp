@@ -6,7 +6,10 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <numbers>
+#include <random>
 
 using namespace millsim;
 using namespace test_support;
@@ -79,4 +82,44 @@ TEST_CASE("contact history is carried to the same pair and reset for new ones", 
   current.carry_history_from(previous, scratch);
   CHECK(current.history(0) == std::vector<double>{2.5, 0.0, 1.5});
   CHECK(current.is_new == std::vector<std::uint8_t>{0, 1, 0});
+}
+
+TEST_CASE("spheres in Morton order of their cells, permuted with their ids", "[geometry]") {
+  Spheres s;
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> coordinate(-0.3, 0.5);
+  for (int i = 0; i < 500; ++i) s.add(Vec3(coordinate(random), coordinate(random), coordinate(random)), 0.01, 7800.0, 0);
+  s.add(s.x[17], 0.01, 7800.0, 0);  // a tie: same cell, kept in index order
+  const double cell = 0.02;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keys;
+  std::vector<std::uint32_t> order;
+  morton_order(s, cell, keys, order);
+  // the Z-curve key bit by bit: bit b of the cell's x, y, z coordinates at bits 3b, 3b + 1, 3b + 2
+  Vec3 low = s.x[0];
+  for (const Vec3& x : s.x) low = low.cwiseMin(x);
+  auto key = [&](std::uint32_t i) {
+    std::uint64_t k = 0;
+    for (int d = 0; d < 3; ++d) {
+      const auto c = static_cast<std::uint64_t>(std::floor((s.x[i][d] - low[d]) / cell));
+      for (int b = 0; b < 21; ++b) k |= ((c >> b) & 1u) << (3 * b + d);
+    }
+    return k;
+  };
+  REQUIRE(order.size() == s.size());
+  for (std::size_t k = 1; k < order.size(); ++k) {
+    INFO("position " << k);
+    CHECK((key(order[k - 1]) < key(order[k]) || (key(order[k - 1]) == key(order[k]) && order[k - 1] < order[k])));
+  }
+  CHECK(std::find(order.begin(), order.end(), 17u) < std::find(order.begin(), order.end(), 500u));
+
+  const Spheres before = s;
+  Spheres scratch;
+  s.permute(order, scratch);
+  const std::vector<std::uint32_t> by_id = s.indices_by_id();
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    CHECK(s.id[i] == static_cast<int>(order[i]));
+    CHECK(s.x[i] == before.x[order[i]]);
+    CHECK(s.m[i] == before.m[order[i]]);
+    CHECK(by_id[s.id[i]] == i);
+  }
 }

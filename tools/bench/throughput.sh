@@ -2,7 +2,8 @@
 # Throughput from a saved steady state, without recorders: particle-steps/s, ns per contact and
 # step, contacts per sphere, peak memory, for each scene and thread count. Scenes: `peers` (the
 # peers' drum from its settled state, 5,000 steps over 0.60-0.65 s) and `case1` (lab-mill case 1,
-# 19,054 balls, from its pseudo-steady state, 5,000 steps = 0.05 s). Prints one JSON line each.
+# 19,054 balls, from its pseudo-steady state, 5,000 steps = 0.05 s). Prints one JSON line each,
+# with the wall time per step of each phase of the step (summary.json's phase_wall_s).
 # Usage: tools/bench/throughput.sh [threads...]   (default: 1 2; SCENES="peers case1" by default)
 source "$(dirname "$0")/common.sh"
 out=$(mktemp -d)
@@ -31,6 +32,7 @@ print(json.dumps({
     "ns_per_contact_step": round(wall_per_step / s["contacts_mean"] * 1e9, 1),
     "contacts_per_sphere": round(s["contacts_mean"] / s["balls"], 3),
     "peak_memory_mib": round(s["peak_memory_mib"], 1),
+    "phase_ms_per_step": {k: round(v / s["steps"] * 1e3, 4) for k, v in s["phase_wall_s"].items()},
 }))
 PY
   done

@@ -14,7 +14,8 @@ MILLSIM_API const char* to_string(ContactKind kind);
 
 /// Contacts of one step. A detector fills identity and geometry; the kernel carries history over
 /// from the previous step; a contact law fills the results. Body a is always a sphere; body b is
-/// a sphere, a facet of mesh `body`, or plane `b`.
+/// a sphere, a facet of mesh `body`, or plane `b`; for a sphere pair, a is the sphere with the
+/// smaller id (Spheres::id).
 ///
 /// Sign conventions (SPEC 1.1): `normal` points from a to b, `overlap` > 0, `point` is the
 /// middle of the overlap, `force` acts on b (a gets -force).
@@ -90,6 +91,11 @@ class MILLSIM_API ContactList {
   const std::vector<std::string>& history_names() const { return history_names_; }
   std::vector<double>& history(int column) { return history_[column]; }
   const std::vector<double>& history(int column) const { return history_[column]; }
+
+  /// After the kernel reordered the spheres (old index i is now new_index[i]): the contacts name
+  /// the same spheres by their new indices. Orientation and history are unchanged (a pair's a is
+  /// the sphere of the smaller id, which reordering keeps).
+  void renumber_spheres(const std::vector<std::uint32_t>& new_index);
 
   /// Copies history from `previous` for every contact present in both (same kind and bodies);
   /// contacts not found in `previous` are marked new with zero history. `scratch` is reused.

@@ -32,7 +32,12 @@ inline Vec3 minimum_image(const Periodicity& periodic, const Vec3& d) {
   return shift;
 }
 
-/// Adds the contact of spheres i < j if they overlap (nearest periodic image).
+/// Whether a pair of spheres i, j is listed as (a = i, b = j): a is the sphere with the smaller
+/// id, so that a pair keeps its orientation (and its history its meaning) when the kernel
+/// reorders the spheres. Every detector lists sphere pairs by this rule.
+inline bool pair_first(const Spheres& s, int i, int j) { return s.id[i] < s.id[j]; }
+
+/// Adds the contact of spheres i, j (pair_first(i, j)) if they overlap (nearest periodic image).
 inline void add_sphere_pair_contact(const Scene& scene, int i, int j, ContactList& contacts) {
   const Spheres& s = scene.spheres;
   Vec3 d = s.x[j] - s.x[i];

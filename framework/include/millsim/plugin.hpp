@@ -19,7 +19,7 @@ namespace millsim {
 
 /// Bumped whenever an interface or PluginInfo changes; plugins built against another value are
 /// refused at load time.
-inline constexpr int plugin_api_version = 2;  // 2: saved state, time origin, facet segments, VerletDetector
+inline constexpr int plugin_api_version = 3;  // 3: sphere ids and reordering; 2: saved state, time origin, facet segments, VerletDetector
 
 enum class PluginKind { detector, contact_law, wear_model, smoother, recorder };
 MILLSIM_API const char* to_string(PluginKind kind);
@@ -81,8 +81,16 @@ class MILLSIM_API Plugin {
 class MILLSIM_API Detector : public Plugin {
  public:
   ~Detector() override;
-  /// Fills `contacts` (cleared by the caller) with every touching pair, overlap > 0.
+  /// Fills `contacts` (cleared by the caller) with every touching pair, overlap > 0. Sphere
+  /// pairs are listed with body a the sphere of the smaller id (pair_first in detection.hpp).
   virtual void detect(const Scene& scene, ContactList& contacts) = 0;
+  /// Steps between reorderings of the spheres by position (0: never). The kernel reorders them
+  /// at the start of every step whose number is a multiple of it, so that spheres near in space
+  /// are near in memory and threads work on compact regions.
+  virtual std::int64_t reorder_every() const { return 0; }
+  /// Called after the kernel reordered the spheres: old index i is now new_index[i]. Whatever the
+  /// detector keeps by sphere index must follow (or be rebuilt).
+  virtual void spheres_reordered(const std::vector<std::uint32_t>& new_index) { (void)new_index; }
 };
 
 /// Computes contact forces for a whole contact list.

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace millsim {
@@ -35,7 +36,9 @@ struct MILLSIM_API Kinematics {
   Vec3 velocity_at(const Vec3& p, double t) const;
 };
 
-/// Spheres as parallel arrays; index i is the same sphere in every array.
+/// Spheres as parallel arrays; index i is the same sphere in every array. An index is not a
+/// sphere's identity: the kernel reorders the spheres by position now and then (cache locality,
+/// detector `reorder_every`), and `id` is what stays - the sphere's index when it was created.
 struct MILLSIM_API Spheres {
   std::vector<Vec3> x;       ///< position, m
   std::vector<Vec3> v;       ///< velocity, m/s (leapfrog: at the half step before the current time)
@@ -46,13 +49,23 @@ struct MILLSIM_API Spheres {
   std::vector<double> m;     ///< mass, kg
   std::vector<double> inertia;  ///< moment of inertia 2/5 m r^2, kg m^2
   std::vector<int> material;    ///< index into Scene::materials
+  std::vector<int> id;          ///< persistent identity, 0 .. size() - 1 (outputs list spheres by it)
 
   std::size_t size() const { return x.size(); }
   void reserve(std::size_t n);
+  /// Puts old sphere order[k] at index k, in every array; `scratch` keeps capacity for the next time.
+  void permute(const std::vector<std::uint32_t>& order, Spheres& scratch);
+  /// The indices of the spheres in the order of their ids (outputs list spheres so).
+  std::vector<std::uint32_t> indices_by_id() const;
   /// Appends a sphere at rest with mass and inertia from the density.
   void add(const Vec3& position, double radius, double density, int material_index,
            const Vec3& velocity = Vec3::Zero(), const Vec3& angular_velocity = Vec3::Zero());
 };
+
+/// The sphere indices in Morton (Z-curve) order of the cubic cells of size `cell` (counted from
+/// the spheres' bounding box) that their centres lie in; ties in index order. `keys` is scratch.
+MILLSIM_API void morton_order(const Spheres& spheres, double cell, std::vector<std::pair<std::uint64_t, std::uint32_t>>& keys,
+                              std::vector<std::uint32_t>& order);
 
 /// A rigid triangle mesh. Vertices, normals and areas are stored in the body frame; the world
 /// geometry at time t is motion.pose(t) applied to them, so a rotating liner is never moved.

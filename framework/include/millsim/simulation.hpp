@@ -11,6 +11,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace millsim {
@@ -36,6 +37,9 @@ class MILLSIM_API Simulation {
   /// Mean number of contacts over the steps taken so far.
   double mean_contacts() const { return steps_taken_ ? contact_sum_ / static_cast<double>(steps_taken_) : 0.0; }
   const StepContext& step_context() const { return context_; }
+  /// The phases of a step, in order, and the wall time each has taken over the steps so far.
+  static const std::vector<std::string>& phase_names();
+  const std::vector<double>& phase_seconds() const { return phase_seconds_; }
   /// Energy bookkeeping (meaningful when some plugin needs energy, or after enable_energy()).
   const EnergyLedger& energy() const { return ledger_; }
   /// Turns on the energy bookkeeping even if no plugin asks for it (tests, tools).
@@ -48,6 +52,7 @@ class MILLSIM_API Simulation {
  private:
   void adopt_state(const SavedState& state);
   void compute_forces();
+  void reorder_spheres();
   void gather_forces();
   void index_contacts_by_sphere();
   void account_energy();
@@ -70,6 +75,10 @@ class MILLSIM_API Simulation {
   // contacts of each sphere: as body a in a_begin_ ranges (of a_order_, or of the list itself
   // when it is in sphere order), as body b (sphere pairs) in b_order_[b_begin_[i], b_begin_[i + 1])
   std::vector<std::uint32_t> a_begin_, a_order_, b_begin_, b_order_, fill_;
+  // reordering by position, kept for their capacity
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> morton_keys_;
+  std::vector<std::uint32_t> sphere_order_, new_index_;
+  Spheres spheres_scratch_;
   static constexpr std::int64_t energy_chunk = 2048;  ///< fixed: sums independent of the thread count
   std::vector<PowerTerms> chunk_power_;
   std::vector<Vec3> x_before_;  ///< positions at the forces' time, while energy is booked
@@ -83,6 +92,11 @@ class MILLSIM_API Simulation {
   std::int64_t steps_taken_ = 0;
   bool staggered_ = false;  ///< velocities are at half steps (false until the first kick)
   double speed_limit_ = 0.0;
+  enum Phase { phase_detect, phase_checks, phase_history, phase_law, phase_gather, phase_wear, phase_integrate,
+               phase_energy, phase_record, phase_count };
+  std::vector<double> phase_seconds_ = std::vector<double>(phase_count, 0.0);  ///< per phase_names() entry
+  std::chrono::steady_clock::time_point phase_start_;
+  void phase_done(int phase);  ///< books the time since the previous phase ended to `phase`
 };
 
 /// What a run reports in summary.json.
@@ -101,6 +115,7 @@ struct MILLSIM_API RunSummary {
   double simulated_s = 0.0;
   double wall_s = 0.0;
   double particle_steps_per_s = 0.0;
+  std::vector<std::pair<std::string, double>> phase_wall_s;  ///< wall time per phase of a step (Simulation::phase_names)
   std::size_t contacts_final = 0;
   double contacts_mean = 0.0;  ///< over the run's steps
   double peak_memory_mib = 0.0;  ///< the process's peak resident memory

@@ -11,7 +11,7 @@
 
 namespace millsim {
 
-inline constexpr std::int64_t state_format_version = 1;
+inline constexpr std::int64_t state_format_version = 2;  // 2: /spheres/id (rows in the run's memory order)
 
 struct MILLSIM_API StateHeader {
   std::string scenario;

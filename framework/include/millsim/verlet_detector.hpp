@@ -57,9 +57,11 @@ class MILLSIM_API VerletDetector : public Detector {
   /// Reads `skin` (default: a quarter of the largest radius) and the mesh contact rules.
   VerletDetector(const PluginArgs& args);
   void detect(const Scene& scene, ContactList& contacts) override;
+  std::int64_t reorder_every() const override { return reorder_every_; }
+  void spheres_reordered(const std::vector<std::uint32_t>& new_index) override;
   double skin() const { return skin_; }
   double max_radius() const { return max_radius_; }
-  /// The `skin` parameter every Verlet detector offers, plus the mesh contact rules.
+  /// The `skin` and `reorder_every` parameters every Verlet detector offers, plus the mesh contact rules.
   static ParamSpecs verlet_param_specs();
 
  protected:
@@ -110,6 +112,7 @@ class MILLSIM_API VerletDetector : public Detector {
   std::vector<WorldPlane> planes_;
   double max_radius_ = 0.0;
   double skin_ = 0.0;
+  std::int64_t reorder_every_ = 0;
   bool listed_ = false;
   std::vector<int> work_begin_;  // sphere ranges of the threads' per-step tests
   CandidateTable pairs_;

@@ -13,7 +13,8 @@ class BruteForce final : public Detector {
     set_contact_identity(contacts, resolver_.rules());
     const int n = static_cast<int>(scene.spheres.size());
     for (int i = 0; i < n; ++i)
-      for (int j = i + 1; j < n; ++j) add_sphere_pair_contact(scene, i, j, contacts);
+      for (int j = 0; j < n; ++j)
+        if (pair_first(scene.spheres, i, j)) add_sphere_pair_contact(scene, i, j, contacts);
     for (std::size_t m = 0; m < scene.meshes.size(); ++m) detect_facets(scene, static_cast<int>(m), contacts);
     for (std::size_t p = 0; p < scene.planes.size(); ++p) add_plane_contacts(scene, static_cast<int>(p), contacts);
   }

@@ -74,7 +74,7 @@ class Grid final : public VerletDetector {
         for (int k = 0; k < count; ++k)
           for (std::uint32_t q = spheres_.start[cells[k]]; q < spheres_.start[cells[k] + 1]; ++q) {
             const int j = spheres_.items[q];
-            if (j <= i) continue;
+            if (!pair_first(s, i, j)) continue;
             Vec3 d = s.x[j] - s.x[i];
             d += minimum_image(scene.periodic, d);
             const double reach = s.r[i] + s.r[j] + skin();

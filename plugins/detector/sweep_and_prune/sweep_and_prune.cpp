@@ -88,6 +88,12 @@ class SweepAndPrune final : public VerletDetector {
     to_table(n, threads, pairs);
   }
 
+  /// The sweep order follows the new indices: still sorted, so the next insertion sort stays O(n).
+  void spheres_reordered(const std::vector<std::uint32_t>& new_index) override {
+    VerletDetector::spheres_reordered(new_index);
+    for (int& i : order_) i = static_cast<int>(new_index[i]);
+  }
+
   void list_facets(const Scene& scene, int m, const std::vector<Vec3>& q, int threads, CandidateTable& facets) override {
     list_facets_per_sphere(q, threads, facets, [&](int i, const Vec3& qi, CandidatePart& part) {
       return facets_near(scene, m, i, qi, part);
@@ -143,7 +149,7 @@ class SweepAndPrune final : public VerletDetector {
         // prune on the other two axes, then the distance itself
         const int e1 = (axis_ + 1) % 3, e2 = (axis_ + 2) % 3;
         if (std::abs(d[e1]) >= reach || std::abs(d[e2]) >= reach || d.squaredNorm() >= reach * reach) continue;
-        found.emplace_back(std::min(i, j), std::max(i, j));
+        found.emplace_back(pair_first(s, i, j) ? std::pair(i, j) : std::pair(j, i));
       }
     }
     keep_headroom(found);

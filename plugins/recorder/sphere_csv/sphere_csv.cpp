@@ -14,8 +14,8 @@ class SphereCsv final : public Recorder {
     if (!schedule_.due(step)) return;
     std::ofstream& out = table_.out();
     const Spheres& s = scene.spheres;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      out << step.time << ',' << step.step << ',' << i;
+    for (const std::uint32_t i : s.indices_by_id()) {  // rows by id: the same sphere in the same row each time
+      out << step.time << ',' << step.step << ',' << s.id[i];
       for (const Vec3* v : {&s.x[i], &s.v[i], &s.w[i]}) out << ',' << v->x() << ',' << v->y() << ',' << v->z();
       out << ',' << s.r[i] << '\n';
     }

@@ -130,14 +130,16 @@ class VtkSnapshots final : public Recorder {
     auto id = scalar_array<vtkIntArray>("id", n);
     vtkNew<vtkCellArray> cells;
     const Eigen::Matrix3d rotation = to_frame.linear();
-    for (vtkIdType i = 0; i < n; ++i) {
+    const std::vector<std::uint32_t> by_id = s.indices_by_id();  // point p is sphere id p in every snapshot
+    for (vtkIdType p = 0; p < n; ++p) {
+      const std::uint32_t i = by_id[p];
       const Vec3 x = to_frame * s.x[i], v = rotation * s.v[i], w = rotation * s.w[i];
-      points->SetPoint(i, x.data());
-      velocity->SetTuple(i, v.data());
-      spin->SetTuple(i, w.data());
-      radius->SetValue(i, s.r[i]);
-      id->SetValue(i, static_cast<int>(i));
-      cells->InsertNextCell(1, &i);
+      points->SetPoint(p, x.data());
+      velocity->SetTuple(p, v.data());
+      spin->SetTuple(p, w.data());
+      radius->SetValue(p, s.r[i]);
+      id->SetValue(p, s.id[i]);
+      cells->InsertNextCell(1, &p);
     }
     vtkNew<vtkUnstructuredGrid> grid;
     grid->SetPoints(points);
