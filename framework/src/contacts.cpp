@@ -194,12 +194,33 @@ void ContactList::carry_history_from(const ContactList& previous, std::vector<st
   // take independently (each chunk starts with a binary search). Otherwise a sorted index and a
   // binary search per contact.
   const bool old_sorted = std::is_sorted(old_keys.begin(), old_keys.end());
+  if (old_sorted) {
+    carry_packed(previous, [](std::size_t p) { return static_cast<std::uint32_t>(p); });
+    return;
+  }
   scratch.resize(previous.size());
   for (std::uint32_t i = 0; i < scratch.size(); ++i) scratch[i] = i;
-  if (!old_sorted)  // ties in index order, as a stable sort would leave them but without its buffer
-    std::sort(scratch.begin(), scratch.end(), [&](std::uint32_t i, std::uint32_t j) {
-      return old_keys[i] < old_keys[j] || (old_keys[i] == old_keys[j] && i < j);
-    });
+  // ties in index order, as a stable sort would leave them but without its buffer
+  std::sort(scratch.begin(), scratch.end(), [&](std::uint32_t i, std::uint32_t j) {
+    return old_keys[i] < old_keys[j] || (old_keys[i] == old_keys[j] && i < j);
+  });
+  carry_packed(previous, [&scratch](std::size_t p) { return scratch[p]; });
+}
+
+/// The packed-key carry; `old_at(p)` is the previous contact p-th in key order.
+template <class OldAt>
+void ContactList::carry_packed(const ContactList& previous, OldAt old_at) {
+  const std::vector<std::uint64_t>& old_keys = previous.keys_;
+  const std::size_t old_count = old_keys.size();
+  auto first_not_below = [&](std::uint64_t wanted) {  // binary search in key order
+    std::size_t low = 0, high = old_count;
+    while (low < high) {
+      const std::size_t mid = low + (high - low) / 2;
+      if (old_keys[old_at(mid)] < wanted) low = mid + 1;
+      else high = mid;
+    }
+    return low;
+  };
   const std::int64_t n = static_cast<std::int64_t>(size());
   const std::int64_t chunk = std::is_sorted(keys_.begin(), keys_.end()) ? 2048 : 1;
   const std::int64_t chunks = (n + chunk - 1) / chunk;
@@ -209,23 +230,20 @@ void ContactList::carry_history_from(const ContactList& previous, std::vector<st
     std::size_t at = 0;
     for (std::int64_t i = c * chunk; i < std::min(n, (c + 1) * chunk); ++i) {
       const std::uint64_t wanted = keys_[i];
-      if (i == c * chunk)
-        at = static_cast<std::size_t>(std::lower_bound(scratch.begin(), scratch.end(), wanted,
-                                                       [&](std::uint32_t j, std::uint64_t key) { return old_keys[j] < key; }) -
-                                      scratch.begin());
-      while (at < scratch.size() && old_keys[scratch[at]] < wanted) ++at;
+      if (i == c * chunk) at = first_not_below(wanted);
+      while (at < old_count && old_keys[old_at(at)] < wanted) ++at;
       std::int64_t match = -1;
       if (per_mesh && kind[i] == ContactKind::sphere_facet) {
         double best = identity_cos;  // the previous contact of this sphere and mesh with the closest normal
-        for (std::size_t it = at; it < scratch.size() && old_keys[scratch[it]] == wanted; ++it) {
-          const double alignment = normal[i].dot(previous.normal[scratch[it]]);
+        for (std::size_t it = at; it < old_count && old_keys[old_at(it)] == wanted; ++it) {
+          const double alignment = normal[i].dot(previous.normal[old_at(it)]);
           if (alignment >= best) {
             best = alignment;
-            match = scratch[it];
+            match = old_at(it);
           }
         }
-      } else if (at < scratch.size() && old_keys[scratch[at]] == wanted) {
-        match = scratch[at];
+      } else if (at < old_count && old_keys[old_at(at)] == wanted) {
+        match = old_at(at);
       }
       is_new[i] = match < 0;
       for (std::size_t h = 0; h < history_.size(); ++h) history_[h][i] = match < 0 ? 0.0 : previous.history_[h][match];

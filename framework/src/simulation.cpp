@@ -222,83 +222,33 @@ void Simulation::phase_done(int phase) {
 void Simulation::gather_forces() {
   Spheres& s = scenario_.scene.spheres;
   const ContactList& c = contacts_;
-  const std::int64_t n = static_cast<std::int64_t>(s.size()), m = static_cast<std::int64_t>(c.size());
-  // Each sphere sums its contacts in one fixed order - as body a in contact order, then as body
-  // b in contact order - so the sums are the same for any thread count, with no atomics.
-  if (omp_get_max_threads() == 1 || m <= 4096) {
-    for (std::int64_t i = 0; i < n; ++i) {
+  const int n = static_cast<int>(s.size());
+  const std::size_t m = c.size();
+  // Each sphere adds its contacts' forces in contact order (-force as body a, +force as body b)
+  // whichever thread owns it, so the sums are the same for any thread count, with no atomics and
+  // no sort: every thread reads the whole (small) identity columns and adds into its own spheres.
+  const int threads = m > 4096 ? omp_get_max_threads() : 1;
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num(), count = omp_get_num_threads();
+    const int low = static_cast<int>(static_cast<long long>(n) * t / count);
+    const unsigned width = static_cast<unsigned>(static_cast<long long>(n) * (t + 1) / count - low);
+    auto owned = [&](int i) { return static_cast<unsigned>(i - low) < width; };
+    for (int i = low; i < low + static_cast<int>(width); ++i) {
       s.f[i].setZero();
       s.torque[i].setZero();
     }
-    for (std::int64_t k = 0; k < m; ++k) {
-      s.f[c.a[k]] -= c.force[k];
-      s.torque[c.a[k]] += c.torque_a[k];
+    for (std::size_t k = 0; k < m; ++k) {
+      if (owned(c.a[k])) {
+        s.f[c.a[k]] -= c.force[k];
+        s.torque[c.a[k]] += c.torque_a[k];
+      }
+      if (c.kind[k] == ContactKind::sphere_sphere && owned(c.b[k])) {
+        s.f[c.b[k]] += c.force[k];
+        s.torque[c.b[k]] += c.torque_b[k];
+      }
     }
-    for (std::int64_t k = 0; k < m; ++k) {
-      if (c.kind[k] != ContactKind::sphere_sphere) continue;
-      s.f[c.b[k]] += c.force[k];
-      s.torque[c.b[k]] += c.torque_b[k];
-    }
-    return;
   }
-  index_contacts_by_sphere();
-#pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < n; ++i) {
-    Vec3 f = Vec3::Zero(), torque = Vec3::Zero();
-    for (std::uint32_t q = a_begin_[i]; q < a_begin_[i + 1]; ++q) {
-      const std::uint32_t k = a_order_.empty() ? q : a_order_[q];
-      f -= c.force[k];
-      torque += c.torque_a[k];
-    }
-    for (std::uint32_t q = b_begin_[i]; q < b_begin_[i + 1]; ++q) {
-      f += c.force[b_order_[q]];
-      torque += c.torque_b[b_order_[q]];
-    }
-    s.f[i] = f;
-    s.torque[i] = torque;
-  }
-}
-
-namespace {
-
-/// Counting sort of the contacts `counted` selects by `key`: begin[i]..begin[i + 1] of `order`
-/// are the contacts with key i, in contact order. `begin` comes zeroed, sized keys + 1.
-template <class Counted>
-void counting_sort(const std::vector<int>& key, Counted counted, std::vector<std::uint32_t>& begin,
-                   std::vector<std::uint32_t>& order, std::vector<std::uint32_t>& fill) {
-  const std::size_t m = key.size();
-  for (std::size_t k = 0; k < m; ++k)
-    if (counted(k)) ++begin[key[k] + 1];
-  for (std::size_t i = 1; i < begin.size(); ++i) begin[i] += begin[i - 1];
-  order.resize(begin.back());
-  fill.assign(begin.begin(), begin.end() - 1);
-  for (std::size_t k = 0; k < m; ++k)
-    if (counted(k)) order[fill[key[k]]++] = static_cast<std::uint32_t>(k);
-}
-
-}  // namespace
-
-void Simulation::index_contacts_by_sphere() {
-  const ContactList& c = contacts_;
-  const std::size_t n = scenario_.scene.spheres.size(), m = c.size();
-  // detectors list contacts sphere by sphere: then body a's contacts are one range each, found
-  // in one parallel pass; otherwise a counting sort
-  const bool sorted = std::is_sorted(c.a.begin(), c.a.end());
-  a_begin_.assign(n + 1, 0);
-  a_order_.clear();
-  if (sorted) {
-    const std::int64_t count = static_cast<std::int64_t>(m);
-#pragma omp parallel for schedule(static)
-    for (std::int64_t k = 0; k <= count; ++k) {
-      const int here = k < count ? c.a[k] : static_cast<int>(n);
-      const int before = k > 0 ? c.a[k - 1] : -1;
-      for (int i = before + 1; i <= here; ++i) a_begin_[i] = static_cast<std::uint32_t>(k);
-    }
-  } else {
-    counting_sort(c.a, [](std::size_t) { return true; }, a_begin_, a_order_, fill_);
-  }
-  b_begin_.assign(n + 1, 0);
-  counting_sort(c.b, [&c](std::size_t k) { return c.kind[k] == ContactKind::sphere_sphere; }, b_begin_, b_order_, fill_);
 }
 
 /// The law books F_t . v_t with the velocities of the half step before the forces' time; the
@@ -460,7 +410,15 @@ void Simulation::check_overlaps() const {
   const ContactList& c = contacts_;
   const Spheres& s = scenario_.scene.spheres;
   const double limit = scenario_.checks.max_overlap;
-  for (std::size_t k = 0; k < c.size(); ++k) {
+  // a parallel scan for the first suspect contact; the message comes from the serial pass below
+  const std::int64_t m = static_cast<std::int64_t>(c.size());
+  std::int64_t first = m;
+#pragma omp parallel for reduction(min : first) schedule(static) if (m > 4096)
+  for (std::int64_t k = 0; k < m; ++k) {
+    const bool misordered = c.kind[k] == ContactKind::sphere_sphere && !(s.id[c.a[k]] < s.id[c.b[k]]);
+    if (misordered || c.overlap[k] > limit * s.r[c.a[k]]) first = std::min(first, k);
+  }
+  for (std::size_t k = static_cast<std::size_t>(first); k < c.size(); ++k) {
     if (c.kind[k] == ContactKind::sphere_sphere && !(s.id[c.a[k]] < s.id[c.b[k]]))
       throw std::logic_error("detector '" + scenario_.detector.name + "' listed the pair of spheres " +
                              std::to_string(s.id[c.a[k]]) + " and " + std::to_string(s.id[c.b[k]]) +

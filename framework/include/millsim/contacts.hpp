@@ -107,6 +107,8 @@ class MILLSIM_API ContactList {
   /// integer instead of four fields.
   bool compute_keys() const;  ///< false when some index does not fit the packed layout
   void carry_history_by_fields(const ContactList& previous, std::vector<std::uint32_t>& scratch);
+  template <class OldAt>
+  void carry_packed(const ContactList& previous, OldAt old_at);
   mutable std::vector<std::uint64_t> keys_;
   std::vector<std::string> history_names_;
   std::vector<std::vector<double>> history_;

@@ -54,7 +54,6 @@ class MILLSIM_API Simulation {
   void compute_forces();
   void reorder_spheres();
   void gather_forces();
-  void index_contacts_by_sphere();
   void account_energy();
   void book_tangential_power_at_force_time();
   void account_sphere_energy();
@@ -72,9 +71,6 @@ class MILLSIM_API Simulation {
   ContactList contacts_;
   ContactList previous_;
   std::vector<std::uint32_t> scratch_;
-  // contacts of each sphere: as body a in a_begin_ ranges (of a_order_, or of the list itself
-  // when it is in sphere order), as body b (sphere pairs) in b_order_[b_begin_[i], b_begin_[i + 1])
-  std::vector<std::uint32_t> a_begin_, a_order_, b_begin_, b_order_, fill_;
   // reordering by position, kept for their capacity
   std::vector<std::pair<std::uint64_t, std::uint32_t>> morton_keys_;
   std::vector<std::uint32_t> sphere_order_, new_index_;
