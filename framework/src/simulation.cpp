@@ -254,43 +254,40 @@ void Simulation::gather_forces() {
 /// The law books F_t . v_t with the velocities of the half step before the forces' time; the
 /// work F_t does over the step is F_t . (v_t before + v_t after) / 2, the leapfrog's velocity at
 /// the forces' time. Booked so, the artificial power of a mill falls as dt^2 instead of dt.
-void Simulation::book_tangential_power_at_force_time() {
+/// Contact k's row is rebooked so, once the kick has given the velocities after.
+void Simulation::book_tangential_power_at_force_time(std::size_t k) {
   const Scene& scene = scenario_.scene;
   const Spheres& s = scene.spheres;
   ContactList& c = contacts_;
-  const std::int64_t m = static_cast<std::int64_t>(c.size());
   const double time = context_.time;
-#pragma omp parallel for schedule(static) if (m > 4096)
-  for (std::int64_t k = 0; k < m; ++k) {
-    double& booked = c.sliding[k] ? c.power_sliding[k] : c.power_tangential[k];
-    const Vec3& n = c.normal[k];
-    const Vec3 tangential_force = c.force[k] - n.dot(c.force[k]) * n;
-    if (tangential_force.isZero(0.0)) continue;
-    const int i = c.a[k];
-    Vec3 v = s.v[i] + s.w[i].cross(c.point[k] - x_before_[i]);
-    switch (c.kind[k]) {
-      case ContactKind::sphere_sphere: {
-        const int j = c.b[k];
-        v -= s.v[j] + s.w[j].cross(c.point[k] - (x_before_[j] + c.shift[k]));
-        break;
-      }
-      case ContactKind::sphere_facet: {
-        const Kinematics& motion = scene.meshes[c.body[k]].motion;
-        v -= motion.velocity_at(c.point[k] - c.shift[k], time);
-        break;
-      }
-      case ContactKind::sphere_plane:
-        v -= scene.planes[c.b[k]].motion.velocity_at(c.point[k], time);
-        break;
+  double& booked = c.sliding[k] ? c.power_sliding[k] : c.power_tangential[k];
+  const Vec3& n = c.normal[k];
+  const Vec3 tangential_force = c.force[k] - n.dot(c.force[k]) * n;
+  if (tangential_force.isZero(0.0)) return;
+  const int i = c.a[k];
+  Vec3 v = s.v[i] + s.w[i].cross(c.point[k] - x_before_[i]);
+  switch (c.kind[k]) {
+    case ContactKind::sphere_sphere: {
+      const int j = c.b[k];
+      v -= s.v[j] + s.w[j].cross(c.point[k] - (x_before_[j] + c.shift[k]));
+      break;
     }
-    const Vec3 v_t_after = v - n.dot(v) * n;
-    booked = 0.5 * (booked + tangential_force.dot(v_t_after));
+    case ContactKind::sphere_facet: {
+      const Kinematics& motion = scene.meshes[c.body[k]].motion;
+      v -= motion.velocity_at(c.point[k] - c.shift[k], time);
+      break;
+    }
+    case ContactKind::sphere_plane:
+      v -= scene.planes[c.b[k]].motion.velocity_at(c.point[k], time);
+      break;
   }
+  const Vec3 v_t_after = v - n.dot(v) * n;
+  booked = 0.5 * (booked + tangential_force.dot(v_t_after));
 }
 
 void Simulation::account_energy() {
   const Scene& scene = scenario_.scene;
-  const ContactList& c = contacts_;
+  const ContactList& c = contacts_;  // book_tangential_power_at_force_time rebooks its rows first
   const std::size_t meshes = scene.meshes.size(), planes = scene.planes.size();
   // partial sums over fixed chunks of contacts, added in chunk order: the same sums for any
   // thread count
@@ -304,6 +301,7 @@ void Simulation::account_energy() {
     PowerTerms& p = chunk_power_[chunk];
     double* drive = chunk_drive_.data() + chunk * (meshes + planes);
     for (std::int64_t k = chunk * energy_chunk; k < std::min(m, (chunk + 1) * energy_chunk); ++k) {
+      book_tangential_power_at_force_time(static_cast<std::size_t>(k));
       p.normal += c.power_normal[k];
       p.tangential += c.power_tangential[k];
       p.sliding += c.power_sliding[k];
@@ -352,8 +350,11 @@ void Simulation::integrate() {
   const std::int64_t n = static_cast<std::int64_t>(s.size());
   const Vec3 g = scene.gravity;
   const Periodicity periodic = scene.periodic;
+  const bool keep_x = context_.needs.energy;  // the energy bookkeeping needs the forces' positions
+  if (keep_x) x_before_.resize(s.size());
 #pragma omp parallel for schedule(static) if (n > 4096)
   for (std::int64_t i = 0; i < n; ++i) {
+    if (keep_x) x_before_[i] = s.x[i];
     s.v[i] += (s.f[i] / s.m[i] + g) * kick;
     s.w[i] += s.torque[i] / s.inertia[i] * kick;
     s.x[i] += s.v[i] * dt;
@@ -440,13 +441,9 @@ void Simulation::step() {
   compute_forces();
   contact_sum_ += static_cast<double>(contacts_.size());
   ++steps_taken_;
-  if (context_.needs.energy) x_before_ = scenario_.scene.spheres.x;  // reuses its capacity
   integrate();
   phase_done(phase_integrate);
-  if (context_.needs.energy) {
-    book_tangential_power_at_force_time();
-    account_energy();
-  }
+  if (context_.needs.energy) account_energy();
   phase_done(phase_energy);
   check_state();
   phase_done(phase_checks);
