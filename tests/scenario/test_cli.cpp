@@ -54,6 +54,20 @@ TEST_CASE("millsim run writes the resolved scenario, the summary and recorder ou
                           "\"dt_s\": 2e-05", "\"simulated_s\": 0.01", "\"wall_s\"", "\"particle_steps_per_s\"",
                           "\"status\": \"ok\"", "\"exit_code\": 0", "\"threads\": 1"})
     CHECK_THAT(summary, Contains(key));
+  // the wall time of each phase of the steps: the main ones took time, and all of them less than the run
+  auto number_after = [&](const std::string& key) {
+    const auto at = summary.find("\"" + key + "\": ");
+    REQUIRE(at != std::string::npos);
+    return std::stod(summary.substr(at + key.size() + 4));
+  };
+  double phases = 0.0;
+  for (const char* phase : {"detect", "checks", "history", "law", "gather", "wear", "integrate", "energy", "record"}) {
+    const double seconds = number_after(phase);
+    CHECK(seconds >= 0.0);
+    phases += seconds;
+  }
+  for (const char* phase : {"detect", "law", "integrate", "energy", "record"}) CHECK(number_after(phase) > 0.0);
+  CHECK(phases <= number_after("wall_s"));
   const std::string resolved = read_text(out / "scenario.resolved.yaml");
   CHECK_THAT(resolved, Contains("# --set time.end=0.01"));
   CHECK(fs::exists(out / "energy.csv"));

@@ -1,12 +1,20 @@
 #!/usr/bin/env bash
-# A/B comparison of two builds on the peers' drum from its settled state: 2,000 steps
-# (0.60-0.62 s) without recorders, the builds run alternately (so that the shared machine's
-# load changes hit both alike), twice each per thread count. Prints one line per run.
-# Usage: tools/bench/ab.sh BASELINE_BUILD_DIR [CANDIDATE_BUILD_DIR=build] [threads...]
+# A/B comparison of two builds on the peers' drum from its settled state (2,000 steps,
+# 0.60-0.62 s) or, with SCENE=case1, on lab-mill case 1 from its steady state (2,000 steps), without
+# recorders, the builds run alternately (so that the shared machine's load changes hit both
+# alike), twice each per thread count. Prints one line per run.
+# Usage: [SCENE=case1] tools/bench/ab.sh BASELINE_BUILD_DIR [CANDIDATE_BUILD_DIR=build] [threads...]
 #   e.g. git worktree add /tmp/base HEAD~1 && cmake -S /tmp/base -B /tmp/base/build && cmake --build /tmp/base/build
 #        tools/bench/ab.sh /tmp/base/build build 1
 source "$(dirname "$0")/common.sh"
-settled_peers_state
+if [ "${SCENE:-peers}" = case1 ]; then
+  lab_case1_state
+  scene=$CASE1 state=$CASE1_STATE
+  end=$("$PY" -c "print(round($(cat "${CASE1_STATE%.h5}.time") + 0.02, 9))")
+else
+  settled_peers_state
+  scene=$PEERS state=$SETTLED end=0.62
+fi
 baseline="$1"
 candidate="${2:-build}"
 shift $(( $# >= 2 ? 2 : 1 ))
@@ -14,8 +22,8 @@ out=$(mktemp -d)
 for repeat in 1 2; do
   for threads in ${@:-1 2}; do
     for build in "$baseline" "$candidate"; do
-      "$build/bin/millsim" run "$PEERS" -q -o "$out/run" --threads "$threads" --set "initial_state.file=$SETTLED" \
-        --set time.end=0.62 --set recorders=[] --set output.final_state=false
+      "$build/bin/millsim" run "$scene" -q -o "$out/run" --threads "$threads" --set "initial_state.file=$state" \
+        --set "time.end=$end" --set recorders=[] --set output.final_state=false
       echo "threads $threads  $build  $("$PY" -c "import json; print(round(json.load(open('$out/run/summary.json'))['particle_steps_per_s']))") particle-steps/s"
     done
   done
