@@ -254,32 +254,22 @@ void Simulation::gather_forces() {
 /// The law books F_t . v_t with the velocities of the half step before the forces' time; the
 /// work F_t does over the step is F_t . (v_t before + v_t after) / 2, the leapfrog's velocity at
 /// the forces' time. Booked so, the artificial power of a mill falls as dt^2 instead of dt.
-/// Contact k's row is rebooked so, once the kick has given the velocities after.
-void Simulation::book_tangential_power_at_force_time(std::size_t k) {
-  const Scene& scene = scenario_.scene;
-  const Spheres& s = scene.spheres;
+/// Contact k's row is rebooked so, once the kick has given the velocities after;
+/// `boundary_velocity` is a facet's or plane's velocity at the contact point (unused for pairs).
+void Simulation::book_tangential_power_at_force_time(std::size_t k, const Vec3& boundary_velocity) {
+  const Spheres& s = scenario_.scene.spheres;
   ContactList& c = contacts_;
-  const double time = context_.time;
   double& booked = c.sliding[k] ? c.power_sliding[k] : c.power_tangential[k];
   const Vec3& n = c.normal[k];
   const Vec3 tangential_force = c.force[k] - n.dot(c.force[k]) * n;
   if (tangential_force.isZero(0.0)) return;
   const int i = c.a[k];
   Vec3 v = s.v[i] + s.w[i].cross(c.point[k] - x_before_[i]);
-  switch (c.kind[k]) {
-    case ContactKind::sphere_sphere: {
-      const int j = c.b[k];
-      v -= s.v[j] + s.w[j].cross(c.point[k] - (x_before_[j] + c.shift[k]));
-      break;
-    }
-    case ContactKind::sphere_facet: {
-      const Kinematics& motion = scene.meshes[c.body[k]].motion;
-      v -= motion.velocity_at(c.point[k] - c.shift[k], time);
-      break;
-    }
-    case ContactKind::sphere_plane:
-      v -= scene.planes[c.b[k]].motion.velocity_at(c.point[k], time);
-      break;
+  if (c.kind[k] == ContactKind::sphere_sphere) {
+    const int j = c.b[k];
+    v -= s.v[j] + s.w[j].cross(c.point[k] - (x_before_[j] + c.shift[k]));
+  } else {
+    v -= boundary_velocity;
   }
   const Vec3 v_t_after = v - n.dot(v) * n;
   booked = 0.5 * (booked + tangential_force.dot(v_t_after));
@@ -301,18 +291,20 @@ void Simulation::account_energy() {
     PowerTerms& p = chunk_power_[chunk];
     double* drive = chunk_drive_.data() + chunk * (meshes + planes);
     for (std::int64_t k = chunk * energy_chunk; k < std::min(m, (chunk + 1) * energy_chunk); ++k) {
-      book_tangential_power_at_force_time(static_cast<std::size_t>(k));
+      // Drive power: the work rate of the ball's contact force on the moving boundary's velocity.
+      Vec3 boundary_velocity = Vec3::Zero();
+      if (c.kind[k] == ContactKind::sphere_facet) {
+        boundary_velocity = scene.meshes[c.body[k]].motion.velocity_at(c.point[k] - c.shift[k], force_time);
+        drive[c.body[k]] -= c.force[k].dot(boundary_velocity);
+      } else if (c.kind[k] == ContactKind::sphere_plane) {
+        boundary_velocity = scene.planes[c.b[k]].motion.velocity_at(c.point[k], force_time);
+        drive[meshes + c.b[k]] -= c.force[k].dot(boundary_velocity);
+      }
+      book_tangential_power_at_force_time(static_cast<std::size_t>(k), boundary_velocity);
       p.normal += c.power_normal[k];
       p.tangential += c.power_tangential[k];
       p.sliding += c.power_sliding[k];
       p.clamp += c.power_clamp[k];
-      // Drive power: the work rate of the ball's contact force on the moving boundary's velocity.
-      if (c.kind[k] == ContactKind::sphere_facet) {
-        const Kinematics& motion = scene.meshes[c.body[k]].motion;
-        drive[c.body[k]] -= c.force[k].dot(motion.velocity_at(c.point[k] - c.shift[k], force_time));
-      } else if (c.kind[k] == ContactKind::sphere_plane) {
-        drive[meshes + c.b[k]] -= c.force[k].dot(scene.planes[c.b[k]].motion.velocity_at(c.point[k], force_time));
-      }
     }
   }
   PowerTerms p;
