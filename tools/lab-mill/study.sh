@@ -2,7 +2,7 @@
 # The laboratory-mill study (SPEC 3, docs/lab-mill.md) from a clean checkout, one command:
 #   tools/lab-mill/study.sh [--threads N] [--report-only] [CASE ...]
 # Builds millsim if needed, runs each case (default: case1 case1-e03 case2 case3 case4; about
-# 30-40 min each on 2 cores) into runs/lab-mill/CASE, reports it over SPEC's window 2.5-5 s
+# 17-25 min each on 2 quiet cores) into runs/lab-mill/CASE, reports it over SPEC's window 2.5-5 s
 # (`millsim report`, which also detects the steady state), plots it, and writes docs/lab-mill.md
 # from every reported case found under runs/lab-mill. --report-only skips the runs (reports and
 # the document from runs already there). Needs tools/install-deps.sh --docs for the plots.
