@@ -122,3 +122,36 @@ TEST_CASE("a continued run writes the uninterrupted run's files byte for byte", 
   const std::string summary = read_text(second / "summary.json");
   CHECK_THAT(summary, Catch::Contains("\"start_s\": 0.1") && Catch::Contains("first/final_state.h5"));
 }
+
+TEST_CASE("going back to a state saved in another memory order continues it exactly", "[state]") {
+  // spheres reordered every 50 steps: the state saved at step 120 has the order of step 100; the
+  // simulation has moved on to step 150's order when it goes back, and must continue as a fresh
+  // run from the state does (Simulation::load_state tells the detector of the order change)
+  const fs::path dir = scratch_dir("state_memory_order");
+  const fs::path packed_drum = source_dir / "scenarios" / "examples" / "packed-drum.yaml";
+  PluginRegistry registry;
+  load_plugins(registry);
+  const std::vector<std::string> overrides{"recorders=[]", "detector.reorder_every=50"};
+  Scenario scenario = load_scenario(packed_drum, overrides, registry);
+  Simulation back(scenario, registry, dir / "back");
+  back.run(120);
+  const fs::path file = dir / "step120.h5";
+  back.save_state(file);
+  const std::vector<int> saved_order = scenario.scene.spheres.id;
+  back.run(40);  // reordered at step 150
+  REQUIRE(scenario.scene.spheres.id != saved_order);
+  back.load_state(file);
+  REQUIRE(scenario.scene.spheres.id == saved_order);
+
+  auto continued_overrides = overrides;
+  continued_overrides.push_back("initial_state.file=" + file.string());
+  Scenario fresh_scenario = load_scenario(packed_drum, continued_overrides, registry);
+  Simulation fresh(fresh_scenario, registry, dir / "fresh");
+  for (int k = 0; k < 60; ++k) {  // through the reordering at step 150 again
+    back.step();
+    fresh.step();
+    INFO("step " << scenario.scene.step);
+    REQUIRE(back.contacts().size() == fresh.contacts().size());
+    REQUIRE(same_spheres(scenario.scene, fresh_scenario.scene));
+  }
+}
