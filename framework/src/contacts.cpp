@@ -1,6 +1,7 @@
 #include <millsim/contacts.hpp>
 
 #include <algorithm>
+#include <ranges>
 #include <tuple>
 
 namespace millsim {
@@ -212,14 +213,9 @@ template <class OldAt>
 void ContactList::carry_packed(const ContactList& previous, OldAt old_at) {
   const std::vector<std::uint64_t>& old_keys = previous.keys_;
   const std::size_t old_count = old_keys.size();
-  auto first_not_below = [&](std::uint64_t wanted) {  // binary search in key order
-    std::size_t low = 0, high = old_count;
-    while (low < high) {
-      const std::size_t mid = low + (high - low) / 2;
-      if (old_keys[old_at(mid)] < wanted) low = mid + 1;
-      else high = mid;
-    }
-    return low;
+  auto first_not_below = [&](std::uint64_t wanted) {  // binary search over positions in key order
+    const auto positions = std::views::iota(std::size_t{0}, old_count);
+    return *std::ranges::partition_point(positions, [&](std::size_t p) { return old_keys[old_at(p)] < wanted; });
   };
   const std::int64_t n = static_cast<std::int64_t>(size());
   const std::int64_t chunk = std::is_sorted(keys_.begin(), keys_.end()) ? 2048 : 1;

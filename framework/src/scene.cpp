@@ -87,8 +87,8 @@ void morton_order(const Spheres& s, double cell, std::vector<std::pair<std::uint
 }
 
 std::vector<std::uint32_t> Spheres::indices_by_id() const {
-  std::vector<std::uint32_t> index(size());
-  for (std::size_t i = 0; i < size(); ++i) index[static_cast<std::size_t>(id[i])] = static_cast<std::uint32_t>(i);
+  std::vector<std::uint32_t> index;
+  inverse_permutation(id, index);
   return index;
 }
 

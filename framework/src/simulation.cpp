@@ -1,6 +1,7 @@
 #include <millsim/geometry.hpp>
 #include <millsim/simulation.hpp>
 #include <millsim/state.hpp>
+#include <millsim/verlet_detector.hpp>
 #include <millsim/version.hpp>
 
 #include "json.hpp"
@@ -200,8 +201,7 @@ void Simulation::reorder_spheres() {
   if (s.size() < 2) return;
   const double cell = 2.0 * *std::max_element(s.r.begin(), s.r.end());
   morton_order(s, cell, morton_keys_, sphere_order_);
-  new_index_.resize(s.size());
-  for (std::size_t k = 0; k < s.size(); ++k) new_index_[sphere_order_[k]] = static_cast<std::uint32_t>(k);
+  inverse_permutation(sphere_order_, new_index_);
   s.permute(sphere_order_, spheres_scratch_);
   contacts_.renumber_spheres(new_index_);
   detector_->spheres_reordered(new_index_);
@@ -231,8 +231,8 @@ void Simulation::gather_forces() {
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num(), count = omp_get_num_threads();
-    const int low = static_cast<int>(static_cast<long long>(n) * t / count);
-    const unsigned width = static_cast<unsigned>(static_cast<long long>(n) * (t + 1) / count - low);
+    const int low = equal_range_begin(n, t, count);
+    const unsigned width = static_cast<unsigned>(equal_range_begin(n, t + 1, count) - low);
     auto owned = [&](int i) { return static_cast<unsigned>(i - low) < width; };
     for (int i = low; i < low + static_cast<int>(width); ++i) {
       s.f[i].setZero();
@@ -405,14 +405,15 @@ void Simulation::check_overlaps() const {
   const double limit = scenario_.checks.max_overlap;
   // a parallel scan for the first suspect contact; the message comes from the serial pass below
   const std::int64_t m = static_cast<std::int64_t>(c.size());
+  auto misordered = [&](std::int64_t k) {
+    return c.kind[k] == ContactKind::sphere_sphere && !pair_first(s, c.a[k], c.b[k]);
+  };
   std::int64_t first = m;
 #pragma omp parallel for reduction(min : first) schedule(static) if (m > 4096)
-  for (std::int64_t k = 0; k < m; ++k) {
-    const bool misordered = c.kind[k] == ContactKind::sphere_sphere && !(s.id[c.a[k]] < s.id[c.b[k]]);
-    if (misordered || c.overlap[k] > limit * s.r[c.a[k]]) first = std::min(first, k);
-  }
-  for (std::size_t k = static_cast<std::size_t>(first); k < c.size(); ++k) {
-    if (c.kind[k] == ContactKind::sphere_sphere && !(s.id[c.a[k]] < s.id[c.b[k]]))
+  for (std::int64_t k = 0; k < m; ++k)
+    if (misordered(k) || c.overlap[k] > limit * s.r[c.a[k]]) first = std::min(first, k);
+  for (std::int64_t k = first; k < m; ++k) {
+    if (misordered(k))
       throw std::logic_error("detector '" + scenario_.detector.name + "' listed the pair of spheres " +
                              std::to_string(s.id[c.a[k]]) + " and " + std::to_string(s.id[c.b[k]]) +
                              " with body a the sphere of the larger id (a detector must follow pair_first())");

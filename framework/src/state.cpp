@@ -50,15 +50,15 @@ void read_ids(const H5File& h5, Spheres& s) {
     return;
   }
   const auto id = h5.read_ints("/spheres/id");
+  if (id.size() != s.size()) throw InputError(h5.path().string() + ": /spheres/id has the wrong length");
   std::vector<char> seen(s.size(), 0);
-  for (std::size_t i = 0; i < id.size() && i < s.size(); ++i) {
+  for (std::size_t i = 0; i < id.size(); ++i) {
     if (id[i] < 0 || id[i] >= static_cast<long long>(s.size()) || seen[id[i]])
       throw InputError(h5.path().string() + ": /spheres/id: row " + std::to_string(i) +
                        " repeats an id or has one outside 0 .. " + std::to_string(s.size() - 1));
     seen[id[i]] = 1;
     s.id[i] = static_cast<int>(id[i]);
   }
-  if (id.size() != s.size()) throw InputError(h5.path().string() + ": /spheres/id has the wrong length");
 }
 
 void read_spheres(const H5File& h5, Scene& scene) {

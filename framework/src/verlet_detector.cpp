@@ -63,8 +63,7 @@ VerletDetector::VerletDetector(const PluginArgs& args) : resolver_(mesh_contact_
                                                       : 0;
 }
 
-void VerletDetector::spheres_reordered(const std::vector<std::uint32_t>& new_index) {
-  (void)new_index;
+void VerletDetector::spheres_reordered(const std::vector<std::uint32_t>& /*new_index*/) {
   listed_ = false;  // every list is by index: list again
 }
 

@@ -90,7 +90,7 @@ class MILLSIM_API Detector : public Plugin {
   virtual std::int64_t reorder_every() const { return 0; }
   /// Called after the kernel reordered the spheres: old index i is now new_index[i]. Whatever the
   /// detector keeps by sphere index must follow (or be rebuilt).
-  virtual void spheres_reordered(const std::vector<std::uint32_t>& new_index) { (void)new_index; }
+  virtual void spheres_reordered(const std::vector<std::uint32_t>& /*new_index*/) {}
 };
 
 /// Computes contact forces for a whole contact list.

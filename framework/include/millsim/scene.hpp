@@ -62,6 +62,13 @@ struct MILLSIM_API Spheres {
            const Vec3& velocity = Vec3::Zero(), const Vec3& angular_velocity = Vec3::Zero());
 };
 
+/// inverse[p[k]] = k for a permutation p of 0 .. p.size() - 1.
+template <class Index>
+void inverse_permutation(const std::vector<Index>& p, std::vector<std::uint32_t>& inverse) {
+  inverse.resize(p.size());
+  for (std::size_t k = 0; k < p.size(); ++k) inverse[static_cast<std::size_t>(p[k])] = static_cast<std::uint32_t>(k);
+}
+
 /// The sphere indices in Morton (Z-curve) order of the cubic cells of size `cell` (counted from
 /// the spheres' bounding box) that their centres lie in; ties in index order. `keys` is scratch.
 MILLSIM_API void morton_order(const Spheres& spheres, double cell, std::vector<std::pair<std::uint64_t, std::uint32_t>>& keys,
