@@ -7,14 +7,7 @@
 #   e.g. git worktree add /tmp/base HEAD~1 && cmake -S /tmp/base -B /tmp/base/build && cmake --build /tmp/base/build
 #        tools/bench/ab.sh /tmp/base/build build 1
 source "$(dirname "$0")/common.sh"
-if [ "${SCENE:-peers}" = case1 ]; then
-  lab_case1_state
-  scene=$CASE1 state=$CASE1_STATE
-  end=$("$PY" -c "print(round($(cat "${CASE1_STATE%.h5}.time") + 0.02, 9))")
-else
-  settled_peers_state
-  scene=$PEERS state=$SETTLED end=0.62
-fi
+if [ "${SCENE:-peers}" = case1 ]; then lab_case1_state; else settled_peers_state; fi
 baseline="$1"
 candidate="${2:-build}"
 shift $(( $# >= 2 ? 2 : 1 ))
@@ -22,8 +15,12 @@ out=$(mktemp -d)
 for repeat in 1 2; do
   for threads in ${@:-1 2}; do
     for build in "$baseline" "$candidate"; do
-      "$build/bin/millsim" run "$scene" -q -o "$out/run" --threads "$threads" --set "initial_state.file=$state" \
-        --set "time.end=$end" --set recorders=[] --set output.final_state=false
+      MILLSIM="$build/bin/millsim"  # the runners of common.sh run this build
+      if [ "${SCENE:-peers}" = case1 ]; then
+        run_case1_from_steady "$out/run" "$threads" 0.02 --set recorders=[]
+      else
+        run_from_settled "$out/run" "$threads" 0.62 --set recorders=[]
+      fi
       echo "threads $threads  $build  $("$PY" -c "import json; print(round(json.load(open('$out/run/summary.json'))['particle_steps_per_s']))") particle-steps/s"
     done
   done
