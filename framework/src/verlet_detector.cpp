@@ -140,9 +140,33 @@ void VerletDetector::list_candidates(const Scene& scene, int threads, bool with_
     list_facets(scene, static_cast<int>(m), q, threads, facets_[m]);
     keep_headroom(facets_[m].items);
     keep_headroom(facets_[m].image);
+    measure_facet_clearances(scene, static_cast<int>(m), threads);
   }
   balance_work(static_cast<int>(n), threads);
   listed_ = true;
+}
+
+/// Each listed facet's clearance (distance from the sphere's listed image, less its radius): a
+/// facet cannot touch the sphere before the sphere has moved that far in the mesh's frame, so the
+/// per-step test skips it until then. Most listed facets lie beside the one a sphere touches, in
+/// the skin, and are skipped for much of the time between listings.
+void VerletDetector::measure_facet_clearances(const Scene& scene, int m, int threads) {
+  const CandidateTable& table = facets_[m];
+  const Mesh& mesh = scene.meshes[m];
+  const Spheres& s = scene.spheres;
+  facet_clearance_.resize(facets_.size());
+  std::vector<double>& clearance = facet_clearance_[m];
+  clearance.resize(table.items.size());
+  keep_headroom(clearance);
+  const std::int64_t n = static_cast<std::int64_t>(s.size());
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::int64_t i = 0; i < n; ++i)
+    for (std::uint32_t k = table.begin[i]; k < table.begin[i + 1]; ++k) {
+      const Vec3 q = to_mesh_[m] * (s.x[i] + image_shift(scene.periodic, table.image[k]));
+      const auto& t = mesh.triangles[table.items[k]];
+      const ClosestPoint c = closest_point_on_triangle(q, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
+      clearance[k] = (c.point - q).norm() - s.r[i];
+    }
 }
 
 /// Sphere ranges of equal work for the per-step tests: a charge lies in the lower part of a mill,
@@ -178,14 +202,21 @@ void VerletDetector::facet_contacts_of(const Scene& scene, int m, int i, MeshCon
   if (begin == end) return;
   const Mesh& mesh = scene.meshes[m];
   const Spheres& s = scene.spheres;
+  const std::vector<double>& clearance = facet_clearance_[m];
+  // How far the sphere has moved in the mesh's frame since the listing (its images alike: a
+  // periodic shift is fixed in the world frame, and so turns with the mesh only as it did at the
+  // listing if the mesh keeps its orientation - images are tested without this bound). The
+  // margin covers the rounding of the clearances.
+  const double moved = (to_mesh_[m] * s.x[i] - q_listed_[m][i]).norm() + 1e-9 * s.r[i];
   // entries come grouped by image: one resolver pass per image
   for (std::uint32_t k = begin; k < end;) {
     const std::int8_t code = table.image[k];
     const Vec3 shift = image_shift(scene.periodic, code);
     const Vec3 q = to_mesh_[m] * (s.x[i] + shift);  // the sphere comes into the mesh's frame
     resolver.begin();
-    for (; k < end && table.image[k] == code; ++k) offer_facet(mesh, table.items[k], q, s.r[i], resolver);
-    resolver.emit(mesh, m, i, q, s.x[i], s.r[i], mesh_poses_[m], shift, contacts);
+    for (; k < end && table.image[k] == code; ++k)
+      if (code != 0 || clearance[k] < moved) offer_facet(mesh, table.items[k], q, s.r[i], resolver);
+    if (!resolver.empty()) resolver.emit(mesh, m, i, q, s.x[i], s.r[i], mesh_poses_[m], shift, contacts);
   }
 }
 

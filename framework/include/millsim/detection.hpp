@@ -96,6 +96,10 @@ inline void add_plane_contacts(const Scene& scene, int p, ContactList& contacts)
 /// Offers facet f to the resolver if sphere centre q (mesh frame) is within r of it.
 inline void offer_facet(const Mesh& mesh, int f, const Vec3& q, double r, MeshContactResolver& resolver) {
   const auto& t = mesh.triangles[f];
+  // no triangle point is nearer than the triangle's plane: most listed facets that a sphere does
+  // not touch are dismissed by one dot product instead of a closest-point search
+  const double height = mesh.normal[f].dot(q - mesh.vertices[t[0]]);
+  if (height * height >= r * r) return;
   const ClosestPoint c = closest_point_on_triangle(q, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
   const double distance2 = (c.point - q).squaredNorm();
   if (distance2 >= r * r || distance2 == 0.0) return;

@@ -27,6 +27,8 @@ class MILLSIM_API MeshContactResolver {
 
   /// Starts a new sphere.
   void begin() { candidates_.clear(); }
+  /// Whether no facet was added since begin(): emit() would append nothing.
+  bool empty() const { return candidates_.empty(); }
   /// A facet whose closest point (in the mesh frame) is closer than the sphere radius.
   void add(int facet, const ClosestPoint& closest, double distance) {
     candidates_.push_back({facet, closest.point, distance, closest.region});

@@ -99,6 +99,7 @@ class MILLSIM_API VerletDetector : public Detector {
   void update_frames(const Scene& scene);
   Relist what_to_relist(const Scene& scene) const;
   void list_candidates(const Scene& scene, int threads, bool with_pairs);
+  void measure_facet_clearances(const Scene& scene, int m, int threads);
   void balance_work(int n, int threads);
   void contacts_of(const Scene& scene, int i, MeshContactResolver& resolver, ContactList& contacts) const;
   void facet_contacts_of(const Scene& scene, int m, int i, MeshContactResolver& resolver, ContactList& contacts) const;
@@ -117,6 +118,7 @@ class MILLSIM_API VerletDetector : public Detector {
   std::vector<int> work_begin_;  // sphere ranges of the threads' per-step tests
   CandidateTable pairs_;
   std::vector<CandidateTable> facets_;     // per mesh
+  std::vector<std::vector<double>> facet_clearance_;  // per mesh, per entry of facets_: gap at the listing (m)
   std::vector<Vec3> x_listed_;               // positions at the last listing
   std::vector<std::vector<Vec3>> q_listed_;  // and in each mesh's frame
 };
