@@ -1,5 +1,7 @@
 #include <millsim/contacts.hpp>
 
+#include <omp.h>
+
 #include <algorithm>
 #include <ranges>
 #include <tuple>
@@ -160,21 +162,36 @@ constexpr int facet_bits = 24, mesh_bits = 6;
 
 }  // namespace
 
+MILLSIM_HOT_INLINE std::uint64_t ContactList::packed_key(std::size_t k, bool& fits) const {
+  std::uint64_t other = static_cast<std::uint64_t>(b[k]);
+  if (kind[k] == ContactKind::sphere_facet) {
+    if (!facet_identity_per_mesh && (body[k] >= (1 << mesh_bits) || b[k] >= (1 << facet_bits))) fits = false;
+    other = facet_identity_per_mesh ? static_cast<std::uint64_t>(body[k])
+                                    : (static_cast<std::uint64_t>(body[k]) << facet_bits) | other;
+  }
+  if (a[k] < 0 || b[k] < 0 || b[k] >= (1 << 30)) fits = false;
+  return (static_cast<std::uint64_t>(a[k]) << 32) | (static_cast<std::uint64_t>(kind[k]) << kind_shift) | other;
+}
+
 bool ContactList::compute_keys() const {
   const std::int64_t n = static_cast<std::int64_t>(size());
   keys_.resize(size());
-  int fits = 1;
-#pragma omp parallel for schedule(static) reduction(min : fits) if (n > 8192)
-  for (std::int64_t k = 0; k < n; ++k) {
-    std::uint64_t other = static_cast<std::uint64_t>(b[k]);
-    if (kind[k] == ContactKind::sphere_facet) {
-      if (!facet_identity_per_mesh && (body[k] >= (1 << mesh_bits) || b[k] >= (1 << facet_bits))) fits = 0;
-      other = facet_identity_per_mesh ? static_cast<std::uint64_t>(body[k])
-                                      : (static_cast<std::uint64_t>(body[k]) << facet_bits) | other;
+  int fits = 1, sorted = 1;
+#pragma omp parallel reduction(min : fits, sorted) if (n > 8192)
+  {
+    // each thread keys its own range and judges its order, the first row against the key before
+    const int t = omp_get_thread_num(), threads = omp_get_num_threads();
+    const std::int64_t low = n * t / threads, high = n * (t + 1) / threads;
+    bool key_fits = true;
+    std::uint64_t before = low > 0 ? packed_key(static_cast<std::size_t>(low - 1), key_fits) : 0;
+    for (std::int64_t k = low; k < high; ++k) {
+      keys_[k] = packed_key(static_cast<std::size_t>(k), key_fits);
+      if (keys_[k] < before) sorted = 0;
+      before = keys_[k];
     }
-    if (a[k] < 0 || b[k] < 0 || b[k] >= (1 << 30)) fits = 0;
-    keys_[k] = (static_cast<std::uint64_t>(a[k]) << 32) | (static_cast<std::uint64_t>(kind[k]) << kind_shift) | other;
+    if (!key_fits) fits = 0;
   }
+  keys_sorted_ = sorted;
   if (!fits) keys_.clear();
   return fits;
 }
@@ -194,8 +211,7 @@ void ContactList::carry_history_from(const ContactList& previous, std::vector<st
   // order; then a merge walk finds each contact's predecessor in O(1), in chunks that threads
   // take independently (each chunk starts with a binary search). Otherwise a sorted index and a
   // binary search per contact.
-  const bool old_sorted = std::is_sorted(old_keys.begin(), old_keys.end());
-  if (old_sorted) {
+  if (previous.keys_sorted_) {
     carry_packed(previous, [](std::size_t p) { return static_cast<std::uint32_t>(p); });
     return;
   }
@@ -218,13 +234,25 @@ void ContactList::carry_packed(const ContactList& previous, OldAt old_at) {
     return *std::ranges::partition_point(positions, [&](std::size_t p) { return old_keys[old_at(p)] < wanted; });
   };
   const std::int64_t n = static_cast<std::int64_t>(size());
-  const std::int64_t chunk = std::is_sorted(keys_.begin(), keys_.end()) ? 2048 : 1;
+  const std::int64_t chunk = keys_sorted_ ? 2048 : 1;
   const std::int64_t chunks = (n + chunk - 1) / chunk;
   const bool per_mesh = facet_identity_per_mesh;
+  match_.resize(size());
+  source_columns_.clear();
+  target_columns_.clear();
+  for (std::size_t h = 0; h < history_.size(); ++h) {
+    source_columns_.push_back(previous.history_[h].data());
+    target_columns_.push_back(history_[h].data());
+  }
+  const std::size_t columns = history_.size();
+  const double* const* const from = source_columns_.data();
+  double* const* const to = target_columns_.data();
+  std::int64_t* const match_of = match_.data();
 #pragma omp parallel for schedule(static) if (n > 8192)
   for (std::int64_t c = 0; c < chunks; ++c) {
     std::size_t at = 0;
-    for (std::int64_t i = c * chunk; i < std::min(n, (c + 1) * chunk); ++i) {
+    const std::int64_t end = std::min(n, (c + 1) * chunk);
+    for (std::int64_t i = c * chunk; i < end; ++i) {
       const std::uint64_t wanted = keys_[i];
       if (i == c * chunk) at = first_not_below(wanted);
       while (at < old_count && old_keys[old_at(at)] < wanted) ++at;
@@ -242,7 +270,14 @@ void ContactList::carry_packed(const ContactList& previous, OldAt old_at) {
         match = old_at(at);
       }
       is_new[i] = match < 0;
-      for (std::size_t h = 0; h < history_.size(); ++h) history_[h][i] = match < 0 ? 0.0 : previous.history_[h][match];
+      match_of[i] = match;
+    }
+    // then column by column: the walk above stores bytes, which would make the compiler reload
+    // every column's address for every row
+    for (std::size_t h = 0; h < columns; ++h) {
+      const double* const source = from[h];
+      double* const target = to[h];
+      for (std::int64_t i = c * chunk; i < end; ++i) target[i] = match_of[i] < 0 ? 0.0 : source[match_of[i]];
     }
   }
 }

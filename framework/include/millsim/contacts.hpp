@@ -106,10 +106,15 @@ class MILLSIM_API ContactList {
   /// list is the previous one): 64-bit packed when the indices fit, so that matching compares one
   /// integer instead of four fields.
   bool compute_keys() const;  ///< false when some index does not fit the packed layout
+  std::uint64_t packed_key(std::size_t k, bool& fits) const;
   void carry_history_by_fields(const ContactList& previous, std::vector<std::uint32_t>& scratch);
   template <class OldAt>
   void carry_packed(const ContactList& previous, OldAt old_at);
   mutable std::vector<std::uint64_t> keys_;
+  mutable bool keys_sorted_ = false;  ///< keys_ ascending (set with them)
+  std::vector<std::int64_t> match_;   ///< carry: each contact's predecessor, -1 if new
+  std::vector<const double*> source_columns_;
+  std::vector<double*> target_columns_;
   std::vector<std::string> history_names_;
   std::vector<std::vector<double>> history_;
 };
