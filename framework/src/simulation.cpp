@@ -54,6 +54,8 @@ Simulation::Simulation(Scenario& scenario, const PluginRegistry& registry, const
   for (const auto& w : wear_models_) context_.needs |= w->needs();
   if (context_.needs.energy) enable_energy();
   speed_limit_ = scenario.checks.max_speed > 0.0 ? scenario.checks.max_speed : plausible_speed_limit();
+  const auto& r = scenario.scene.spheres.r;
+  smallest_radius_ = r.empty() ? 0.0 : *std::min_element(r.begin(), r.end());
 }
 
 void Simulation::adopt_state(const SavedState& state) {
@@ -89,6 +91,8 @@ void Simulation::load_state(const fs::path& file) {
   const std::vector<int> ids_before = scenario_.scene.spheres.id;
   SavedState state = read_state(file, scenario_.scene);
   adopt_state(state);
+  const auto& r = scenario_.scene.spheres.r;
+  smallest_radius_ = r.empty() ? 0.0 : *std::min_element(r.begin(), r.end());
   // the state may have its spheres in another memory order than the detector's lists
   const Spheres& s = scenario_.scene.spheres;
   if (s.id == ids_before) return;
@@ -344,15 +348,21 @@ void Simulation::integrate() {
   const Periodicity periodic = scene.periodic;
   const bool keep_x = context_.needs.energy;  // the energy bookkeeping needs the forces' positions
   if (keep_x) x_before_.resize(s.size());
-#pragma omp parallel for schedule(static) if (n > 4096)
+  // check_state()'s scan for the first suspect sphere is done here, while the sphere is at hand
+  const double fastest2 = fastest_plausible_speed() * fastest_plausible_speed();
+  std::int64_t first = n;
+#pragma omp parallel for reduction(min : first) schedule(static) if (n > 4096)
   for (std::int64_t i = 0; i < n; ++i) {
     if (keep_x) x_before_[i] = s.x[i];
-    s.v[i] += (s.f[i] / s.m[i] + g) * kick;
-    s.w[i] += s.torque[i] / s.inertia[i] * kick;
+    const double per_mass = kick / s.m[i], per_inertia = kick / s.inertia[i];  // two divisions, not six
+    s.v[i] += s.f[i] * per_mass + g * kick;
+    s.w[i] += s.torque[i] * per_inertia;
     s.x[i] += s.v[i] * dt;
     if (periodic.enabled())
       s.x[i][periodic.axis] = wrap_periodic(s.x[i][periodic.axis], periodic.low, periodic.length());
+    if (!(s.v[i].squaredNorm() <= fastest2 && s.x[i].allFinite() && s.w[i].allFinite())) first = std::min(first, i);
   }
+  first_suspect_ = first;
   scene.time = scene.time_origin + static_cast<double>(scene.step + 1 - scene.step_origin) * dt;  // no drift
   scene.step += 1;
 }
@@ -364,21 +374,18 @@ void Simulation::fail(const std::string& what, const std::string& cause) const {
   throw NumericalError(out.str());
 }
 
+/// A sphere faster than this is suspect: beyond the plausible speed, or moving more than
+/// checks.max_step_travel of the smallest radius in one step.
+double Simulation::fastest_plausible_speed() const {
+  return std::min(speed_limit_, scenario_.checks.max_step_travel * smallest_radius_ / context_.dt);
+}
+
+/// The message for the first suspect sphere that integrate() found, if any.
 void Simulation::check_state() const {
   const Spheres& s = scenario_.scene.spheres;
   const double dt = context_.dt;
   const double travel = scenario_.checks.max_step_travel;
-  // A parallel scan for the first suspect sphere; the message comes from the serial pass below.
-  const std::int64_t n = static_cast<std::int64_t>(s.size());
-  if (n == 0) return;
-  const double fastest = std::min(speed_limit_, travel * *std::min_element(s.r.begin(), s.r.end()) / dt);
-  std::int64_t first = n;
-#pragma omp parallel for reduction(min : first) schedule(static) if (n > 4096)
-  for (std::int64_t i = 0; i < n; ++i) {
-    const double speed = s.v[i].norm();
-    if (!(speed <= fastest && s.x[i].allFinite() && s.w[i].allFinite())) first = std::min(first, i);
-  }
-  for (std::size_t i = static_cast<std::size_t>(first); i < s.size(); ++i) {
+  for (std::size_t i = static_cast<std::size_t>(first_suspect_); i < s.size(); ++i) {
     if (!(s.x[i].allFinite() && s.v[i].allFinite() && s.w[i].allFinite()))
       fail("non-finite state of sphere " + std::to_string(s.id[i]) + ": x = " + vector_text(s.x[i]) +
                ", v = " + vector_text(s.v[i]) + ", force = " + vector_text(s.f[i]),

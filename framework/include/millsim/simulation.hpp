@@ -9,6 +9,7 @@
 #include <chrono>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <utility>
@@ -59,6 +60,7 @@ class MILLSIM_API Simulation {
   void account_sphere_energy();
   void integrate();
   void check_state() const;
+  double fastest_plausible_speed() const;
   void check_overlaps() const;
   [[noreturn]] void fail(const std::string& what, const std::string& cause) const;
   double plausible_speed_limit() const;
@@ -88,6 +90,8 @@ class MILLSIM_API Simulation {
   std::int64_t steps_taken_ = 0;
   bool staggered_ = false;  ///< velocities are at half steps (false until the first kick)
   double speed_limit_ = 0.0;
+  double smallest_radius_ = 0.0;
+  std::int64_t first_suspect_ = std::numeric_limits<std::int64_t>::max();  ///< from integrate(), for check_state()
   enum Phase { phase_detect, phase_checks, phase_history, phase_law, phase_gather, phase_wear, phase_integrate,
                phase_energy, phase_record, phase_count };
   std::vector<double> phase_seconds_ = std::vector<double>(phase_count, 0.0);  ///< per phase_names() entry
