@@ -60,45 +60,67 @@ MILLSIM_HOT_INLINE PairKinematics pair_kinematics(const Scene& scene, const Cont
   return p;
 }
 
-/// The tangential spring F_s kept per contact, with the normal it was last stored in.
+/// The tangential spring F_s kept per contact, with the normal it was last stored in: a law
+/// declares its history columns once, then binds them to the contact list at the start of each
+/// compute() and works through the bound columns.
 class TangentialSpring {
  public:
+  /// The columns' addresses for one compute() (the list is not resized meanwhile): held in
+  /// registers or on the stack, where `c.history(column)[k]` would load three addresses per access
+  /// and reload them after every byte the law stores (a byte store may alias anything).
+  class Bound {
+   public:
+    /// The stored spring turned with the contact (SPEC 1.1, as YADE's ScGeom): by the change of
+    /// the normal since the last step, then by the pair's mean spin about the normal; kept in the
+    /// tangent plane. Zero for a new contact.
+    MILLSIM_HOT_INLINE Vec3 rotated(const ContactList& c, std::size_t k, const Vec3& w1, const Vec3& w2, double dt) const {
+      if (c.is_new[k]) return Vec3::Zero();
+      const Vec3& n = c.normal[k];
+      Vec3 spring(spring_[0][k], spring_[1][k], spring_[2][k]);
+      const Vec3 old_normal(normal_[0][k], normal_[1][k], normal_[2][k]);
+      // Rodrigues' rotation taking old_normal to n: a = old x n (sin times axis), c = cos
+      const Vec3 a = old_normal.cross(n);
+      const double cosine = old_normal.dot(n);
+      if (cosine > -0.999999) spring = cosine * spring + a.cross(spring) + a * (a.dot(spring) / (1.0 + cosine));
+      // the pair's mean spin about the normal
+      const double twist = 0.5 * dt * n.dot(w1 + w2);
+      double sin_t, cos_t;
+      if (std::abs(twist) < 1e-2) {  // the usual case: series exact to rounding (next terms < 1e-18)
+        const double t2 = twist * twist;
+        sin_t = twist * (1.0 - t2 / 6.0 * (1.0 - t2 / 20.0));
+        cos_t = 1.0 - 0.5 * t2 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0));
+      } else {
+        sin_t = std::sin(twist);
+        cos_t = std::cos(twist);
+      }
+      spring = cos_t * spring + sin_t * n.cross(spring) + (1.0 - cos_t) * n.dot(spring) * n;
+      return spring - n.dot(spring) * n;
+    }
+    MILLSIM_HOT_INLINE void store(const ContactList& c, std::size_t k, const Vec3& spring) const {
+      for (int d = 0; d < 3; ++d) {
+        spring_[d][k] = spring[d];
+        normal_[d][k] = c.normal[k][d];
+      }
+    }
+
+   private:
+    friend class TangentialSpring;
+    double* spring_[3] = {};
+    double* normal_[3] = {};
+  };
+
   void declare(ContactList& contacts) {
     const char* names[6] = {"tangential_spring_x", "tangential_spring_y", "tangential_spring_z",
                             "normal_x",            "normal_y",            "normal_z"};
     for (int d = 0; d < 6; ++d) column_[d] = contacts.add_history_column(names[d]);
   }
-  /// The stored spring turned with the contact (SPEC 1.1, as YADE's ScGeom): by the change of
-  /// the normal since the last step, then by the pair's mean spin about the normal; kept in the
-  /// tangent plane. Zero for a new contact.
-  MILLSIM_HOT_INLINE Vec3 rotated(const ContactList& c, std::size_t k, const Vec3& w1, const Vec3& w2, double dt) const {
-    if (c.is_new[k]) return Vec3::Zero();
-    const Vec3& n = c.normal[k];
-    Vec3 spring(c.history(column_[0])[k], c.history(column_[1])[k], c.history(column_[2])[k]);
-    const Vec3 old_normal(c.history(column_[3])[k], c.history(column_[4])[k], c.history(column_[5])[k]);
-    // Rodrigues' rotation taking old_normal to n: a = old x n (sin times axis), c = cos
-    const Vec3 a = old_normal.cross(n);
-    const double cosine = old_normal.dot(n);
-    if (cosine > -0.999999) spring = cosine * spring + a.cross(spring) + a * (a.dot(spring) / (1.0 + cosine));
-    // the pair's mean spin about the normal
-    const double twist = 0.5 * dt * n.dot(w1 + w2);
-    double sin_t, cos_t;
-    if (std::abs(twist) < 1e-2) {  // the usual case: series exact to rounding (next terms < 1e-18)
-      const double t2 = twist * twist;
-      sin_t = twist * (1.0 - t2 / 6.0 * (1.0 - t2 / 20.0));
-      cos_t = 1.0 - 0.5 * t2 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0));
-    } else {
-      sin_t = std::sin(twist);
-      cos_t = std::cos(twist);
-    }
-    spring = cos_t * spring + sin_t * n.cross(spring) + (1.0 - cos_t) * n.dot(spring) * n;
-    return spring - n.dot(spring) * n;
-  }
-  MILLSIM_HOT_INLINE void store(ContactList& c, std::size_t k, const Vec3& spring) const {
+  Bound bind(ContactList& contacts) const {
+    Bound bound;
     for (int d = 0; d < 3; ++d) {
-      c.history(column_[d])[k] = spring[d];
-      c.history(column_[3 + d])[k] = c.normal[k][d];
+      bound.spring_[d] = contacts.history(column_[d]).data();
+      bound.normal_[d] = contacts.history(column_[3 + d]).data();
     }
+    return bound;
   }
 
  private:

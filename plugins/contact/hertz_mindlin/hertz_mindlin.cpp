@@ -55,6 +55,7 @@ class HertzMindlin final : public ContactLaw {
     const double dt = step.dt;
     const double damping_factor = -2.0 * std::sqrt(5.0 / 6.0) * beta_;
     const std::int64_t n = static_cast<std::int64_t>(c.size());
+    const TangentialSpring::Bound spring_columns = spring_.bind(c);
     // contacts are independent: each writes only its own row
 #pragma omp parallel for schedule(static) if (n > 4096)
     for (std::int64_t k = 0; k < n; ++k) {
@@ -67,10 +68,10 @@ class HertzMindlin final : public ContactLaw {
       Vec3 tangential_force = Vec3::Zero();
       if (p.tangential) {
         const double s_t = 8.0 * g_star_ * root;
-        Vec3 spring = spring_.rotated(c, k, s.w[c.a[k]], p.w2, dt) + s_t * dt * p.v_t;
+        Vec3 spring = spring_columns.rotated(c, k, s.w[c.a[k]], p.w2, dt) + s_t * dt * p.v_t;
         tangential_force = spring + damping_factor * std::sqrt(s_t * p.m_eff) * p.v_t;
         c.sliding[k] = coulomb_limit(tangential_force, spring, mu_ * normal_force);
-        spring_.store(c, k, spring);
+        spring_columns.store(c, k, spring);
         if (step.needs.energy) (c.sliding[k] ? c.power_sliding : c.power_tangential)[k] = tangential_force.dot(p.v_t);
       }
       if (step.needs.energy) book_normal_energy(c, k, elastic, cn, p.v_n);

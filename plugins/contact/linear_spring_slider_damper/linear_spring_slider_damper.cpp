@@ -110,6 +110,7 @@ class LinearSpringSliderDamper final : public ContactLaw {
     const Spheres& s = scene.spheres;
     const double dt = step.dt;
     const std::int64_t n = static_cast<std::int64_t>(c.size());
+    const TangentialSpring::Bound spring_columns = spring_.bind(c);
     // contacts are independent: each writes only its own row
 #pragma omp parallel for schedule(static) if (n > 4096)
     for (std::int64_t k = 0; k < n; ++k) {
@@ -121,10 +122,10 @@ class LinearSpringSliderDamper final : public ContactLaw {
       const double normal_force = std::max(0.0, elastic + cn * p.v_n);  // no attraction
       Vec3 tangential_force = Vec3::Zero();
       if (p.tangential) {
-        Vec3 spring = spring_.rotated(c, k, s.w[c.a[k]], p.w2, dt) + v.kt * dt * p.v_t;
+        Vec3 spring = spring_columns.rotated(c, k, s.w[c.a[k]], p.w2, dt) + v.kt * dt * p.v_t;
         tangential_force = spring + ct * p.v_t;
         c.sliding[k] = coulomb_limit(tangential_force, spring, v.mu * normal_force);
-        spring_.store(c, k, spring);
+        spring_columns.store(c, k, spring);
         if (step.needs.energy) (c.sliding[k] ? c.power_sliding : c.power_tangential)[k] = tangential_force.dot(p.v_t);
       }
       if (step.needs.energy) book_normal_energy(c, k, elastic, cn, p.v_n);
