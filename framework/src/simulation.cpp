@@ -255,33 +255,61 @@ void Simulation::gather_forces() {
   }
 }
 
-/// The law books F_t . v_t with the velocities of the half step before the forces' time; the
-/// work F_t does over the step is F_t . (v_t before + v_t after) / 2, the leapfrog's velocity at
-/// the forces' time. Booked so, the artificial power of a mill falls as dt^2 instead of dt.
-/// Contact k's row is rebooked so, once the kick has given the velocities after;
-/// `boundary_velocity` is a facet's or plane's velocity at the contact point (unused for pairs).
-void Simulation::book_tangential_power_at_force_time(std::size_t k, const Vec3& boundary_velocity) {
-  const Spheres& s = scenario_.scene.spheres;
-  ContactList& c = contacts_;
-  double& booked = c.sliding[k] ? c.power_sliding[k] : c.power_tangential[k];
-  const Vec3& n = c.normal[k];
-  const Vec3 tangential_force = c.force[k] - n.dot(c.force[k]) * n;
-  if (tangential_force.isZero(0.0)) return;
-  const int i = c.a[k];
-  Vec3 v = s.v[i] + s.w[i].cross(c.point[k] - x_before_[i]);
-  if (c.kind[k] == ContactKind::sphere_sphere) {
-    const int j = c.b[k];
-    v -= s.v[j] + s.w[j].cross(c.point[k] - (x_before_[j] + c.shift[k]));
-  } else {
-    v -= boundary_velocity;
+namespace {
+
+/// The columns and sphere arrays the energy pass reads, their addresses taken once (a byte
+/// column read between would otherwise make every access reload them).
+struct TangentialRebooking {
+  const ContactKind* kind;
+  const std::uint8_t* sliding;
+  const int *a, *b;
+  const Vec3 *normal, *force, *point, *shift;
+  double *power_tangential, *power_sliding;
+  const Vec3 *v, *w, *x_before;
+
+  /// The law books F_t . v_t with the velocities of the half step before the forces' time; the
+  /// work F_t does over the step is F_t . (v_t before + v_t after) / 2, the leapfrog's velocity
+  /// at the forces' time. Booked so, the artificial power of a mill falls as dt^2 instead of dt.
+  /// Contact k's row is rebooked so, once the kick has given the velocities after;
+  /// `boundary_velocity` is a facet's or plane's velocity at the contact point (unused for pairs).
+  MILLSIM_HOT_INLINE void rebook(std::size_t k, const Vec3& boundary_velocity) const {
+    double& booked = sliding[k] ? power_sliding[k] : power_tangential[k];
+    const Vec3& n = normal[k];
+    const Vec3 tangential_force = force[k] - n.dot(force[k]) * n;
+    if (tangential_force.isZero(0.0)) return;
+    const int i = a[k];
+    Vec3 velocity = v[i] + w[i].cross(point[k] - x_before[i]);
+    if (kind[k] == ContactKind::sphere_sphere) {
+      const int j = b[k];
+      velocity -= v[j] + w[j].cross(point[k] - (x_before[j] + shift[k]));
+    } else {
+      velocity -= boundary_velocity;
+    }
+    const Vec3 v_t_after = velocity - n.dot(velocity) * n;
+    booked = 0.5 * (booked + tangential_force.dot(v_t_after));
   }
-  const Vec3 v_t_after = v - n.dot(v) * n;
-  booked = 0.5 * (booked + tangential_force.dot(v_t_after));
-}
+};
+
+}  // namespace
 
 void Simulation::account_energy() {
   const Scene& scene = scenario_.scene;
-  const ContactList& c = contacts_;  // book_tangential_power_at_force_time rebooks its rows first
+  ContactList& contacts = contacts_;
+  const ContactList& c = contacts;  // rebooking rewrites a row's tangential power before it is summed
+  const Spheres& s = scene.spheres;
+  const TangentialRebooking rebooking{c.kind.data(),
+                                      c.sliding.data(),
+                                      c.a.data(),
+                                      c.b.data(),
+                                      c.normal.data(),
+                                      c.force.data(),
+                                      c.point.data(),
+                                      c.shift.data(),
+                                      contacts.power_tangential.data(),
+                                      contacts.power_sliding.data(),
+                                      s.v.data(),
+                                      s.w.data(),
+                                      x_before_.data()};
   const std::size_t meshes = scene.meshes.size(), planes = scene.planes.size();
   // partial sums over fixed chunks of contacts, added in chunk order: the same sums for any
   // thread count
@@ -304,7 +332,7 @@ void Simulation::account_energy() {
         boundary_velocity = scene.planes[c.b[k]].motion.velocity_at(c.point[k], force_time);
         drive[meshes + c.b[k]] -= c.force[k].dot(boundary_velocity);
       }
-      book_tangential_power_at_force_time(static_cast<std::size_t>(k), boundary_velocity);
+      rebooking.rebook(static_cast<std::size_t>(k), boundary_velocity);
       p.normal += c.power_normal[k];
       p.tangential += c.power_tangential[k];
       p.sliding += c.power_sliding[k];

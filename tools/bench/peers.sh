@@ -15,7 +15,7 @@ out=$(mktemp -d)
 data=scenarios/examples/peers-data
 balls="$(pwd)/$data/balls_jitter.data"
 if [ -z "${MILLSIM_ONLY:-}" ]; then
-  command -v liggghts > /dev/null || { echo "LIGGGHTS missing: apt-get install liggghts (or MILLSIM_ONLY=1)" >&2; exit 1; }
+  command -v liggghts > /dev/null || { echo "LIGGGHTS missing: apt-get install --no-install-recommends liggghts (its recommended paraview removes libvtk9-dev, which the build needs), or MILLSIM_ONLY=1" >&2; exit 1; }
   mkdir -p "$out/lig/liggghts" "$out/lig/mesh"
   cp tools/peers/liggghts/in.mill "$out/lig/liggghts/"
   cp "$data"/liner.stl "$data"/cap0.stl "$data"/cap1.stl "$out/lig/mesh/"

@@ -56,7 +56,6 @@ class MILLSIM_API Simulation {
   void reorder_spheres();
   void gather_forces();
   void account_energy();
-  void book_tangential_power_at_force_time(std::size_t k, const Vec3& boundary_velocity);
   void account_sphere_energy();
   void integrate();
   void check_state() const;
