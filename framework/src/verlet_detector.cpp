@@ -104,16 +104,21 @@ void VerletDetector::update_frames(const Scene& scene) {
 /// their mesh's frame: a sphere closes the skin to an unlisted facet only after moving a whole
 /// skin in that frame - which a turning liner makes every sphere do, so facets alone are listed
 /// again far more often than pairs.
-VerletDetector::Relist VerletDetector::what_to_relist(const Scene& scene) const {
+/// Also keeps each sphere's distance from its listed position, which bounds how much a listed
+/// pair's gap has closed since (pair_contacts_of).
+VerletDetector::Relist VerletDetector::what_to_relist(const Scene& scene) {
   const Spheres& s = scene.spheres;
   const double half2 = 0.25 * skin_ * skin_, whole2 = skin_ * skin_;
   const std::int64_t n = static_cast<std::int64_t>(s.size());
+  moved_.resize(s.size());
   int pairs = 0, facets = 0;
 #pragma omp parallel for reduction(max : pairs, facets) schedule(static) if (n > 4096)
   for (std::int64_t i = 0; i < n; ++i) {
     Vec3 d = s.x[i] - x_listed_[i];
     d += minimum_image(scene.periodic, d);
-    if (d.squaredNorm() > half2) pairs = 1;
+    const double moved2 = d.squaredNorm();
+    moved_[i] = std::sqrt(moved2);
+    if (moved2 > half2) pairs = 1;
     for (std::size_t m = 0; m < to_mesh_.size(); ++m)
       if ((to_mesh_[m] * s.x[i] - q_listed_[m][i]).squaredNorm() > whole2) facets = 1;
   }
@@ -127,6 +132,8 @@ void VerletDetector::list_candidates(const Scene& scene, int threads, bool with_
     list_pairs(scene, threads, pairs_);
     keep_headroom(pairs_.items);
     x_listed_ = s.x;
+    moved_.assign(s.size(), 0.0);
+    measure_pair_gaps(scene, threads);
   }
   const std::size_t meshes = scene.meshes.size();
   q_listed_.resize(meshes);
@@ -144,6 +151,24 @@ void VerletDetector::list_candidates(const Scene& scene, int threads, bool with_
   }
   balance_work(static_cast<int>(n), threads);
   listed_ = true;
+}
+
+/// Each listed pair's gap (distance less the radii) at the listing: the pair cannot touch before
+/// its spheres have moved that far together, so the per-step test skips it until then without
+/// loading the partner's position. The listing guarantees at most one image of a pair within reach.
+void VerletDetector::measure_pair_gaps(const Scene& scene, int threads) {
+  const Spheres& s = scene.spheres;
+  pair_gap_.resize(pairs_.items.size());
+  keep_headroom(pair_gap_);
+  const std::int64_t n = static_cast<std::int64_t>(s.size());
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::int64_t i = 0; i < n; ++i)
+    for (std::uint32_t k = pairs_.begin[i]; k < pairs_.begin[i + 1]; ++k) {
+      const int j = pairs_.items[k];
+      Vec3 d = s.x[j] - s.x[i];
+      d += minimum_image(scene.periodic, d);
+      pair_gap_[k] = d.norm() - (s.r[i] + s.r[j]);
+    }
 }
 
 /// Each listed facet's clearance (distance from the sphere's listed image, less its radius): a
@@ -189,8 +214,12 @@ void VerletDetector::balance_work(int n, int threads) {
 }
 
 void VerletDetector::contacts_of(const Scene& scene, int i, MeshContactResolver& resolver, ContactList& contacts) const {
-  for (std::uint32_t k = pairs_.begin[i]; k < pairs_.begin[i + 1]; ++k)
-    add_sphere_pair_contact(scene, i, pairs_.items[k], contacts);
+  // the margin covers the rounding of gaps and distances moved
+  const double moved = moved_[i] + 1e-9 * scene.spheres.r[i];
+  for (std::uint32_t k = pairs_.begin[i]; k < pairs_.begin[i + 1]; ++k) {
+    const int j = pairs_.items[k];
+    if (pair_gap_[k] < moved + moved_[j]) add_sphere_pair_contact(scene, i, j, contacts);
+  }
   for (std::size_t m = 0; m < scene.meshes.size(); ++m) facet_contacts_of(scene, static_cast<int>(m), i, resolver, contacts);
   for (std::size_t p = 0; p < scene.planes.size(); ++p) add_plane_contact(scene, static_cast<int>(p), planes_[p], i, contacts);
 }
