@@ -153,22 +153,32 @@ void VerletDetector::list_candidates(const Scene& scene, int threads, bool with_
   listed_ = true;
 }
 
+namespace {
+
+/// `out[k] = distance_less_radii(i, k)` for every entry k of every sphere i of a candidate table.
+template <class DistanceLessRadii>
+void measure_entries(const CandidateTable& table, int threads, std::vector<double>& out, DistanceLessRadii distance) {
+  out.resize(table.items.size());
+  keep_headroom(out);
+  const std::int64_t n = static_cast<std::int64_t>(table.begin.size()) - 1;
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::int64_t i = 0; i < n; ++i)
+    for (std::uint32_t k = table.begin[i]; k < table.begin[i + 1]; ++k) out[k] = distance(static_cast<int>(i), k);
+}
+
+}  // namespace
+
 /// Each listed pair's gap (distance less the radii) at the listing: the pair cannot touch before
 /// its spheres have moved that far together, so the per-step test skips it until then without
 /// loading the partner's position. The listing guarantees at most one image of a pair within reach.
 void VerletDetector::measure_pair_gaps(const Scene& scene, int threads) {
   const Spheres& s = scene.spheres;
-  pair_gap_.resize(pairs_.items.size());
-  keep_headroom(pair_gap_);
-  const std::int64_t n = static_cast<std::int64_t>(s.size());
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (std::int64_t i = 0; i < n; ++i)
-    for (std::uint32_t k = pairs_.begin[i]; k < pairs_.begin[i + 1]; ++k) {
-      const int j = pairs_.items[k];
-      Vec3 d = s.x[j] - s.x[i];
-      d += minimum_image(scene.periodic, d);
-      pair_gap_[k] = d.norm() - (s.r[i] + s.r[j]);
-    }
+  measure_entries(pairs_, threads, pair_gap_, [&](int i, std::uint32_t k) {
+    const int j = pairs_.items[k];
+    Vec3 d = s.x[j] - s.x[i];
+    d += minimum_image(scene.periodic, d);
+    return d.norm() - (s.r[i] + s.r[j]);
+  });
 }
 
 /// Each listed facet's clearance (distance from the sphere's listed image, less its radius): a
@@ -180,18 +190,12 @@ void VerletDetector::measure_facet_clearances(const Scene& scene, int m, int thr
   const Mesh& mesh = scene.meshes[m];
   const Spheres& s = scene.spheres;
   facet_clearance_.resize(facets_.size());
-  std::vector<double>& clearance = facet_clearance_[m];
-  clearance.resize(table.items.size());
-  keep_headroom(clearance);
-  const std::int64_t n = static_cast<std::int64_t>(s.size());
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (std::int64_t i = 0; i < n; ++i)
-    for (std::uint32_t k = table.begin[i]; k < table.begin[i + 1]; ++k) {
-      const Vec3 q = to_mesh_[m] * (s.x[i] + image_shift(scene.periodic, table.image[k]));
-      const auto& t = mesh.triangles[table.items[k]];
-      const ClosestPoint c = closest_point_on_triangle(q, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
-      clearance[k] = (c.point - q).norm() - s.r[i];
-    }
+  measure_entries(table, threads, facet_clearance_[m], [&](int i, std::uint32_t k) {
+    const Vec3 q = to_mesh_[m] * (s.x[i] + image_shift(scene.periodic, table.image[k]));
+    const auto& t = mesh.triangles[table.items[k]];
+    const ClosestPoint c = closest_point_on_triangle(q, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
+    return (c.point - q).norm() - s.r[i];
+  });
 }
 
 /// Sphere ranges of equal work for the per-step tests: a charge lies in the lower part of a mill,

@@ -2,8 +2,9 @@
 # A/B comparison of two builds on the peers' drum from its settled state (2,000 steps,
 # 0.60-0.62 s) or, with SCENE=case1, on lab-mill case 1 from its steady state (2,000 steps), without
 # recorders, the builds run alternately (so that the shared machine's load changes hit both
-# alike), twice each per thread count. Prints one line per run.
-# Usage: [SCENE=case1] tools/bench/ab.sh BASELINE_BUILD_DIR [CANDIDATE_BUILD_DIR=build] [threads...]
+# alike), REPEATS times each per thread count (default 2). Prints one line per run, then per
+# build and thread count the best and the median (the best is the least disturbed by other load).
+# Usage: [SCENE=case1] [REPEATS=n] tools/bench/ab.sh BASELINE_BUILD_DIR [CANDIDATE_BUILD_DIR=build] [threads...]
 #   e.g. git worktree add /tmp/base HEAD~1 && cmake -S /tmp/base -B /tmp/base/build && cmake --build /tmp/base/build
 #        tools/bench/ab.sh /tmp/base/build build 1
 source "$(dirname "$0")/common.sh"
@@ -12,7 +13,7 @@ baseline="$1"
 candidate="${2:-build}"
 shift $(( $# >= 2 ? 2 : 1 ))
 out=$(mktemp -d)
-for repeat in 1 2; do
+for repeat in $(seq "${REPEATS:-2}"); do
   for threads in ${@:-1 2}; do
     for build in "$baseline" "$candidate"; do
       MILLSIM="$build/bin/millsim"  # the runners of common.sh run this build
@@ -24,5 +25,14 @@ for repeat in 1 2; do
       echo "threads $threads  $build  $("$PY" -c "import json; print(round(json.load(open('$out/run/summary.json'))['particle_steps_per_s']))") particle-steps/s"
     done
   done
-done
+done | tee "$out/runs.txt"
+"$PY" - "$out/runs.txt" <<'SUMMARY'
+import collections, statistics, sys
+rates = collections.defaultdict(list)
+for line in open(sys.argv[1]):
+    _, threads, build, rate, _ = line.split()
+    rates[(threads, build)].append(float(rate))
+for (threads, build), r in rates.items():
+    print(f"summary threads {threads}  {build}  best {max(r):.3g}  median {statistics.median(r):.3g}  ({len(r)} runs)")
+SUMMARY
 rm -rf "$out"

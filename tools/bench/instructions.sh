@@ -1,14 +1,28 @@
 #!/usr/bin/env bash
 # Counts instructions (valgrind's callgrind: repeatable on a shared machine, unlike wall time)
-# for 200 steps of scenarios/examples/packed-drum.yaml on one thread, and prints the total and
-# the functions that cost most. Compare two builds by running it on each.
-# Usage: tools/bench/instructions.sh [scenario] [steps]
+# on one thread, and prints the total and the functions that cost most. Compare two builds by
+# running it on each (MILLSIM=other/bin/millsim).
+#   tools/bench/instructions.sh [scenario] [steps]: 200 steps of scenarios/examples/packed-drum.yaml
+#     (or the scenario given) from its start, without recorders;
+#   tools/bench/instructions.sh case1 [steps]: 200 steps of lab-mill case 1 from its steady state
+#     (tools/bench/common.sh makes it once), with its recorders, as a full run has them.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 scenario="${1:-scenarios/examples/packed-drum.yaml}"
 steps="${2:-200}"
+MILLSIM_RUN="${MILLSIM:-build/bin/millsim}"
 out=$(mktemp -d)
-valgrind --tool=callgrind --callgrind-out-file="$out/callgrind.out" build/bin/millsim run "$scenario" -q \
-  -o "$out/run" --set recorders=[] --set "time.end=$(awk -v n="$steps" 'BEGIN { print n * 1e-5 }')" \
-  --set time.dt=1e-5 --threads 1 2>&1 | grep -E "Collected" | sed 's/.*Collected : /instructions: /'
+if [ "$scenario" = case1 ]; then
+  source tools/bench/common.sh
+  lab_case1_state
+  start=$(cat "${CASE1_STATE%.h5}.time")
+  run=("$MILLSIM_RUN" run "$CASE1" -q -o "$out/run" --set "initial_state.file=$CASE1_STATE" \
+    --set "time.end=$("$PY" -c "print(round($start + $steps * 1e-5, 9))")" --set output.final_state=false)
+else
+  run=("$MILLSIM_RUN" run "$scenario" -q -o "$out/run" --set recorders=[] \
+    --set "time.end=$(awk -v n="$steps" 'BEGIN { print n * 1e-5 }')" --set time.dt=1e-5)
+fi
+valgrind --tool=callgrind --callgrind-out-file="$out/callgrind.out" "${run[@]}" --threads 1 2>&1 |
+  grep -E "Collected" | sed 's/.*Collected : /instructions: /'
 callgrind_annotate "$out/callgrind.out" 2>/dev/null | grep -E "^ *[0-9,]+ \(" | head -12
+rm -rf "$out"
