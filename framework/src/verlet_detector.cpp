@@ -104,21 +104,16 @@ void VerletDetector::update_frames(const Scene& scene) {
 /// their mesh's frame: a sphere closes the skin to an unlisted facet only after moving a whole
 /// skin in that frame - which a turning liner makes every sphere do, so facets alone are listed
 /// again far more often than pairs.
-/// Also keeps each sphere's distance from its listed position, which bounds how much a listed
-/// pair's gap has closed since (pair_contacts_of).
-VerletDetector::Relist VerletDetector::what_to_relist(const Scene& scene) {
+VerletDetector::Relist VerletDetector::what_to_relist(const Scene& scene) const {
   const Spheres& s = scene.spheres;
   const double half2 = 0.25 * skin_ * skin_, whole2 = skin_ * skin_;
   const std::int64_t n = static_cast<std::int64_t>(s.size());
-  moved_.resize(s.size());
   int pairs = 0, facets = 0;
 #pragma omp parallel for reduction(max : pairs, facets) schedule(static) if (n > 4096)
   for (std::int64_t i = 0; i < n; ++i) {
     Vec3 d = s.x[i] - x_listed_[i];
     d += minimum_image(scene.periodic, d);
-    const double moved2 = d.squaredNorm();
-    moved_[i] = std::sqrt(moved2);
-    if (moved2 > half2) pairs = 1;
+    if (d.squaredNorm() > half2) pairs = 1;
     for (std::size_t m = 0; m < to_mesh_.size(); ++m)
       if ((to_mesh_[m] * s.x[i] - q_listed_[m][i]).squaredNorm() > whole2) facets = 1;
   }
@@ -132,8 +127,6 @@ void VerletDetector::list_candidates(const Scene& scene, int threads, bool with_
     list_pairs(scene, threads, pairs_);
     keep_headroom(pairs_.items);
     x_listed_ = s.x;
-    moved_.assign(s.size(), 0.0);
-    measure_pair_gaps(scene, threads);
   }
   const std::size_t meshes = scene.meshes.size();
   q_listed_.resize(meshes);
@@ -153,34 +146,6 @@ void VerletDetector::list_candidates(const Scene& scene, int threads, bool with_
   listed_ = true;
 }
 
-namespace {
-
-/// `out[k] = distance_less_radii(i, k)` for every entry k of every sphere i of a candidate table.
-template <class DistanceLessRadii>
-void measure_entries(const CandidateTable& table, int threads, std::vector<double>& out, DistanceLessRadii distance) {
-  out.resize(table.items.size());
-  keep_headroom(out);
-  const std::int64_t n = static_cast<std::int64_t>(table.begin.size()) - 1;
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (std::int64_t i = 0; i < n; ++i)
-    for (std::uint32_t k = table.begin[i]; k < table.begin[i + 1]; ++k) out[k] = distance(static_cast<int>(i), k);
-}
-
-}  // namespace
-
-/// Each listed pair's gap (distance less the radii) at the listing: the pair cannot touch before
-/// its spheres have moved that far together, so the per-step test skips it until then without
-/// loading the partner's position. The listing guarantees at most one image of a pair within reach.
-void VerletDetector::measure_pair_gaps(const Scene& scene, int threads) {
-  const Spheres& s = scene.spheres;
-  measure_entries(pairs_, threads, pair_gap_, [&](int i, std::uint32_t k) {
-    const int j = pairs_.items[k];
-    Vec3 d = s.x[j] - s.x[i];
-    d += minimum_image(scene.periodic, d);
-    return d.norm() - (s.r[i] + s.r[j]);
-  });
-}
-
 /// Each listed facet's clearance (distance from the sphere's listed image, less its radius): a
 /// facet cannot touch the sphere before the sphere has moved that far in the mesh's frame, so the
 /// per-step test skips it until then. Most listed facets lie beside the one a sphere touches, in
@@ -190,12 +155,18 @@ void VerletDetector::measure_facet_clearances(const Scene& scene, int m, int thr
   const Mesh& mesh = scene.meshes[m];
   const Spheres& s = scene.spheres;
   facet_clearance_.resize(facets_.size());
-  measure_entries(table, threads, facet_clearance_[m], [&](int i, std::uint32_t k) {
-    const Vec3 q = to_mesh_[m] * (s.x[i] + image_shift(scene.periodic, table.image[k]));
-    const auto& t = mesh.triangles[table.items[k]];
-    const ClosestPoint c = closest_point_on_triangle(q, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
-    return (c.point - q).norm() - s.r[i];
-  });
+  std::vector<double>& clearance = facet_clearance_[m];
+  clearance.resize(table.items.size());
+  keep_headroom(clearance);
+  const std::int64_t n = static_cast<std::int64_t>(s.size());
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::int64_t i = 0; i < n; ++i)
+    for (std::uint32_t k = table.begin[i]; k < table.begin[i + 1]; ++k) {
+      const Vec3 q = to_mesh_[m] * (s.x[i] + image_shift(scene.periodic, table.image[k]));
+      const auto& t = mesh.triangles[table.items[k]];
+      const ClosestPoint c = closest_point_on_triangle(q, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
+      clearance[k] = (c.point - q).norm() - s.r[i];
+    }
 }
 
 /// Sphere ranges of equal work for the per-step tests: a charge lies in the lower part of a mill,
@@ -218,12 +189,8 @@ void VerletDetector::balance_work(int n, int threads) {
 }
 
 void VerletDetector::contacts_of(const Scene& scene, int i, MeshContactResolver& resolver, ContactList& contacts) const {
-  // the margin covers the rounding of gaps and distances moved
-  const double moved = moved_[i] + 1e-9 * scene.spheres.r[i];
-  for (std::uint32_t k = pairs_.begin[i]; k < pairs_.begin[i + 1]; ++k) {
-    const int j = pairs_.items[k];
-    if (pair_gap_[k] < moved + moved_[j]) add_sphere_pair_contact(scene, i, j, contacts);
-  }
+  for (std::uint32_t k = pairs_.begin[i]; k < pairs_.begin[i + 1]; ++k)
+    add_sphere_pair_contact(scene, i, pairs_.items[k], contacts);
   for (std::size_t m = 0; m < scene.meshes.size(); ++m) facet_contacts_of(scene, static_cast<int>(m), i, resolver, contacts);
   for (std::size_t p = 0; p < scene.planes.size(); ++p) add_plane_contact(scene, static_cast<int>(p), planes_[p], i, contacts);
 }

@@ -97,9 +97,8 @@ class MILLSIM_API VerletDetector : public Detector {
  private:
   enum class Relist { none, facets, all };
   void update_frames(const Scene& scene);
-  Relist what_to_relist(const Scene& scene);
+  Relist what_to_relist(const Scene& scene) const;
   void list_candidates(const Scene& scene, int threads, bool with_pairs);
-  void measure_pair_gaps(const Scene& scene, int threads);
   void measure_facet_clearances(const Scene& scene, int m, int threads);
   void balance_work(int n, int threads);
   void contacts_of(const Scene& scene, int i, MeshContactResolver& resolver, ContactList& contacts) const;
@@ -120,9 +119,7 @@ class MILLSIM_API VerletDetector : public Detector {
   CandidateTable pairs_;
   std::vector<CandidateTable> facets_;     // per mesh
   std::vector<std::vector<double>> facet_clearance_;  // per mesh, per entry of facets_: gap at the listing (m)
-  std::vector<double> pair_gap_;             // per entry of pairs_: distance less the radii at the listing (m)
   std::vector<Vec3> x_listed_;               // positions at the last listing
-  std::vector<double> moved_;                // distance of each sphere from its listed position (m)
   std::vector<std::vector<Vec3>> q_listed_;  // and in each mesh's frame
 };
 
