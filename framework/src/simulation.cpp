@@ -257,8 +257,9 @@ void Simulation::gather_forces() {
 
 namespace {
 
-/// The columns and sphere arrays the energy pass reads, their addresses taken once (a byte
-/// column read between would otherwise make every access reload them).
+/// The columns and sphere arrays the energy pass reads, their addresses taken once per pass and
+/// the rebooking inlined (as a member function it was a call per contact that reached every
+/// array through the simulation's scene and contact list again).
 struct TangentialRebooking {
   const ContactKind* kind;
   const std::uint8_t* sliding;
