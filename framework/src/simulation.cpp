@@ -28,6 +28,8 @@ PluginPtr<T> make_plugin(const PluginRegistry& registry, const PluginSelection& 
   return registry.create<T>(selection.kind, selection.name, args);
 }
 
+double smallest_radius(const Spheres& s) { return s.r.empty() ? 0.0 : *std::min_element(s.r.begin(), s.r.end()); }
+
 std::string vector_text(const Vec3& v) {
   std::ostringstream out;
   out << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
@@ -54,8 +56,7 @@ Simulation::Simulation(Scenario& scenario, const PluginRegistry& registry, const
   for (const auto& w : wear_models_) context_.needs |= w->needs();
   if (context_.needs.energy) enable_energy();
   speed_limit_ = scenario.checks.max_speed > 0.0 ? scenario.checks.max_speed : plausible_speed_limit();
-  const auto& r = scenario.scene.spheres.r;
-  smallest_radius_ = r.empty() ? 0.0 : *std::min_element(r.begin(), r.end());
+  smallest_radius_ = smallest_radius(scenario.scene.spheres);
 }
 
 void Simulation::adopt_state(const SavedState& state) {
@@ -91,8 +92,7 @@ void Simulation::load_state(const fs::path& file) {
   const std::vector<int> ids_before = scenario_.scene.spheres.id;
   SavedState state = read_state(file, scenario_.scene);
   adopt_state(state);
-  const auto& r = scenario_.scene.spheres.r;
-  smallest_radius_ = r.empty() ? 0.0 : *std::min_element(r.begin(), r.end());
+  smallest_radius_ = smallest_radius(scenario_.scene.spheres);  // the state brings its own radii
   // the state may have its spheres in another memory order than the detector's lists
   const Spheres& s = scenario_.scene.spheres;
   if (s.id == ids_before) return;
@@ -378,7 +378,7 @@ void Simulation::integrate() {
   const bool keep_x = context_.needs.energy;  // the energy bookkeeping needs the forces' positions
   if (keep_x) x_before_.resize(s.size());
   // check_state()'s scan for the first suspect sphere is done here, while the sphere is at hand
-  const double fastest2 = fastest_plausible_speed() * fastest_plausible_speed();
+  const double fastest = fastest_plausible_speed(), fastest2 = fastest * fastest;
   std::int64_t first = n;
 #pragma omp parallel for reduction(min : first) schedule(static) if (n > 4096)
   for (std::int64_t i = 0; i < n; ++i) {

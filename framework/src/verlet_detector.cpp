@@ -131,6 +131,7 @@ void VerletDetector::list_candidates(const Scene& scene, int threads, bool with_
   const std::size_t meshes = scene.meshes.size();
   q_listed_.resize(meshes);
   facets_.resize(meshes);
+  facet_clearance_.resize(meshes);
   for (std::size_t m = 0; m < meshes; ++m) {
     std::vector<Vec3>& q = q_listed_[m];
     q.resize(s.size());
@@ -154,7 +155,6 @@ void VerletDetector::measure_facet_clearances(const Scene& scene, int m, int thr
   const CandidateTable& table = facets_[m];
   const Mesh& mesh = scene.meshes[m];
   const Spheres& s = scene.spheres;
-  facet_clearance_.resize(facets_.size());
   std::vector<double>& clearance = facet_clearance_[m];
   clearance.resize(table.items.size());
   keep_headroom(clearance);
@@ -207,12 +207,13 @@ void VerletDetector::facet_contacts_of(const Scene& scene, int m, int i, MeshCon
   // periodic shift is fixed in the world frame, and so turns with the mesh only as it did at the
   // listing if the mesh keeps its orientation - images are tested without this bound). The
   // margin covers the rounding of the clearances.
-  const double moved = (to_mesh_[m] * s.x[i] - q_listed_[m][i]).norm() + 1e-9 * s.r[i];
+  const Vec3 q_own = to_mesh_[m] * s.x[i];  // the sphere comes into the mesh's frame
+  const double moved = (q_own - q_listed_[m][i]).norm() + 1e-9 * s.r[i];
   // entries come grouped by image: one resolver pass per image
   for (std::uint32_t k = begin; k < end;) {
     const std::int8_t code = table.image[k];
     const Vec3 shift = image_shift(scene.periodic, code);
-    const Vec3 q = to_mesh_[m] * (s.x[i] + shift);  // the sphere comes into the mesh's frame
+    const Vec3 q = code == 0 ? q_own : Vec3(to_mesh_[m] * (s.x[i] + shift));
     resolver.begin();
     for (; k < end && table.image[k] == code; ++k)
       if (code != 0 || clearance[k] < moved) offer_facet(mesh, table.items[k], q, s.r[i], resolver);

@@ -4,6 +4,7 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 MILLSIM=build/bin/millsim
+LAUNCH=()  # a command the runners below put before millsim (instructions.sh: valgrind)
 PEERS=scenarios/examples/peers-drum.yaml
 SETTLED=runs/bench/peers-settled.h5
 PY=/usr/bin/python3  # Debian's, with matplotlib (tools/install-deps.sh --docs)
@@ -23,7 +24,7 @@ settled_peers_state() {
 run_from_settled() {
   local out="$1" threads="$2" end="$3"
   shift 3
-  "$MILLSIM" run "$PEERS" -q -o "$out" --threads "$threads" --set "initial_state.file=$SETTLED" \
+  "${LAUNCH[@]}" "$MILLSIM" run "$PEERS" -q -o "$out" --threads "$threads" --set "initial_state.file=$SETTLED" \
     --set "time.end=$end" --set output.final_state=false "$@"
 }
 
@@ -56,6 +57,6 @@ run_case1_from_steady() {
   local start end
   start=$(cat "${CASE1_STATE%.h5}.time")
   end=$("$PY" -c "print(round($start + $duration, 9))")
-  "$MILLSIM" run "$CASE1" -q -o "$out" --threads "$threads" --set "initial_state.file=$CASE1_STATE" \
+  "${LAUNCH[@]}" "$MILLSIM" run "$CASE1" -q -o "$out" --threads "$threads" --set "initial_state.file=$CASE1_STATE" \
     --set "time.end=$end" --set output.final_state=false "$@"
 }

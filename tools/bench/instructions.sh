@@ -12,17 +12,15 @@ scenario="${1:-scenarios/examples/packed-drum.yaml}"
 steps="${2:-200}"
 MILLSIM_RUN="${MILLSIM:-build/bin/millsim}"
 out=$(mktemp -d)
+callgrind=(valgrind --tool=callgrind --callgrind-out-file="$out/callgrind.out")
 if [ "$scenario" = case1 ]; then
   source tools/bench/common.sh
   lab_case1_state
-  start=$(cat "${CASE1_STATE%.h5}.time")
-  run=("$MILLSIM_RUN" run "$CASE1" -q -o "$out/run" --set "initial_state.file=$CASE1_STATE" \
-    --set "time.end=$("$PY" -c "print(round($start + $steps * 1e-5, 9))")" --set output.final_state=false)
+  MILLSIM="$MILLSIM_RUN" LAUNCH=("${callgrind[@]}")
+  run_case1_from_steady "$out/run" 1 "$("$PY" -c "print($steps * 1e-5)")" 2>&1
 else
-  run=("$MILLSIM_RUN" run "$scenario" -q -o "$out/run" --set recorders=[] \
-    --set "time.end=$(awk -v n="$steps" 'BEGIN { print n * 1e-5 }')" --set time.dt=1e-5)
-fi
-valgrind --tool=callgrind --callgrind-out-file="$out/callgrind.out" "${run[@]}" --threads 1 2>&1 |
-  grep -E "Collected" | sed 's/.*Collected : /instructions: /'
+  "${callgrind[@]}" "$MILLSIM_RUN" run "$scenario" -q -o "$out/run" --set recorders=[] \
+    --set "time.end=$(awk -v n="$steps" 'BEGIN { print n * 1e-5 }')" --set time.dt=1e-5 --threads 1 2>&1
+fi | grep -E "Collected" | sed 's/.*Collected : /instructions: /'
 callgrind_annotate "$out/callgrind.out" 2>/dev/null | grep -E "^ *[0-9,]+ \(" | head -12
 rm -rf "$out"
