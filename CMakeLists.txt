@@ -13,6 +13,11 @@ endif()
 
 include(GNUInstallDirs)
 option(MILLSIM_BUILD_TESTS "Build the Catch2 test suite" ON)
+# The build machine's own instruction set by default (AVX2/AVX-512 where it has them): about 5 %
+# faster than the compiler's generic x86-64 (docs/performance.md). Set it empty for a binary that
+# must run on other machines. Plugins get the same flags through the millsim target (Eigen's
+# alignment, and with it the layout of its fixed-size types, depends on them).
+set(MILLSIM_ARCH "native" CACHE STRING "-march= value for millsim and its plugins; empty: the compiler's default")
 
 # The build tree mirrors the install tree (bin/, lib/, lib/millsim/plugins/) so the kernel finds
 # its plugins relative to its own location in both.

@@ -2,7 +2,7 @@ find_package(Catch2 2 REQUIRED)
 include(Catch)
 
 # Test plugin libraries, each set in its own folder so that the broken ones (duplicates,
-# version mismatch, no symbol) never sit on the default search path.
+# version mismatch, no symbol, other CPU flags) never sit on the default search path.
 set(TEST_PLUGIN_SETS ${PROJECT_BINARY_DIR}/tests/plugin-sets)
 function(add_test_plugin target set name)
   millsim_add_plugin(${target} KIND test SOURCES plugins/test_plugins.cpp OUTPUT_DIR ${TEST_PLUGIN_SETS}/${set})
@@ -14,7 +14,8 @@ add_test_plugin(test_duplicate_a duplicate twin)
 add_test_plugin(test_duplicate_b duplicate twin)
 add_test_plugin(test_old_api version old_api TEST_PLUGIN_API=0)
 add_test_plugin(test_no_symbol nosymbol no_symbol TEST_PLUGIN_NO_SYMBOL=1)
-set(TEST_PLUGINS test_wear test_smoother test_duplicate_a test_duplicate_b test_old_api test_no_symbol)
+add_test_plugin(test_other_cpu cpu other_cpu TEST_PLUGIN_EIGEN_ALIGNMENT=1)
+set(TEST_PLUGINS test_wear test_smoother test_duplicate_a test_duplicate_b test_old_api test_no_symbol test_other_cpu)
 
 add_library(millsim_test_main OBJECT test_main.cpp)
 target_link_libraries(millsim_test_main PUBLIC Catch2::Catch2)

@@ -63,6 +63,12 @@ void PluginRegistry::load_library(const fs::path& file) {
     throw PluginError("plugin library " + file.string() + " was built for plugin API version " +
                       std::to_string(info.api_version) + ", this millsim has version " +
                       std::to_string(plugin_api_version) + "; rebuild the plugin against this millsim");
+  if (info.eigen_alignment != EIGEN_MAX_STATIC_ALIGN_BYTES)
+    throw PluginError("plugin library " + file.string() + " was compiled for other CPU flags than this millsim (Eigen "
+                      "alignment " + std::to_string(info.eigen_alignment) + " bytes, millsim's " +
+                      std::to_string(EIGEN_MAX_STATIC_ALIGN_BYTES) +
+                      "); build it through find_package(millsim), which passes millsim's -march, or with the "
+                      "same MILLSIM_ARCH");
   if (info.name.empty() || info.create == nullptr)
     throw PluginError("plugin library " + file.string() + " declares no name or no factory");
   const auto key = std::make_pair(info.kind, info.name);

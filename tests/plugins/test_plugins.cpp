@@ -1,5 +1,5 @@
 // Tiny plugins for the registry tests. One source, several libraries: the macros choose the
-// kind, name and declared API version of each build.
+// kind, name, declared API version and Eigen alignment of each build.
 #include <millsim/plugin.hpp>
 
 #include <fstream>
@@ -9,6 +9,9 @@
 #endif
 #ifndef TEST_PLUGIN_API
 #define TEST_PLUGIN_API millsim::plugin_api_version
+#endif
+#ifndef TEST_PLUGIN_EIGEN_ALIGNMENT
+#define TEST_PLUGIN_EIGEN_ALIGNMENT EIGEN_MAX_STATIC_ALIGN_BYTES
 #endif
 
 namespace test_plugins {
@@ -74,7 +77,8 @@ const PluginInfo& info() {
 #endif
       &create,
       nullptr,
-      false};
+      false,
+      TEST_PLUGIN_EIGEN_ALIGNMENT};
   return plugin_info;
 }
 

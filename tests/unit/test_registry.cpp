@@ -82,6 +82,14 @@ TEST_CASE("a plugin built for another API version is refused", "[registry]") {
   CHECK_FALSE(registry.contains(PluginKind::detector, "old_api"));
 }
 
+TEST_CASE("a plugin compiled for other CPU flags (Eigen alignment) is refused", "[registry]") {
+  PluginRegistry registry;
+  const std::string message = input_error_of([&] { registry.load_folder(plugin_sets / "cpu"); });
+  CHECK_THAT(message, Contains("compiled for other CPU flags"));
+  CHECK_THAT(message, Contains("Eigen alignment 1 bytes, millsim's " + std::to_string(EIGEN_MAX_STATIC_ALIGN_BYTES)));
+  CHECK_FALSE(registry.contains(PluginKind::detector, "other_cpu"));
+}
+
 TEST_CASE("a library without the registration symbol is refused", "[registry]") {
   PluginRegistry registry;
   const std::string message = input_error_of([&] { registry.load_folder(plugin_sets / "nosymbol"); });

@@ -4,7 +4,9 @@
 # recorders, the builds run alternately (so that the shared machine's load changes hit both
 # alike), REPEATS times each per thread count (default 2). Prints one line per run, then per
 # build and thread count the best and the median (the best is the least disturbed by other load).
-# Usage: [SCENE=case1] [REPEATS=n] tools/bench/ab.sh BASELINE_BUILD_DIR [CANDIDATE_BUILD_DIR=build] [threads...]
+# PIN=cpus runs every run under `taskset -c cpus` (e.g. PIN=1 for one-thread runs on one vCPU:
+# steadier than letting the scheduler move the thread).
+# Usage: [SCENE=case1] [REPEATS=n] [PIN=cpus] tools/bench/ab.sh BASELINE_BUILD_DIR [CANDIDATE_BUILD_DIR=build] [threads...]
 #   e.g. git worktree add /tmp/base HEAD~1 && cmake -S /tmp/base -B /tmp/base/build && cmake --build /tmp/base/build
 #        tools/bench/ab.sh /tmp/base/build build 1
 source "$(dirname "$0")/common.sh"
@@ -17,6 +19,7 @@ for repeat in $(seq "${REPEATS:-2}"); do
   for threads in ${@:-1 2}; do
     for build in "$baseline" "$candidate"; do
       MILLSIM="$build/bin/millsim"  # the runners of common.sh run this build
+      LAUNCH=(${PIN:+taskset -c "$PIN"})
       if [ "${SCENE:-peers}" = case1 ]; then
         run_case1_from_steady "$out/run" "$threads" 0.02 --set recorders=[]
       else

@@ -19,7 +19,7 @@ namespace millsim {
 
 /// Bumped whenever an interface or PluginInfo changes; plugins built against another value are
 /// refused at load time.
-inline constexpr int plugin_api_version = 4;  // 4: ContactList and VerletDetector layouts, TangentialSpring::bind; 3: sphere ids and reordering; 2: saved state, time origin, facet segments, VerletDetector
+inline constexpr int plugin_api_version = 5;  // 5: PluginInfo::eigen_alignment; 4: ContactList and VerletDetector layouts, TangentialSpring::bind; 3: sphere ids and reordering; 2: saved state, time origin, facet segments, VerletDetector
 
 enum class PluginKind { detector, contact_law, wear_model, smoother, recorder };
 MILLSIM_API const char* to_string(PluginKind kind);
@@ -143,6 +143,10 @@ struct MILLSIM_API PluginInfo {
   /// `millsim check` reports them; add one diagnostic per problem.
   void (*check)(const Params& params, const Scene& scene, Diagnostics& diagnostics) = nullptr;
   bool stub = false;    ///< placeholder implementations say so
+  /// Eigen's static alignment where the plugin was compiled: it follows the CPU flags (-march)
+  /// and fixes the layout of Eigen's fixed-size types in the scene, which plugin and kernel must
+  /// agree on.
+  int eigen_alignment = EIGEN_MAX_STATIC_ALIGN_BYTES;
 };
 
 using PluginInfoFunction = const PluginInfo&();
