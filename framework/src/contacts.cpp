@@ -28,15 +28,9 @@ void ContactList::clear() {
   point.clear();
   shift.clear();
   is_new.clear();
-  force.clear();
-  torque_a.clear();
-  torque_b.clear();
-  for (auto* column : {&power_normal, &power_tangential, &power_sliding, &power_clamp}) column->clear();
-  sliding.clear();
   share_begin.clear();
   share_facet.clear();
   share_weight.clear();
-  for (auto& column : history_) column.clear();
 }
 
 void ContactList::keep_headroom() {

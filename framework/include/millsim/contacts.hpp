@@ -65,7 +65,9 @@ class MILLSIM_API ContactList {
     share_facet.push_back(facet);
     share_weight.push_back(weight);
   }
-  /// Removes every contact but keeps capacity and history column names.
+  /// Removes every contact but keeps capacity and history column names. Result and history
+  /// columns keep their length until prepare_results() and carry_history_from() size them: a
+  /// cleared vector grown again would be zero-filled, serially, and then written once more.
   void clear();
   /// Reserves spare capacity in every column when little is left, so that a contact count
   /// fluctuating around a capacity does not reallocate step after step.
