@@ -82,10 +82,13 @@ void VerletDetector::detect(const Scene& scene, ContactList& contacts) {
   if (work_begin_.size() != static_cast<std::size_t>(threads) + 1) balance_work(n, threads);
 #pragma omp parallel for schedule(static, 1) num_threads(threads)
   for (int t = 0; t < threads; ++t) {
+    const double start = omp_get_wtime();
     ContactList& part = parts_[t];
     part.clear();
     for (int i = work_begin_[t]; i < work_begin_[t + 1]; ++i) contacts_of(scene, i, resolvers_[t], part);
+    test_seconds_[t] += omp_get_wtime() - start;
   }
+  if (threads > 1 && ++timed_steps_ == 32) rebalance_by_time(n, threads);
   contacts.append_parts(parts_.data(), threads);
 }
 
@@ -171,8 +174,14 @@ void VerletDetector::measure_facet_clearances(const Scene& scene, int m, int thr
 
 /// Sphere ranges of equal work for the per-step tests: a charge lies in the lower part of a mill,
 /// so equal counts of spheres would give one thread most of the candidates. The contact list is
-/// the same for any split (ranges are appended in sphere order).
+/// the same for any split (ranges are appended in sphere order), which lets measured times
+/// correct the split (rebalance_by_time).
 void VerletDetector::balance_work(int n, int threads) {
+  if (share_shift_.size() != static_cast<std::size_t>(threads) + 1) {
+    share_shift_.assign(static_cast<std::size_t>(threads) + 1, 0.0);
+    test_seconds_.assign(static_cast<std::size_t>(threads), 0.0);
+    timed_steps_ = 0;
+  }
   auto work_before = [&](int i) {  // candidates of spheres [0, i), plus one per sphere for planes
     double w = static_cast<double>(pairs_.begin[i]) + i;
     for (const CandidateTable& f : facets_) w += 4.0 * f.begin[i];  // a facet test costs more
@@ -183,9 +192,24 @@ void VerletDetector::balance_work(int n, int threads) {
   work_begin_[0] = 0;
   int i = 0;
   for (int t = 1; t < threads; ++t) {
-    while (i < n && work_before(i) < total * t / threads) ++i;
+    while (i < n && work_before(i) < total * (static_cast<double>(t) / threads + share_shift_[t])) ++i;
     work_begin_[t] = i;
   }
+}
+
+/// The work estimate above is only an estimate (a facet test costs more or less as the clearances
+/// skip more or fewer facets; a touching pair costs more than a passing one): every 32 steps the
+/// measured times move each boundary towards the faster thread, by half the relative
+/// difference. The contacts are the same wherever the boundaries lie.
+void VerletDetector::rebalance_by_time(int n, int threads) {
+  for (int t = 1; t < threads; ++t) {
+    const double before = test_seconds_[t - 1], after = test_seconds_[t];
+    if (before + after > 0.0) share_shift_[t] -= 0.5 * (before - after) / (before + after) / threads;
+    share_shift_[t] = std::clamp(share_shift_[t], -0.5 / threads, 0.5 / threads);
+  }
+  std::fill(test_seconds_.begin(), test_seconds_.end(), 0.0);
+  timed_steps_ = 0;
+  balance_work(n, threads);
 }
 
 void VerletDetector::contacts_of(const Scene& scene, int i, MeshContactResolver& resolver, ContactList& contacts) const {

@@ -101,6 +101,7 @@ class MILLSIM_API VerletDetector : public Detector {
   void list_candidates(const Scene& scene, int threads, bool with_pairs);
   void measure_facet_clearances(const Scene& scene, int m, int threads);
   void balance_work(int n, int threads);
+  void rebalance_by_time(int n, int threads);
   void contacts_of(const Scene& scene, int i, MeshContactResolver& resolver, ContactList& contacts) const;
   void facet_contacts_of(const Scene& scene, int m, int i, MeshContactResolver& resolver, ContactList& contacts) const;
 
@@ -116,6 +117,9 @@ class MILLSIM_API VerletDetector : public Detector {
   std::int64_t reorder_every_ = 0;
   bool listed_ = false;
   std::vector<int> work_begin_;  // sphere ranges of the threads' per-step tests
+  std::vector<double> share_shift_;   // per range boundary: shift of its share of the estimated work
+  std::vector<double> test_seconds_;  // per thread: time in the per-step tests since the last rebalancing
+  int timed_steps_ = 0;
   CandidateTable pairs_;
   std::vector<CandidateTable> facets_;     // per mesh
   std::vector<std::vector<double>> facet_clearance_;  // per mesh, per entry of facets_: gap at the listing (m)
