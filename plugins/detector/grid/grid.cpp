@@ -69,19 +69,27 @@ class Grid final : public VerletDetector {
       part.clear();
       std::array<int, 27> cells{};
       for (int i = equal_range_begin(n, t, threads); i < equal_range_begin(n, t + 1, threads); ++i) {
-        const std::size_t before = part.items.size();
         const int count = neighbour_cells(scene, spheres_.coordinates(s.x[i]), cells);
+        std::size_t candidates = 0;
+        for (int k = 0; k < count; ++k) candidates += spheres_.start[cells[k] + 1] - spheres_.start[cells[k]];
+        // every candidate is written and kept only if it qualifies: about half fail the id order
+        // and most of the rest the distance, at random - a branch per candidate would be mispredicted
+        const std::size_t before = part.items.size();
+        part.items.resize(before + candidates);
+        int* const out = part.items.data() + before;
+        std::size_t kept = 0;
         for (int k = 0; k < count; ++k)
           for (std::uint32_t q = spheres_.start[cells[k]]; q < spheres_.start[cells[k] + 1]; ++q) {
             const int j = spheres_.items[q];
-            if (!pair_first(s, i, j)) continue;
             Vec3 d = s.x[j] - s.x[i];
             d += minimum_image(scene.periodic, d);
             const double reach = s.r[i] + s.r[j] + skin();
-            if (d.squaredNorm() < reach * reach) part.items.push_back(j);
+            out[kept] = j;
+            kept += static_cast<std::size_t>(pair_first(s, i, j) & (d.squaredNorm() < reach * reach));
           }
-        std::sort(part.items.begin() + static_cast<std::ptrdiff_t>(before), part.items.end());
-        part.count.push_back(static_cast<int>(part.items.size() - before));
+        part.items.resize(before + kept);
+        std::sort(out, out + kept);
+        part.count.push_back(static_cast<int>(kept));
       }
       keep_headroom(part.items);
     }
@@ -171,6 +179,8 @@ class Grid final : public VerletDetector {
           }
           if (inside) out[count++] = spheres_.flat(n.x(), n.y(), n.z());
         }
+    // a periodic axis of one or two cells wraps onto cells already listed
+    if (!scene.periodic.enabled() || spheres_.dims[scene.periodic.axis] >= 3) return count;
     std::sort(out.begin(), out.begin() + count);
     return static_cast<int>(std::unique(out.begin(), out.begin() + count) - out.begin());
   }
