@@ -165,7 +165,7 @@ void VerletDetector::measure_facet_clearances(const Scene& scene, int m, int thr
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::int64_t i = 0; i < n; ++i)
     for (std::uint32_t k = table.begin[i]; k < table.begin[i + 1]; ++k) {
-      const Vec3 q = to_mesh_[m] * (s.x[i] + image_shift(scene.periodic, table.image[k]));
+      const Vec3 q = image_in_mesh(scene, m, static_cast<int>(i), table.image[k], q_listed_[m][i]);
       const auto& t = mesh.triangles[table.items[k]];
       const ClosestPoint c = closest_point_on_triangle(q, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
       clearance[k] = (c.point - q).norm() - s.r[i];
@@ -237,7 +237,7 @@ void VerletDetector::facet_contacts_of(const Scene& scene, int m, int i, MeshCon
   for (std::uint32_t k = begin; k < end;) {
     const std::int8_t code = table.image[k];
     const Vec3 shift = image_shift(scene.periodic, code);
-    const Vec3 q = code == 0 ? q_own : Vec3(to_mesh_[m] * (s.x[i] + shift));
+    const Vec3 q = image_in_mesh(scene, m, i, code, q_own);
     resolver.begin();
     for (; k < end && table.image[k] == code; ++k)
       if (code != 0 || clearance[k] < moved) offer_facet(mesh, table.items[k], q, s.r[i], resolver);

@@ -75,6 +75,10 @@ class MILLSIM_API VerletDetector : public Detector {
                            CandidateTable& facets) = 0;
   /// The world-to-mesh transform of mesh m this step.
   const Eigen::Isometry3d& to_mesh(int m) const { return to_mesh_[m]; }
+  /// Sphere i's periodic image `code` in mesh m's frame, given q, the sphere's own centre there.
+  Vec3 image_in_mesh(const Scene& scene, int m, int i, std::int8_t code, const Vec3& q) const {
+    return code == 0 ? q : Vec3(to_mesh_[m] * (scene.spheres.x[i] + image_shift(scene.periodic, code)));
+  }
 
   /// The frame of a list_facets(): `near(i, q_i, part)` appends sphere i's candidates to its
   /// thread's part and returns how many; threads take equal sphere ranges; the parts are joined.

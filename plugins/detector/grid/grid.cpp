@@ -195,7 +195,7 @@ class Grid final : public VerletDetector {
     const int images = image_codes(scene.periodic, s.x[i], reach, codes);
     int count = 0;
     for (int k = 0; k < images; ++k) {
-      const Vec3 image = codes[k] == 0 ? q : Vec3(to_mesh(m) * (s.x[i] + image_shift(scene.periodic, codes[k])));
+      const Vec3 image = image_in_mesh(scene, m, i, codes[k], q);
       if (!inside(grid, image)) continue;
       const Eigen::Vector3i c = grid.coordinates(image);
       const int cell = grid.flat(c.x(), c.y(), c.z());

@@ -184,7 +184,7 @@ class SweepAndPrune final : public VerletDetector {
     const int images = image_codes(scene.periodic, s.x[i], reach, codes);
     int count = 0;
     for (int k = 0; k < images; ++k) {
-      const Vec3 image = codes[k] == 0 ? q : Vec3(to_mesh(m) * (s.x[i] + image_shift(scene.periodic, codes[k])));
+      const Vec3 image = image_in_mesh(scene, m, i, codes[k], q);
       // boxes that start within [image - reach - longest, image + reach] along the axis
       const auto first = std::lower_bound(sorted.low.begin(), sorted.low.end(), image[a] - reach - sorted.longest);
       const auto last = std::upper_bound(first, sorted.low.end(), image[a] + reach);
