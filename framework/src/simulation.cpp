@@ -10,6 +10,7 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -212,8 +213,11 @@ void Simulation::reorder_spheres() {
 }
 
 const std::vector<std::string>& Simulation::phase_names() {
-  static const std::vector<std::string> names = {"detect",    "checks", "history", "law",   "gather",
-                                                 "wear",      "integrate", "energy", "record"};
+  // in the order of the Phase enum: the array has phase_count entries
+  static constexpr std::array<const char*, phase_count> in_enum_order = {
+      "detect", "checks", "history", "law", "gather", "wear", "integrate", "energy", "record"};
+  static_assert(in_enum_order.back() != nullptr, "a phase without a name");  // too many names would not compile
+  static const std::vector<std::string> names(in_enum_order.begin(), in_enum_order.end());
   return names;
 }
 
