@@ -5,8 +5,9 @@
 # in.case1 on RANKS MPI ranks (default 2) to END seconds (default 3.5), then prints the mean
 # rotation power (liner + end walls) over FROM..END (default 2.5) with its standard error
 # (from 0.1 s block means) next to millsim's `millsim report` figure for the same window when
-# runs/check7/case1 or runs/lab-mill/case1 exists. About 15 minutes for 3.5 s on 2 cores.
-# Usage: [RANKS=2] [END=3.5] [FROM=2.5] tools/lab-mill/liggghts/run-case1.sh [OUTDIR=runs/liggghts-case1]
+# a full millsim run of case 1 is there (MILLSIM_RUN, else runs/lab-mill/case1 from
+# tools/lab-mill/study.sh, else runs/check7/case1). About 25 minutes for 3.5 s on 2 cores.
+# Usage: [RANKS=2] [END=3.5] [FROM=2.5] [MILLSIM_RUN=dir] tools/lab-mill/liggghts/run-case1.sh [OUTDIR=runs/liggghts-case1]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../../.."
 out="${1:-runs/liggghts-case1}"
@@ -33,7 +34,7 @@ error = statistics.stdev(blocks) / len(blocks) ** 0.5 if len(blocks) > 1 else fl
 print(f"LIGGGHTS rotation power {start}-{end} s: {statistics.mean(total):.1f} +- {error:.1f} W "
       f"(liner {statistics.mean(k[2] for k in kept):.1f} W, {len(kept)} samples of 0.01 s)")
 PY
-for run in runs/check7/case1 runs/lab-mill/case1; do
+for run in ${MILLSIM_RUN:-} runs/lab-mill/case1 runs/check7/case1; do
   if [ -f "$run/energy.csv" ]; then
     echo "millsim ($run), same window:"; build/bin/millsim report "$run" --from "$from" --to "$end" | grep -E "drive_avg|window"
     break
