@@ -31,5 +31,7 @@ function(millsim_add_plugin target)
   endif()
   if(P_INSTALL)
     install(TARGETS ${target} LIBRARY DESTINATION ${MILLSIM_PLUGIN_SUBDIR})
+    # the build's own plugins, for the targets that must be built before the tests run
+    set_property(GLOBAL APPEND PROPERTY MILLSIM_INSTALLED_PLUGINS ${target})
   endif()
 endfunction()

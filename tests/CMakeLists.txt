@@ -16,6 +16,7 @@ add_test_plugin(test_old_api version old_api TEST_PLUGIN_API=0)
 add_test_plugin(test_no_symbol nosymbol no_symbol TEST_PLUGIN_NO_SYMBOL=1)
 add_test_plugin(test_other_cpu cpu other_cpu TEST_PLUGIN_EIGEN_ALIGNMENT=1)
 set(TEST_PLUGINS test_wear test_smoother test_duplicate_a test_duplicate_b test_old_api test_no_symbol test_other_cpu)
+get_property(MILLSIM_PLUGINS GLOBAL PROPERTY MILLSIM_INSTALLED_PLUGINS)  # every plugin under plugins/
 
 add_library(millsim_test_main OBJECT test_main.cpp)
 target_link_libraries(millsim_test_main PUBLIC Catch2::Catch2)
@@ -31,7 +32,7 @@ function(add_millsim_tests target label)
     MILLSIM_TEST_PLUGIN_SETS="${TEST_PLUGIN_SETS}"
     MILLSIM_CMAKE_COMMAND="${CMAKE_COMMAND}")
   set_target_properties(${target} PROPERTIES BUILD_RPATH "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
-  add_dependencies(${target} millsim_cli ${TEST_PLUGINS} brute_force grid sweep_and_prune hertz_mindlin linear_spring_slider_damper energy_csv sphere_csv centre_of_gravity_csv vtk_snapshots timeseries_hdf5)
+  add_dependencies(${target} millsim_cli ${TEST_PLUGINS} ${MILLSIM_PLUGINS})
   # --warn NoTests: a ctest entry whose name matches no case fails instead of passing silently
   catch_discover_tests(${target} TEST_PREFIX "${label}: " EXTRA_ARGS --warn NoTests PROPERTIES LABELS ${label}
     WORKING_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
@@ -52,7 +53,8 @@ add_millsim_tests(millsim_physics_tests physics
   physics/test_restitution.cpp
   physics/test_mesh_contacts.cpp
   physics/test_stability.cpp
-  physics/test_hertz_mindlin.cpp)
+  physics/test_hertz_mindlin.cpp
+  physics/test_tangential.cpp)
 add_millsim_tests(millsim_scenario_tests scenario
   scenario/test_cli.cpp
   scenario/test_energy_balance.cpp

@@ -155,6 +155,8 @@ int command_plugins(const Options& o) {
   std::vector<PluginKind> kinds = all_plugin_kinds();
   if (!o.kind.empty()) {
     auto kind = plugin_kind_from_string(o.kind);
+    if (!kind && (kind = plugin_kind_from_old_spelling(o.kind)))
+      std::cerr << "note: plugin kind '" << o.kind << "' is now called '" << to_string(*kind) << "'\n";
     if (!kind) {
       std::string valid;
       for (auto k : all_plugin_kinds()) valid += (valid.empty() ? "" : ", ") + std::string(to_string(k));
@@ -218,7 +220,7 @@ int main(int argc, char** argv) {
   report->add_option("-o,--output", o.report_output, "output folder (default: RUN_DIR/report)");
 
   auto* plugins = app.add_subcommand("plugins", "list the available plugins and their parameters");
-  plugins->add_option("--kind", o.kind, "only this kind: detector, contact_law, wear_model, smoother, recorder");
+  plugins->add_option("--kind", o.kind, "only this kind: detector, contact, wear, smoother, recorder");
   plugins->add_flag("--markdown", o.markdown, "print the reference in Markdown (docs/plugins.md)");
   plugins->add_option("--plugin-path", o.plugin_folders, "extra plugin folder (repeatable)");
 

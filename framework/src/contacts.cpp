@@ -190,6 +190,60 @@ bool ContactList::compute_keys() const {
   return fits;
 }
 
+namespace {
+
+/// Matches the current contacts at key-order positions [first, last) of one sphere with one mesh
+/// (identity per mesh) to the previous contacts at positions [old_first, old_last) of the same
+/// sphere and mesh: each takes the previous contact with the closest normal, if within
+/// `identity_cos`, and no previous contact passes its history to two current ones (at a kinked
+/// corner two new contacts can both be near one old normal): pairs are taken closest first.
+template <class CurAt, class OldAt>
+MILLSIM_HOT_INLINE void match_facet_run(const ContactList& current, const ContactList& previous, double identity_cos,
+                                        std::int64_t first, std::int64_t last, std::size_t old_first,
+                                        std::size_t old_last, CurAt cur_at, OldAt old_at, std::int64_t* match_of) {
+  if (last - first == 1) {  // the usual case: one contact per sphere and mesh
+    const std::size_t i = cur_at(first);
+    std::int64_t match = -1;
+    double best = identity_cos;
+    for (std::size_t it = old_first; it < old_last; ++it) {
+      const double alignment = current.normal[i].dot(previous.normal[old_at(it)]);
+      if (alignment >= best) {
+        best = alignment;
+        match = old_at(it);
+      }
+    }
+    match_of[i] = match;
+    return;
+  }
+  for (std::int64_t q = first; q < last; ++q) match_of[cur_at(q)] = -1;
+  auto taken = [&](std::int64_t old) {
+    for (std::int64_t q = first; q < last; ++q)
+      if (match_of[cur_at(q)] == old) return true;
+    return false;
+  };
+  for (std::int64_t round = first; round < last; ++round) {
+    double best = identity_cos;
+    std::int64_t best_current = -1, best_old = -1;
+    for (std::int64_t q = first; q < last; ++q) {
+      const std::size_t i = cur_at(q);
+      if (match_of[i] >= 0) continue;
+      for (std::size_t it = old_first; it < old_last; ++it) {
+        const std::int64_t old = old_at(it);
+        const double alignment = current.normal[i].dot(previous.normal[old]);
+        if ((alignment > best || (best_current < 0 && alignment >= best)) && !taken(old)) {
+          best = alignment;
+          best_current = static_cast<std::int64_t>(i);
+          best_old = old;
+        }
+      }
+    }
+    if (best_current < 0) return;
+    match_of[best_current] = best_old;
+  }
+}
+
+}  // namespace
+
 void ContactList::carry_history_from(const ContactList& previous, std::vector<std::uint32_t>& scratch) {
   for (auto& column : history_) column.resize(size(), 0.0);
   // the previous list's keys were computed when it was the current list, or are computed now
@@ -200,27 +254,32 @@ void ContactList::carry_history_from(const ContactList& previous, std::vector<st
     carry_history_by_fields(previous, scratch);
     return;
   }
-  const std::vector<std::uint64_t>& old_keys = previous.keys_;
-  // Keys lead with the sphere: detectors that list contacts sphere by sphere produce them in key
-  // order; then a merge walk finds each contact's predecessor in O(1), in chunks that threads
-  // take independently (each chunk starts with a binary search). Otherwise a sorted index and a
-  // binary search per contact.
-  if (previous.keys_sorted_) {
-    carry_packed(previous, [](std::size_t p) { return static_cast<std::uint32_t>(p); });
-    return;
-  }
-  scratch.resize(previous.size());
-  for (std::uint32_t i = 0; i < scratch.size(); ++i) scratch[i] = i;
-  // ties in index order, as a stable sort would leave them but without its buffer
-  std::sort(scratch.begin(), scratch.end(), [&](std::uint32_t i, std::uint32_t j) {
-    return old_keys[i] < old_keys[j] || (old_keys[i] == old_keys[j] && i < j);
-  });
-  carry_packed(previous, [&scratch](std::size_t p) { return scratch[p]; });
+  // Both lists are walked in key order: detectors that list contacts sphere by sphere produce
+  // them in that order already; otherwise a sorted index stands in (ties in index order, as a
+  // stable sort would leave them but without its buffer).
+  auto sorted_index = [](const std::vector<std::uint64_t>& keys, std::vector<std::uint32_t>& index) {
+    index.resize(keys.size());
+    for (std::uint32_t i = 0; i < index.size(); ++i) index[i] = i;
+    std::sort(index.begin(), index.end(),
+              [&](std::uint32_t i, std::uint32_t j) { return keys[i] < keys[j] || (keys[i] == keys[j] && i < j); });
+  };
+  auto identity = [](std::size_t p) { return static_cast<std::uint32_t>(p); };
+  if (!keys_sorted_) sorted_index(keys_, order_);
+  if (!previous.keys_sorted_) sorted_index(previous.keys_, scratch);
+  auto in_order = [this](std::size_t p) { return order_[p]; };
+  auto old_in_order = [&scratch](std::size_t p) { return scratch[p]; };
+  if (keys_sorted_ && previous.keys_sorted_) carry_packed(previous, identity, identity);
+  else if (keys_sorted_) carry_packed(previous, identity, old_in_order);
+  else if (previous.keys_sorted_) carry_packed(previous, in_order, identity);
+  else carry_packed(previous, in_order, old_in_order);
 }
 
-/// The packed-key carry; `old_at(p)` is the previous contact p-th in key order.
-template <class OldAt>
-void ContactList::carry_packed(const ContactList& previous, OldAt old_at) {
+/// The packed-key carry; `cur_at(p)` and `old_at(p)` are the current and previous contacts
+/// p-th in key order. A merge walk finds each contact's predecessors in O(1), in chunks of fixed
+/// size that threads take independently (each starts with a binary search); a run of equal keys
+/// belongs whole to the chunk where it starts, so that no row is matched by two threads.
+template <class CurAt, class OldAt>
+void ContactList::carry_packed(const ContactList& previous, CurAt cur_at, OldAt old_at) {
   const std::vector<std::uint64_t>& old_keys = previous.keys_;
   const std::size_t old_count = old_keys.size();
   auto first_not_below = [&](std::uint64_t wanted) {  // binary search over positions in key order
@@ -228,7 +287,7 @@ void ContactList::carry_packed(const ContactList& previous, OldAt old_at) {
     return *std::ranges::partition_point(positions, [&](std::size_t p) { return old_keys[old_at(p)] < wanted; });
   };
   const std::int64_t n = static_cast<std::int64_t>(size());
-  const std::int64_t chunk = keys_sorted_ ? 2048 : 1;
+  constexpr std::int64_t chunk = 2048;
   const std::int64_t chunks = (n + chunk - 1) / chunk;
   const bool per_mesh = facet_identity_per_mesh;
   match_.resize(size());
@@ -242,93 +301,83 @@ void ContactList::carry_packed(const ContactList& previous, OldAt old_at) {
   const double* const* const from = source_columns_.data();
   double* const* const to = target_columns_.data();
   std::int64_t* const match_of = match_.data();
+  const std::uint64_t* const key = keys_.data();
 #pragma omp parallel for schedule(static) if (n > 8192)
   for (std::int64_t c = 0; c < chunks; ++c) {
-    std::size_t at = 0;
-    const std::int64_t end = std::min(n, (c + 1) * chunk);
-    for (std::int64_t i = c * chunk; i < end; ++i) {
-      const std::uint64_t wanted = keys_[i];
-      if (i == c * chunk) at = first_not_below(wanted);
+    std::int64_t begin = c * chunk, end = std::min(n, (c + 1) * chunk);
+    while (begin > 0 && begin < end && key[cur_at(begin)] == key[cur_at(begin - 1)]) ++begin;
+    while (end < n && key[cur_at(end)] == key[cur_at(end - 1)]) ++end;
+    if (begin >= end) continue;
+    std::size_t at = first_not_below(key[cur_at(begin)]);
+    for (std::int64_t p = begin; p < end;) {
+      const std::size_t i = cur_at(p);
+      const std::uint64_t wanted = key[i];
       while (at < old_count && old_keys[old_at(at)] < wanted) ++at;
-      std::int64_t match = -1;
       if (per_mesh && kind[i] == ContactKind::sphere_facet) {
-        double best = identity_cos;  // the previous contact of this sphere and mesh with the closest normal
-        for (std::size_t it = at; it < old_count && old_keys[old_at(it)] == wanted; ++it) {
-          const double alignment = normal[i].dot(previous.normal[old_at(it)]);
-          if (alignment >= best) {
-            best = alignment;
-            match = old_at(it);
-          }
-        }
-      } else if (at < old_count && old_keys[old_at(at)] == wanted) {
-        match = old_at(at);
+        std::size_t old_end = at;
+        while (old_end < old_count && old_keys[old_at(old_end)] == wanted) ++old_end;
+        std::int64_t run_end = p + 1;
+        while (run_end < end && key[cur_at(run_end)] == wanted) ++run_end;
+        match_facet_run(*this, previous, identity_cos, p, run_end, at, old_end, cur_at, old_at, match_of);
+        p = run_end;
+      } else {
+        match_of[i] = at < old_count && old_keys[old_at(at)] == wanted ? static_cast<std::int64_t>(old_at(at)) : -1;
+        ++p;
       }
-      is_new[i] = match < 0;
-      match_of[i] = match;
     }
+    for (std::int64_t p = begin; p < end; ++p) is_new[cur_at(p)] = match_of[cur_at(p)] < 0;
     // then column by column: the walk above stores bytes, which would make the compiler reload
     // every column's address for every row
     for (std::size_t h = 0; h < columns; ++h) {
       const double* const source = from[h];
       double* const target = to[h];
-      for (std::int64_t i = c * chunk; i < end; ++i) target[i] = match_of[i] < 0 ? 0.0 : source[match_of[i]];
+      for (std::int64_t p = begin; p < end; ++p) {
+        const std::size_t i = cur_at(p);
+        target[i] = match_of[i] < 0 ? 0.0 : source[match_of[i]];
+      }
     }
   }
 }
 
+/// The carry for lists whose indices do not fit the packed keys (rare: serial, by field tuples).
 void ContactList::carry_history_by_fields(const ContactList& previous, std::vector<std::uint32_t>& scratch) {
   const bool per_mesh = facet_identity_per_mesh;
-  // Keys lead with the sphere: detectors that list contacts sphere by sphere (pairs, facets,
-  // planes) produce them already in key order, and then no sort is needed.
   auto key = [per_mesh](const ContactList& list, std::uint32_t i) {
     const bool by_mesh = per_mesh && list.kind[i] == ContactKind::sphere_facet;
     return std::make_tuple(list.a[i], list.kind[i], list.body[i], by_mesh ? 0 : list.b[i]);
   };
-  scratch.resize(previous.size());
-  for (std::uint32_t i = 0; i < scratch.size(); ++i) scratch[i] = i;
-  bool sorted = true;
-  for (std::uint32_t i = 1; i < scratch.size() && sorted; ++i) sorted = !(key(previous, i) < key(previous, i - 1));
-  if (!sorted)  // ties in index order, without a stable sort's buffer
-    std::sort(scratch.begin(), scratch.end(), [&](std::uint32_t i, std::uint32_t j) {
-      return std::make_pair(key(previous, i), i) < std::make_pair(key(previous, j), j);
+  auto sorted_index = [&](const ContactList& list, std::vector<std::uint32_t>& index) {
+    index.resize(list.size());
+    for (std::uint32_t i = 0; i < index.size(); ++i) index[i] = i;
+    std::sort(index.begin(), index.end(), [&](std::uint32_t i, std::uint32_t j) {
+      return std::make_pair(key(list, i), i) < std::make_pair(key(list, j), j);
     });
-  // Both lists are usually in key order (detectors list sphere by sphere): then a merge walk
-  // finds each contact's predecessor in O(1), in chunks that threads take independently (each
-  // chunk starts with a binary search); otherwise a binary search per contact.
-  const std::int64_t n = static_cast<std::int64_t>(size());
-  for (auto& column : history_) column.resize(size(), 0.0);
-  bool current_sorted = true;
-  for (std::int64_t i = 1; i < n && current_sorted; ++i) current_sorted = !(key(*this, i) < key(*this, i - 1));
-  const std::int64_t chunk = current_sorted ? 2048 : 1;
-  const std::int64_t chunks = (n + chunk - 1) / chunk;
-  auto search = [&](const auto& wanted) {
-    return std::lower_bound(scratch.begin(), scratch.end(), wanted,
-                            [&](std::uint32_t j, const auto& k) { return key(previous, j) < k; });
   };
-#pragma omp parallel for schedule(static) if (n > 8192)
-  for (std::int64_t c = 0; c < chunks; ++c) {
-    auto first_not_below = scratch.begin();
-    for (std::int64_t i = c * chunk; i < std::min(n, (c + 1) * chunk); ++i) {
-      const auto wanted = key(*this, static_cast<std::uint32_t>(i));
-      auto it = i == c * chunk ? search(wanted) : first_not_below;
-      while (it != scratch.end() && key(previous, *it) < wanted) ++it;
-      first_not_below = it;
-      std::int64_t match = -1;
-      if (per_mesh && kind[i] == ContactKind::sphere_facet) {
-        double best = identity_cos;  // the previous contact of this sphere and mesh with the closest normal
-        for (; it != scratch.end() && key(previous, *it) == wanted; ++it) {
-          const double alignment = normal[i].dot(previous.normal[*it]);
-          if (alignment >= best) {
-            best = alignment;
-            match = *it;
-          }
-        }
-      } else if (it != scratch.end() && key(previous, *it) == wanted) {
-        match = *it;
-      }
-      is_new[i] = match < 0;
-      for (std::size_t h = 0; h < history_.size(); ++h) history_[h][i] = match < 0 ? 0.0 : previous.history_[h][match];
+  sorted_index(previous, scratch);
+  sorted_index(*this, order_);
+  auto cur_at = [this](std::size_t p) { return order_[p]; };
+  auto old_at = [&scratch](std::size_t p) { return scratch[p]; };
+  const std::int64_t n = static_cast<std::int64_t>(size());
+  match_.resize(size());
+  std::size_t at = 0;
+  for (std::int64_t p = 0; p < n;) {
+    const std::uint32_t i = cur_at(p);
+    const auto wanted = key(*this, i);
+    while (at < scratch.size() && key(previous, old_at(at)) < wanted) ++at;
+    std::size_t old_end = at;
+    while (old_end < scratch.size() && key(previous, old_at(old_end)) == wanted) ++old_end;
+    std::int64_t run_end = p + 1;
+    if (per_mesh && kind[i] == ContactKind::sphere_facet) {
+      while (run_end < n && key(*this, cur_at(run_end)) == wanted) ++run_end;
+      match_facet_run(*this, previous, identity_cos, p, run_end, at, old_end, cur_at, old_at, match_.data());
+    } else {
+      match_[i] = at < old_end ? static_cast<std::int64_t>(old_at(at)) : -1;
     }
+    p = run_end;
+  }
+  for (std::int64_t i = 0; i < n; ++i) {
+    is_new[i] = match_[i] < 0;
+    for (std::size_t h = 0; h < history_.size(); ++h) history_[h][i] = match_[i] < 0 ? 0.0 : previous.history_[h][match_[i]];
   }
 }
 

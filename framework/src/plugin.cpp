@@ -5,8 +5,8 @@ namespace millsim {
 const char* to_string(PluginKind kind) {
   switch (kind) {
     case PluginKind::detector: return "detector";
-    case PluginKind::contact_law: return "contact_law";
-    case PluginKind::wear_model: return "wear_model";
+    case PluginKind::contact: return "contact";
+    case PluginKind::wear: return "wear";
     case PluginKind::smoother: return "smoother";
     case PluginKind::recorder: return "recorder";
   }
@@ -14,8 +14,8 @@ const char* to_string(PluginKind kind) {
 }
 
 const std::vector<PluginKind>& all_plugin_kinds() {
-  static const std::vector<PluginKind> kinds{PluginKind::detector, PluginKind::contact_law,
-                                             PluginKind::wear_model, PluginKind::smoother,
+  static const std::vector<PluginKind> kinds{PluginKind::detector, PluginKind::contact,
+                                             PluginKind::wear, PluginKind::smoother,
                                              PluginKind::recorder};
   return kinds;
 }
@@ -26,9 +26,15 @@ std::optional<PluginKind> plugin_kind_from_string(const std::string& text) {
   return std::nullopt;
 }
 
+std::optional<PluginKind> plugin_kind_from_old_spelling(const std::string& text) {
+  if (text == "contact_law") return PluginKind::contact;
+  if (text == "wear_model") return PluginKind::wear;
+  return std::nullopt;
+}
+
 Needs& Needs::operator|=(const Needs& other) {
   energy = energy || other.energy;
-  facet_sampling = facet_sampling || other.facet_sampling;
+  facet_shares = facet_shares || other.facet_shares;
   return *this;
 }
 

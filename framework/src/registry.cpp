@@ -138,7 +138,7 @@ std::string param_default(const ParamSpec& spec) {
 }
 
 void print_plugin_text(std::ostream& out, const PluginInfo& info, const fs::path& path) {
-  out << "  " << info.name << (info.stub ? "  [STUB]" : "") << " - " << info.summary << "\n";
+  out << "  " << info.name << " - " << info.summary << "\n";
   out << "    library: " << path.string() << "\n";
   for (const auto& spec : info.params) {
     out << "    " << std::left << std::setw(18) << spec.name << " " << to_string(spec.type);
@@ -150,7 +150,7 @@ void print_plugin_text(std::ostream& out, const PluginInfo& info, const fs::path
 }
 
 void print_plugin_markdown(std::ostream& out, const PluginInfo& info) {
-  out << "### `" << info.name << "`" << (info.stub ? " (stub)" : "") << "\n\n" << info.summary << "\n\n";
+  out << "### `" << info.name << "`\n\n" << info.summary << "\n\n";
   if (info.params.empty()) {
     out << "No parameters.\n\n";
     return;

@@ -100,7 +100,7 @@ YAML::Node child_map(YAML::Node root, const std::string& key) {
 
 const std::vector<std::string> top_level_keys{"scenario", "description", "plugins", "materials", "gravity",
                                               "periodic", "time", "checks", "bodies", "detector", "contact",
-                                              "recorders", "wear", "smoother", "output", "initial_state"};
+                                              "recorders", "wear", "output", "initial_state"};
 
 /// Validates a plugin block `{type: name, ...}` against the selected plugin's own schema.
 std::optional<PluginSelection> read_plugin_block(const BlockValidator& check, YAML::Node block,
@@ -334,13 +334,11 @@ Scenario read_scenario(YAML::Node root, Scenario scenario, PluginRegistry& regis
   if (auto d = read_plugin_block(check, child_map(root, "detector"), "detector", PluginKind::detector, registry, scene,
                                  "grid"))
     scenario.detector = *d;
-  if (auto law = read_plugin_block(check, root["contact"], "contact", PluginKind::contact_law, registry, scene))
+  if (auto law = read_plugin_block(check, root["contact"], "contact", PluginKind::contact, registry, scene))
     scenario.contact_law = *law;
   if (check.diagnostics().empty()) choose_time_step(check, root, scenario, registry);
   read_plugin_list(check, root["recorders"], "recorders", PluginKind::recorder, registry, scene, scenario.recorders);
-  read_plugin_list(check, root["wear"], "wear", PluginKind::wear_model, registry, scene, scenario.wear_models);
-  if (root["smoother"].IsDefined() && !root["smoother"].IsNull())
-    scenario.smoother = read_plugin_block(check, root["smoother"], "smoother", PluginKind::smoother, registry, scene);
+  read_plugin_list(check, root["wear"], "wear", PluginKind::wear, registry, scene, scenario.wear_models);
 
   static const ParamSpecs output_specs{
       ParamSpec::string("dir", "output folder, relative to the working directory (default runs/<scenario>)")

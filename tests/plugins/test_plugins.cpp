@@ -22,7 +22,7 @@ using namespace millsim;
 class TestWear final : public WearModel {
  public:
   explicit TestWear(const PluginArgs&) {}
-  Needs needs() const override { return {false, true}; }
+  Needs needs() const override { return {.facet_shares = true}; }
   void accumulate(const Scene&, const ContactList& contacts, const StepContext&) override {
     for (std::size_t k = 0; k < contacts.size(); ++k) new_contacts_ += contacts.is_new[k];
   }
@@ -58,27 +58,30 @@ std::unique_ptr<Plugin> create(const PluginArgs& args) {
 #endif
 }
 
-const PluginInfo& info() {
-  static const PluginInfo plugin_info{
-      TEST_PLUGIN_API,
 #if TEST_PLUGIN_KIND_WEAR
-      PluginKind::wear_model,
+constexpr PluginKind test_kind = PluginKind::wear;
 #elif TEST_PLUGIN_KIND_SMOOTHER
-      PluginKind::smoother,
+constexpr PluginKind test_kind = PluginKind::smoother;
 #else
-      PluginKind::detector,
+constexpr PluginKind test_kind = PluginKind::detector;
 #endif
-      TEST_PLUGIN_NAME,
-      "test plugin",
+
+ParamSpecs test_params() {
 #if TEST_PLUGIN_KIND_SMOOTHER
-      {ParamSpec::number("offset", "m", "vertical shift of every vertex").with_default("0.001")},
+  return {ParamSpec::number("offset", "m", "vertical shift of every vertex").with_default("0.001")};
 #else
-      {},
+  return {};
 #endif
-      &create,
-      nullptr,
-      false,
-      TEST_PLUGIN_EIGEN_ALIGNMENT};
+}
+
+const PluginInfo& info() {
+  static const PluginInfo plugin_info{.api_version = TEST_PLUGIN_API,
+                                      .kind = test_kind,
+                                      .name = TEST_PLUGIN_NAME,
+                                      .summary = "test plugin",
+                                      .params = test_params(),
+                                      .create = &create,
+                                      .eigen_alignment = TEST_PLUGIN_EIGEN_ALIGNMENT};
   return plugin_info;
 }
 

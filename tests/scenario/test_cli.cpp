@@ -47,7 +47,7 @@ TEST_CASE("millsim run writes the resolved scenario, the summary and recorder ou
                     " --set time.end=0.01 --set time.dt=2e-5 --set recorders.0.interval=0.005 --threads 1");
   INFO(result.output);
   REQUIRE(result.exit_code == 0);
-  CHECK_THAT(result.output, Contains("selecting contact_law linear_spring_slider_damper from"));
+  CHECK_THAT(result.output, Contains("selecting contact linear_spring_slider_damper from"));
   CHECK_THAT(result.output, !Contains("ETA"));  // no progress line when stdout is not a terminal
   const std::string summary = read_text(out / "summary.json");
   for (const char* key : {"\"scenario\": \"drum\"", "\"balls\": 200", "\"facets\": 192", "\"steps\": 500",
@@ -97,7 +97,7 @@ TEST_CASE("a run that blows up stops with exit code 3 and says so in the summary
 TEST_CASE("millsim plugins lists every plugin with its parameters and units", "[cli]") {
   auto all = run(cli + " plugins");
   REQUIRE(all.exit_code == 0);
-  for (const char* text : {"detector:", "contact_law:", "wear_model:", "smoother:", "recorder:", "brute_force",
+  for (const char* text : {"detector:", "contact:", "wear:", "smoother:", "recorder:", "brute_force",
                            "linear_spring_slider_damper", "sphere_csv", "kn                 number, N/m, optional",
                            "interval           number, s, required, > 0"})
     CHECK_THAT(all.output, Contains(text));
@@ -107,9 +107,13 @@ TEST_CASE("millsim plugins lists every plugin with its parameters and units", "[
   CHECK_THAT(recorders.output, !Contains("brute_force"));
   auto bad = run(cli + " plugins --kind nonsense");
   CHECK(bad.exit_code == 2);
-  CHECK_THAT(bad.output, Contains("valid kinds: detector, contact_law, wear_model, smoother, recorder"));
-  auto extra = run(cli + " plugins --kind wear_model --plugin-path " + quoted(plugin_sets / "kinds"));
+  CHECK_THAT(bad.output, Contains("valid kinds: detector, contact, wear, smoother, recorder"));
+  auto extra = run(cli + " plugins --kind wear --plugin-path " + quoted(plugin_sets / "kinds"));
   CHECK_THAT(extra.output, Contains("test_wear"));
+  auto old_spelling = run(cli + " plugins --kind contact_law");
+  CHECK(old_spelling.exit_code == 0);
+  CHECK_THAT(old_spelling.output, Contains("plugin kind 'contact_law' is now called 'contact'"));
+  CHECK_THAT(old_spelling.output, Contains("hertz_mindlin"));
 }
 
 TEST_CASE("docs/plugins.md is what millsim plugins --markdown prints", "[cli]") {

@@ -23,9 +23,9 @@ TEST_CASE("an out-of-tree plugin builds against the installed millsim and runs",
   REQUIRE(compile.exit_code == 0);
 
   const std::string installed = (prefix / "bin" / "millsim").string();
-  auto listed = run("'" + installed + "' plugins --kind wear_model --plugin-path '" + build.string() + "'");
+  auto listed = run("'" + installed + "' plugins --kind wear --plugin-path '" + build.string() + "'");
   CHECK_THAT(listed.output, Contains("impact_counter"));
-  auto builtin = run("'" + installed + "' plugins --kind contact_law");
+  auto builtin = run("'" + installed + "' plugins --kind contact");
   CHECK_THAT(builtin.output, Contains((prefix / "lib").string()));  // the installed plugins, not the build's
 
   auto ran = run("MILLSIM_PLUGIN_PATH='" + build.string() + "' '" + installed + "' run '" +

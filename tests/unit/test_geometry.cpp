@@ -84,6 +84,38 @@ TEST_CASE("contact history is carried to the same pair and reset for new ones", 
   CHECK(current.is_new == std::vector<std::uint8_t>{0, 1, 0});
 }
 
+TEST_CASE("at a kinked corner no old contact passes its history to two new contacts", "[geometry]") {
+  // A sphere in contact with mesh 0 near the kink between facets 3 and 4 (normals 6 degrees
+  // apart) touches both now: two contacts, both within identity_cos of the old normal. The one
+  // with the closer normal continues the old contact; the other one starts afresh.
+  const double tilt = 6.0 * std::acos(-1.0) / 180.0;
+  const Vec3 flat = Vec3::UnitZ(), kinked(std::sin(tilt), 0.0, std::cos(tilt));
+  const Vec3 between = (flat + 2.0 * kinked).normalized();  // nearer the kinked facet's normal
+  for (const int facet_base : {0, 1 << 30}) {  // packed keys, and the by-field fallback for huge indices
+    for (const bool other_first : {false, true}) {  // current list in key order, or not
+      INFO("facet index base " << facet_base << ", other contact first " << other_first);
+      ContactList previous, current;
+      std::vector<std::uint32_t> scratch;
+      for (ContactList* list : {&previous, &current}) list->add_history_column("spring");
+      previous.add(ContactKind::sphere_facet, 0, facet_base + 3, 0, between, 1e-4, Vec3::Zero());
+      previous.add(ContactKind::sphere_sphere, 1, 2, -1, Vec3::UnitX(), 1e-4, Vec3::Zero());
+      previous.history(0) = {4.0, 7.0};
+      if (other_first) current.add(ContactKind::sphere_sphere, 1, 2, -1, Vec3::UnitX(), 1e-4, Vec3::Zero());
+      current.add(ContactKind::sphere_facet, 0, facet_base + 3, 0, flat, 1e-4, Vec3::Zero());
+      current.add(ContactKind::sphere_facet, 0, facet_base + 4, 0, kinked, 1e-4, Vec3::Zero());
+      if (!other_first) current.add(ContactKind::sphere_sphere, 1, 2, -1, Vec3::UnitX(), 1e-4, Vec3::Zero());
+      current.carry_history_from(previous, scratch);
+      const std::size_t on_flat = other_first ? 1 : 0, on_kink = on_flat + 1, pair = other_first ? 0 : 2;
+      CHECK(current.history(0)[on_kink] == 4.0);  // the closest normal keeps the contact
+      CHECK(current.is_new[on_kink] == 0);
+      CHECK(current.history(0)[on_flat] == 0.0);  // the other one is new
+      CHECK(current.is_new[on_flat] == 1);
+      CHECK(current.history(0)[pair] == 7.0);
+      CHECK(current.is_new[pair] == 0);
+    }
+  }
+}
+
 TEST_CASE("spheres in Morton order of their cells, permuted with their ids", "[geometry]") {
   Spheres s;
   std::mt19937 random(5);

@@ -35,19 +35,19 @@ TEST_CASE("a plugin of every kind loads by name and has the right interface", "[
       PluginKind::detector, "brute_force",
       args_for(validated(registry.info(PluginKind::detector, "brute_force").params), scene));
   CHECK(detector != nullptr);
-  const auto& law_info = registry.info(PluginKind::contact_law, "linear_spring_slider_damper");
+  const auto& law_info = registry.info(PluginKind::contact, "linear_spring_slider_damper");
   YamlContext context;
   Diagnostics diagnostics;
   Params law_params = BlockValidator(context, diagnostics)
                           .validate(YAML::Load("{kn: 1.0e5, cn: 1.0, mu: 0.5}"), "contact", law_info.params);
   REQUIRE(diagnostics.empty());
-  CHECK(registry.create<ContactLaw>(PluginKind::contact_law, "linear_spring_slider_damper",
+  CHECK(registry.create<ContactLaw>(PluginKind::contact, "linear_spring_slider_damper",
                                     args_for(law_params, scene)) != nullptr);
   Params recorder_params = BlockValidator(context, diagnostics)
                                .validate(YAML::Load("{interval: 0.1}"), "recorders.0",
                                          registry.info(PluginKind::recorder, "sphere_csv").params);
   CHECK(registry.create<Recorder>(PluginKind::recorder, "sphere_csv", args_for(recorder_params, scene)) != nullptr);
-  CHECK(registry.create<WearModel>(PluginKind::wear_model, "test_wear", args_for(validated({}), scene)) != nullptr);
+  CHECK(registry.create<WearModel>(PluginKind::wear, "test_wear", args_for(validated({}), scene)) != nullptr);
 
   auto smoother_specs = registry.info(PluginKind::smoother, "test_smoother").params;
   auto smoother = registry.create<Smoother>(PluginKind::smoother, "test_smoother",
@@ -103,7 +103,7 @@ TEST_CASE("a plugin object outlives the registry that created it", "[registry]")
   {
     PluginRegistry registry;
     load_plugins(registry);
-    wear = registry.create<WearModel>(PluginKind::wear_model, "test_wear", args_for(params, scene));
+    wear = registry.create<WearModel>(PluginKind::wear, "test_wear", args_for(params, scene));
   }
   // The library must still be loaded: calling into it would crash otherwise.
   ContactList contacts;

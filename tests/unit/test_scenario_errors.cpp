@@ -91,7 +91,7 @@ TEST_CASE("every error of a file is reported in one pass", "[scenario-errors]") 
 TEST_CASE("an unknown plugin in a scenario lists the valid ones", "[scenario-errors]") {
   const std::string message =
       errors_of(replace(minimal_scenario, "type: linear_spring_slider_damper", "type: linear_spring"));
-  CHECK_THAT(message, Contains("s.yaml:15:9: contact.type: unknown contact_law plugin 'linear_spring'; valid names: "
+  CHECK_THAT(message, Contains("s.yaml:15:9: contact.type: unknown contact plugin 'linear_spring'; valid names: "
                                "hertz_mindlin, linear_spring_slider_damper"));
 }
 
@@ -171,7 +171,7 @@ TEST_CASE("a scenario can add plugin folders of its own", "[scenario-errors]") {
                            "wear: [{type: test_wear}]\n";
   PluginRegistry registry;
   for (const auto& folder : PluginRegistry::default_search_path()) registry.load_folder(folder);
-  REQUIRE_FALSE(registry.contains(PluginKind::wear_model, "test_wear"));
+  REQUIRE_FALSE(registry.contains(PluginKind::wear, "test_wear"));
   Scenario s = load_scenario_text(yaml, "s.yaml", {}, registry, source_dir);
   REQUIRE(s.wear_models.size() == 1);
   CHECK(s.wear_models[0].name == "test_wear");

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# The laboratory-mill study (SPEC 3, docs/lab-mill.md) from a clean checkout, one command:
+# The laboratory-mill study (docs/lab-mill.md) from a clean checkout, one command:
 #   tools/lab-mill/study.sh [--threads N] [--report-only] [CASE ...]
 # Builds millsim if needed, runs each case (default: case1 case1-e03 case2 case3 case4; about
-# 17-25 min each on 2 quiet cores) into runs/lab-mill/CASE, reports it over SPEC's window 2.5-5 s
-# (`millsim report`, which also detects the steady state), plots it, and writes docs/lab-mill.md
-# from every reported case found under runs/lab-mill. --report-only skips the runs (reports and
+# 17-25 min each on 2 quiet cores) into runs/lab-mill/CASE, reports it over the study's window 2.5-5 s
+# (`millsim report`, which also detects the steady state), plots it, and writes the results section of
+# docs/lab-mill.md from every reported case found under runs/lab-mill. --report-only skips the runs (reports and
 # the document from runs already there). Needs tools/install-deps.sh --docs for the plots.
 set -euo pipefail
 cd "$(dirname "$0")/../.."

@@ -19,7 +19,7 @@ class ImpactCounter final : public WearModel {
   }
 
   // Ask the kernel for per-facet contact data; it skips that work when nobody asks.
-  Needs needs() const override { return {false, true}; }
+  Needs needs() const override { return {.facet_shares = true}; }
 
   // Called once per step with the whole contact list: loop over it here, not per contact.
   void accumulate(const Scene&, const ContactList& contacts, const StepContext& step) override {
@@ -48,15 +48,12 @@ std::unique_ptr<Plugin> create(const PluginArgs& args) { return std::make_unique
 
 const PluginInfo& info() {
   static const PluginInfo plugin_info{
-      plugin_api_version,
-      PluginKind::wear_model,
-      "impact_counter",
-      "counts the contacts that start on each facet (example out-of-tree plugin)",
-      {ParamSpec::number("start_time", "s", "count only from this time on").with_default("0").non_negative(),
+      .kind = PluginKind::wear,
+      .name = "impact_counter",
+      .summary = "counts the contacts that start on each facet (example out-of-tree plugin)",
+      .params = {ParamSpec::number("start_time", "s", "count only from this time on").with_default("0").non_negative(),
        ParamSpec::string("file", "output file name").with_default("impact_counter.csv")},
-      &create,
-      nullptr,
-      false};
+      .create = &create};
   return plugin_info;
 }
 

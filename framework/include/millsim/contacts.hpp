@@ -110,11 +110,12 @@ class MILLSIM_API ContactList {
   bool compute_keys() const;  ///< false when some index does not fit the packed layout
   std::uint64_t packed_key(std::size_t k, bool& fits) const;
   void carry_history_by_fields(const ContactList& previous, std::vector<std::uint32_t>& scratch);
-  template <class OldAt>
-  void carry_packed(const ContactList& previous, OldAt old_at);
+  template <class CurAt, class OldAt>
+  void carry_packed(const ContactList& previous, CurAt cur_at, OldAt old_at);
   mutable std::vector<std::uint64_t> keys_;
   mutable bool keys_sorted_ = false;  ///< keys_ ascending (set with them)
   std::vector<std::int64_t> match_;   ///< carry: each contact's predecessor, -1 if new
+  std::vector<std::uint32_t> order_;  ///< carry: the contacts in key order, when the list is not
   std::vector<const double*> source_columns_;
   std::vector<double*> target_columns_;
   std::vector<std::string> history_names_;

@@ -19,11 +19,15 @@ namespace millsim {
 
 /// Bumped whenever an interface or PluginInfo changes; plugins built against another value are
 /// refused at load time.
-inline constexpr int plugin_api_version = 5;  // 5: PluginInfo::eigen_alignment, VerletDetector layout; 4: ContactList and VerletDetector layouts, TangentialSpring::bind; 3: sphere ids and reordering; 2: saved state, time origin, facet segments, VerletDetector
+inline constexpr int plugin_api_version = 6;  // 6: PluginInfo without stub, kinds contact and wear, Needs::facet_shares; 5: PluginInfo::eigen_alignment, VerletDetector layout; 4: ContactList and VerletDetector layouts, TangentialSpring::bind; 3: sphere ids and reordering; 2: saved state, time origin, facet segments, VerletDetector
 
-enum class PluginKind { detector, contact_law, wear_model, smoother, recorder };
+/// The kinds of plugin; each kind's name is also its scenario key (`detector`, `contact`, `wear`,
+/// `recorders`' items) and its folder under plugins/.
+enum class PluginKind { detector, contact, wear, smoother, recorder };
 MILLSIM_API const char* to_string(PluginKind kind);
 MILLSIM_API std::optional<PluginKind> plugin_kind_from_string(const std::string& text);
+/// The kind an earlier spelling named ("contact_law", "wear_model"), if `text` is one.
+MILLSIM_API std::optional<PluginKind> plugin_kind_from_old_spelling(const std::string& text);
 MILLSIM_API const std::vector<PluginKind>& all_plugin_kinds();
 
 /// What a plugin sees when it is created.
@@ -36,8 +40,8 @@ struct MILLSIM_API PluginArgs {
 
 /// What a step needs beyond forces; the kernel computes the extras only when some plugin asks.
 struct MILLSIM_API Needs {
-  bool energy = false;          ///< per-contact power terms (SPEC 1.3)
-  bool facet_sampling = false;  ///< per-facet contact data
+  bool energy = false;        ///< per-contact power terms and the energy ledger (docs/physics.md)
+  bool facet_shares = false;  ///< the facets each facet contact involves, with their shares (ContactList::share_*)
   Needs& operator|=(const Needs& other);
 };
 
@@ -129,8 +133,10 @@ class MILLSIM_API Recorder : public Plugin {
   virtual void finish();
 };
 
-/// What a plugin library declares about its plugin. `api_version` must stay the first member:
-/// the registry reads it before anything else.
+/// What a plugin library declares about its plugin, filled with designated initialisers:
+///   static const PluginInfo info{.kind = PluginKind::recorder, .name = "my_recorder",
+///                                .summary = "...", .params = {...}, .create = &make_plugin<MyRecorder>};
+/// `api_version` must stay the first member: the registry reads it before anything else.
 struct MILLSIM_API PluginInfo {
   int api_version = plugin_api_version;
   PluginKind kind = PluginKind::recorder;
@@ -142,7 +148,6 @@ struct MILLSIM_API PluginInfo {
   /// scene (e.g. every material has values), run when the scenario is loaded so that
   /// `millsim check` reports them; add one diagnostic per problem.
   void (*check)(const Params& params, const Scene& scene, Diagnostics& diagnostics) = nullptr;
-  bool stub = false;    ///< placeholder implementations say so
   /// Eigen's static alignment where the plugin was compiled: it follows the CPU flags (-march)
   /// and fixes the layout of Eigen's fixed-size types in the scene, which plugin and kernel must
   /// agree on.
@@ -150,6 +155,12 @@ struct MILLSIM_API PluginInfo {
 };
 
 using PluginInfoFunction = const PluginInfo&();
+
+/// The factory most plugins need: constructs T from the plugin arguments.
+template <class T>
+std::unique_ptr<Plugin> make_plugin(const PluginArgs& args) {
+  return std::make_unique<T>(args);
+}
 
 }  // namespace millsim
 

@@ -55,7 +55,6 @@ struct MILLSIM_API Scenario {
   PluginSelection contact_law;
   std::vector<PluginSelection> recorders;
   std::vector<PluginSelection> wear_models;
-  std::optional<PluginSelection> smoother;
   std::filesystem::path output_dir;  ///< as the scenario gives it (relative to the working dir)
   bool write_final_state = true;     ///< output.final_state
   std::optional<SavedState> initial_state;  ///< initial_state: the spheres are already in `scene`

@@ -1,1 +1,1 @@
-millsim_add_plugin(hertz_mindlin KIND contact_law SOURCES hertz_mindlin.cpp INSTALL)
+millsim_add_plugin(hertz_mindlin KIND contact SOURCES hertz_mindlin.cpp INSTALL)

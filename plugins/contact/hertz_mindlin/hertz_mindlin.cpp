@@ -98,12 +98,11 @@ void check(const Params& p, const Scene&, Diagnostics& diagnostics) {
 
 const PluginInfo& info() {
   static const PluginInfo plugin_info{
-      plugin_api_version,
-      PluginKind::contact_law,
-      "hertz_mindlin",
-      "Hertz-Mindlin (SPEC 1.1): 4/3 E* sqrt(R*) dx^1.5 without attraction, Mindlin tangential stiffness "
+      .kind = PluginKind::contact,
+      .name = "hertz_mindlin",
+      .summary = "Hertz-Mindlin (SPEC 1.1): 4/3 E* sqrt(R*) dx^1.5 without attraction, Mindlin tangential stiffness "
       "8 G* sqrt(R* dx), EDEM's damping from restitution, Coulomb limit on spring + damper; one material for all pairs",
-      {ParamSpec::number("youngs_modulus", "Pa",
+      .params = {ParamSpec::number("youngs_modulus", "Pa",
                          "Young's modulus E of the (single) material; steel 210e9, DEM practice uses a reduced value")
            .with_default("null").positive(),
        ParamSpec::number("equivalent_kn", "N/m",
@@ -114,9 +113,8 @@ const PluginInfo& info() {
        ParamSpec::number("poisson_ratio", "-", "Poisson's ratio").with_default("0.3").at_least(0).below(0.5),
        ParamSpec::number("restitution", "-", "restitution coefficient e (damping as EDEM)").above(0).at_most(1),
        ParamSpec::number("mu", "-", "friction coefficient").non_negative()},
-      &create,
-      &check,
-      false};
+      .create = &create,
+      .check = &check};
   return plugin_info;
 }
 

@@ -1,1 +1,1 @@
-millsim_add_plugin(linear_spring_slider_damper KIND contact_law SOURCES linear_spring_slider_damper.cpp INSTALL)
+millsim_add_plugin(linear_spring_slider_damper KIND contact SOURCES linear_spring_slider_damper.cpp INSTALL)

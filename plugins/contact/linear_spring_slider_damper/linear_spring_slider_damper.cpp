@@ -178,12 +178,11 @@ void check(const Params& p, const Scene& scene, Diagnostics& diagnostics) {
 
 const PluginInfo& info() {
   static const PluginInfo plugin_info{
-      plugin_api_version,
-      PluginKind::contact_law,
-      "linear_spring_slider_damper",
-      "linear spring-slider-damper (SPEC 1.1): kn dx + cn v_n without attraction, rotated tangential spring, "
+      .kind = PluginKind::contact,
+      .name = "linear_spring_slider_damper",
+      .summary = "linear spring-slider-damper (SPEC 1.1): kn dx + cn v_n without attraction, rotated tangential spring, "
       "Coulomb limit on spring + damper; pair values, or elementary values per material in series",
-      {ParamSpec::number("kn", "N/m", "normal stiffness of a pair (required unless `materials` is given)")
+      .params = {ParamSpec::number("kn", "N/m", "normal stiffness of a pair (required unless `materials` is given)")
            .with_default("null").positive(),
        ParamSpec::number("kt", "N/m", "tangential stiffness of a pair (default: kn)").with_default("null").non_negative(),
        ParamSpec::number("cn", "N s/m", "normal damping coefficient of a pair (or give restitution)")
@@ -201,9 +200,8 @@ const PluginInfo& info() {
        ParamSpec::node("materials", "instead of pair values: material name -> elementary {kn, kt, cn, ct, mu}; a "
                                     "pair's springs and dampers act in series, its friction is the smaller mu")
            .with_default("null")},
-      &create,
-      &check,
-      false};
+      .create = &create,
+      .check = &check};
   return plugin_info;
 }
 

@@ -46,10 +46,12 @@ std::unique_ptr<Plugin> create(const PluginArgs& args) { return std::make_unique
 
 const PluginInfo& info() {
   static const PluginInfo plugin_info{
-      plugin_api_version, PluginKind::detector, "brute_force",
-      "tests every sphere pair, sphere-facet and sphere-plane pair each step (O(n^2): the reference for "
+      .kind = PluginKind::detector,
+      .name = "brute_force",
+      .summary = "tests every sphere pair, sphere-facet and sphere-plane pair each step (O(n^2): the reference for "
       "other detectors, and enough for small scenes)",
-      mesh_contact_param_specs(), &create, nullptr, false};
+      .params = mesh_contact_param_specs(),
+      .create = &create};
   return plugin_info;
 }
 

@@ -233,10 +233,12 @@ std::unique_ptr<Plugin> create(const PluginArgs& args) { return std::make_unique
 
 const PluginInfo& info() {
   static const PluginInfo plugin_info{
-      plugin_api_version, PluginKind::detector, "grid",
-      "cell grid with Verlet lists (pairs and facets within a skin, listed again when a sphere has moved half the "
+      .kind = PluginKind::detector,
+      .name = "grid",
+      .summary = "cell grid with Verlet lists (pairs and facets within a skin, listed again when a sphere has moved half the "
       "skin), and a static facet grid per mesh in the mesh's own frame; O(n), threads over sphere ranges",
-      VerletDetector::verlet_param_specs(), &create, nullptr, false};
+      .params = VerletDetector::verlet_param_specs(),
+      .create = &create};
   return plugin_info;
 }
 

@@ -221,10 +221,12 @@ std::unique_ptr<Plugin> create(const PluginArgs& args) { return std::make_unique
 
 const PluginInfo& info() {
   static const PluginInfo plugin_info{
-      plugin_api_version, PluginKind::detector, "sweep_and_prune",
-      "Verlet lists found by sweep and prune (as YADE's InsertionSortCollider): sphere boxes insertion-sorted along "
+      .kind = PluginKind::detector,
+      .name = "sweep_and_prune",
+      .summary = "Verlet lists found by sweep and prune (as YADE's InsertionSortCollider): sphere boxes insertion-sorted along "
       "the charge's longest axis and swept, facet boxes sorted once in each mesh's frame; same contacts as grid",
-      VerletDetector::verlet_param_specs(), &create, nullptr, false};
+      .params = VerletDetector::verlet_param_specs(),
+      .create = &create};
   return plugin_info;
 }
 

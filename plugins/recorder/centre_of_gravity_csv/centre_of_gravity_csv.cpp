@@ -32,14 +32,11 @@ std::unique_ptr<Plugin> create(const PluginArgs& args) { return std::make_unique
 
 const PluginInfo& info() {
   static const PluginInfo plugin_info{
-      plugin_api_version,
-      PluginKind::recorder,
-      "centre_of_gravity_csv",
-      "the spheres' centre of gravity (mass-weighted mean position) and total mass as a time series",
-      table_recorder_params("centre_of_gravity.csv", 10),
-      &create,
-      nullptr,
-      false};
+      .kind = PluginKind::recorder,
+      .name = "centre_of_gravity_csv",
+      .summary = "the spheres' centre of gravity (mass-weighted mean position) and total mass as a time series",
+      .params = table_recorder_params("centre_of_gravity.csv", 10),
+      .create = &create};
   return plugin_info;
 }
 

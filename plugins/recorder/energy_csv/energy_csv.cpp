@@ -14,7 +14,7 @@ class EnergyCsv final : public Recorder {
     write_row(columns_.names());
   }
 
-  Needs needs() const override { return {true, false}; }
+  Needs needs() const override { return {.energy = true}; }
 
   void record(const Scene&, const ContactList&, const StepContext& step) override {
     if (step.energy == nullptr || !schedule_.due(step)) return;
@@ -42,15 +42,12 @@ std::unique_ptr<Plugin> create(const PluginArgs& args) { return std::make_unique
 
 const PluginInfo& info() {
   static const PluginInfo plugin_info{
-      plugin_api_version,
-      PluginKind::recorder,
-      "energy_csv",
-      "power and energy time series (SPEC 1.3): drive power per body, dissipation by kind and clamp loss, "
+      .kind = PluginKind::recorder,
+      .name = "energy_csv",
+      .summary = "power and energy time series (SPEC 1.3): drive power per body, dissipation by kind and clamp loss, "
       "instantaneous and averaged over each interval, with their integrals and the kinetic and potential energy",
-      table_recorder_params("energy.csv", 10),
-      &create,
-      nullptr,
-      false};
+      .params = table_recorder_params("energy.csv", 10),
+      .create = &create};
   return plugin_info;
 }
 

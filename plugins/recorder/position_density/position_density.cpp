@@ -155,12 +155,11 @@ void check(const Params& p, const Scene& scene, Diagnostics& diagnostics) {
 
 const PluginInfo& info() {
   static const PluginInfo plugin_info{
-      plugin_api_version,
-      PluginKind::recorder,
-      "position_density",
-      "position density of the balls (SPEC 2.2): counts per cell of an x-z grid over the shell diameter and an x-y "
+      .kind = PluginKind::recorder,
+      .name = "position_density",
+      .summary = "position density of the balls (SPEC 2.2): counts per cell of an x-z grid over the shell diameter and an x-y "
       "top view, summed per time block for `millsim report`",
-      {ParamSpec::number("interval", "s", "time between samples (the first is at the start)").positive(),
+      .params = {ParamSpec::number("interval", "s", "time between samples (the first is at the start)").positive(),
        ParamSpec::number("block", "s", "the counts are summed per block of this length; a report's window is made of "
                                        "whole blocks")
            .with_default("0.25")
@@ -174,9 +173,8 @@ const PluginInfo& info() {
        ParamSpec::number("y_low", "m", "top view's lower y (default: the mill's)").with_default("null"),
        ParamSpec::number("y_high", "m", "top view's upper y (default: the mill's)").with_default("null"),
        ParamSpec::string("file", "file name in the output folder").with_default("position_density.h5")},
-      &create,
-      &check,
-      false};
+      .create = &create,
+      .check = &check};
   return plugin_info;
 }
 

@@ -34,14 +34,11 @@ std::unique_ptr<Plugin> create(const PluginArgs& args) { return std::make_unique
 
 const PluginInfo& info() {
   static const PluginInfo plugin_info{
-      plugin_api_version,
-      PluginKind::recorder,
-      "sphere_csv",
-      "sphere positions, velocities (leapfrog half-step values) and radii every `interval`, as one CSV table",
-      table_recorder_params("spheres.csv", 9),
-      &create,
-      nullptr,
-      false};
+      .kind = PluginKind::recorder,
+      .name = "sphere_csv",
+      .summary = "sphere positions, velocities (leapfrog half-step values) and radii every `interval`, as one CSV table",
+      .params = table_recorder_params("spheres.csv", 9),
+      .create = &create};
   return plugin_info;
 }
 

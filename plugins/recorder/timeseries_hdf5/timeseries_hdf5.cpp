@@ -17,7 +17,7 @@ class TimeseriesHdf5 final : public Recorder {
       : schedule_(args.params.number("interval")), file_(args.output_dir / args.params.string("file")),
         energy_(args.scene) {}
 
-  Needs needs() const override { return {true, false}; }
+  Needs needs() const override { return {.energy = true}; }
 
   void record(const Scene& scene, const ContactList&, const StepContext& step) override {
     if (step.energy == nullptr || !schedule_.due(step)) return;
@@ -48,16 +48,13 @@ std::unique_ptr<Plugin> create(const PluginArgs& args) { return std::make_unique
 
 const PluginInfo& info() {
   static const PluginInfo plugin_info{
-      plugin_api_version,
-      PluginKind::recorder,
-      "timeseries_hdf5",
-      "HDF5 time series of the power and energy bookkeeping (energy_csv's columns) and the centre of gravity, one "
+      .kind = PluginKind::recorder,
+      .name = "timeseries_hdf5",
+      .summary = "HDF5 time series of the power and energy bookkeeping (energy_csv's columns) and the centre of gravity, one "
       "dataset per quantity, written at the end",
-      {ParamSpec::number("interval", "s", "time between records (the first is at the start)").positive(),
+      .params = {ParamSpec::number("interval", "s", "time between records (the first is at the start)").positive(),
        ParamSpec::string("file", "file name in the output folder").with_default("timeseries.h5")},
-      &create,
-      nullptr,
-      false};
+      .create = &create};
   return plugin_info;
 }
 

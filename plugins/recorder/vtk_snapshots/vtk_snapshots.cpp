@@ -86,6 +86,9 @@ class VtkSnapshots final : public Recorder {
     for (const Mesh& mesh : args.scene.meshes) mesh_names_.push_back(mesh.name);
   }
 
+  // the meshes' contact counts per facet come from the facet shares
+  Needs needs() const override { return {.facet_shares = with_meshes_}; }
+
   void record(const Scene& scene, const ContactList& contacts, const StepContext& step) override {
     if (!schedule_.due(step)) return;
     // lab frame: meshes placed at their pose; mesh frame: spheres brought into that mesh's frame
@@ -181,21 +184,18 @@ std::unique_ptr<Plugin> create(const PluginArgs& args) { return std::make_unique
 
 const PluginInfo& info() {
   static const PluginInfo plugin_info{
-      plugin_api_version,
-      PluginKind::recorder,
-      "vtk_snapshots",
-      "ParaView snapshots with VTK's XML writers: spheres as .vtu (radius, velocity, angular velocity, id), meshes "
+      .kind = PluginKind::recorder,
+      .name = "vtk_snapshots",
+      .summary = "ParaView snapshots with VTK's XML writers: spheres as .vtu (radius, velocity, angular velocity, id), meshes "
       "as .vtp (plate, segment, row, area, contacts per facet), a .pvd time series each; lab or liner frame",
-      {ParamSpec::number("interval", "s", "time between snapshots (the first is at the start)").positive(),
+      .params = {ParamSpec::number("interval", "s", "time between snapshots (the first is at the start)").positive(),
        ParamSpec::string("folder", "folder in the output folder").with_default("vtk"),
        ParamSpec::string("prefix", "file name prefix").with_default("snapshot"),
        ParamSpec::string("frame", "'lab', or the name of a mesh whose frame the snapshots are in (the liner stands "
                                   "still, the charge moves through it)")
            .with_default("lab"),
        ParamSpec::boolean("meshes", "also write the meshes").with_default("true")},
-      &create,
-      nullptr,
-      false};
+      .create = &create};
   return plugin_info;
 }
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Lab-mill case 1 in LIGGGHTS (Debian package `liggghts`) on millsim's own liner and start:
 # whether another DEM code on the same stand-in liner predicts the same rotation power as
-# millsim (docs/lab-mill-discussion.md). Builds the files (make_case1_files.py), runs
+# millsim (docs/lab-mill.md, Discussion). Builds the files (make_case1_files.py), runs
 # in.case1 on RANKS MPI ranks (default 2) to END seconds (default 3.5), then prints the mean
 # rotation power (liner + end walls) over FROM..END (default 2.5) with its standard error
 # (from 0.1 s block means) next to millsim's `millsim report` figure for the same window when
