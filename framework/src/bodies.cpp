@@ -446,7 +446,7 @@ MillRadii read_mill_shell(const BlockValidator& check, const Params& params, con
 }
 
 /// `type: mill`: shell or liner, end walls or a periodic axis, rotation, and the charge on its
-/// initial lattice (SPEC 2.1; docs/mills.md). Derived numbers go to scene.derived.
+/// initial lattice (docs/mills.md#mill-geometry; docs/mills.md). Derived numbers go to scene.derived.
 void read_mill(const BlockValidator& check, YAML::Node block, const std::string& path, const fs::path& dir, Scene& scene) {
   static const ParamSpecs specs{
       ParamSpec::string("type", "mill"), ParamSpec::string("name", "name of the liner mesh; the end walls are <name>_front / <name>_back").with_default("mill"),
@@ -482,7 +482,7 @@ void read_mill(const BlockValidator& check, YAML::Node block, const std::string&
   const double rpm = speed.has("rpm") ? speed.number("rpm") : speed.number("critical_pct") / 100.0 * critical;
   Kinematics motion;
   motion.axis = Vec3::UnitY();
-  motion.omega = -rpm * 2.0 * std::numbers::pi / 60.0;  // SPEC: negatively about +y
+  motion.omega = -rpm * 2.0 * std::numbers::pi / 60.0;  // negatively about +y: docs/mills.md#coordinates-and-rotation-sense
   const std::string name = params.string("name");
   const double length = params.number("length"), y = params.number("y_centre");
 
@@ -557,7 +557,7 @@ void read_mill(const BlockValidator& check, YAML::Node block, const std::string&
   }
   const double pi = std::numbers::pi;
   scene.derived[name + ".mean_diameter_m"] = 2.0 * mean_radius;
-  scene.derived[name + ".shell_diameter_m"] = 2.0 * radii.outer;  // the density plot's extent (SPEC 2.2)
+  scene.derived[name + ".shell_diameter_m"] = 2.0 * radii.outer;  // the density plot's extent (docs/mills.md#outputs-of-a-mill-run)
   scene.derived[name + ".inner_diameter_m"] = 2.0 * inner_radius;
   scene.derived[name + ".length_m"] = length;
   scene.derived[name + ".y_centre_m"] = y;

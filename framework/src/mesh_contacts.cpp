@@ -111,7 +111,7 @@ namespace millsim {
 
 ParamSpecs mesh_contact_param_specs() {
   return {ParamSpec::choice("mesh_contacts", {"unique", "per_facet"},
-                            "unique: SPEC 2.1 face/edge/vertex rules, near-coplanar contacts merged, one contact per "
+                            "unique: docs/mills.md#mill-geometry face/edge/vertex rules, near-coplanar contacts merged, one contact per "
                             "sphere and mesh while it slides across facets; per_facet: one contact per touched facet "
                             "with history reset per facet (YADE's behaviour, for comparisons)")
               .with_default("unique"),

@@ -391,9 +391,14 @@ std::vector<double> picked(const std::vector<double>& values, const std::vector<
   return kept;
 }
 
-void choose_window(Report& report, const CsvColumns& cog, const ReportOptions& options) {
-  const std::vector<double>& t = cog["time_s"];
-  report.steady = detect_steady_state(t, cog["x_m"], cog["z_m"], options.steady);
+/// The window from the centre of gravity's steady state, or the options; `t` the record times.
+void choose_window(Report& report, const std::vector<double>& t, const CsvColumns* cog, const ReportOptions& options) {
+  if (cog != nullptr) {
+    report.steady = detect_steady_state(t, (*cog)["x_m"], (*cog)["z_m"], options.steady);
+  } else {
+    report.steady.found = false;
+    report.steady.reason = "no centre_of_gravity_csv recorder";
+  }
   const double run_end = t.empty() ? 0.0 : t.back(), run_start = t.empty() ? 0.0 : t.front();
   report.window_end = options.to >= 0.0 ? options.to : run_end;
   if (options.from >= 0.0) {
@@ -434,7 +439,7 @@ void average_powers(Report& report, const CsvColumns& energy) {
 
 void write_grid(const CellGrid& grid, const fs::path& file, const std::string& u, const std::string& v) {
   std::ofstream out(file);
-  out << "# position density: balls per cell and sample (cell centres; SPEC 2.2)\n"
+  out << "# position density: balls per cell and sample (cell centres; docs/mills.md#outputs-of-a-mill-run)\n"
       << u << "," << v << ",balls_per_cell\n";
   out << std::setprecision(8);
   for (int r = 0; r < grid.rows; ++r)
@@ -479,10 +484,14 @@ void write_json(const Report& r, const MillInfo& mill) {
       << "  \"samples\": " << r.samples << ",\n  \"power_W\": {";
   for (auto it = r.power.begin(); it != r.power.end(); ++it)
     out << (it == r.power.begin() ? "" : ", ") << json_string(it->first) << ": " << json_mean_error(it->second);
-  out << "},\n  \"artificial_pct\": " << json_mean_error(r.artificial_pct) << ",\n  \"dissipation_share_pct\": {";
+  out << "},\n  \"artificial_pct\": " << (r.has_power ? json_mean_error(r.artificial_pct) : "null")
+      << ",\n  \"dissipation_share_pct\": {";
   for (auto it = r.dissipation_share_pct.begin(); it != r.dissipation_share_pct.end(); ++it)
     out << (it == r.dissipation_share_pct.begin() ? "" : ", ") << json_string(it->first) << ": " << json_number(it->second);
-  out << "},\n  \"centre_of_gravity_m\": {\"x\": " << json_mean_error(r.cog_x) << ", \"z\": " << json_mean_error(r.cog_z) << "},\n";
+  if (r.has_centre_of_gravity)
+    out << "},\n  \"centre_of_gravity_m\": {\"x\": " << json_mean_error(r.cog_x) << ", \"z\": " << json_mean_error(r.cog_z) << "},\n";
+  else
+    out << "},\n  \"centre_of_gravity_m\": null,\n";
   if (r.has_density)
     out << "  \"density\": {\"window_s\": [" << json_number(r.density.start) << ", " << json_number(r.density.end)
         << "], \"samples\": " << r.density.samples << ", \"limit_balls_per_cell\": " << json_number(r.limit)
@@ -522,9 +531,11 @@ void write_markdown(const Report& r) {
     if (r.power.count(name)) row(label, r.power.at(name));
   for (const auto& [name, value] : r.power)  // per body: means of the instantaneous samples
     if (!ends_with(name, "_avg_W")) row(name.substr(0, name.size() - 2) + " (samples)", value);
-  out << "| artificial power | " << format(r.artificial_pct.mean, 2) << " % | " << format(r.artificial_pct.error, 2) << " % |\n"
-      << "| centre of gravity x | " << format(1000 * r.cog_x.mean, 2) << " mm | " << format(1000 * r.cog_x.error, 2) << " mm |\n"
-      << "| centre of gravity z | " << format(1000 * r.cog_z.mean, 2) << " mm | " << format(1000 * r.cog_z.error, 2) << " mm |\n";
+  if (r.has_power)
+    out << "| artificial power | " << format(r.artificial_pct.mean, 2) << " % | " << format(r.artificial_pct.error, 2) << " % |\n";
+  if (r.has_centre_of_gravity)
+    out << "| centre of gravity x | " << format(1000 * r.cog_x.mean, 2) << " mm | " << format(1000 * r.cog_x.error, 2) << " mm |\n"
+        << "| centre of gravity z | " << format(1000 * r.cog_z.mean, 2) << " mm | " << format(1000 * r.cog_z.error, 2) << " mm |\n";
   if (r.has_density)
     out << "\nPosition density over " << format(r.density.start, 2) << "-" << format(r.density.end, 2) << " s ("
         << r.density.samples << " samples), limit " << format(r.limit, 4) << " balls per cell and sample: shoulder "
@@ -539,29 +550,74 @@ void write_markdown(const Report& r) {
 
 }  // namespace
 
+RunFiles find_run_files(const fs::path& run_dir) {
+  const fs::path resolved = run_dir / "scenario.resolved.yaml";
+  if (!fs::exists(resolved))
+    throw InputError(resolved.string() + ": not found; " + run_dir.string() +
+                     " is not the output folder of a millsim run (every run writes scenario.resolved.yaml)");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(resolved.string());
+  } catch (const YAML::Exception& e) {
+    throw InputError(resolved.string() + ": cannot read it: " + e.what());
+  }
+  RunFiles files;
+  const std::map<std::string, fs::path*> wanted{{"energy_csv", &files.energy},
+                                                {"centre_of_gravity_csv", &files.centre_of_gravity},
+                                                {"position_density", &files.position_density}};
+  for (const auto& recorder : root["recorders"]) {
+    const auto it = wanted.find(recorder["type"] ? recorder["type"].as<std::string>() : "");
+    if (it == wanted.end() || !it->second->empty()) continue;  // the first of a type is reported
+    if (!recorder["file"]) continue;
+    *it->second = run_dir / recorder["file"].as<std::string>();
+    if (!fs::exists(*it->second))
+      throw InputError(it->second->string() + ": not found, though the run's " + it->first +
+                       " recorder writes it (was the run interrupted, or the file moved?)");
+  }
+  const YAML::Node final_state = root["output"]["final_state"];
+  if ((!final_state || final_state.as<bool>()) && fs::exists(run_dir / "final_state.h5"))
+    files.final_state = run_dir / "final_state.h5";
+  return files;
+}
+
 Report make_report(const fs::path& run_dir, const ReportOptions& options) {
   Report report;
   report.run = run_dir;
+  const RunFiles files = find_run_files(run_dir);
+  if (files.energy.empty() && files.centre_of_gravity.empty())
+    throw InputError(run_dir.string() + ": nothing to report: the run had neither an energy_csv nor a "
+                     "centre_of_gravity_csv recorder (scenario.resolved.yaml)");
   report.output = options.output.empty() ? run_dir / "report" : options.output;
   fs::create_directories(report.output);
-  const CsvColumns cog = read_csv_columns(run_dir / "centre_of_gravity.csv");
-  const CsvColumns energy = read_csv_columns(run_dir / "energy.csv");
+  const CsvColumns cog = files.centre_of_gravity.empty() ? CsvColumns{} : read_csv_columns(files.centre_of_gravity);
+  const CsvColumns energy = files.energy.empty() ? CsvColumns{} : read_csv_columns(files.energy);
   const MillInfo mill = read_mill_info(run_dir);
-  choose_window(report, cog, options);
-  average_powers(report, energy);
-  const std::vector<std::size_t> records = window_records(cog["time_s"], report.window_start, report.window_end);
-  report.cog_x = batch_mean(picked(cog["x_m"], records));
-  report.cog_z = batch_mean(picked(cog["z_m"], records));
-  if (fs::exists(run_dir / "position_density.h5")) {
+  const bool with_cog = !files.centre_of_gravity.empty();
+  choose_window(report, with_cog ? cog["time_s"] : energy["time_s"], with_cog ? &cog : nullptr, options);
+  if (files.energy.empty()) {
+    report.notes.push_back("no energy_csv recorder: no powers, dissipation shares or artificial power");
+  } else {
+    average_powers(report, energy);
+    report.has_power = true;
+  }
+  if (with_cog) {
+    const std::vector<std::size_t> records = window_records(cog["time_s"], report.window_start, report.window_end);
+    report.cog_x = batch_mean(picked(cog["x_m"], records));
+    report.cog_z = batch_mean(picked(cog["z_m"], records));
+    report.has_centre_of_gravity = true;
+  } else {
+    report.notes.push_back("no centre_of_gravity_csv recorder: no steady-state detection and no centre of gravity");
+  }
+  if (!files.position_density.empty()) {
     if (!(mill.inner_radius > 0.0))
       report.notes.push_back("no mill body in summary.json's derived numbers: no shoulder and toe");
     else
-      add_density(report, run_dir / "position_density.h5", mill, options);
+      add_density(report, files.position_density, mill, options);
   } else {
-    report.notes.push_back("no position_density.h5 (recorder position_density): no density plot, shoulder or toe");
+    report.notes.push_back("no position_density recorder: no density plot, shoulder or toe");
   }
-  if (fs::exists(run_dir / "final_state.h5") && mill.inner_radius > 0.0) {
-    const H5File state = H5File::open(run_dir / "final_state.h5");
+  if (!files.final_state.empty() && mill.inner_radius > 0.0) {
+    const H5File state = H5File::open(files.final_state);
     const double omega_y = -mill.rpm * 2.0 * std::numbers::pi / 60.0;  // a `mill` turns negatively about +y
     report.carried = count_carried_balls(state.read_vec3("/spheres/x"), state.read_vec3("/spheres/v"), mill.inner_radius,
                                          omega_y);

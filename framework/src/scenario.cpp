@@ -201,7 +201,7 @@ void read_time(const BlockValidator& check, YAML::Node block, TimeSettings& time
   static const ParamSpecs specs{
       ParamSpec::number("dt", "s", "time step, or 'auto' for the time-step advisor's choice").positive(),
       ParamSpec::number("end", "s", "simulated time at which the run stops").positive(),
-      ParamSpec::number("energy_budget", "-", "with dt: auto, the artificial energy fraction allowed (SPEC 1.2)")
+      ParamSpec::number("energy_budget", "-", "with dt: auto, the artificial energy fraction allowed (docs/physics.md#time-integration-and-time-step-rules)")
           .with_default("0.01").positive().below(1),
       ParamSpec::number("impact_speed", "m/s", "impact speed for the advisor's maximum-overlap estimate")
           .with_default("5").positive()};

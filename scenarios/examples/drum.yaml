@@ -27,7 +27,7 @@ bodies:
     name: shell
     material: steel
     cylinder: {radius: 0.1, length: 0.04, segments: 48, rows: 2}
-    motion: {axis: [0, 1, 0], rpm: -40}      # the mill turns negatively about +y (SPEC)
+    motion: {axis: [0, 1, 0], rpm: -40}      # the mill turns negatively about +y (docs/mills.md#coordinates-and-rotation-sense)
   - type: plane
     name: front_wall
     material: steel

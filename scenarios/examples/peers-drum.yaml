@@ -5,7 +5,7 @@
 # dt = 1e-5 s, 33.70 rpm about -y. 60,000 settling steps, then the timed window of 10,000.
 # Generate the liner and the balls first: tools/peers/generate.sh
 # Differences to LIGGGHTS: millsim limits spring + damper by Coulomb (LIGGGHTS the spring alone)
-# and counts a contact on a mesh edge once (SPEC 2.1), see docs/performance.md.
+# and counts a contact on a mesh edge once (docs/mills.md#mill-geometry), see docs/performance.md.
 scenario: peers-drum
 materials:
   steel: {density: 7640}

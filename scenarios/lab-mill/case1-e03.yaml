@@ -1,11 +1,11 @@
-# Case 1 with e = 0.3 instead of 0.8, to compare with the YADE reference of SPEC 3 (1392-1399 W).
-# Laboratory mill, case 1 (SPEC 3; ../shared/data/lab_mill_cases.yaml): perfecto_abab liner,
+# Case 1 with e = 0.3 instead of 0.8, to compare with the YADE reference of docs/lab-mill.md#study-definition (1392-1399 W).
+# Laboratory mill, case 1 (docs/lab-mill.md#study-definition; ../shared/data/lab_mill_cases.yaml): perfecto_abab liner,
 # 30 % filling, 70 % of the critical speed (from the liner's mean diameter). calibration case: measured 1449 W.
-# SPEC 3's calibrated model: kn = kt = 1e5 N/m, e = 0.8 (gives cn), ct = cn, mu = 0.75 for
+# docs/lab-mill.md#study-definition's calibrated model: kn = kt = 1e5 N/m, e = 0.8 (gives cn), ct = cn, mu = 0.75 for
 # ball-ball and ball-wall, dt = 1e-5 s, 5 s simulated, samples every 0.01 s (averages over
 # 2.5-5 s). Rotating end walls with friction.
 scenario: case1-e03
-description: lab mill case 1 with e = 0.3, for the YADE reference of SPEC 3 (perfecto_abab, 30 % filling, 70 % critical speed)
+description: lab mill case 1 with e = 0.3, for the YADE reference of docs/lab-mill.md#study-definition (perfecto_abab, 30 % filling, 70 % critical speed)
 
 materials:
   steel: {density: 7640}

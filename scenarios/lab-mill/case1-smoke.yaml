@@ -1,4 +1,4 @@
-# Laboratory mill, case 1 (SPEC 3, ../shared/data/lab_mill_cases.yaml), short: the full charge of
+# Laboratory mill, case 1 (docs/lab-mill.md#study-definition, ../shared/data/lab_mill_cases.yaml), short: the full charge of
 # 19,054 balls for 0.15 s (15,000 steps: the charge lands on the liner and starts to be lifted),
 # for CI and quick looks. The full case is case1.yaml.
 scenario: case1-smoke
@@ -21,7 +21,7 @@ bodies:
     charge: {material: steel, ball_diameter: 0.015, filling_pct: 30, bulk_density: 4580, jitter: 0.04, seed: 1}
 
 contact:
-  type: linear_spring_slider_damper      # SPEC 3's calibrated model
+  type: linear_spring_slider_damper      # docs/lab-mill.md#study-definition's calibrated model
   kn: 1.0e5
   kt: 1.0e5
   restitution: 0.8

@@ -1,6 +1,6 @@
-# Laboratory mill, case 4 (SPEC 3; ../shared/data/lab_mill_cases.yaml): duolift_eu liner,
+# Laboratory mill, case 4 (docs/lab-mill.md#study-definition; ../shared/data/lab_mill_cases.yaml): duolift_eu liner,
 # 30 % filling, 70 % of the critical speed (from the liner's mean diameter). validation case: a prediction (measured power not in the repo).
-# SPEC 3's calibrated model: kn = kt = 1e5 N/m, e = 0.8 (gives cn), ct = cn, mu = 0.75 for
+# docs/lab-mill.md#study-definition's calibrated model: kn = kt = 1e5 N/m, e = 0.8 (gives cn), ct = cn, mu = 0.75 for
 # ball-ball and ball-wall, dt = 1e-5 s, 5 s simulated, samples every 0.01 s (averages over
 # 2.5-5 s). Rotating end walls with friction.
 scenario: case4

@@ -1,5 +1,5 @@
 #pragma once
-// Shared set-up of the physics tests: the SPEC 1.4 parameters, scenes built from YAML text, and
+// Shared set-up of the physics tests: the docs/physics.md#analytic-checks parameters, scenes built from YAML text, and
 // optional CSV output of the validation data (MILLSIM_PHYSICS_DATA=<folder>; tools/plot_physics.py
 // turns it into the plots of docs/physics.md).
 #include "../support.hpp"
@@ -17,7 +17,7 @@ namespace physics {
 
 using namespace millsim;
 
-// SPEC 1.4: 15 mm steel balls, kn = kt = 1e5 N/m, cn = ct = 18.6 N s/m, mu = 0.75.
+// docs/physics.md#analytic-checks: 15 mm steel balls, kn = kt = 1e5 N/m, cn = ct = 18.6 N s/m, mu = 0.75.
 inline constexpr double rho = 7640.0;
 inline constexpr double radius = 0.0075;
 inline constexpr double kn = 1e5;
@@ -46,7 +46,7 @@ inline std::string num(double x) {
 }
 
 /// A damped oscillator's response x(t) = v0/wd exp(-zeta w0 t) sin(wd t) and its derivative,
-/// for effective mass m, stiffness k and damping c (SPEC 1.1).
+/// for effective mass m, stiffness k and damping c (docs/physics.md#contact-laws).
 struct Oscillator {
   double m, k, c, v0;
   double w0() const { return std::sqrt(k / m); }

@@ -1,4 +1,4 @@
-// SPEC 1.4's analytic cases: trajectories and powers against closed forms, and the order of
+// docs/physics.md#analytic-checks's analytic cases: trajectories and powers against closed forms, and the order of
 // convergence the scheme really has.
 #include "physics_support.hpp"
 
@@ -15,7 +15,7 @@ struct ImpactError {
   double energy_balance = 0.0;  ///< (KE_before - KE_after - dissipated) / KE_before
 };
 
-/// SPEC 1.4 case 1: two spheres meet head-on at v1 = 2 and v2 = 1 m/s. The contact starts at
+/// docs/physics.md#analytic-checks case 1: two spheres meet head-on at v1 = 2 and v2 = 1 m/s. The contact starts at
 /// t0 = (10 + phase) dt, so the phase within a step is the same at every dt.
 ImpactError sphere_sphere_impact(double dt, double damping, double phase, const char* data_name = nullptr) {
   const double closing = 3.0, t0 = (10.0 + phase) * dt;
@@ -76,7 +76,7 @@ double order(double coarse, double fine) { return std::log2(coarse / fine); }
 
 }  // namespace
 
-TEST_CASE("SPEC 1.4 case 1: a damped sphere-sphere impact follows the closed form at first order", "[physics]") {
+TEST_CASE("docs/physics.md#analytic-checks case 1: a damped sphere-sphere impact follows the closed form at first order", "[physics]") {
   const ImpactError e1 = sphere_sphere_impact(1e-6, cn, 0.3, "case1_trajectory.csv");
   const ImpactError e2 = sphere_sphere_impact(5e-7, cn, 0.3);
   const ImpactError e4 = sphere_sphere_impact(2.5e-7, cn, 0.3);
@@ -100,7 +100,7 @@ TEST_CASE("SPEC 1.4 case 1: a damped sphere-sphere impact follows the closed for
   CHECK(std::abs(e4.energy_balance) < std::abs(e1.energy_balance) / 2.5);
 }
 
-TEST_CASE("SPEC 1.4 case 1 without damping converges at second order", "[physics]") {
+TEST_CASE("docs/physics.md#analytic-checks case 1 without damping converges at second order", "[physics]") {
   const ImpactError e1 = sphere_sphere_impact(1e-6, 0.0, 0.3);
   const ImpactError e2 = sphere_sphere_impact(5e-7, 0.0, 0.3);
   const ImpactError e4 = sphere_sphere_impact(2.5e-7, 0.0, 0.3);
@@ -113,7 +113,7 @@ TEST_CASE("SPEC 1.4 case 1 without damping converges at second order", "[physics
 
 namespace {
 
-/// SPEC 1.4 case 2: a sphere falls at v0 onto a single large facet (m_eff = m).
+/// docs/physics.md#analytic-checks case 2: a sphere falls at v0 onto a single large facet (m_eff = m).
 double sphere_facet_impact(double dt, const char* data_name = nullptr) {
   const double v0 = 3.0, t0 = 10.3 * dt;
   Scenario s = scenario(R"(
@@ -181,7 +181,7 @@ struct TangentialErrors {
   double x = 0.0, theta = 0.0, power = 0.0;
 };
 
-/// SPEC 1.4 case 3: no sliding (mu = 100). u = x - r0 theta obeys a damped oscillator with
+/// docs/physics.md#analytic-checks case 3: no sliding (mu = 100). u = x - r0 theta obeys a damped oscillator with
 /// 1 / m_t = 1 / m + r0^2 / I; x and theta follow from momentum balance.
 TangentialErrors tangential_no_sliding(double dt, const char* data_name = nullptr) {
   PlaneSlide run(dt, kn, 100.0);
@@ -216,7 +216,7 @@ TangentialErrors tangential_no_sliding(double dt, const char* data_name = nullpt
 
 }  // namespace
 
-TEST_CASE("SPEC 1.4 case 2: a sphere-facet impact follows the closed form with m_eff = m", "[physics]") {
+TEST_CASE("docs/physics.md#analytic-checks case 2: a sphere-facet impact follows the closed form with m_eff = m", "[physics]") {
   const double e1 = sphere_facet_impact(1e-6, "case2_trajectory.csv");
   const double e2 = sphere_facet_impact(5e-7);
   INFO("errors " << e1 << " " << e2);
@@ -224,7 +224,7 @@ TEST_CASE("SPEC 1.4 case 2: a sphere-facet impact follows the closed form with m
   CHECK(order(e1, e2) == Approx(1.0).margin(0.25));
 }
 
-TEST_CASE("SPEC 1.4 case 3: tangential contact without sliding follows the 2-DOF closed form", "[physics]") {
+TEST_CASE("docs/physics.md#analytic-checks case 3: tangential contact without sliding follows the 2-DOF closed form", "[physics]") {
   const TangentialErrors e1 = tangential_no_sliding(1e-6, "case3_tangential.csv");
   const TangentialErrors e2 = tangential_no_sliding(5e-7);
   INFO("x " << e1.x << " " << e2.x << ", theta " << e1.theta << " " << e2.theta << ", power " << e1.power << " "
@@ -237,7 +237,7 @@ TEST_CASE("SPEC 1.4 case 3: tangential contact without sliding follows the 2-DOF
   CHECK(order(e1.power, e2.power) > 0.75);
 }
 
-TEST_CASE("SPEC 1.4 case 4: sliding with blocked rotation decelerates at mu kn dx / m", "[physics]") {
+TEST_CASE("docs/physics.md#analytic-checks case 4: sliding with blocked rotation decelerates at mu kn dx / m", "[physics]") {
   const double dt = 1e-6, v0 = 3.0, mu = 0.75;
   PlaneSlide run(dt, 1e10, mu);
   const double force = mu * kn * PlaneSlide::overlap;

@@ -1,5 +1,5 @@
 // First physics checks of the kernel's integrator and the linear law; the full analytic suite
-// of SPEC 1.4 lives with the physics issue.
+// of docs/physics.md#analytic-checks lives with the physics issue.
 #include "physics_support.hpp"
 
 #include <catch2/catch.hpp>

@@ -1,4 +1,4 @@
-// SPEC 2.1's rules for contacts with triangle meshes: a sphere feels the same force on a face,
+// docs/mills.md#mill-geometry's rules for contacts with triangle meshes: a sphere feels the same force on a face,
 // an edge or a vertex of a flat mesh, keeps one contact while it crosses facets, and a real
 // corner keeps two contacts.
 #include "physics_support.hpp"

@@ -1,5 +1,5 @@
 // Effective restitution of the linear law with the no-attraction clamp, its dependence on the
-// number of steps per contact, and the time-step advisor built on it (SPEC 1.2).
+// number of steps per contact, and the time-step advisor built on it (docs/physics.md#time-integration-and-time-step-rules).
 #include "physics_support.hpp"
 
 #include <millsim/timestep.hpp>
@@ -43,7 +43,7 @@ TEST_CASE("effective restitution at 10,000 steps per contact matches the clamped
     CHECK(measured > e);  // the clamp makes the law bouncier than its nominal e
     data.row(e, measured, exact);
   }
-  CHECK(exact_clamped_restitution(0.3) == Approx(0.4).margin(0.01));  // SPEC 1.1: "about 0.4"
+  CHECK(exact_clamped_restitution(0.3) == Approx(0.4).margin(0.01));  // docs/physics.md#contact-laws: "about 0.4"
 }
 
 TEST_CASE("the worst-case restitution rises as the steps per contact fall", "[physics]") {
@@ -81,17 +81,17 @@ contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.3, mu: 0.
   const TimestepAdvice a = advise_timestep(registry(), s.scene, s.contact_law.params, 0.01, 5.0);
   REQUIRE(a.kinds.size() == 2);
   const ContactKindAdvice& ss = a.kinds[0];
-  CHECK(ss.cn == Approx(18.6).epsilon(2e-3));            // SPEC 1.1's example
-  CHECK(ss.contact_time == Approx(8.7e-4).epsilon(5e-3));  // SPEC 1.2
+  CHECK(ss.cn == Approx(18.6).epsilon(2e-3));            // docs/physics.md#contact-laws's example
+  CHECK(ss.contact_time == Approx(8.7e-4).epsilon(5e-3));  // docs/physics.md#time-integration-and-time-step-rules
   CHECK(ss.e_effective == Approx(0.4).margin(0.01));
-  CHECK(ss.steps_needed > 25.0);  // SPEC 1.2: about 27-28 steps per contact, dt = 3e-5 s
+  CHECK(ss.steps_needed > 25.0);  // docs/physics.md#time-integration-and-time-step-rules: about 27-28 steps per contact, dt = 3e-5 s
   CHECK(ss.steps_needed < 32.0);
   CHECK(a.dt == Approx(3e-5).epsilon(0.1));
   CHECK(a.stability_bound == Approx(0.22 * std::sqrt(mass / 1e5)).epsilon(1e-12));
   CHECK(ss.max_overlap == Approx(5.0 * std::sqrt(0.5 * mass / 1e5)).epsilon(1e-12));
   CHECK(s.time.dt == Approx(a.dt).epsilon(1e-12));  // dt: auto took the advice
   CHECK(s.root["time"]["dt"].as<double>() == Approx(a.dt).epsilon(1e-12));
-  // p_tot of SPEC 1.2 at the chosen number of steps is the budget
+  // p_tot of docs/physics.md#time-integration-and-time-step-rules at the chosen number of steps is the budget
   CHECK(total_artificial_fraction(0.0, 0.5) == 0.0);
   CHECK(std::isinf(total_artificial_fraction(4.0, 0.5)));
 }

@@ -1,4 +1,4 @@
-// Stability stress tests (SPEC 1.2): the time step at and beyond the stability bound, fast
+// Stability stress tests (docs/physics.md#time-integration-and-time-step-rules): the time step at and beyond the stability bound, fast
 // impacts, extreme stiffness and friction, and thin facets. Each has a pass criterion.
 #include "physics_support.hpp"
 
@@ -12,7 +12,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const double bound = 0.22 * std::sqrt(mass / kn);  // SPEC 1.2 for kn = kt = 1e5 and 15 mm balls
+const double bound = 0.22 * std::sqrt(mass / kn);  // docs/physics.md#time-integration-and-time-step-rules for kn = kt = 1e5 and 15 mm balls
 
 /// scenarios/examples/dense-bed.yaml: 360 balls poured into a 94.5 mm square box.
 const fs::path dense_bed = test_support::source_dir / "scenarios" / "examples" / "dense-bed.yaml";

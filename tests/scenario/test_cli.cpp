@@ -153,23 +153,61 @@ TEST_CASE("millsim report says which file a run folder lacks, and reports a drum
   const fs::path empty = scratch_dir("report_empty");
   auto missing = run(cli + " report '" + empty.string() + "'");
   CHECK(missing.exit_code == 2);
-  CHECK_THAT(missing.output, Contains("centre_of_gravity.csv") && Contains("cannot read"));
+  CHECK_THAT(missing.output, Contains("scenario.resolved.yaml: not found") && Contains("not the output folder"));
   CHECK(run(cli + " report '" + (empty / "nowhere").string() + "'").exit_code == 2);
-  write_text(empty / "centre_of_gravity.csv", "time_s,x_m,y_m,z_m,mass_kg\n0,0,0,0,1\n0.01,0,0,0,1\n");
-  write_text(empty / "energy.csv", "time_s,drive_W\n0,0\n0.01,1\n");
-  auto wrong = run(cli + " report '" + empty.string() + "'");
-  CHECK(wrong.exit_code == 2);
-  CHECK_THAT(wrong.output, Contains("energy.csv") && Contains("drive_avg_W"));
 
   const fs::path out = scratch_dir("report_drum");
-  auto r = run(cli + " run '" + (source_dir / "scenarios" / "examples" / "drum.yaml").string() + "' -q -o '" +
-               out.string() + "' --set time.end=0.2 --set 'recorders=[{type: energy_csv, interval: 0.01}, "
-               "{type: centre_of_gravity_csv, interval: 0.01}]'");
+  const std::string drum = (source_dir / "scenarios" / "examples" / "drum.yaml").string();
+  auto r = run(cli + " run '" + drum + "' -q -o '" + out.string() + "' --set time.end=0.2 --set 'recorders=[{type: energy_csv, "
+               "interval: 0.01}, {type: centre_of_gravity_csv, interval: 0.01}]'");
   REQUIRE(r.exit_code == 0);
   auto report = run(cli + " report '" + out.string() + "' --from 0.1");
   INFO(report.output);
   CHECK(report.exit_code == 0);
-  CHECK_THAT(report.output, Contains("window 0.1-0.19") && Contains(" s, 10 samples") && Contains("no position_density.h5"));
-  CHECK_THAT(read_text(out / "report" / "report.json"), Contains("\"drive_avg_W\": [") && Contains("\"window_s\": [0.1, 0.19"));
+  CHECK_THAT(report.output, Contains("window 0.1-0.19") && Contains(" s, 10 samples") && Contains("no position_density recorder"));
+  const std::string figures = read_text(out / "report" / "report.json");
+  CHECK_THAT(figures, Contains("\"drive_avg_W\": [") && Contains("\"window_s\": [0.1, 0.19"));
   CHECK(run(cli + " report '" + out.string() + "' --from 0.3").exit_code == 2);  // an empty window
+
+  SECTION("recorders that write other file names give the same figures") {
+    const fs::path renamed = scratch_dir("report_drum_renamed");
+    auto again = run(cli + " run '" + drum + "' -q -o '" + renamed.string() + "' --set time.end=0.2 --set 'recorders=[{type: "
+                     "energy_csv, interval: 0.01, file: power.csv}, {type: centre_of_gravity_csv, interval: 0.01, file: "
+                     "cog.csv}]'");
+    REQUIRE(again.exit_code == 0);
+    REQUIRE_FALSE(fs::exists(renamed / "energy.csv"));
+    auto renamed_report = run(cli + " report '" + renamed.string() + "' --from 0.1");
+    INFO(renamed_report.output);
+    REQUIRE(renamed_report.exit_code == 0);
+    std::string renamed_figures = read_text(renamed / "report" / "report.json");
+    const auto run_name = [](std::string& json, const fs::path& dir) {  // the one line that names the folder
+      json.replace(json.find(dir.string()), dir.string().size(), "RUN");
+    };
+    std::string original = figures;
+    run_name(original, out);
+    run_name(renamed_figures, renamed);
+    CHECK(renamed_figures == original);
+  }
+  SECTION("a recorder that was not on is named in the report, whose other figures stay") {
+    const fs::path power_only = scratch_dir("report_drum_power_only");
+    REQUIRE(run(cli + " run '" + drum + "' -q -o '" + power_only.string() +
+                "' --set time.end=0.2 --set 'recorders=[{type: energy_csv, interval: 0.01}]'").exit_code == 0);
+    auto partial = run(cli + " report '" + power_only.string() + "' --from 0.1");
+    INFO(partial.output);
+    CHECK(partial.exit_code == 0);
+    CHECK_THAT(partial.output, Contains("no centre_of_gravity_csv recorder: no steady-state detection"));
+    CHECK_THAT(read_text(power_only / "report" / "report.json"), Contains("\"drive_avg_W\": [") &&
+                                                                   Contains("\"centre_of_gravity_m\": null"));
+    fs::remove(power_only / "energy.csv");
+    auto lost = run(cli + " report '" + power_only.string() + "'");
+    CHECK(lost.exit_code == 2);
+    CHECK_THAT(lost.output, Contains("energy.csv: not found, though the run's energy_csv recorder writes it"));
+  }
+  SECTION("a run without either recorder has nothing to report") {
+    const fs::path none = scratch_dir("report_drum_none");
+    REQUIRE(run(cli + " run '" + drum + "' -q -o '" + none.string() + "' --set time.end=0.05 --set 'recorders=[]'").exit_code == 0);
+    auto nothing = run(cli + " report '" + none.string() + "'");
+    CHECK(nothing.exit_code == 2);
+    CHECK_THAT(nothing.output, Contains("nothing to report"));
+  }
 }

@@ -1,4 +1,4 @@
-// Ball-mill scenes (SPEC 2.1, 3): the numbers they are built from, the initial fill, and the
+// Ball-mill scenes (docs/mills.md#mill-geometry, 3): the numbers they are built from, the initial fill, and the
 // lab mill's smoke run.
 #include "../support.hpp"
 

@@ -1,4 +1,4 @@
-// SPEC's settling check: 1000 spheres in a square column (5 x 5 stacks of 40) settle under
+// The settling check of docs/physics.md#further-validation: 1000 spheres in a square column (5 x 5 stacks of 40) settle under
 // gravity to the static overlaps, with the kinetic energy a millionth of what was released.
 #include "../physics/physics_support.hpp"
 

@@ -1,4 +1,4 @@
-// SPEC 2.1: the facet mesh has a geometric role only. A smooth drum built from a coarse and from
+// docs/mills.md#mill-geometry: the facet mesh has a geometric role only. A smooth drum built from a coarse and from
 // a fine polygon of facets draws the same averaged rotation power within 1 % plus two standard
 // errors (the criterion), over the same steady window.
 #include "../support.hpp"

@@ -1,4 +1,4 @@
-// Liner geometry (SPEC 2.1): mean diameter, discretisations, the ring mesh and profile files.
+// Liner geometry (docs/mills.md#mill-geometry): mean diameter, discretisations, the ring mesh and profile files.
 #include "../support.hpp"
 
 #include <millsim/liner.hpp>
@@ -162,7 +162,7 @@ TEST_CASE("profile files: read back what was written, bad lines named", "[liner]
   CHECK_THAT(input_error_of([&] { read_profile_csv(dir / "radius.csv"); }), Contains("radius.csv:3: the radius must be"));
 }
 
-TEST_CASE("the frozen lab liners have SPEC 3's mean diameters", "[liner]") {
+TEST_CASE("the frozen lab liners have docs/lab-mill.md#study-definition's mean diameters", "[liner]") {
   const fs::path liners = source_dir / "scenarios" / "lab-mill" / "liners";
   const ProfileCurve perfecto = read_profile_csv(liners / "perfecto_abab.csv");
   const ProfileCurve duolift = read_profile_csv(liners / "duolift_eu.csv");

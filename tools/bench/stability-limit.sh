@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs the dense bed of scenarios/examples/dense-bed.yaml at multiples of SPEC 1.2's stability
+# Runs the dense bed of scenarios/examples/dense-bed.yaml at multiples of docs/physics.md#time-integration-and-time-step-rules's stability
 # bound 0.22 sqrt(m/k) and prints, per multiple, the exit status and the steps run.
 # Usage: tools/bench/stability-limit.sh [multiples...]   (default: 0.9 1 2 2.5 3 4)
 set -euo pipefail

@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
-"""Reconstructs the two laboratory liners of SPEC 3 as plate profile files (angle_deg,radius_m),
+"""Reconstructs the two laboratory liners of docs/lab-mill.md#study-definition as plate profile files (angle_deg,radius_m),
 frozen in scenarios/lab-mill/liners/ and plotted to docs/img/lab-liners.png.
 
 The lab liners are published only as pictures: these are reconstructions, made exactly as
-SPEC 3 says, and must not be changed to fit a power (a change needs another reason).
+docs/lab-mill.md#study-definition says, and must not be changed to fit a power (a change needs another reason).
 
 - perfecto_abab (40 repeats of 9 degrees): an A plate and a B plate of 4.5 degrees each, each a
   raised-cosine wave over its sector starting and ending on the shell, B 0.6 as high as A; A's
@@ -96,7 +96,7 @@ def main():
     a = scale_to(0.772, lambda s: perfecto(s), 40, 0.1)
     pa, pr = perfecto(a)
     write("perfecto_abab", pa, pr, [
-        "liner: perfecto_abab (laboratory mill, SPEC 3), plates_per_ring: 40 (one repeat = an A and a B plate, 9 deg)",
+        "liner: perfecto_abab (laboratory mill, docs/lab-mill.md#study-definition), plates_per_ring: 40 (one repeat = an A and a B plate, 9 deg)",
         "RECONSTRUCTION (the liner is published only as a picture): A and B plates of 4.5 deg, each a raised-cosine",
         f"wave starting and ending on the 0.400 m shell radius; A {1000 * a:.4f} mm high, B 0.6 of A; A's height",
         f"chosen for the mean diameter 0.772 m (got {mean_diameter(pa, pr, 40):.6f} m). Made by tools/liners/make_lab_liners.py.",
@@ -107,8 +107,8 @@ def main():
     s = scale_to(0.7636, lambda f: duolift(f, x, h), 20, 1.0)
     da, dr = duolift(s, x, h)
     write("duolift_eu", da, dr, [
-        "liner: duolift_eu (laboratory mill, SPEC 3), plates_per_ring: 20 (18 deg each)",
-        "RECONSTRUCTION from the industrial Duolift plate (duolift_5p8m_profiles.csv, 0h_avg) as SPEC 3 says:",
+        "liner: duolift_eu (laboratory mill, docs/lab-mill.md#study-definition), plates_per_ring: 20 (18 deg each)",
+        "RECONSTRUCTION from the industrial Duolift plate (duolift_5p8m_profiles.csv, 0h_avg) as docs/lab-mill.md#study-definition says:",
         "heights above the 2.9 m shell with the tangent-line datum (the data file's advice), ends extended to",
         "+-250 mm at the average of the two end values of z, x mapped linearly onto the 18 deg sector (mill turning",
         f"from -x to +x at the bottom = rising angle), heights scaled by {s:.6f} for the mean diameter 0.7636 m",
@@ -133,7 +133,7 @@ def main():
         ax.set_xlim(0, repeat)
         ax.set_ylim(bottom=0)
     axes[-1].set_xlabel("angle along the liner's motion (deg)")
-    fig.suptitle("laboratory liners, reconstructed (SPEC 3); shell radius 0.400 m", fontsize=10)
+    fig.suptitle("laboratory liners, reconstructed (docs/lab-mill.md#study-definition); shell radius 0.400 m", fontsize=10)
     fig.tight_layout()
     path = os.path.join(ROOT, "docs", "img", "lab-liners.png")
     fig.savefig(path, dpi=110)

@@ -1,5 +1,5 @@
 #pragma once
-/// Pieces every contact law of SPEC 1.1's family shares, inline for the per-contact loop:
+/// Pieces every contact law of docs/physics.md#contact-laws's family shares, inline for the per-contact loop:
 /// relative kinematics at the contact point, the rotated tangential spring history, the Coulomb
 /// limit on the total tangential force, energy terms, and forces and torques on both bodies.
 #include <millsim/contacts.hpp>
@@ -70,7 +70,7 @@ class TangentialSpring {
   /// and reload them after every byte the law stores (a byte store may alias anything).
   class Bound {
    public:
-    /// The stored spring turned with the contact (SPEC 1.1, as YADE's ScGeom): by the change of
+    /// The stored spring turned with the contact (docs/physics.md#contact-laws, as YADE's ScGeom): by the change of
     /// the normal since the last step, then by the pair's mean spin about the normal; kept in the
     /// tangent plane. Zero for a new contact.
     MILLSIM_HOT_INLINE Vec3 rotated(const ContactList& c, std::size_t k, const Vec3& w1, const Vec3& w2, double dt) const {
@@ -139,14 +139,14 @@ MILLSIM_HOT_INLINE bool coulomb_limit(Vec3& tangential_force, Vec3& spring, doub
   return true;
 }
 
-/// Normal energy terms of SPEC 1.3: damper power while the force is not clamped, otherwise the
+/// Normal energy terms of docs/physics.md#power-and-energy-bookkeeping: damper power while the force is not clamped, otherwise the
 /// elastic energy released without pushing (clamp loss). `elastic` is the spring force.
 MILLSIM_HOT_INLINE void book_normal_energy(ContactList& c, std::size_t k, double elastic, double damping, double v_n) {
   if (elastic + damping * v_n >= 0.0) c.power_normal[k] = damping * v_n * v_n;
   else c.power_clamp[k] = -elastic * v_n;
 }
 
-/// Stores the total force on body b and the torques on both bodies (SPEC 1.1 signs).
+/// Stores the total force on body b and the torques on both bodies (docs/physics.md#contact-laws signs).
 MILLSIM_HOT_INLINE void store_force(ContactList& c, std::size_t k, const PairKinematics& p, double normal_force,
                         const Vec3& tangential_force) {
   const Vec3 force = normal_force * c.normal[k] + tangential_force;

@@ -17,7 +17,7 @@ MILLSIM_API const char* to_string(ContactKind kind);
 /// a sphere, a facet of mesh `body`, or plane `b`; for a sphere pair, a is the sphere with the
 /// smaller id (Spheres::id).
 ///
-/// Sign conventions (SPEC 1.1): `normal` points from a to b, `overlap` > 0, `point` is the
+/// Sign conventions (docs/physics.md#contact-laws): `normal` points from a to b, `overlap` > 0, `point` is the
 /// middle of the overlap, `force` acts on b (a gets -force).
 class MILLSIM_API ContactList {
  public:
@@ -36,7 +36,7 @@ class MILLSIM_API ContactList {
   std::vector<Vec3> force;
   std::vector<Vec3> torque_a;
   std::vector<Vec3> torque_b;
-  // energy terms of SPEC 1.3, filled by the law only when StepContext::needs.energy is set (W)
+  // energy terms of docs/physics.md#power-and-energy-bookkeeping, filled by the law only when StepContext::needs.energy is set (W)
   std::vector<double> power_normal;      ///< cn v_n^2 while the normal force is not clamped
   std::vector<double> power_tangential;  ///< F_t . v_t while not sliding (the kernel rebooks it after the kick
                                          ///< with the velocity at the forces' time)
@@ -50,7 +50,7 @@ class MILLSIM_API ContactList {
   std::vector<double> share_weight;
 
   /// How sphere-facet contacts keep their identity from step to step (the detector sets it):
-  /// per mesh (SPEC 2.1: a sphere sliding across facets keeps one contact, matched to the previous
+  /// per mesh (docs/mills.md#mill-geometry: a sphere sliding across facets keeps one contact, matched to the previous
   /// contact of the same sphere and mesh with the closest normal, if within identity_cos) or per
   /// facet (YADE: a new contact on every facet).
   bool facet_identity_per_mesh = true;

@@ -1,5 +1,5 @@
 #pragma once
-/// Shell liners from profile curves (SPEC 2.1): a plate's profile r(theta) over its angular
+/// Shell liners from profile curves (docs/mills.md#mill-geometry): a plate's profile r(theta) over its angular
 /// sector, its mean diameter (the equal-area circle of the closed ring), discretisations
 /// (curvature-refined or equal segments), and the mesh of plates copied around the axis and
 /// extruded along it, every facet knowing its plate, its segment along the profile and its row.
@@ -14,7 +14,7 @@
 namespace millsim {
 
 /// One plate's profile in the mill's x-z plane: points (r cos theta, r sin theta) with theta
-/// rising from 0 to the plate's sector, which for a mill turning negatively about +y (SPEC) is
+/// rising from 0 to the plate's sector, which for a mill turning negatively about +y (docs/mills.md#coordinates-and-rotation-sense) is
 /// the direction the liner's surface moves in.
 struct MILLSIM_API ProfileCurve {
   std::vector<double> angle;   ///< rad, from 0 (first point) to the sector (last point), rising
@@ -39,7 +39,7 @@ MILLSIM_API std::string ring_problem(const ProfileCurve& profile, int plates);
 
 /// Area enclosed by the ring of `plates` plates (polygon through the profile points), m^2.
 MILLSIM_API double ring_area(const ProfileCurve& profile, int plates);
-/// Diameter of the circle with the ring's area (SPEC 2.1), m.
+/// Diameter of the circle with the ring's area (docs/mills.md#mill-geometry), m.
 MILLSIM_API double mean_diameter(const ProfileCurve& profile, int plates);
 
 /// A subset of the profile's points, few where it is straight and many where it bends: points

@@ -1,5 +1,5 @@
 #pragma once
-/// Turning the facets a sphere touches into contacts, with SPEC 2.1's rules for triangle walls.
+/// Turning the facets a sphere touches into contacts, with docs/mills.md#mill-geometry's rules for triangle walls.
 #include <millsim/contacts.hpp>
 #include <millsim/export.hpp>
 #include <millsim/geometry.hpp>
@@ -10,7 +10,7 @@
 namespace millsim {
 
 enum class MeshContactMode {
-  unique,     ///< SPEC 2.1: faces, then edges, then vertices, counted once; near-coplanar contacts merged
+  unique,     ///< docs/mills.md#mill-geometry: faces, then edges, then vertices, counted once; near-coplanar contacts merged
   per_facet,  ///< YADE: one contact per touched facet, history reset per facet
 };
 

@@ -1,5 +1,5 @@
 #pragma once
-/// The numbers a ball mill is set up from (SPEC 2.1): critical speed, ball count from a filling
+/// The numbers a ball mill is set up from (docs/mills.md#mill-geometry): critical speed, ball count from a filling
 /// ratio, and the initial lattice fill with its seeded perturbation. The `mill` body of a
 /// scenario uses them (docs/mills.md).
 #include <millsim/export.hpp>
@@ -14,7 +14,7 @@ namespace millsim {
 MILLSIM_API double critical_speed_rpm(double radius, double gravity);
 
 /// Balls of a charge filling `filling` (fraction) of pi r_mean^2 L with balls and interstices:
-/// floor(filling pi r^2 L (bulk density / ball density) / ball volume) (SPEC 2.1).
+/// floor(filling pi r^2 L (bulk density / ball density) / ball volume) (docs/mills.md#mill-geometry).
 MILLSIM_API long long ball_count(double filling, double mean_radius, double length, double bulk_density,
                                  double ball_density, double ball_radius);
 

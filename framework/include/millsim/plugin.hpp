@@ -45,7 +45,7 @@ struct MILLSIM_API Needs {
   Needs& operator|=(const Needs& other);
 };
 
-/// Sums of the power terms of SPEC 1.3 over all contacts (W), or their time integrals (J).
+/// Sums of the power terms of docs/physics.md#power-and-energy-bookkeeping over all contacts (W), or their time integrals (J).
 struct MILLSIM_API PowerTerms {
   double drive = 0.0;       ///< supplied by the kinematic bodies (rotation power); > 0 when driving
   double normal = 0.0;      ///< normal damping

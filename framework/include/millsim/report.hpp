@@ -2,7 +2,7 @@
 /// Post-processing of a run's outputs (`millsim report RUN_DIR`, docs/report.md): pseudo-steady
 /// state from the centre of gravity, window averages of the power terms with standard errors,
 /// the artificial power, the position density with its limit contour, and the shoulder and toe
-/// angles read from that contour (SPEC 2.2).
+/// angles read from that contour (docs/mills.md#outputs-of-a-mill-run).
 #include <millsim/export.hpp>
 #include <millsim/scene.hpp>
 
@@ -80,14 +80,14 @@ struct Segment {
   double u0, v0, u1, v1;
 };
 
-/// The position density limit of SPEC 2.2: the mean over the non-empty cells, divided by 10.
+/// The position density limit of docs/mills.md#outputs-of-a-mill-run: the mean over the non-empty cells, divided by 10.
 MILLSIM_API double density_limit(const CellGrid& grid);
 
 /// The contour of `grid` at `level` by marching squares between cell centres (saddles resolved
 /// by the mean of the four corners), as line segments.
 MILLSIM_API std::vector<Segment> contour_segments(const CellGrid& grid, double level);
 
-/// Shoulder and toe angles in degrees from 6 o'clock, positive both ways (SPEC 2.2), where the
+/// Shoulder and toe angles in degrees from 6 o'clock, positive both ways (docs/mills.md#outputs-of-a-mill-run), where the
 /// limit contour leaves the liner: the density is averaged over the cells of a band along the
 /// liner (radii band_inner..band_outer from the axis, by default the 5 % of the shell radius
 /// just inside the lifter tips, so that balls locked in the liner's valleys and carried round do
@@ -138,9 +138,11 @@ struct Report {
   SteadyState steady;
   double window_start = 0.0, window_end = 0.0;
   long samples = 0;
+  bool has_power = false;  ///< the run had an energy_csv recorder
   std::map<std::string, MeanError> power;  ///< W, by energy.csv's averaged columns (drive, normal, ...)
   MeanError artificial_pct;
   std::map<std::string, double> dissipation_share_pct;
+  bool has_centre_of_gravity = false;  ///< the run had a centre_of_gravity_csv recorder
   MeanError cog_x, cog_z;
   bool has_density = false;
   DensityWindow density;
@@ -152,8 +154,19 @@ struct Report {
   std::vector<std::string> notes;  ///< warnings a reader must see (no steady state found, ...)
 };
 
-/// Reads RUN_DIR's energy.csv, centre_of_gravity.csv, summary.json and (when present)
-/// position_density.h5 and final_state.h5, and writes report.json, report.md and the density data to the output.
+/// The files of a run that the report reads, found through RUN_DIR/scenario.resolved.yaml (the
+/// recorders' types and file names); empty paths for recorders that were not on.
+struct MILLSIM_API RunFiles {
+  std::filesystem::path energy;             ///< energy_csv's file
+  std::filesystem::path centre_of_gravity;  ///< centre_of_gravity_csv's file
+  std::filesystem::path position_density;   ///< position_density's file
+  std::filesystem::path final_state;        ///< final_state.h5, when written
+};
+/// Throws InputError when the folder holds no resolved scenario, or a recorder's file is missing.
+MILLSIM_API RunFiles find_run_files(const std::filesystem::path& run_dir);
+
+/// Reads the files find_run_files() names and summary.json, and writes report.json, report.md
+/// and the density data to the output; says in its notes what it cannot report and why.
 MILLSIM_API Report make_report(const std::filesystem::path& run_dir, const ReportOptions& options);
 
 }  // namespace millsim

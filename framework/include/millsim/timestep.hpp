@@ -1,5 +1,5 @@
 #pragma once
-/// The time-step advisor (SPEC 1.2): contact times, restitution, overlaps, the stability bound,
+/// The time-step advisor (docs/physics.md#time-integration-and-time-step-rules): contact times, restitution, overlaps, the stability bound,
 /// and the dt that keeps the artificial energy of the integrator within a budget, with the
 /// artificial energy per collision p_n measured by this project's own integrator and law.
 #include <millsim/export.hpp>
@@ -37,7 +37,7 @@ MILLSIM_API double converged_restitution(const PluginRegistry& registry, double 
 /// $XDG_CACHE_HOME/millsim (or ~/.cache/millsim), keyed by e and the integrator version.
 MILLSIM_API const std::vector<ArtificialEnergyPoint>& artificial_energy_table(const PluginRegistry& registry, double e);
 
-/// p_tot = p_n e^2 / (1 - (1 + p_n) e^2): the artificial fraction of endless rebounds (SPEC 1.2).
+/// p_tot = p_n e^2 / (1 - (1 + p_n) e^2): the artificial fraction of endless rebounds (docs/physics.md#time-integration-and-time-step-rules).
 MILLSIM_API double total_artificial_fraction(double p_n, double e_eff);
 
 struct MILLSIM_API ContactKindAdvice {

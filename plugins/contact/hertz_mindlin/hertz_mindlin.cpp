@@ -1,4 +1,4 @@
-// Contact law `hertz_mindlin` (SPEC 1.1): Hertz normal force, Mindlin tangential stiffness,
+// Contact law `hertz_mindlin` (docs/physics.md#contact-laws): Hertz normal force, Mindlin tangential stiffness,
 // damping from restitution as EDEM documents it, the same no-attraction rule, rotated spring
 // and Coulomb limit on the total tangential force as the linear law.
 #include <millsim/contact_law_kit.hpp>
@@ -100,7 +100,7 @@ const PluginInfo& info() {
   static const PluginInfo plugin_info{
       .kind = PluginKind::contact,
       .name = "hertz_mindlin",
-      .summary = "Hertz-Mindlin (SPEC 1.1): 4/3 E* sqrt(R*) dx^1.5 without attraction, Mindlin tangential stiffness "
+      .summary = "Hertz-Mindlin (docs/physics.md#contact-laws): 4/3 E* sqrt(R*) dx^1.5 without attraction, Mindlin tangential stiffness "
       "8 G* sqrt(R* dx), EDEM's damping from restitution, Coulomb limit on spring + damper; one material for all pairs",
       .params = {ParamSpec::number("youngs_modulus", "Pa",
                          "Young's modulus E of the (single) material; steel 210e9, DEM practice uses a reduced value")

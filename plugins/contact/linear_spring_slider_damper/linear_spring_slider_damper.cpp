@@ -1,4 +1,4 @@
-// Contact law `linear_spring_slider_damper` (SPEC 1.1): linear normal spring and damper without
+// Contact law `linear_spring_slider_damper` (docs/physics.md#contact-laws): linear normal spring and damper without
 // attraction, incremental tangential spring rotated with the contact, tangential damper, and a
 // Coulomb limit on the total tangential force. Pair values are given directly, or as
 // elementary values per material combined in series (friction: the smaller).
@@ -13,7 +13,7 @@ namespace millsim::plugins {
 
 namespace {
 
-/// Normal damping coefficient for restitution e and effective mass m_eff (SPEC 1.1).
+/// Normal damping coefficient for restitution e and effective mass m_eff (docs/physics.md#contact-laws).
 double damping_from_restitution(double e, double m_eff, double kn) {
   if (e >= 1.0) return 0.0;
   const double log_e = std::log(e);
@@ -180,14 +180,14 @@ const PluginInfo& info() {
   static const PluginInfo plugin_info{
       .kind = PluginKind::contact,
       .name = "linear_spring_slider_damper",
-      .summary = "linear spring-slider-damper (SPEC 1.1): kn dx + cn v_n without attraction, rotated tangential spring, "
+      .summary = "linear spring-slider-damper (docs/physics.md#contact-laws): kn dx + cn v_n without attraction, rotated tangential spring, "
       "Coulomb limit on spring + damper; pair values, or elementary values per material in series",
       .params = {ParamSpec::number("kn", "N/m", "normal stiffness of a pair (required unless `materials` is given)")
            .with_default("null").positive(),
        ParamSpec::number("kt", "N/m", "tangential stiffness of a pair (default: kn)").with_default("null").non_negative(),
        ParamSpec::number("cn", "N s/m", "normal damping coefficient of a pair (or give restitution)")
            .with_default("null").non_negative(),
-       ParamSpec::number("restitution", "-", "nominal restitution coefficient e; cn from e (SPEC 1.1)")
+       ParamSpec::number("restitution", "-", "nominal restitution coefficient e; cn from e (docs/physics.md#contact-laws)")
            .with_default("null").above(0.0).at_most(1.0),
        ParamSpec::choice("damping_mass", {"lightest_sphere_pair", "per_contact"},
                          "m_eff for cn from e: half the lightest sphere's mass for every contact (the thesis' "

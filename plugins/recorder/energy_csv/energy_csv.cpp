@@ -1,4 +1,4 @@
-// Recorder `energy_csv`: the power and energy bookkeeping of SPEC 1.3 as a time series - drive
+// Recorder `energy_csv`: the power and energy bookkeeping of docs/physics.md#power-and-energy-bookkeeping as a time series - drive
 // (rotation) power per kinematic body, normal / tangential / sliding dissipation and clamp
 // loss, as instantaneous values and as averages over each interval, plus their integrals and
 // the spheres' kinetic and potential energy.
@@ -44,7 +44,7 @@ const PluginInfo& info() {
   static const PluginInfo plugin_info{
       .kind = PluginKind::recorder,
       .name = "energy_csv",
-      .summary = "power and energy time series (SPEC 1.3): drive power per body, dissipation by kind and clamp loss, "
+      .summary = "power and energy time series (docs/physics.md#power-and-energy-bookkeeping): drive power per body, dissipation by kind and clamp loss, "
       "instantaneous and averaged over each interval, with their integrals and the kinetic and potential energy",
       .params = table_recorder_params("energy.csv", 10),
       .create = &create};

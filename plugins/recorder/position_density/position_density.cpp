@@ -1,4 +1,4 @@
-// Recorder `position_density`: the position density of SPEC 2.2 - at every sample, the balls
+// Recorder `position_density`: the position density of docs/mills.md#outputs-of-a-mill-run - at every sample, the balls
 // whose centre projects into each cell of a grid in the x-z plane (the mill's cross-section, over
 // the shell diameter) and of a top view in x-y - summed per time block, so that `millsim report`
 // can average over any steady window made of whole blocks without storing positions. Blocks
@@ -157,7 +157,7 @@ const PluginInfo& info() {
   static const PluginInfo plugin_info{
       .kind = PluginKind::recorder,
       .name = "position_density",
-      .summary = "position density of the balls (SPEC 2.2): counts per cell of an x-z grid over the shell diameter and an x-y "
+      .summary = "position density of the balls (docs/mills.md#outputs-of-a-mill-run): counts per cell of an x-z grid over the shell diameter and an x-y "
       "top view, summed per time block for `millsim report`",
       .params = {ParamSpec::number("interval", "s", "time between samples (the first is at the start)").positive(),
        ParamSpec::number("block", "s", "the counts are summed per block of this length; a report's window is made of "

@@ -1,4 +1,4 @@
-// Recorder `timeseries_hdf5`: the power and energy bookkeeping of SPEC 1.3 and the centre of
+// Recorder `timeseries_hdf5`: the power and energy bookkeeping of docs/physics.md#power-and-energy-bookkeeping and the centre of
 // gravity as HDF5 time series (one 1-D dataset per quantity, SI units in each name), the same
 // values energy_csv and centre_of_gravity_csv write, in one file for analysis tools (h5py,
 // MATLAB, ParaView). Rows are kept in memory and written at the end (a 5 s run sampled every
