@@ -136,12 +136,9 @@ int command_timestep(const Options& o) {
   PluginRegistry registry;
   load_default_plugins(registry, o.plugin_folders);
   Scenario scenario = load_scenario(o.scenario, o.overrides, registry);
-  if (scenario.contact_law.name != "linear_spring_slider_damper")
-    throw InputError(o.scenario + ": the time-step advisor supports the linear_spring_slider_damper law (its contact "
-                     "time does not depend on the impact speed); this scenario uses " + scenario.contact_law.name);
   const double budget = o.energy_budget > 0.0 ? o.energy_budget : scenario.time.energy_budget;
   const double speed = o.impact_speed > 0.0 ? o.impact_speed : scenario.time.impact_speed;
-  const TimestepAdvice advice = advise_timestep(registry, scenario.scene, scenario.contact_law.params, budget, speed);
+  const TimestepAdvice advice = advise_timestep(scenario, registry, budget, speed);
   print_advice(std::cout, advice);
   if (!scenario.time.dt_auto)
     std::cout << "the scenario's dt " << scenario.time.dt << " s is " << scenario.time.dt / advice.dt

@@ -44,6 +44,7 @@ Plugin::~Plugin() = default;
 Needs Plugin::needs() const { return {}; }
 Detector::~Detector() = default;
 ContactLaw::~ContactLaw() = default;
+TimestepData::~TimestepData() = default;
 WearModel::~WearModel() = default;
 Smoother::~Smoother() = default;
 Recorder::~Recorder() = default;

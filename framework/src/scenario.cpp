@@ -252,25 +252,6 @@ void read_initial_state(const BlockValidator& check, YAML::Node root, Scenario& 
                     std::to_string(scenario.scene.time) + " s (time.end is the simulated time, not a duration)");
 }
 
-/// dt: auto, once the scene and the contact law are known.
-void choose_time_step(const BlockValidator& check, YAML::Node root, Scenario& scenario, const PluginRegistry& registry) {
-  if (!scenario.time.dt_auto) return;
-  if (scenario.contact_law.name != "linear_spring_slider_damper") {
-    check.error(root["time"]["dt"], "time.dt",
-                "dt: auto needs the linear_spring_slider_damper contact law (its contact time does not depend on "
-                "the impact speed); give dt in seconds");
-    return;
-  }
-  if (scenario.scene.spheres.size() == 0) {
-    check.error(root["time"]["dt"], "time.dt", "dt: auto needs at least one sphere");
-    return;
-  }
-  const TimestepAdvice advice = advise_timestep(registry, scenario.scene, scenario.contact_law.params,
-                                                scenario.time.energy_budget, scenario.time.impact_speed);
-  scenario.time.dt = advice.dt;
-  root["time"]["dt"] = advice.dt;  // the resolved scenario states the number that was used
-}
-
 void read_checks(const BlockValidator& check, YAML::Node block, FailureChecks& checks) {
   static const ParamSpecs specs{
       ParamSpec::number("max_overlap", "-", "stop when an overlap exceeds this fraction of the sphere radius")
@@ -336,7 +317,6 @@ Scenario read_scenario(YAML::Node root, Scenario scenario, PluginRegistry& regis
     scenario.detector = *d;
   if (auto law = read_plugin_block(check, root["contact"], "contact", PluginKind::contact, registry, scene))
     scenario.contact_law = *law;
-  if (check.diagnostics().empty()) choose_time_step(check, root, scenario, registry);
   read_plugin_list(check, root["recorders"], "recorders", PluginKind::recorder, registry, scene, scenario.recorders);
   read_plugin_list(check, root["wear"], "wear", PluginKind::wear, registry, scene, scenario.wear_models);
 
@@ -364,7 +344,9 @@ Scenario load_scenario(const fs::path& file, const std::vector<std::string>& ove
   scenario.name = file.stem().string();
   scenario.context.file = file.string();
   apply_overrides(root, overrides, scenario.context);
-  return read_scenario(root, std::move(scenario), registry);
+  scenario = read_scenario(root, std::move(scenario), registry);
+  resolve_auto_timestep(scenario, registry);
+  return scenario;
 }
 
 Scenario load_scenario_text(const std::string& yaml, const std::string& name,
@@ -382,7 +364,9 @@ Scenario load_scenario_text(const std::string& yaml, const std::string& name,
   scenario.name = fs::path(name).stem().string();
   scenario.context.file = name;
   apply_overrides(root, overrides, scenario.context);
-  return read_scenario(root, std::move(scenario), registry);
+  scenario = read_scenario(root, std::move(scenario), registry);
+  resolve_auto_timestep(scenario, registry);
+  return scenario;
 }
 
 }  // namespace millsim

@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 namespace {
 
 template <class T>
-PluginPtr<T> make_plugin(const PluginRegistry& registry, const PluginSelection& selection, const Scenario& scenario,
+PluginPtr<T> create_plugin(const PluginRegistry& registry, const PluginSelection& selection, const Scenario& scenario,
                          const fs::path& output_dir) {
   PluginArgs args{selection.params, scenario.scene, scenario.dir, output_dir};
   return registry.create<T>(selection.kind, selection.name, args);
@@ -41,12 +41,15 @@ std::string vector_text(const Vec3& v) {
 
 Simulation::Simulation(Scenario& scenario, const PluginRegistry& registry, const fs::path& output_dir)
     : scenario_(scenario), output_dir_(output_dir) {
-  detector_ = make_plugin<Detector>(registry, scenario.detector, scenario, output_dir);
-  law_ = make_plugin<ContactLaw>(registry, scenario.contact_law, scenario, output_dir);
+  if (!(scenario.time.dt > 0.0))
+    throw InputError("time.dt: the scenario's time step is not set (dt: auto is resolved when load_scenario() loads "
+                     "it, or by resolve_auto_timestep())");
+  detector_ = create_plugin<Detector>(registry, scenario.detector, scenario, output_dir);
+  law_ = create_plugin<ContactLaw>(registry, scenario.contact_law, scenario, output_dir);
   for (const auto& selection : scenario.recorders)
-    recorders_.push_back(make_plugin<Recorder>(registry, selection, scenario, output_dir));
+    recorders_.push_back(create_plugin<Recorder>(registry, selection, scenario, output_dir));
   for (const auto& selection : scenario.wear_models)
-    wear_models_.push_back(make_plugin<WearModel>(registry, selection, scenario, output_dir));
+    wear_models_.push_back(create_plugin<WearModel>(registry, selection, scenario, output_dir));
   law_->declare_history(contacts_);
   law_->declare_history(previous_);
   context_.dt = scenario.time.dt;

@@ -5,6 +5,7 @@
 #include "../support.hpp"
 
 #include <millsim/simulation.hpp>
+#include <millsim/timestep.hpp>
 
 #include <cmath>
 #include <cstdlib>
@@ -36,6 +37,21 @@ inline PluginRegistry& registry() {
 
 inline Scenario scenario(const std::string& yaml) {
   return load_scenario_text(yaml, "physics.yaml", {}, registry(), test_support::source_dir);
+}
+
+/// A scenario's contact law object, for its time-step data (TimestepData).
+struct LawOf {
+  PluginPtr<ContactLaw> law;
+  explicit LawOf(const Scenario& s)
+      : law(registry().create<ContactLaw>(PluginKind::contact, s.contact_law.name,
+                                          {s.contact_law.params, s.scene, s.dir, {}})) {}
+  const TimestepData& data() const { return dynamic_cast<const TimestepData&>(*law); }
+};
+
+/// The head-on impact of the scene's spheres 0 and 1 at `speed`.
+inline ImpactPair sphere_pair(const Scene& scene, double speed) {
+  const Spheres& s = scene.spheres;
+  return {s.material[0], s.m[0], s.r[0], false, s.material[1], s.m[1], s.r[1], speed};
 }
 
 inline std::string num(double x) {

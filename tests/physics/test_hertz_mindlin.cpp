@@ -86,10 +86,35 @@ TEST_CASE("the Hertz-Mindlin law needs exactly one way to set its modulus", "[ph
   CHECK_THAT(message, Contains("give exactly one of youngs_modulus or equivalent_kn"));
 }
 
-TEST_CASE("dt: auto is refused for Hertz-Mindlin, whose contact time depends on the speed", "[physics][hertz]") {
-  std::string yaml = pair_impact(1.0, "{type: hertz_mindlin, youngs_modulus: 1.0e8, restitution: 0.5, mu: 0}", 1e-6);
-  const auto at = yaml.find("dt: ");
-  yaml.replace(at, yaml.find(',', at) - at, "dt: auto");
-  const std::string message = test_support::input_error_of([&] { scenario(yaml); });
-  CHECK_THAT(message, Contains("dt: auto needs the linear_spring_slider_damper contact law"));
+TEST_CASE("dt: auto with Hertz-Mindlin: the law's contact time at the impact speed, and a run within budget",
+          "[physics][hertz]") {
+  const std::string law = "{type: hertz_mindlin, youngs_modulus: 1.0e8, restitution: 0.5, mu: 0}";
+  for (double speed : {0.5, 4.0}) {
+    std::string yaml = pair_impact(speed, law, 1e-6);
+    const auto at = yaml.find("dt: ");
+    yaml.replace(at, yaml.find(',', at) - at, "dt: auto, impact_speed: " + num(speed));
+    Scenario s = scenario(yaml);
+    INFO("impact speed " << speed << " m/s, dt " << s.time.dt);
+    const LawOf hertz(s);
+    const ImpactTiming timing = hertz.data().impact_timing(sphere_pair(s.scene, speed));
+    // the largest overlap the law reports is Hertz's undamped one: an impact without damping reaches it
+    const Impact undamped = collide(pair_impact(speed, "{type: hertz_mindlin, youngs_modulus: 1.0e8, restitution: 1, mu: 0}",
+                                                timing.contact_time / 4000.0));
+    CHECK(undamped.max_overlap == Approx(timing.max_overlap).epsilon(1e-3));
+    const Impact fine = collide(pair_impact(speed, law, timing.contact_time / 4000.0));
+    const Impact coarse = collide(yaml);  // at the advised dt
+    CHECK(s.time.dt > 0.0);
+    CHECK(s.time.dt <= timing.stability_bound);
+    // this impact's artificial energy at the advised dt, as endless rebounds, is within the 1 % budget
+    const double p_n = coarse.restitution * coarse.restitution / (fine.restitution * fine.restitution) - 1.0;
+    CHECK(total_artificial_fraction(p_n, fine.restitution / speed) <= 1.02 * 0.01);
+  }
+  // a faster impact is shorter: the advice follows the speed (Hertz: t_c ~ v^-1/5)
+  auto dt_at = [&](double speed) {
+    std::string yaml = pair_impact(speed, law, 1e-6);
+    const auto at = yaml.find("dt: ");
+    yaml.replace(at, yaml.find(',', at) - at, "dt: auto, impact_speed: " + num(speed));
+    return scenario(yaml).time.dt;
+  };
+  CHECK(dt_at(4.0) / dt_at(0.5) == Approx(std::pow(8.0, -0.2)).epsilon(0.05));
 }

@@ -31,12 +31,53 @@ double exact_clamped_restitution(double e) {
   return -1.0;
 }
 
+/// Two equal spheres closing at 1 m/s under the linear law with restitution e, as a scenario.
+std::string pair_yaml(double e, double dt, double phase) {
+  const double gap = (2.0 + phase) * dt;  // they touch (2 + phase) steps after the start
+  return R"(
+materials: {steel: {density: 7640}}
+gravity: [0, 0, 0]
+time: {dt: )" + num(dt) + R"(, end: 1.0}
+bodies:
+  - {type: spheres, material: steel, radius: 0.0075, positions: [[0, 0, 0], [)" + num(2 * radius + gap) + R"(, 0, 0]],
+     velocities: [[0.5, 0, 0], [-0.5, 0, 0]]}
+contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: )" + num(e) + R"(, damping_mass: per_contact, mu: 0}
+)";
+}
+
+/// The same impact run through the kernel: detector, law and integrator of a real run.
+double kernel_restitution(double e, double dt, double phase) {
+  Scenario s = scenario(pair_yaml(e, dt, phase));
+  Simulation sim(s, registry(), test_support::scratch_dir("restitution_probe"));
+  bool touched = false;
+  for (long k = 0; k < 200000; ++k) {
+    sim.step();
+    const bool touching = sim.contacts().size() > 0;
+    if (touched && !touching) break;
+    touched = touched || touching;
+  }
+  const Spheres& sp = sim.scene().spheres;
+  return sp.v[1].x() - sp.v[0].x();
+}
+
+/// The law's account of that impact (its TimestepData), with its contact time.
+struct LawImpact {
+  Scenario s;
+  LawOf law;
+  ImpactPair pair;
+  double contact_time;
+  explicit LawImpact(double e)
+      : s(scenario(pair_yaml(e, 1e-6, 0.5))), law(s), pair(sphere_pair(s.scene, 1.0)),
+        contact_time(law.data().impact_timing(pair).contact_time) {}
+};
+
 }  // namespace
 
 TEST_CASE("effective restitution at 10,000 steps per contact matches the clamped law", "[physics]") {
   DataFile data("restitution_effective.csv", "e_nominal,e_effective_measured,e_effective_exact");
   for (double e : {0.3, 0.6, 0.8, 0.9}) {
-    const double measured = measure_effective_restitution(registry(), e, 10000.0, 0.5);
+    const LawImpact impact(e);
+    const double measured = converged_restitution(impact.law.data(), impact.pair, impact.contact_time);
     const double exact = exact_clamped_restitution(e);
     INFO("e = " << e << ": measured " << measured << ", exact " << exact);
     CHECK(measured == Approx(exact).epsilon(2e-4));
@@ -46,26 +87,42 @@ TEST_CASE("effective restitution at 10,000 steps per contact matches the clamped
   CHECK(exact_clamped_restitution(0.3) == Approx(0.4).margin(0.01));  // docs/physics.md#contact-laws: "about 0.4"
 }
 
+TEST_CASE("the law's time-step probe integrates an impact as a run does", "[physics]") {
+  // TimestepData::effective_restitution reduces the impact to the relative normal motion; the
+  // kernel integrates both spheres in 3D. The same leapfrog: equal up to rounding.
+  for (double e : {0.3, 0.8}) {
+    const LawImpact impact(e);
+    for (double n : {6.0, 17.0, 40.0}) {
+      for (double phase : {0.05, 0.5, 0.93}) {
+        const double dt = impact.contact_time / n;
+        INFO("e = " << e << ", " << n << " steps per contact, phase " << phase);
+        CHECK(impact.law.data().effective_restitution(impact.pair, dt, phase) ==
+              Approx(kernel_restitution(e, dt, phase)).epsilon(1e-12));
+      }
+    }
+  }
+}
+
 TEST_CASE("the worst-case restitution rises as the steps per contact fall", "[physics]") {
   DataFile data("restitution_vs_steps.csv", "e_nominal,steps_per_contact,p_n,e_eff_worst");
   for (double e : {0.3, 0.8}) {
-    const auto& table = artificial_energy_table(registry(), e);
-    double previous = std::numeric_limits<double>::infinity();
-    for (const auto& p : table) {
-      data.row(e, p.steps_per_contact, p.p_n, p.e_eff_worst);
-      if (p.steps_per_contact < 10 || p.steps_per_contact > 200) continue;
-      INFO("e = " << e << ", n = " << p.steps_per_contact << ": p_n = " << p.p_n);
-      CHECK(p.p_n < previous);  // more steps per contact, less artificial energy
-      CHECK(p.p_n > 0.0);       // the worst phase creates energy
-      previous = p.p_n;
-    }
-    const auto at = [&](double n) {
-      for (const auto& p : table)
-        if (p.steps_per_contact == n) return p.p_n;
-      return -1.0;
+    const LawImpact impact(e);
+    const double converged = converged_restitution(impact.law.data(), impact.pair, impact.contact_time);
+    auto p_n = [&](double n) {
+      const ArtificialEnergy a = artificial_energy(impact.law.data(), impact.pair, impact.contact_time, converged, n);
+      data.row(e, n, a.p_n, a.e_eff_worst);
+      return a.p_n;
     };
+    double previous = std::numeric_limits<double>::infinity();
+    for (double n : {10.0, 12.0, 15.0, 20.0, 25.0, 30.0, 40.0, 50.0, 70.0, 100.0, 150.0, 200.0}) {
+      const double p = p_n(n);
+      INFO("e = " << e << ", n = " << n << ": p_n = " << p);
+      CHECK(p < previous);  // more steps per contact, less artificial energy
+      CHECK(p > 0.0);       // the worst phase creates energy
+      previous = p;
+    }
     // first order: ten times the steps, a tenth of the artificial energy (the damper jumps at onset)
-    CHECK(at(1000) / at(100) == Approx(0.1).margin(0.03));
+    CHECK(p_n(1000) / p_n(100) == Approx(0.1).margin(0.03));
   }
 }
 
@@ -78,21 +135,53 @@ bodies:
   - {type: plane, material: steel, point: [0, 0, 0], normal: [0, 0, 1]}
 contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.3, mu: 0.75}
 )");
-  const TimestepAdvice a = advise_timestep(registry(), s.scene, s.contact_law.params, 0.01, 5.0);
-  REQUIRE(a.kinds.size() == 2);
-  const ContactKindAdvice& ss = a.kinds[0];
-  CHECK(ss.cn == Approx(18.6).epsilon(2e-3));            // docs/physics.md#contact-laws's example
-  CHECK(ss.contact_time == Approx(8.7e-4).epsilon(5e-3));  // docs/physics.md#time-integration-and-time-step-rules
+  const TimestepAdvice a = advise_timestep(s, registry(), 0.01, 5.0);
+  REQUIRE(a.impacts.size() == 2);
+  const ImpactAdvice& ss = a.impacts[0];
+  CHECK(ss.kind == "sphere-sphere steel/steel");
+  CHECK(a.impacts[1].kind == "sphere-wall steel/steel");
+  const auto detail = [&](const std::string& name) {
+    for (const auto& [key, value] : ss.timing.details)
+      if (key == name) return value;
+    return -1.0;
+  };
+  CHECK(detail("cn N s/m") == Approx(18.6).epsilon(2e-3));       // docs/physics.md#damping-from-restitution's example
+  CHECK(ss.timing.contact_time == Approx(8.7e-4).epsilon(5e-3));  // docs/physics.md#time-step-rules
   CHECK(ss.e_effective == Approx(0.4).margin(0.01));
-  CHECK(ss.steps_needed > 25.0);  // docs/physics.md#time-integration-and-time-step-rules: about 27-28 steps per contact, dt = 3e-5 s
+  CHECK(ss.steps_needed > 25.0);  // docs/physics.md#time-step-rules: about 27-28 steps per contact, dt = 3e-5 s
   CHECK(ss.steps_needed < 32.0);
   CHECK(a.dt == Approx(3e-5).epsilon(0.1));
   CHECK(a.stability_bound == Approx(0.22 * std::sqrt(mass / 1e5)).epsilon(1e-12));
-  CHECK(ss.max_overlap == Approx(5.0 * std::sqrt(0.5 * mass / 1e5)).epsilon(1e-12));
+  CHECK(ss.timing.max_overlap == Approx(5.0 * std::sqrt(0.5 * mass / 1e5)).epsilon(1e-12));
   CHECK(s.time.dt == Approx(a.dt).epsilon(1e-12));  // dt: auto took the advice
   CHECK(s.root["time"]["dt"].as<double>() == Approx(a.dt).epsilon(1e-12));
-  // p_tot of docs/physics.md#time-integration-and-time-step-rules at the chosen number of steps is the budget
   CHECK(total_artificial_fraction(0.0, 0.5) == 0.0);
   CHECK(std::isinf(total_artificial_fraction(4.0, 0.5)));
 }
 
+TEST_CASE("at the advisor's dt a run's artificial energy is within the budget, at e = 0.3 and 0.8", "[physics]") {
+  // p_tot measured through the kernel (a real run of the impact) at 1024 onset phases, four
+  // times the advisor's 256: the advisor's worst case must hold between its phases too.
+  DataFile data("advisor_budget.csv", "e_nominal,budget,steps_per_contact,p_total_kernel");
+  for (double e : {0.3, 0.8}) {
+    for (double budget : {0.01, 0.002}) {
+      const LawImpact impact(e);
+      const TimestepAdvice a = advise_timestep(impact.s, registry(), budget, 1.0);
+      REQUIRE(a.impacts.size() == 1);
+      const ImpactAdvice& advice = a.impacts[0];
+      const double dt = advice.dt_budget;
+      const double converged = kernel_restitution(e, impact.contact_time / converged_steps_per_contact, 0.5);
+      double worst = -1.0;
+      for (int k = 0; k < 1024; ++k) {
+        const double e_eff = kernel_restitution(e, dt, (k + 0.5) / 1024.0);
+        worst = std::max(worst, e_eff * e_eff / (converged * converged) - 1.0);
+      }
+      const double p_total = total_artificial_fraction(worst, converged);
+      INFO("e = " << e << ", budget " << budget << ": " << advice.steps_needed << " steps per contact, p_tot "
+                  << p_total << " (advisor's " << advice.p_total << ")");
+      CHECK(p_total <= 1.02 * budget);
+      CHECK(p_total >= 0.9 * budget);  // and not needlessly small: dt is as long as the budget allows
+      data.row(e, budget, advice.steps_needed, p_total);
+    }
+  }
+}

@@ -91,14 +91,14 @@ contact: {type: linear_spring_slider_damper, kn: )" + num(stiff) + ", restitutio
   const Spheres& sp = sim.scene().spheres;
   CHECK(std::abs(sp.m[0] * sp.v[0].x() + sp.m[1] * sp.v[1].x()) < 1e-12 * mass * 10);
   const double e_eff = (sp.v[1].x() - sp.v[0].x()) / 20.0;
-  const auto& table = artificial_energy_table(registry(), e);
-  const double converged = converged_restitution(registry(), e);
+  const LawOf law(s);
+  const ImpactPair pair = sphere_pair(s.scene, 20.0);
   const double tc = std::numbers::pi / std::sqrt(stiff / (0.5 * mass) * (1 - std::pow(std::log(e), 2) /
                                                    (std::pow(std::log(e), 2) + std::numbers::pi * std::numbers::pi)));
+  CHECK(law.data().impact_timing(pair).contact_time == Approx(tc).epsilon(1e-12));
+  const double converged = converged_restitution(law.data(), pair, tc);
   const double n = tc / s.time.dt;
-  double worst = 0.0;  // p_n at the nearest tabulated n below the actual one (more pessimistic)
-  for (const auto& p : table)
-    if (p.steps_per_contact <= n) worst = p.p_n;
+  const double worst = artificial_energy(law.data(), pair, tc, converged, n, 4096).p_n;  // over onset phases
   INFO("e_eff " << e_eff << ", converged " << converged << ", steps per contact " << n << ", p_n " << worst);
   CHECK(e_eff * e_eff / (converged * converged) - 1.0 <= worst + 1e-12);
   CHECK(e_eff > e);

@@ -2,6 +2,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <yaml-cpp/yaml.h>
+
 using namespace test_support;
 using Catch::Matchers::Contains;
 
@@ -126,10 +128,32 @@ TEST_CASE("docs/plugins.md is what millsim plugins --markdown prints", "[cli]") 
 TEST_CASE("millsim timestep prints the advice for a scenario", "[cli]") {
   auto advice = run(cli + " timestep " + quoted(example("drum.yaml")) + " --energy-budget 0.02");
   REQUIRE(advice.exit_code == 0);
-  for (const char* text : {"sphere-sphere", "sphere-wall", "damping coefficient cn", "contact time",
-                           "restitution effective", "max overlap", "stability bound", "recommended dt"})
+  for (const char* text : {"contact law linear_spring_slider_damper", "sphere-sphere steel/steel",
+                           "sphere-wall steel/steel", "cn N s/m", "contact time", "restitution effective",
+                           "max overlap", "stability bound", "recommended dt"})
     CHECK_THAT(advice.output, Contains(text));
   CHECK_THAT(advice.output, Contains("steps per contact for 2 % artificial energy"));
+}
+
+TEST_CASE("dt: auto and millsim timestep work with per-material values and with Hertz-Mindlin", "[cli]") {
+  const std::string drum = quoted(example("drum.yaml"));
+  const std::vector<std::pair<std::string, std::string>> laws{
+      {"per-material", "contact={type: linear_spring_slider_damper, restitution: 0.8, materials: {steel: {kn: 2.0e5, mu: 1.5}}}"},
+      {"hertz_mindlin", "contact={type: hertz_mindlin, equivalent_kn: 1.0e5, restitution: 0.8, mu: 0.75}"}};
+  for (const auto& [name, law] : laws) {
+    INFO(name);
+    auto advice = run(cli + " timestep " + drum + " --set '" + law + "'");
+    INFO(advice.output);
+    CHECK(advice.exit_code == 0);
+    CHECK_THAT(advice.output, Contains("sphere-sphere steel/steel") && Contains("recommended dt"));
+    const fs::path out = scratch_dir("dt_auto_" + name);
+    auto ran = run(cli + " run " + drum + " -q -o " + quoted(out) + " --set time.end=0.02 --set '" + law + "'");
+    INFO(ran.output);
+    CHECK(ran.exit_code == 0);
+    const YAML::Node resolved = YAML::LoadFile((out / "scenario.resolved.yaml").string());
+    CHECK(resolved["time"]["dt"].as<double>() > 1e-6);  // the number the run used
+    CHECK(resolved["time"]["dt"].as<double>() < 1e-4);
+  }
 }
 
 TEST_CASE("millsim mesh writes a scenario's liner to STL or VTK, and says what it cannot", "[cli]") {

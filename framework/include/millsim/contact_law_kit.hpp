@@ -155,4 +155,26 @@ MILLSIM_HOT_INLINE void store_force(ContactList& c, std::size_t k, const PairKin
   c.torque_b[k] = p.c2.cross(force);
 }
 
+/// The rebound of a head-on impact integrated as a run integrates it, reduced to the relative
+/// normal motion: leapfrog with the forces at x(t) and the damper at v(t - dt/2), the bodies
+/// approaching at `speed` and touching `phase` (0..1) of a step before the third force
+/// evaluation (as two spheres released (2 + phase) dt * speed apart). `normal_force(overlap, v_n)`
+/// is the law's normal force, clamped as in its compute(). Returns rebound over approach speed;
+/// 0 if the bodies are still together after `max_steps`.
+template <class NormalForce>
+double normal_impact_restitution(NormalForce&& normal_force, double m_eff, double speed, double dt, double phase,
+                                 std::int64_t max_steps) {
+  double overlap = -(2.0 + phase) * speed * dt;
+  double v_n = speed;  // approach velocity at the half step before the force
+  bool touched = false;
+  for (std::int64_t k = 0; k < max_steps; ++k) {
+    const bool touching = overlap > 0.0;
+    if (touched && !touching) return -v_n / speed;
+    touched = touched || touching;
+    if (touching) v_n -= normal_force(overlap, v_n) / m_eff * dt;
+    overlap += v_n * dt;
+  }
+  return 0.0;
+}
+
 }  // namespace millsim

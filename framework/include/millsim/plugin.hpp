@@ -9,6 +9,8 @@
 
 #include <boost/dll/alias.hpp>
 
+#include <algorithm>
+
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -105,6 +107,42 @@ class MILLSIM_API ContactLaw : public Plugin {
   virtual void declare_history(ContactList& contacts) = 0;
   /// Fills force, torque_a and torque_b of every contact and updates its history.
   virtual void compute(const Scene& scene, ContactList& contacts, const StepContext& step) = 0;
+};
+
+/// A head-on impact of a sphere on another sphere or on a wall (facet or plane): what a contact
+/// law's time-step data are computed for.
+struct MILLSIM_API ImpactPair {
+  int sphere_material = 0;  ///< Scene::materials index
+  double sphere_mass = 0.0, sphere_radius = 0.0;
+  bool wall = false;        ///< the other body is a facet or plane: immovable, flat
+  int other_material = 0;   ///< the other sphere's or the wall's material
+  double other_mass = 0.0, other_radius = 0.0;  ///< the other sphere's (unused for a wall)
+  double impact_speed = 0.0;  ///< m/s, the normal approach speed
+  double m_eff() const { return wall ? sphere_mass : sphere_mass * other_mass / (sphere_mass + other_mass); }
+  double r_eff() const { return wall ? sphere_radius : sphere_radius * other_radius / (sphere_radius + other_radius); }
+  double lighter_mass() const { return wall ? sphere_mass : std::min(sphere_mass, other_mass); }
+};
+
+/// A contact law's account of one impact (docs/physics.md#time-integration-and-time-step-rules).
+struct MILLSIM_API ImpactTiming {
+  double contact_time = 0.0;         ///< s, at the pair's impact speed
+  double stability_bound = 0.0;      ///< s, the largest stable dt for this pair in a packed bed
+  double nominal_restitution = 0.0;  ///< as the law's parameters state it (without the no-attraction clamp)
+  double max_overlap = 0.0;          ///< m, at the impact speed
+  /// The law's own figures behind these, for `millsim timestep` ("kn N/m", "cn N s/m", ...).
+  std::vector<std::pair<std::string, double>> details;
+};
+
+/// The optional interface a contact law implements (besides ContactLaw) to give the time-step
+/// advisor, `dt: auto` and `millsim timestep` its time-step data, computed by its own code.
+class MILLSIM_API TimestepData {
+ public:
+  virtual ~TimestepData();
+  virtual ImpactTiming impact_timing(const ImpactPair& pair) const = 0;
+  /// Rebound over approach speed of the pair's head-on impact integrated with time step `dt` as a
+  /// run integrates it (normal_impact_restitution in contact_law_kit.hpp), the contact beginning
+  /// at `phase` (0..1) of a step.
+  virtual double effective_restitution(const ImpactPair& pair, double dt, double phase) const = 0;
 };
 
 /// Accumulates wear measures per facet.

@@ -1,10 +1,11 @@
 #pragma once
-/// The time-step advisor (docs/physics.md#time-integration-and-time-step-rules): contact times, restitution, overlaps, the stability bound,
-/// and the dt that keeps the artificial energy of the integrator within a budget, with the
-/// artificial energy per collision p_n measured by this project's own integrator and law.
+/// The time-step advisor (docs/physics.md#time-step-advisor): for every kind of impact a scene
+/// can have, the contact law's own time-step data (TimestepData: contact time, stability bound,
+/// restitution) and the dt that keeps the integrator's artificial energy within a budget, with
+/// the artificial energy per collision p_n measured through the law's effective restitution.
 #include <millsim/export.hpp>
-#include <millsim/params.hpp>
-#include <millsim/scene.hpp>
+#include <millsim/plugin.hpp>
+#include <millsim/scenario.hpp>
 
 #include <ostream>
 #include <string>
@@ -14,59 +15,62 @@ namespace millsim {
 
 class PluginRegistry;
 
-/// Worst-case artificial energy fraction p_n of one collision integrated with n steps per
-/// contact time, over where in a step the contact begins.
-struct ArtificialEnergyPoint {
-  double steps_per_contact;
-  double p_n;             ///< max over onset phases of (e_eff(n)^2 / e_eff(converged)^2 - 1)
-  double e_eff_worst;     ///< the effective restitution at that worst phase
+/// Onset phases of a contact within a step over which the worst p_n is taken.
+inline constexpr int advisor_phases = 256;
+/// Steps per contact time of the converged reference restitution.
+inline constexpr double converged_steps_per_contact = 10000.0;
+
+/// Worst-case artificial energy of one collision integrated with `steps_per_contact` steps per
+/// contact time: p_n = max over onset phases of e_eff(n)^2 / e_eff(converged)^2 - 1.
+struct ArtificialEnergy {
+  double steps_per_contact = 0.0;
+  double p_n = 0.0;
+  double e_eff_worst = 0.0;  ///< the effective restitution at the worst phase
+  double worst_phase = 0.0;
 };
 
-/// Effective restitution of a head-on impact of two equal spheres under the linear law with
-/// nominal restitution e, integrated with `steps_per_contact` steps per contact time, the
-/// contact beginning at `phase` (0..1) of a step. Uses the registry's linear law plugin and the
-/// kernel's integrator.
-MILLSIM_API double measure_effective_restitution(const PluginRegistry& registry, double e, double steps_per_contact,
-                                                 double phase);
+/// The law's effective restitution at `converged_steps_per_contact` (onset phase 0.5).
+MILLSIM_API double converged_restitution(const TimestepData& law, const ImpactPair& pair, double contact_time);
 
-/// The effective restitution at 10,000 steps per contact (the converged reference), measured
-/// once per e and process.
-MILLSIM_API double converged_restitution(const PluginRegistry& registry, double e);
+/// p_n over `phases` onset phases (k + 0.5) / phases.
+MILLSIM_API ArtificialEnergy artificial_energy(const TimestepData& law, const ImpactPair& pair, double contact_time,
+                                               double converged, double steps_per_contact,
+                                               int phases = advisor_phases);
 
-/// p_n at steps per contact 4 ... 1000 for nominal restitution e. Cached in memory and in
-/// $XDG_CACHE_HOME/millsim (or ~/.cache/millsim), keyed by e and the integrator version.
-MILLSIM_API const std::vector<ArtificialEnergyPoint>& artificial_energy_table(const PluginRegistry& registry, double e);
-
-/// p_tot = p_n e^2 / (1 - (1 + p_n) e^2): the artificial fraction of endless rebounds (docs/physics.md#time-integration-and-time-step-rules).
+/// p_tot = p_n e^2 / (1 - (1 + p_n) e^2): the artificial fraction of endless rebounds; infinite
+/// when the rebounds do not die out.
 MILLSIM_API double total_artificial_fraction(double p_n, double e_eff);
 
-struct MILLSIM_API ContactKindAdvice {
-  std::string kind;           ///< "sphere-sphere" or "sphere-wall"
-  double m_eff = 0.0;         ///< kg
-  double cn = 0.0;            ///< N s/m
-  double zeta = 0.0;          ///< damping ratio
-  double contact_time = 0.0;  ///< s, pi / wd
-  double e_nominal = 0.0;
-  double e_effective = 0.0;   ///< with the no-attraction clamp, converged
-  double max_overlap = 0.0;   ///< m, at the impact speed (undamped estimate)
+/// The advice for one kind of impact (a material pair, sphere-sphere or sphere-wall).
+struct MILLSIM_API ImpactAdvice {
+  std::string kind;       ///< e.g. "sphere-sphere steel/steel", "sphere-wall steel/liner"
+  ImpactPair pair;        ///< with the lightest spheres of the materials
+  ImpactTiming timing;    ///< the law's
+  double e_effective = 0.0;   ///< converged, with the law's no-attraction clamp
   double steps_needed = 0.0;  ///< steps per contact for the energy budget
-  double dt_budget = 0.0;     ///< s
+  double p_total = 0.0;       ///< p_tot at steps_needed, worst onset phase
+  double dt_budget = 0.0;     ///< s, contact time / steps_needed
+  std::string note;           ///< how the budget was applied, when not by p_tot
 };
 
 struct MILLSIM_API TimestepAdvice {
-  double kn = 0.0, kt = 0.0;
-  double lightest_mass = 0.0;     ///< kg
-  double stability_bound = 0.0;   ///< s, 0.22 sqrt(m_min / max(kn, kt))
-  double impact_speed = 0.0;      ///< m/s
+  std::string law;               ///< the contact law's name
+  double impact_speed = 0.0;     ///< m/s
   double energy_budget = 0.0;
-  std::vector<ContactKindAdvice> kinds;
-  double dt_budget = 0.0;         ///< s, the smallest over the contact kinds
-  double dt = 0.0;                ///< s, min(stability bound, dt_budget)
+  std::vector<ImpactAdvice> impacts;
+  double stability_bound = 0.0;  ///< s, the smallest over the impacts
+  double dt_budget = 0.0;        ///< s, the smallest over the impacts
+  double dt = 0.0;               ///< s, min(stability bound, dt_budget)
 };
 
-/// Advice for the scene's lightest sphere with the linear law's parameters `law`.
-MILLSIM_API TimestepAdvice advise_timestep(const PluginRegistry& registry, const Scene& scene, const Params& law,
+/// Advice for the scenario's scene and contact law. Throws InputError (at time.dt where the
+/// scenario has it) when the law does not provide TimestepData or the scene has no sphere.
+MILLSIM_API TimestepAdvice advise_timestep(const Scenario& scenario, const PluginRegistry& registry,
                                            double energy_budget, double impact_speed);
+
+/// `dt: auto`: sets the scenario's dt (and the resolved YAML's) from the advice with the
+/// scenario's own budget and impact speed; nothing for a scenario with a number as dt.
+MILLSIM_API void resolve_auto_timestep(Scenario& scenario, const PluginRegistry& registry);
 
 MILLSIM_API void print_advice(std::ostream& out, const TimestepAdvice& advice);
 

@@ -25,9 +25,21 @@ double equivalent_modulus(double kn, double m_eff, double r_eff, double v) {
   return 15.0 * m_eff * v * v / (16.0 * std::sqrt(r_eff) * std::pow(dx, 2.5));
 }
 
+/// The normal force of a contact (without attraction) and the parts the energy ledger books.
+struct HertzNormal {
+  double elastic, cn, force;
+};
+MILLSIM_HOT_INLINE HertzNormal hertz_normal(double e_star, double damping_factor, double root, double m_eff,
+                                            double overlap, double v_n) {
+  const double s_n = 2.0 * e_star * root;  // normal contact stiffness dF/ddx
+  const double elastic = 4.0 / 3.0 * e_star * root * overlap;
+  const double cn = damping_factor * std::sqrt(s_n * m_eff);
+  return {elastic, cn, std::max(0.0, elastic + cn * v_n)};
+}
+
 }  // namespace
 
-class HertzMindlin final : public ContactLaw {
+class HertzMindlin final : public ContactLaw, public TimestepData {
  public:
   explicit HertzMindlin(const PluginArgs& args) {
     const Params& p = args.params;
@@ -44,7 +56,8 @@ class HertzMindlin final : public ContactLaw {
     // G = E / (2 (1 + nu)); G* = G / (2 (2 - nu)) for two identical materials
     const double e_modulus = e_star_ * 2.0 * (1.0 - nu * nu);
     g_star_ = e_modulus / (2.0 * (1.0 + nu)) / (2.0 * (2.0 - nu));
-    beta_ = beta_of(p.number("restitution"));
+    restitution_ = p.number("restitution");
+    beta_ = beta_of(restitution_);
     mu_ = p.number("mu");
   }
 
@@ -61,10 +74,7 @@ class HertzMindlin final : public ContactLaw {
     for (std::int64_t k = 0; k < n; ++k) {
       const PairKinematics p = pair_kinematics(scene, c, k, step.time);
       const double root = std::sqrt(p.r_eff * c.overlap[k]);
-      const double s_n = 2.0 * e_star_ * root;  // normal contact stiffness dF/ddx
-      const double elastic = 4.0 / 3.0 * e_star_ * root * c.overlap[k];
-      const double cn = damping_factor * std::sqrt(s_n * p.m_eff);
-      const double normal_force = std::max(0.0, elastic + cn * p.v_n);  // no attraction
+      const auto [elastic, cn, normal_force] = hertz_normal(e_star_, damping_factor, root, p.m_eff, c.overlap[k], p.v_n);
       Vec3 tangential_force = Vec3::Zero();
       if (p.tangential) {
         const double s_t = 8.0 * g_star_ * root;
@@ -79,8 +89,35 @@ class HertzMindlin final : public ContactLaw {
     }
   }
 
+  /// Hertz's undamped impact: duration 2.87 (m*^2 / (R* E*^2 v))^(1/5), largest overlap
+  /// (15 m* v^2 / (16 E* sqrt(R*)))^(2/5); the stiffest springs are those at that overlap.
+  ImpactTiming impact_timing(const ImpactPair& pair) const override {
+    const double m = pair.m_eff(), r = pair.r_eff(), v = pair.impact_speed;
+    ImpactTiming t;
+    t.max_overlap = std::pow(15.0 * m * v * v / (16.0 * e_star_ * std::sqrt(r)), 0.4);
+    t.contact_time = 2.8683 * std::pow(m * m / (r * e_star_ * e_star_ * v), 0.2);
+    const double root = std::sqrt(r * t.max_overlap);
+    const double normal_stiffness = 2.0 * e_star_ * root, tangential_stiffness = 8.0 * g_star_ * root;
+    t.stability_bound = 0.22 * std::sqrt(pair.lighter_mass() / std::max(normal_stiffness, tangential_stiffness));
+    t.nominal_restitution = restitution_;
+    t.details = {{"E* Pa", e_star_},
+                 {"G* Pa", g_star_},
+                 {"normal stiffness at the largest overlap N/m", normal_stiffness},
+                 {"tangential stiffness at the largest overlap N/m", tangential_stiffness}};
+    return t;
+  }
+
+  double effective_restitution(const ImpactPair& pair, double dt, double phase) const override {
+    const double damping_factor = -2.0 * std::sqrt(5.0 / 6.0) * beta_, m = pair.m_eff(), r = pair.r_eff();
+    const auto force = [&](double overlap, double v_n) {
+      return hertz_normal(e_star_, damping_factor, std::sqrt(r * overlap), m, overlap, v_n).force;
+    };
+    const auto steps = static_cast<std::int64_t>(20.0 * impact_timing(pair).contact_time / dt) + 100;
+    return normal_impact_restitution(force, m, pair.impact_speed, dt, phase, steps);
+  }
+
  private:
-  double e_star_ = 0.0, g_star_ = 0.0, beta_ = 0.0, mu_ = 0.0;
+  double e_star_ = 0.0, g_star_ = 0.0, beta_ = 0.0, mu_ = 0.0, restitution_ = 1.0;
   TangentialSpring spring_;
 };
 

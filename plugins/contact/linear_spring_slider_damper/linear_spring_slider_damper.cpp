@@ -20,6 +20,11 @@ double damping_from_restitution(double e, double m_eff, double kn) {
   return -2.0 * log_e * std::sqrt(m_eff * kn) / std::sqrt(std::numbers::pi * std::numbers::pi + log_e * log_e);
 }
 
+/// The normal force without attraction: the damper may not pull the bodies together.
+MILLSIM_HOT_INLINE double clamped_normal_force(double elastic, double cn, double v_n) {
+  return std::max(0.0, elastic + cn * v_n);
+}
+
 /// Two elementary springs or dampers in series; 0 if either is 0.
 double series(double a, double b) { return a > 0.0 && b > 0.0 ? a * b / (a + b) : 0.0; }
 
@@ -70,7 +75,7 @@ std::vector<PairValues> read_elementary(const Params& p, const Scene& scene, Dia
 
 }  // namespace
 
-class LinearSpringSliderDamper final : public ContactLaw {
+class LinearSpringSliderDamper final : public ContactLaw, public TimestepData {
  public:
   explicit LinearSpringSliderDamper(const PluginArgs& args) : materials_(args.scene.materials.size()) {
     const Params& p = args.params;
@@ -119,7 +124,7 @@ class LinearSpringSliderDamper final : public ContactLaw {
       const double cn = per_contact_damping_ ? damping_from_restitution(restitution_, p.m_eff, v.kn) : v.cn;
       const double ct = v.ct_follows_cn ? cn : v.ct;
       const double elastic = v.kn * c.overlap[k];
-      const double normal_force = std::max(0.0, elastic + cn * p.v_n);  // no attraction
+      const double normal_force = clamped_normal_force(elastic, cn, p.v_n);
       Vec3 tangential_force = Vec3::Zero();
       if (p.tangential) {
         Vec3 spring = spring_columns.rotated(c, k, s.w[c.a[k]], p.w2, dt) + v.kt * dt * p.v_t;
@@ -133,7 +138,38 @@ class LinearSpringSliderDamper final : public ContactLaw {
     }
   }
 
+  ImpactTiming impact_timing(const ImpactPair& pair) const override {
+    const PairValues& v = values(pair);
+    const double m_eff = pair.m_eff(), cn = damping(pair);
+    const double zeta = cn / (2.0 * std::sqrt(m_eff * v.kn));
+    const double w0 = std::sqrt(v.kn / m_eff);
+    ImpactTiming t;
+    t.contact_time = std::numbers::pi / (w0 * std::sqrt(std::max(1e-300, 1.0 - zeta * zeta)));
+    t.stability_bound = 0.22 * std::sqrt(pair.lighter_mass() / std::max(v.kn, v.kt));
+    t.nominal_restitution = zeta >= 1.0 ? 0.0 : std::exp(-std::numbers::pi * zeta / std::sqrt(1.0 - zeta * zeta));
+    t.max_overlap = pair.impact_speed / w0;
+    t.details = {{"kn N/m", v.kn}, {"kt N/m", v.kt}, {"cn N s/m", cn}, {"damping ratio", zeta}};
+    return t;
+  }
+
+  double effective_restitution(const ImpactPair& pair, double dt, double phase) const override {
+    const PairValues& v = values(pair);
+    const double cn = damping(pair);
+    const auto force = [&](double overlap, double v_n) { return clamped_normal_force(v.kn * overlap, cn, v_n); };
+    const double contact_time = impact_timing(pair).contact_time;
+    const auto steps = static_cast<std::int64_t>(20.0 * contact_time / dt) + 100;
+    return normal_impact_restitution(force, pair.m_eff(), pair.impact_speed, dt, phase, steps);
+  }
+
  private:
+  const PairValues& values(const ImpactPair& pair) const {
+    return pairs_[static_cast<std::size_t>(pair.sphere_material) * materials_ + static_cast<std::size_t>(pair.other_material)];
+  }
+  /// cn of compute(): the pair's value, or from the restitution and this contact's m_eff.
+  double damping(const ImpactPair& pair) const {
+    return per_contact_damping_ ? damping_from_restitution(restitution_, pair.m_eff(), values(pair).kn) : values(pair).cn;
+  }
+
   static int other_material(const Scene& scene, const ContactList& c, std::size_t k) {
     switch (c.kind[k]) {
       case ContactKind::sphere_sphere: return scene.spheres.material[c.b[k]];
