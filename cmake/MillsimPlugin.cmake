@@ -1,8 +1,9 @@
-# millsim_add_plugin(<target> KIND <kind> SOURCES <files...> [OUTPUT_DIR <dir>] [INSTALL])
-# Builds one plugin shared library named millsim_plugin_<kind>_<name> in the plugin folder.
+# millsim_add_plugin(<target> KIND <kind> SOURCES <files...> [LINK <targets...>] [OUTPUT_DIR <dir>] [INSTALL])
+# Builds one plugin shared library named millsim_plugin_<kind>_<name> in the plugin folder,
+# linked to the core (millsim::millsim) and to LINK (e.g. millsim::io for HDF5 and VTK output).
 # Used in-tree and, through find_package(millsim), by out-of-tree plugins.
 function(millsim_add_plugin target)
-  cmake_parse_arguments(P "INSTALL" "KIND;OUTPUT_DIR" "SOURCES" ${ARGN})
+  cmake_parse_arguments(P "INSTALL" "KIND;OUTPUT_DIR" "SOURCES;LINK" ${ARGN})
   if(NOT P_KIND)
     message(FATAL_ERROR "millsim_add_plugin(${target}): KIND is required")
   endif()
@@ -11,6 +12,9 @@ function(millsim_add_plugin target)
     target_link_libraries(${target} PRIVATE millsim::millsim)
   else()
     target_link_libraries(${target} PRIVATE millsim)
+  endif()
+  if(P_LINK)
+    target_link_libraries(${target} PRIVATE ${P_LINK})
   endif()
   if(TARGET OpenMP::OpenMP_CXX)
     target_link_libraries(${target} PRIVATE OpenMP::OpenMP_CXX)

@@ -24,7 +24,7 @@ target_link_libraries(millsim_test_main PUBLIC Catch2::Catch2)
 # One executable per label; every Catch2 case becomes a ctest test through catch_discover_tests.
 function(add_millsim_tests target label)
   add_executable(${target} ${ARGN})
-  target_link_libraries(${target} PRIVATE millsim millsim_test_main Catch2::Catch2)
+  target_link_libraries(${target} PRIVATE millsim_app millsim_test_main Catch2::Catch2)
   target_compile_definitions(${target} PRIVATE
     MILLSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     MILLSIM_BINARY_DIR="${PROJECT_BINARY_DIR}"
@@ -46,7 +46,8 @@ add_millsim_tests(millsim_unit_tests unit
   unit/test_geometry.cpp
   unit/test_detectors.cpp
   unit/test_liner.cpp
-  unit/test_report.cpp)
+  unit/test_report.cpp
+  unit/test_layers.cpp)
 add_millsim_tests(millsim_physics_tests physics
   physics/test_basic_physics.cpp
   physics/test_analytic.cpp

@@ -5,7 +5,7 @@
 #include "../support.hpp"
 
 #include <millsim/simulation.hpp>
-#include <millsim/timestep.hpp>
+#include <millsim/app/timestep.hpp>
 
 #include <cmath>
 #include <cstdlib>

@@ -48,9 +48,9 @@ TEST_CASE("a running simulation allocates nothing per step", "[allocation]") {
   const fs::path dir = scratch_dir("allocation");
   Simulation simulation(scenario, registry, dir);
   simulation.run(2000);
-  simulation.save_state(dir / "start.h5");
+  write_state_file(dir / "start.h5", simulation);
   simulation.run(150);
-  simulation.load_state(dir / "start.h5");
+  read_state_file(dir / "start.h5", simulation);
   int steps_allocating = 0;
   long long total = 0;
   for (int k = 0; k < 150; ++k) {

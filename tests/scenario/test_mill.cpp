@@ -2,9 +2,9 @@
 // lab mill's smoke run.
 #include "../support.hpp"
 
-#include <millsim/liner.hpp>
-#include <millsim/mill.hpp>
-#include <millsim/report.hpp>
+#include <millsim/app/liner.hpp>
+#include <millsim/app/mill.hpp>
+#include <millsim/app/report.hpp>
 
 #include <catch2/catch.hpp>
 

@@ -1,7 +1,7 @@
 // Recorders against analytic values.
 #include "../support.hpp"
 
-#include <millsim/hdf5.hpp>
+#include <millsim/io/hdf5.hpp>
 
 #include <catch2/catch.hpp>
 

@@ -34,7 +34,7 @@ TEST_CASE("a run continued from its saved state is bitwise the uninterrupted run
   uninterrupted.run(25000);  // the charge is moving: thousands of contacts have tangential history
   REQUIRE(uninterrupted.contacts().size() > 50);
   const fs::path file = dir / "state.h5";
-  uninterrupted.save_state(file);
+  write_state_file(file, uninterrupted);
 
   auto overrides = no_recorders;
   overrides.push_back("initial_state.file=" + file.string());
@@ -65,7 +65,7 @@ void save_drum_state(PluginRegistry& registry, const fs::path& file, int steps, 
   Simulation simulation(scenario, registry, file.parent_path() / "run");
   simulation.run(steps);
   if (extra_history.empty()) {
-    simulation.save_state(file);
+    write_state_file(file, simulation);
     return;
   }
   ContactList contacts = simulation.contacts();
@@ -126,7 +126,7 @@ TEST_CASE("a continued run writes the uninterrupted run's files byte for byte", 
 TEST_CASE("going back to a state saved in another memory order continues it exactly", "[state]") {
   // spheres reordered every 50 steps: the state saved at step 120 has the order of step 100; the
   // simulation has moved on to step 150's order when it goes back, and must continue as a fresh
-  // run from the state does (Simulation::load_state tells the detector of the order change)
+  // run from the state does (read_state_file tells the detector of the order change)
   const fs::path dir = scratch_dir("state_memory_order");
   const fs::path packed_drum = source_dir / "scenarios" / "examples" / "packed-drum.yaml";
   PluginRegistry registry;
@@ -136,11 +136,11 @@ TEST_CASE("going back to a state saved in another memory order continues it exac
   Simulation back(scenario, registry, dir / "back");
   back.run(120);
   const fs::path file = dir / "step120.h5";
-  back.save_state(file);
+  write_state_file(file, back);
   const std::vector<int> saved_order = scenario.scene.spheres.id;
   back.run(40);  // reordered at step 150
   REQUIRE(scenario.scene.spheres.id != saved_order);
-  back.load_state(file);
+  read_state_file(file, back);
   REQUIRE(scenario.scene.spheres.id == saved_order);
 
   auto continued_overrides = overrides;

@@ -2,7 +2,7 @@
 
 #include <millsim/contacts.hpp>
 #include <millsim/geometry.hpp>
-#include <millsim/meshes.hpp>
+#include <millsim/io/meshes.hpp>
 
 #include <catch2/catch.hpp>
 

@@ -1,8 +1,8 @@
 // Liner geometry (docs/mills.md#mill-geometry): mean diameter, discretisations, the ring mesh and profile files.
 #include "../support.hpp"
 
-#include <millsim/liner.hpp>
-#include <millsim/meshes.hpp>
+#include <millsim/app/liner.hpp>
+#include <millsim/io/meshes.hpp>
 
 #include <catch2/catch.hpp>
 

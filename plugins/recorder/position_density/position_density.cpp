@@ -5,7 +5,7 @@
 // start at multiples of `block` seconds of the simulated time (restarts line up); the file
 // (HDF5, no timestamps) is written at the end: /blocks/NNNN/{xz,xy} counts summed over the
 // block's samples, with the block's start_s, end_s and samples as attributes.
-#include <millsim/hdf5.hpp>
+#include <millsim/io/hdf5.hpp>
 #include <millsim/plugin.hpp>
 #include <millsim/recording.hpp>
 

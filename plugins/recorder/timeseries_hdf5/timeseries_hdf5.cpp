@@ -3,7 +3,7 @@
 // values energy_csv and centre_of_gravity_csv write, in one file for analysis tools (h5py,
 // MATLAB, ParaView). Rows are kept in memory and written at the end (a 5 s run sampled every
 // 0.01 s is 500 rows), with no object timestamps: the same run gives the same bytes.
-#include <millsim/hdf5.hpp>
+#include <millsim/io/hdf5.hpp>
 #include <millsim/plugin.hpp>
 #include <millsim/recording.hpp>
 

@@ -5,7 +5,7 @@
 // and a .pvd collection per series so that ParaView opens the whole run as one time series.
 // Snapshots are in the lab frame or in a mesh's frame (the liner stands still, the charge moves).
 #include <millsim/error.hpp>
-#include <millsim/meshes.hpp>
+#include <millsim/io/meshes.hpp>
 #include <millsim/plugin.hpp>
 #include <millsim/recording.hpp>
 

@@ -1,5 +1,5 @@
 #include <millsim/error.hpp>
-#include <millsim/hdf5.hpp>
+#include <millsim/io/hdf5.hpp>
 
 #include <hdf5.h>
 

@@ -1,10 +1,12 @@
 // The `millsim` command line: run, check, timestep, mesh, report and plugins.
-#include <millsim/meshes.hpp>
+#include <millsim/io/meshes.hpp>
 #include <millsim/registry.hpp>
-#include <millsim/report.hpp>
+#include <millsim/app/report.hpp>
+#include <millsim/app/run.hpp>
+#include <millsim/app/scenario_file.hpp>
 #include <millsim/scenario.hpp>
 #include <millsim/simulation.hpp>
-#include <millsim/timestep.hpp>
+#include <millsim/app/timestep.hpp>
 #include <millsim/version.hpp>
 
 #include <CLI/CLI.hpp>

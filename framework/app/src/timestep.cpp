@@ -1,5 +1,5 @@
 #include <millsim/registry.hpp>
-#include <millsim/timestep.hpp>
+#include <millsim/app/timestep.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -1,10 +1,8 @@
 #include "bodies.hpp"
 
-#include <millsim/timestep.hpp>
-
-#include <millsim/registry.hpp>
-#include <millsim/scenario.hpp>
-#include <millsim/state.hpp>
+#include <millsim/app/scenario_file.hpp>
+#include <millsim/app/state_file.hpp>
+#include <millsim/app/timestep.hpp>
 
 #include <cmath>
 #include <fstream>
@@ -13,10 +11,6 @@
 namespace millsim {
 
 namespace fs = std::filesystem;
-
-std::int64_t TimeSettings::steps(double start) const {
-  return static_cast<std::int64_t>(std::llround(std::ceil((end - start) / dt - 1e-9)));
-}
 
 YAML::Node load_yaml_file(const fs::path& file) {
   if (!fs::exists(file)) throw InputError(file.string() + ": file not found");

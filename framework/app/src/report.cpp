@@ -1,6 +1,6 @@
 #include <millsim/error.hpp>
-#include <millsim/hdf5.hpp>
-#include <millsim/report.hpp>
+#include <millsim/io/hdf5.hpp>
+#include <millsim/app/report.hpp>
 
 #include <yaml-cpp/yaml.h>
 

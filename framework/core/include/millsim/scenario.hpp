@@ -1,5 +1,6 @@
 #pragma once
-/// Loading a YAML scenario into a scene plus plugin selections. See docs/scenarios.md.
+/// A loaded scenario: the scene, time settings and plugin selections a run is made of (read from
+/// YAML by millsim/app/scenario_file.hpp; docs/scenarios.md).
 #include <millsim/error.hpp>
 #include <millsim/export.hpp>
 #include <millsim/params.hpp>
@@ -59,25 +60,5 @@ struct MILLSIM_API Scenario {
   bool write_final_state = true;     ///< output.final_state
   std::optional<SavedState> initial_state;  ///< initial_state: the spheres are already in `scene`
 };
-
-/// Parses a YAML file; a syntax error becomes an InputError with file:line:col.
-MILLSIM_API YAML::Node load_yaml_file(const std::filesystem::path& file);
-
-/// Applies "a.b.c=value" overrides (value parsed as YAML; numeric parts index sequences).
-/// Records each overridden path in `context` so messages can point at the command line.
-MILLSIM_API void apply_overrides(YAML::Node root, const std::vector<std::string>& overrides,
-                                 YamlContext& context);
-
-/// Reads, overrides and validates a scenario, loading plugin folders it lists into `registry`.
-/// Throws InputError listing every problem found.
-MILLSIM_API Scenario load_scenario(const std::filesystem::path& file,
-                                   const std::vector<std::string>& overrides,
-                                   PluginRegistry& registry);
-
-/// The same from YAML text (tests, tools); `name` stands in for the file name in messages.
-MILLSIM_API Scenario load_scenario_text(const std::string& yaml, const std::string& name,
-                                        const std::vector<std::string>& overrides,
-                                        PluginRegistry& registry,
-                                        const std::filesystem::path& dir = ".");
 
 }  // namespace millsim

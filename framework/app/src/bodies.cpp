@@ -1,8 +1,8 @@
 #include "bodies.hpp"
 
-#include <millsim/liner.hpp>
-#include <millsim/mill.hpp>
-#include <millsim/meshes.hpp>
+#include <millsim/app/liner.hpp>
+#include <millsim/app/mill.hpp>
+#include <millsim/io/meshes.hpp>
 
 #include <algorithm>
 #include <cctype>

@@ -1,5 +1,5 @@
 #include <millsim/error.hpp>
-#include <millsim/mill.hpp>
+#include <millsim/app/mill.hpp>
 
 #include <cmath>
 #include <numbers>

@@ -1,6 +1,6 @@
 #include <millsim/error.hpp>
-#include <millsim/hdf5.hpp>
-#include <millsim/state.hpp>
+#include <millsim/app/state_file.hpp>
+#include <millsim/io/hdf5.hpp>
 #include <millsim/version.hpp>
 
 #include <sstream>
@@ -167,6 +167,17 @@ SavedState read_state(const fs::path& file, Scene& scene) {
   scene.time = state.header.time;
   scene.step = state.header.step;
   return state;
+}
+
+void write_state_file(const fs::path& file, const Simulation& simulation) {
+  const SavedState state = simulation.saved_state();
+  write_state(file, simulation.scene(), state.contacts, state.header);
+}
+
+void read_state_file(const fs::path& file, Simulation& simulation) {
+  const std::vector<int> ids_before = simulation.scene().spheres.id;
+  const SavedState state = read_state(file, simulation.scene());
+  simulation.adopt_state(state, ids_before);
 }
 
 }  // namespace millsim

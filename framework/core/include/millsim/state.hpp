@@ -1,7 +1,8 @@
 #pragma once
-/// Saved state of a run (HDF5): what is needed to continue it exactly - every sphere's position,
-/// velocities, radius, mass and material, the time, and each contact's identity, normal and
-/// history columns. Geometry, materials and plugins come from the scenario. See docs/state.md.
+/// Saved state of a run: what is needed to continue it exactly besides the spheres (the scene's):
+/// the time and each contact's identity, normal and history columns. Geometry, materials and
+/// plugins come from the scenario. The file format (HDF5) is the application's
+/// (millsim/app/state_file.hpp); see docs/state.md.
 #include <millsim/contacts.hpp>
 #include <millsim/export.hpp>
 #include <millsim/scene.hpp>
@@ -31,12 +32,5 @@ struct MILLSIM_API SavedState {
   std::filesystem::path file;
   bool keep_contact_history = true;
 };
-
-MILLSIM_API void write_state(const std::filesystem::path& file, const Scene& scene, const ContactList& contacts,
-                             const StateHeader& header);
-
-/// Reads a state file into `scene`, replacing its spheres' state. The file must hold as many
-/// spheres as the scene and name only materials the scene has; throws InputError otherwise.
-MILLSIM_API SavedState read_state(const std::filesystem::path& file, Scene& scene);
 
 }  // namespace millsim

@@ -1,5 +1,5 @@
 #include <millsim/error.hpp>
-#include <millsim/meshes.hpp>
+#include <millsim/io/meshes.hpp>
 
 #include <vtkCellArray.h>
 #include <vtkCellData.h>

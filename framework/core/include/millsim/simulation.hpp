@@ -34,6 +34,7 @@ class MILLSIM_API Simulation {
   void finish();
 
   Scene& scene() { return scenario_.scene; }
+  const Scene& scene() const { return scenario_.scene; }
   const ContactList& contacts() const { return contacts_; }
   /// Mean number of contacts over the steps taken so far.
   double mean_contacts() const { return steps_taken_ ? contact_sum_ / static_cast<double>(steps_taken_) : 0.0; }
@@ -45,10 +46,13 @@ class MILLSIM_API Simulation {
   const EnergyLedger& energy() const { return ledger_; }
   /// Turns on the energy bookkeeping even if no plugin asks for it (tests, tools).
   void enable_energy();
-  /// Writes the state that continues this run exactly (docs/state.md).
-  void save_state(const std::filesystem::path& file) const;
-  /// Goes back (or forward) to a state saved from this scene: spheres, time and contacts.
-  void load_state(const std::filesystem::path& file);
+  /// The state that continues this run exactly (docs/state.md): header and contacts; the
+  /// spheres are the scene's.
+  SavedState saved_state() const;
+  /// Goes back (or forward) to a state saved from this scene, whose spheres have already replaced
+  /// the scene's (the state file reader does that); `ids_before` are the sphere ids in memory order
+  /// before, so that the detector follows a state saved in another order.
+  void adopt_state(const SavedState& state, const std::vector<int>& ids_before);
 
  private:
   void adopt_state(const SavedState& state);
@@ -97,54 +101,5 @@ class MILLSIM_API Simulation {
   std::chrono::steady_clock::time_point phase_start_;
   void phase_done(int phase);  ///< books the time since the previous phase ended to `phase`
 };
-
-/// What a run reports in summary.json.
-struct MILLSIM_API RunSummary {
-  std::string scenario;
-  std::string status = "ok";  ///< ok, numerical_failure, bad_input, error
-  std::string message;
-  std::size_t balls = 0;
-  std::size_t facets = 0;
-  std::size_t planes = 0;
-  std::int64_t steps = 0;
-  std::map<std::string, double> derived;  ///< numbers derived while building the scene (Scene::derived)
-  std::string initial_state;  ///< the state file the run continued, if any
-  double start_s = 0.0;       ///< simulated time at the start
-  double dt_s = 0.0;
-  double simulated_s = 0.0;
-  double wall_s = 0.0;
-  double particle_steps_per_s = 0.0;
-  std::vector<std::pair<std::string, double>> phase_wall_s;  ///< wall time per phase of a step (Simulation::phase_names)
-  std::size_t contacts_final = 0;
-  double contacts_mean = 0.0;  ///< over the run's steps
-  double peak_memory_mib = 0.0;  ///< the process's peak resident memory
-  int threads = 1;
-  int exit_code = 0;
-  struct Mark {
-    std::int64_t step;
-    double time_s, wall_s;
-  };
-  std::vector<Mark> timing;  ///< wall time since the start every RunOptions::timing_every steps, and at the end
-};
-
-struct MILLSIM_API RunOptions {
-  std::filesystem::path output_dir;  ///< empty: the scenario's output.dir
-  int threads = 0;                   ///< 0: OpenMP's default (OMP_NUM_THREADS)
-  bool progress = false;             ///< a live progress line (for terminals)
-  bool progress_lines = false;       ///< a progress line per 5 % of the steps, 10 s apart at least (log files)
-  std::ostream* log = nullptr;       ///< progress and messages
-  std::int64_t timing_every = 10000; ///< steps between the wall-time marks of summary.json
-};
-
-/// Runs a loaded scenario end to end, writing scenario.resolved.yaml, summary.json and what the
-/// recorders write. NumericalError is caught and reported in the summary (exit_code 3).
-MILLSIM_API RunSummary run_scenario(Scenario& scenario, const PluginRegistry& registry,
-                                    const RunOptions& options);
-
-MILLSIM_API void write_summary_json(const std::filesystem::path& file, const RunSummary& summary);
-
-/// Writes every sphere's state (id, x, v, w, force, torque, radius, mass) as CSV, e.g. the state
-/// at a numerical failure, for inspection.
-MILLSIM_API void write_sphere_state_csv(const std::filesystem::path& file, const Scene& scene);
 
 }  // namespace millsim

@@ -1,5 +1,5 @@
 #include <millsim/error.hpp>
-#include <millsim/liner.hpp>
+#include <millsim/app/liner.hpp>
 
 #include <algorithm>
 #include <cmath>

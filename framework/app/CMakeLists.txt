@@ -1,0 +1,26 @@
+add_library(millsim_app SHARED
+  src/bodies.cpp
+  src/liner.cpp
+  src/mill.cpp
+  src/report.cpp
+  src/run.cpp
+  src/scenario_file.cpp
+  src/state_file.cpp
+  src/timestep.cpp)
+add_library(millsim::app ALIAS millsim_app)
+# The application's headers are not installed: plugins see the core (and io) only.
+target_include_directories(millsim_app PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_compile_options(millsim_app PRIVATE -Wall -Wextra -Wpedantic)
+target_link_libraries(millsim_app
+  PUBLIC millsim millsim_io
+  PRIVATE OpenMP::OpenMP_CXX)
+set_target_properties(millsim_app PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+
+add_executable(millsim_cli cli/main.cpp)
+target_link_libraries(millsim_cli PRIVATE millsim_app CLI11::CLI11)
+target_compile_options(millsim_cli PRIVATE -Wall -Wextra)
+set_target_properties(millsim_cli PROPERTIES OUTPUT_NAME millsim
+  BUILD_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}" INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+install(TARGETS millsim_app LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS millsim_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,38 @@
+#pragma once
+/// Reading a YAML scenario into a Scenario (docs/scenarios.md): overrides, validation of every
+/// block against its schema and the selected plugins' own, bodies and mills built, `dt: auto`
+/// resolved.
+#include <millsim/error.hpp>
+#include <millsim/export.hpp>
+#include <millsim/registry.hpp>
+#include <millsim/scenario.hpp>
+
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace millsim {
+
+/// Parses a YAML file; a syntax error becomes an InputError with file:line:col.
+MILLSIM_API YAML::Node load_yaml_file(const std::filesystem::path& file);
+
+/// Applies "a.b.c=value" overrides (value parsed as YAML; numeric parts index sequences).
+/// Records each overridden path in `context` so messages can point at the command line.
+MILLSIM_API void apply_overrides(YAML::Node root, const std::vector<std::string>& overrides,
+                                 YamlContext& context);
+
+/// Reads, overrides and validates a scenario, loading plugin folders it lists into `registry`.
+/// Throws InputError listing every problem found.
+MILLSIM_API Scenario load_scenario(const std::filesystem::path& file,
+                                   const std::vector<std::string>& overrides,
+                                   PluginRegistry& registry);
+
+/// The same from YAML text (tests, tools); `name` stands in for the file name in messages.
+MILLSIM_API Scenario load_scenario_text(const std::string& yaml, const std::string& name,
+                                        const std::vector<std::string>& overrides,
+                                        PluginRegistry& registry,
+                                        const std::filesystem::path& dir = ".");
+
+}  // namespace millsim
