@@ -29,6 +29,11 @@ class TestWear final : public WearModel {
   void write(const std::filesystem::path& dir) override {
     std::ofstream(dir / "test_wear.txt") << new_contacts_ << "\n";
   }
+  // the count continues across a restart
+  PluginState save_state() const override { return {{"new_contacts", {static_cast<double>(new_contacts_)}}}; }
+  void restore_state(const PluginState& state) override {
+    new_contacts_ = static_cast<long>(state.at("new_contacts").at(0));
+  }
   long new_contacts_ = 0;
 };
 

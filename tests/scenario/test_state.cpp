@@ -68,9 +68,9 @@ void save_drum_state(PluginRegistry& registry, const fs::path& file, int steps, 
     write_state_file(file, simulation);
     return;
   }
-  ContactList contacts = simulation.contacts();
-  contacts.history(contacts.add_history_column(extra_history)).assign(contacts.size(), 1.0);
-  write_state(file, scenario.scene, contacts, {scenario.name, scenario.scene.time, scenario.scene.step, scenario.time.dt, true});
+  SavedState state = simulation.saved_state();
+  state.contacts.history(state.contacts.add_history_column(extra_history)).assign(state.contacts.size(), 1.0);
+  write_state(file, scenario.scene, state);
 }
 
 std::string load_error(PluginRegistry& registry, std::vector<std::string> overrides) {
@@ -154,4 +154,47 @@ TEST_CASE("going back to a state saved in another memory order continues it exac
     REQUIRE(back.contacts().size() == fresh.contacts().size());
     REQUIRE(same_spheres(scenario.scene, fresh_scenario.scene));
   }
+}
+
+TEST_CASE("a plugin that accumulates continues from the saved state as if the run had not stopped", "[state]") {
+  const fs::path dir = scratch_dir("state_plugin");
+  PluginRegistry registry;
+  load_plugins(registry);
+  registry.load_folder(fs::path(MILLSIM_TEST_PLUGIN_SETS) / "kinds");
+  const std::vector<std::string> with_wear{"recorders=[]", "wear=[{type: test_wear}]"};
+  auto count_in = [](const fs::path& run) { return std::stol(read_text(run / "test_wear.txt")); };
+  for (const char* run : {"whole", "first", "continued", "plain"}) fs::create_directories(dir / run);
+
+  Scenario whole = load_scenario(drum, with_wear, registry);
+  Simulation uninterrupted(whole, registry, dir / "whole");
+  uninterrupted.run(60000);  // 0.33 s: the charge has landed and tumbles
+  uninterrupted.finish();
+
+  Scenario first_scenario = load_scenario(drum, with_wear, registry);
+  Simulation first(first_scenario, registry, dir / "first");
+  first.run(35000);
+  first.finish();
+  const fs::path file = dir / "first_state.h5";
+  write_state_file(file, first);
+  REQUIRE(first.saved_state().plugins.count("wear.0.test_wear") == 1);
+
+  auto continued_overrides = with_wear;
+  continued_overrides.push_back("initial_state.file=" + file.string());
+  Scenario continued_scenario = load_scenario(drum, continued_overrides, registry);
+  REQUIRE(continued_scenario.initial_state->plugins.count("wear.0.test_wear") == 1);
+  Simulation continued(continued_scenario, registry, dir / "continued");
+  continued.run(25000);
+  continued.finish();
+  const long whole_count = count_in(dir / "whole");
+  INFO("first part " << count_in(dir / "first") << ", continued " << count_in(dir / "continued") << ", whole "
+                     << whole_count);
+  CHECK(count_in(dir / "first") > 100);         // contacts began in both parts
+  CHECK(count_in(dir / "first") < whole_count - 100);
+  CHECK(count_in(dir / "continued") == whole_count);
+
+  // a scenario without that plugin continues from the same file, ignoring its state
+  auto without = continued_overrides;
+  without[1] = "wear=[]";
+  Scenario plain = load_scenario(drum, without, registry);
+  REQUIRE_NOTHROW(Simulation(plain, registry, dir / "plain"));
 }

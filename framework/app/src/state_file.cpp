@@ -42,6 +42,21 @@ void write_contacts(H5File& h5, const ContactList& c) {
   h5.set_attribute("/contacts", "facet_identity_per_mesh", std::int64_t{c.facet_identity_per_mesh});
 }
 
+/// Plugin states under /plugins/<key>/<array> (format 3; none before).
+void write_plugin_states(H5File& h5, const std::map<std::string, PluginState>& plugins) {
+  for (const auto& [key, arrays] : plugins)
+    for (const auto& [name, values] : arrays) h5.write("/plugins/" + key + "/" + name, values);
+}
+
+std::map<std::string, PluginState> read_plugin_states(const H5File& h5) {
+  std::map<std::string, PluginState> plugins;
+  if (!h5.has("/plugins")) return plugins;
+  for (const std::string& key : h5.members("/plugins"))
+    for (const std::string& name : h5.members("/plugins/" + key))
+      plugins[key][name] = h5.read_doubles("/plugins/" + key + "/" + name);
+  return plugins;
+}
+
 /// The spheres' ids: rows are in the saved run's memory order (format 2), or ids are the rows
 /// (format 1, before reordering).
 void read_ids(const H5File& h5, Spheres& s) {
@@ -121,7 +136,8 @@ void read_contacts(const H5File& h5, const Scene& scene, ContactList& c) {
 
 }  // namespace
 
-void write_state(const fs::path& file, const Scene& scene, const ContactList& contacts, const StateHeader& header) {
+void write_state(const fs::path& file, const Scene& scene, const SavedState& state) {
+  const StateHeader& header = state.header;
   H5File h5 = H5File::create(file);
   h5.set_attribute("/", "format", std::string("millsim-state"));
   h5.set_attribute("/", "format_version", state_format_version);
@@ -142,7 +158,8 @@ void write_state(const fs::path& file, const Scene& scene, const ContactList& co
   h5.write("/spheres/material", as_int32(s.material));
   h5.write("/spheres/id", as_int32(s.id));
   h5.set_attribute("/spheres", "materials", material_list(scene));
-  write_contacts(h5, contacts);
+  write_contacts(h5, state.contacts);
+  write_plugin_states(h5, state.plugins);
 }
 
 SavedState read_state(const fs::path& file, Scene& scene) {
@@ -164,14 +181,14 @@ SavedState read_state(const fs::path& file, Scene& scene) {
   state.header.step_origin = h5.int_attribute("/", "step_origin");
   read_spheres(h5, scene);
   read_contacts(h5, scene, state.contacts);
+  state.plugins = read_plugin_states(h5);
   scene.time = state.header.time;
   scene.step = state.header.step;
   return state;
 }
 
 void write_state_file(const fs::path& file, const Simulation& simulation) {
-  const SavedState state = simulation.saved_state();
-  write_state(file, simulation.scene(), state.contacts, state.header);
+  write_state(file, simulation.scene(), simulation.saved_state());
 }
 
 void read_state_file(const fs::path& file, Simulation& simulation) {

@@ -42,6 +42,8 @@ Needs& Needs::operator|=(const Needs& other) {
 // dynamic_cast works across plugin libraries.
 Plugin::~Plugin() = default;
 Needs Plugin::needs() const { return {}; }
+PluginState Plugin::save_state() const { return {}; }
+void Plugin::restore_state(const PluginState&) {}
 Detector::~Detector() = default;
 ContactLaw::~ContactLaw() = default;
 TimestepData::~TimestepData() = default;

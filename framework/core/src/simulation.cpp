@@ -47,6 +47,12 @@ Simulation::Simulation(Scenario& scenario, const PluginRegistry& registry, const
     recorders_.push_back(create_plugin<Recorder>(registry, selection, scenario, output_dir));
   for (const auto& selection : scenario.wear_models)
     wear_models_.push_back(create_plugin<WearModel>(registry, selection, scenario, output_dir));
+  keyed_plugins_ = {{scenario.detector.path + "." + scenario.detector.name, detector_.get()},
+                    {scenario.contact_law.path + "." + scenario.contact_law.name, law_.get()}};
+  for (std::size_t i = 0; i < recorders_.size(); ++i)
+    keyed_plugins_.emplace_back(scenario.recorders[i].path + "." + scenario.recorders[i].name, recorders_[i].get());
+  for (std::size_t i = 0; i < wear_models_.size(); ++i)
+    keyed_plugins_.emplace_back(scenario.wear_models[i].path + "." + scenario.wear_models[i].name, wear_models_[i].get());
   law_->declare_history(contacts_);
   law_->declare_history(previous_);
   context_.dt = scenario.time.dt;
@@ -80,6 +86,8 @@ void Simulation::adopt_state(const SavedState& state) {
   const bool same_dt = state.header.dt == context_.dt;
   scene.time_origin = same_dt ? state.header.time_origin : state.header.time;
   scene.step_origin = same_dt ? state.header.step_origin : state.header.step;
+  for (const auto& [key, plugin] : keyed_plugins_)
+    if (auto it = state.plugins.find(key); it != state.plugins.end()) plugin->restore_state(it->second);
   contacts_.clear();
   if (!state.keep_contact_history) return;
   const ContactList& saved = state.contacts;
@@ -106,6 +114,8 @@ SavedState Simulation::saved_state() const {
   SavedState state;
   state.header = {scenario_.name, scene.time, scene.step, context_.dt, staggered_, scene.time_origin, scene.step_origin};
   state.contacts = contacts_;
+  for (const auto& [key, plugin] : keyed_plugins_)
+    if (PluginState saved = plugin->save_state(); !saved.empty()) state.plugins.emplace(key, std::move(saved));
   return state;
 }
 

@@ -12,6 +12,7 @@
 #include <algorithm>
 
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -21,7 +22,7 @@ namespace millsim {
 
 /// Bumped whenever an interface or PluginInfo changes; plugins built against another value are
 /// refused at load time.
-inline constexpr int plugin_api_version = 6;  // 6: PluginInfo without stub, kinds contact and wear, Needs::facet_shares; 5: PluginInfo::eigen_alignment, VerletDetector layout; 4: ContactList and VerletDetector layouts, TangentialSpring::bind; 3: sphere ids and reordering; 2: saved state, time origin, facet segments, VerletDetector
+inline constexpr int plugin_api_version = 6;  // 6: PluginInfo without stub, kinds contact and wear, Needs::facet_shares, TimestepData, Plugin::save_state/restore_state; 5: PluginInfo::eigen_alignment, VerletDetector layout; 4: ContactList and VerletDetector layouts, TangentialSpring::bind; 3: sphere ids and reordering; 2: saved state, time origin, facet segments, VerletDetector
 
 /// The kinds of plugin; each kind's name is also its scenario key (`detector`, `contact`, `wear`,
 /// `recorders`' items) and its folder under plugins/.
@@ -76,11 +77,20 @@ struct MILLSIM_API StepContext {
   const EnergyLedger* energy = nullptr;  ///< set when needs.energy
 };
 
+/// Named arrays a plugin keeps across a restart (its accumulators: sums per facet, counts, ...).
+using PluginState = std::map<std::string, std::vector<double>>;
+
 class MILLSIM_API Plugin {
  public:
   virtual ~Plugin();
   /// What this plugin needs computed each step.
   virtual Needs needs() const;
+  /// What it must get back to continue exactly when the run is continued from its saved state
+  /// (docs/state.md); empty (the default): nothing. Saved with every state the run writes.
+  virtual PluginState save_state() const;
+  /// Gets back what save_state() returned, when a run continues from a state that holds it for
+  /// this plugin (same kind, position and name in the scenario); not called otherwise.
+  virtual void restore_state(const PluginState& state);
 };
 
 /// Finds the contacts of the current configuration.

@@ -73,6 +73,7 @@ class MILLSIM_API Simulation {
   PluginPtr<ContactLaw> law_;
   std::vector<PluginPtr<Recorder>> recorders_;
   std::vector<PluginPtr<WearModel>> wear_models_;
+  std::vector<std::pair<std::string, Plugin*>> keyed_plugins_;  ///< every plugin by its SavedState::plugins key
   ContactList contacts_;
   ContactList previous_;
   std::vector<std::uint32_t> scratch_;

@@ -4,15 +4,17 @@
 /// plugins come from the scenario. The file format (HDF5) is the application's
 /// (millsim/app/state_file.hpp); see docs/state.md.
 #include <millsim/contacts.hpp>
+#include <millsim/plugin.hpp>
 #include <millsim/export.hpp>
 #include <millsim/scene.hpp>
 
 #include <filesystem>
+#include <map>
 #include <string>
 
 namespace millsim {
 
-inline constexpr std::int64_t state_format_version = 2;  // 2: /spheres/id (rows in the run's memory order)
+inline constexpr std::int64_t state_format_version = 3;  // 3: /plugins; 2: /spheres/id (rows in the run's memory order)
 
 struct MILLSIM_API StateHeader {
   std::string scenario;
@@ -29,6 +31,9 @@ struct MILLSIM_API StateHeader {
 struct MILLSIM_API SavedState {
   StateHeader header;
   ContactList contacts;
+  /// The plugins' saved states (Plugin::save_state), by plugin key: "<scenario block path>.<name>",
+  /// e.g. "wear.0.impact_counter", "recorders.2.energy_csv".
+  std::map<std::string, PluginState> plugins;
   std::filesystem::path file;
   bool keep_contact_history = true;
 };

@@ -9,8 +9,8 @@
 
 namespace millsim {
 
-MILLSIM_API void write_state(const std::filesystem::path& file, const Scene& scene, const ContactList& contacts,
-                             const StateHeader& header);
+/// Writes the scene's spheres and the state's header, contacts and plugin states.
+MILLSIM_API void write_state(const std::filesystem::path& file, const Scene& scene, const SavedState& state);
 
 /// Reads a state file into `scene`, replacing its spheres' state. The file must hold as many
 /// spheres as the scene and name only materials the scene has; throws InputError otherwise.
