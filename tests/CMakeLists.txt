@@ -9,13 +9,14 @@ function(add_test_plugin target set name)
   target_compile_definitions(${target} PRIVATE TEST_PLUGIN_NAME="${name}" ${ARGN})
 endfunction()
 add_test_plugin(test_wear kinds test_wear TEST_PLUGIN_KIND_WEAR=1)
+add_test_plugin(test_kinematics kinds test_kinematics TEST_PLUGIN_KIND_WEAR=1 TEST_PLUGIN_KINEMATICS=1)
 add_test_plugin(test_smoother kinds test_smoother TEST_PLUGIN_KIND_SMOOTHER=1)
 add_test_plugin(test_duplicate_a duplicate twin)
 add_test_plugin(test_duplicate_b duplicate twin)
 add_test_plugin(test_old_api version old_api TEST_PLUGIN_API=0)
 add_test_plugin(test_no_symbol nosymbol no_symbol TEST_PLUGIN_NO_SYMBOL=1)
 add_test_plugin(test_other_cpu cpu other_cpu TEST_PLUGIN_EIGEN_ALIGNMENT=1)
-set(TEST_PLUGINS test_wear test_smoother test_duplicate_a test_duplicate_b test_old_api test_no_symbol test_other_cpu)
+set(TEST_PLUGINS test_wear test_kinematics test_smoother test_duplicate_a test_duplicate_b test_old_api test_no_symbol test_other_cpu)
 get_property(MILLSIM_PLUGINS GLOBAL PROPERTY MILLSIM_INSTALLED_PLUGINS)  # every plugin under plugins/
 
 add_library(millsim_test_main OBJECT test_main.cpp)
@@ -55,7 +56,8 @@ add_millsim_tests(millsim_physics_tests physics
   physics/test_mesh_contacts.cpp
   physics/test_stability.cpp
   physics/test_hertz_mindlin.cpp
-  physics/test_tangential.cpp)
+  physics/test_tangential.cpp
+  physics/test_kinematics.cpp)
 add_millsim_tests(millsim_scenario_tests scenario
   scenario/test_cli.cpp
   scenario/test_energy_balance.cpp

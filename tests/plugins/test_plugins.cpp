@@ -18,11 +18,16 @@ namespace test_plugins {
 
 using namespace millsim;
 
-/// Counts new facet contacts; writes the count so tests can see it ran.
+/// Counts new contacts; writes the count so tests can see it ran. Asks for facet shares, or (as
+/// test_kinematics) for the contact kinematics.
 class TestWear final : public WearModel {
  public:
   explicit TestWear(const PluginArgs&) {}
+#if TEST_PLUGIN_KINEMATICS
+  Needs needs() const override { return {.contact_kinematics = true}; }
+#else
   Needs needs() const override { return {.facet_shares = true}; }
+#endif
   void accumulate(const Scene&, const ContactList& contacts, const StepContext&) override {
     for (std::size_t k = 0; k < contacts.size(); ++k) new_contacts_ += contacts.is_new[k];
   }

@@ -70,6 +70,13 @@ void ContactList::prepare_results() {
   for (auto* column : {&power_normal, &power_tangential, &power_sliding, &power_clamp}) column->resize(n);
   sliding.resize(n);
   for (auto& column : history_) column.resize(n);
+  if (with_kinematics) {  // the law writes every row
+    normal_velocity.resize(n);
+    tangential_velocity.resize(n);
+    normal_damper.resize(n);
+    tangential_damper.resize(n);
+    clamped.resize(n);
+  }
   const std::int64_t count = static_cast<std::int64_t>(n);
 #pragma omp parallel for schedule(static) if (count > 8192)
   for (std::int64_t k = 0; k < count; ++k) {

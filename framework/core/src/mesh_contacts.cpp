@@ -22,7 +22,8 @@ bool MeshContactResolver::has_region(int facet, bool face, bool edge) const {
 void MeshContactResolver::keep(int candidate, const Vec3& q, double r, std::initializer_list<int> facets) {
   const Candidate& c = candidates_[candidate];
   Kept k{candidate, (c.point - q) / c.distance, r - c.distance, static_cast<std::uint32_t>(share_facets_.size()), 0};
-  for (int f : facets) share_facets_.push_back(f);
+  if (shares_)
+    for (int f : facets) share_facets_.push_back(f);
   k.share_end = static_cast<std::uint32_t>(share_facets_.size());
   kept_.push_back(k);
 }
@@ -30,8 +31,9 @@ void MeshContactResolver::keep(int candidate, const Vec3& q, double r, std::init
 void MeshContactResolver::keep_vertex(int candidate, int vertex, const Mesh& mesh, const Vec3& q, double r) {
   const Candidate& c = candidates_[candidate];
   Kept k{candidate, (c.point - q) / c.distance, r - c.distance, static_cast<std::uint32_t>(share_facets_.size()), 0};
-  for (std::uint32_t i = mesh.vertex_facet_begin[vertex]; i < mesh.vertex_facet_begin[vertex + 1]; ++i)
-    share_facets_.push_back(mesh.vertex_facets[i]);
+  if (shares_)
+    for (std::uint32_t i = mesh.vertex_facet_begin[vertex]; i < mesh.vertex_facet_begin[vertex + 1]; ++i)
+      share_facets_.push_back(mesh.vertex_facets[i]);
   k.share_end = static_cast<std::uint32_t>(share_facets_.size());
   kept_.push_back(k);
 }
@@ -41,6 +43,7 @@ void MeshContactResolver::emit(const Mesh& mesh, int mesh_index, int sphere, con
                                ContactList& contacts) {
   kept_.clear();
   share_facets_.clear();
+  shares_ = contacts.with_facet_shares;
   seen_features_.clear();
   const long long vertex_tag = 1LL << 62;  // features: edges as (v_min, v_max), vertices tagged
   for (int i = 0; i < static_cast<int>(candidates_.size()); ++i) {
@@ -93,13 +96,16 @@ void MeshContactResolver::emit_merged(int mesh_index, int sphere, const Vec3& ce
       merged_facets_.insert(merged_facets_.end(), share_facets_.begin() + kept_[j].share_begin,
                             share_facets_.begin() + kept_[j].share_end);
     }
-    std::sort(merged_facets_.begin(), merged_facets_.end());
-    merged_facets_.erase(std::unique(merged_facets_.begin(), merged_facets_.end()), merged_facets_.end());
+    if (shares_) {
+      std::sort(merged_facets_.begin(), merged_facets_.end());
+      merged_facets_.erase(std::unique(merged_facets_.begin(), merged_facets_.end()), merged_facets_.end());
+    }
     const Candidate& c = candidates_[kept_[i].candidate];
     const Vec3 n = pose.linear() * kept_[i].normal;
     const double overlap = kept_[i].overlap;
     contacts.add(ContactKind::sphere_facet, sphere, c.facet, mesh_index, n, overlap,
                  centre_world + (r - 0.5 * overlap) * n, -image_shift);
+    if (!shares_) continue;
     const double weight = 1.0 / static_cast<double>(merged_facets_.size());
     for (int f : merged_facets_) contacts.add_share(f, weight);
   }

@@ -35,6 +35,7 @@ std::optional<PluginKind> plugin_kind_from_old_spelling(const std::string& text)
 Needs& Needs::operator|=(const Needs& other) {
   energy = energy || other.energy;
   facet_shares = facet_shares || other.facet_shares;
+  contact_kinematics = contact_kinematics || other.contact_kinematics;
   return *this;
 }
 

@@ -62,6 +62,10 @@ Simulation::Simulation(Scenario& scenario, const PluginRegistry& registry, const
   for (const auto& r : recorders_) context_.needs |= r->needs();
   for (const auto& w : wear_models_) context_.needs |= w->needs();
   if (context_.needs.energy) enable_energy();
+  for (ContactList* list : {&contacts_, &previous_}) {  // swapped every step: both carry the flags
+    list->with_facet_shares = context_.needs.facet_shares;
+    list->with_kinematics = context_.needs.contact_kinematics;
+  }
   speed_limit_ = scenario.checks.max_speed > 0.0 ? scenario.checks.max_speed : plausible_speed_limit();
   smallest_radius_ = smallest_radius(scenario.scene.spheres);
 }

@@ -85,6 +85,7 @@ void VerletDetector::detect(const Scene& scene, ContactList& contacts) {
     const double start = omp_get_wtime();
     ContactList& part = parts_[t];
     part.clear();
+    part.with_facet_shares = contacts.with_facet_shares;
     for (int i = work_begin_[t]; i < work_begin_[t + 1]; ++i) contacts_of(scene, i, resolvers_[t], part);
     test_seconds_[t] += omp_get_wtime() - start;
   }

@@ -75,16 +75,19 @@ class HertzMindlin final : public ContactLaw, public TimestepData {
       const PairKinematics p = pair_kinematics(scene, c, k, step.time);
       const double root = std::sqrt(p.r_eff * c.overlap[k]);
       const auto [elastic, cn, normal_force] = hertz_normal(e_star_, damping_factor, root, p.m_eff, c.overlap[k], p.v_n);
-      Vec3 tangential_force = Vec3::Zero();
+      Vec3 tangential_force = Vec3::Zero(), tangential_damper = Vec3::Zero();
       if (p.tangential) {
         const double s_t = 8.0 * g_star_ * root;
         Vec3 spring = spring_columns.rotated(c, k, s.w[c.a[k]], p.w2, dt) + s_t * dt * p.v_t;
-        tangential_force = spring + damping_factor * std::sqrt(s_t * p.m_eff) * p.v_t;
+        tangential_damper = damping_factor * std::sqrt(s_t * p.m_eff) * p.v_t;
+        tangential_force = spring + tangential_damper;
         c.sliding[k] = coulomb_limit(tangential_force, spring, mu_ * normal_force);
         spring_columns.store(c, k, spring);
         if (step.needs.energy) (c.sliding[k] ? c.power_sliding : c.power_tangential)[k] = tangential_force.dot(p.v_t);
       }
       if (step.needs.energy) book_normal_energy(c, k, elastic, cn, p.v_n);
+      if (step.needs.contact_kinematics)
+        store_kinematics(c, k, p, cn * p.v_n, tangential_damper, elastic + cn * p.v_n < 0.0);
       store_force(c, k, p, normal_force, tangential_force);
     }
   }

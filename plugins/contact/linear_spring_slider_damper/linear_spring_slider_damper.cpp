@@ -134,6 +134,8 @@ class LinearSpringSliderDamper final : public ContactLaw, public TimestepData {
         if (step.needs.energy) (c.sliding[k] ? c.power_sliding : c.power_tangential)[k] = tangential_force.dot(p.v_t);
       }
       if (step.needs.energy) book_normal_energy(c, k, elastic, cn, p.v_n);
+      if (step.needs.contact_kinematics)
+        store_kinematics(c, k, p, cn * p.v_n, p.tangential ? Vec3(ct * p.v_t) : Vec3::Zero(), elastic + cn * p.v_n < 0.0);
       store_force(c, k, p, normal_force, tangential_force);
     }
   }

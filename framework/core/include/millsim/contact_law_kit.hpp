@@ -146,6 +146,17 @@ MILLSIM_HOT_INLINE void book_normal_energy(ContactList& c, std::size_t k, double
   else c.power_clamp[k] = -elastic * v_n;
 }
 
+/// Stores contact k's kinematics (ContactList::with_kinematics): the law's relative velocity and
+/// damper forces, and whether the normal force was clamped.
+MILLSIM_HOT_INLINE void store_kinematics(ContactList& c, std::size_t k, const PairKinematics& p, double normal_damper,
+                                         const Vec3& tangential_damper, bool clamped) {
+  c.normal_velocity[k] = p.v_n;
+  c.tangential_velocity[k] = p.v_t;
+  c.normal_damper[k] = normal_damper;
+  c.tangential_damper[k] = tangential_damper;
+  c.clamped[k] = clamped;
+}
+
 /// Stores the total force on body b and the torques on both bodies (docs/physics.md#contact-laws signs).
 MILLSIM_HOT_INLINE void store_force(ContactList& c, std::size_t k, const PairKinematics& p, double normal_force,
                         const Vec3& tangential_force) {

@@ -43,8 +43,19 @@ class MILLSIM_API ContactList {
   std::vector<double> power_sliding;     ///< F_t . v_t while sliding (likewise)
   std::vector<double> power_clamp;       ///< spring energy released while the normal force is clamped to 0
   std::vector<std::uint8_t> sliding;     ///< 1 if the Coulomb limit was reached this step
+  // contact kinematics, filled by the law when some plugin needs them (with_kinematics): at the
+  // velocities the forces were computed with - the spheres' half-step v(t - dt/2) and w(t - dt/2),
+  // a boundary's velocity at t - so that F . v reproduces the law's own power terms
+  bool with_kinematics = false;          ///< set by the kernel from Needs::contact_kinematics
+  std::vector<double> normal_velocity;   ///< v_n = n . v_c, > 0 while approaching (v_c: a relative to b at the point, spin included)
+  std::vector<Vec3> tangential_velocity; ///< v_t = v_c - v_n n
+  std::vector<double> normal_damper;     ///< cn v_n, the normal damper's force before the no-attraction clamp
+  std::vector<Vec3> tangential_damper;   ///< ct v_t, the tangential damper's force before the Coulomb limit (0 without friction)
+  std::vector<std::uint8_t> clamped;     ///< 1 if the normal force was clamped to 0 (the damper would pull)
   // facets a facet contact involves, with the share of the contact each gets (wear splitting):
-  // contact k owns share_facet / share_weight entries [share_begin[k], share_end(k))
+  // contact k owns share_facet / share_weight entries [share_begin[k], share_end(k)); listed only
+  // when with_facet_shares (the kernel sets it from Needs::facet_shares; none otherwise)
+  bool with_facet_shares = true;
   std::vector<std::uint32_t> share_begin;
   std::vector<int> share_facet;
   std::vector<double> share_weight;
@@ -77,8 +88,9 @@ class MILLSIM_API ContactList {
   void add(ContactKind contact_kind, int sphere, int other, int mesh, const Vec3& n, double dx,
            const Vec3& contact_point, const Vec3& image_shift = Vec3::Zero());
 
-  /// Sizes the result columns (force, torques, powers, sliding) and history to the contacts,
-  /// zeroed; the kernel calls it once detection is done, before the law.
+  /// Sizes the result columns (force, torques, powers, sliding; the kinematics columns when
+  /// with_kinematics) and history to the contacts, zeroed; the kernel calls it once detection is
+  /// done, before the law.
   void prepare_results();
 
   /// Appends every contact of `other` (identity, geometry, shares).

@@ -62,6 +62,7 @@ class MILLSIM_API MeshContactResolver {
 
   MeshContactRules rules_;
   double merge_cos_;
+  bool shares_ = true;  ///< list facet shares (the target list's with_facet_shares)
   std::vector<Candidate> candidates_;
   std::vector<Kept> kept_;
   std::vector<int> share_facets_;

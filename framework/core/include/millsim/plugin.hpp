@@ -45,6 +45,9 @@ struct MILLSIM_API PluginArgs {
 struct MILLSIM_API Needs {
   bool energy = false;        ///< per-contact power terms and the energy ledger (docs/physics.md)
   bool facet_shares = false;  ///< the facets each facet contact involves, with their shares (ContactList::share_*)
+  /// Per contact, from the contact law: relative velocity at the contact point, damper forces,
+  /// clamped flag (ContactList's kinematics columns; docs/physics.md#contact-kinematics).
+  bool contact_kinematics = false;
   Needs& operator|=(const Needs& other);
 };
 
