@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 using namespace physics;
+using Catch::Matchers::Contains;
 
 namespace {
 
@@ -184,4 +185,30 @@ TEST_CASE("at the advisor's dt a run's artificial energy is within the budget, a
       data.row(e, budget, advice.steps_needed, p_total);
     }
   }
+}
+
+TEST_CASE("dt: auto says where the budget cannot be met, and takes an overdamped pair in its stride", "[physics]") {
+  const std::string yaml = R"(
+materials: {steel: {density: 7640}}
+time: {dt: auto, end: 1.0, energy_budget: 1.0e-9}
+bodies:
+  - {type: spheres, material: steel, radius: 0.0075, positions: [[0, 0, 0.1]]}
+contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.8, mu: 0.75}
+)";
+  const std::string message = test_support::input_error_of([&] { scenario(yaml); });
+  CHECK_THAT(message, Contains("physics.yaml:3:") && Contains("time.dt") &&
+                          Contains("cannot meet the energy budget") && Contains("sphere-sphere steel/steel"));
+  // cn far above critical damping: no oscillation, a finite advice (it was 1e146 s)
+  std::string overdamped = yaml;
+  overdamped.replace(overdamped.find("energy_budget: 1.0e-9"), 21, "energy_budget: 0.01");
+  overdamped.replace(overdamped.find("restitution: 0.8"), 16, "cn: 500");
+  Scenario s = scenario(overdamped);
+  const TimestepAdvice a = advise_timestep(s, registry(), 0.01, 5.0);
+  REQUIRE(a.impacts.size() == 1);
+  CHECK(a.impacts[0].timing.nominal_restitution == 0.0);
+  CHECK(std::isfinite(a.impacts[0].timing.contact_time));
+  CHECK(std::isfinite(a.dt_budget));
+  CHECK(a.impacts[0].e_effective < 0.1);
+  CHECK(s.time.dt > 0.0);
+  CHECK(s.time.dt <= a.stability_bound);
 }

@@ -154,6 +154,12 @@ TEST_CASE("dt: auto and millsim timestep work with per-material values and with 
     CHECK(resolved["time"]["dt"].as<double>() > 1e-6);  // the number the run used
     CHECK(resolved["time"]["dt"].as<double>() < 1e-4);
   }
+  // elementary kn = kt = 2e5 in series with themselves are the drum's pair values 1e5: the same advice
+  auto pair_values = run(cli + " timestep " + drum);
+  auto elementary = run(cli + " timestep " + drum + " --set '" + laws[0].second + "'");
+  const auto recommended = [](const std::string& text) { return text.substr(text.find("recommended dt")); };
+  REQUIRE(pair_values.exit_code == 0);
+  CHECK(recommended(elementary.output) == recommended(pair_values.output));
 }
 
 TEST_CASE("millsim mesh writes a scenario's liner to STL or VTK, and says what it cannot", "[cli]") {

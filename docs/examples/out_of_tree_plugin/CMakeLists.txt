@@ -6,5 +6,5 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(millsim 0.1 REQUIRED)
 
-# Builds millsim_plugin_wear_model_impact_counter.so in this build folder.
+# Builds millsim_plugin_wear_impact_counter.so in this build folder.
 millsim_add_plugin(impact_counter KIND wear SOURCES impact_counter.cpp)

@@ -44,7 +44,6 @@ class ImpactCounter final : public WearModel {
   std::vector<std::vector<double>> areas_;
 };
 
-std::unique_ptr<Plugin> create(const PluginArgs& args) { return std::make_unique<ImpactCounter>(args); }
 
 const PluginInfo& info() {
   static const PluginInfo plugin_info{
@@ -53,7 +52,7 @@ const PluginInfo& info() {
       .summary = "counts the contacts that start on each facet (example out-of-tree plugin)",
       .params = {ParamSpec::number("start_time", "s", "count only from this time on").with_default("0").non_negative(),
        ParamSpec::string("file", "output file name").with_default("impact_counter.csv")},
-      .create = &create};
+      .create = &make_plugin<ImpactCounter>};
   return plugin_info;
 }
 

@@ -102,6 +102,11 @@ ImpactAdvice advise_impact(const TimestepData& law, const std::string& kind, con
   advice.pair = pair;
   advice.timing = law.impact_timing(pair);
   const double tc = advice.timing.contact_time;
+  if (!(tc > 0.0 && std::isfinite(tc)) || !(advice.timing.stability_bound > 0.0) ||
+      !std::isfinite(advice.timing.stability_bound))
+    throw InputError("the contact law's time-step data for " + kind + " are not finite and positive (contact time " +
+                     std::to_string(tc) + " s, stability bound " + std::to_string(advice.timing.stability_bound) +
+                     " s): check its parameters, or give dt in seconds");
   advice.e_effective = converged_restitution(law, pair, tc);
   if (!(advice.e_effective > 0.0)) {  // no rebound: nothing for the integrator to amplify
     advice.steps_needed = fewest_steps;
@@ -112,10 +117,14 @@ ImpactAdvice advise_impact(const TimestepData& law, const std::string& kind, con
     auto [steps, fraction] = steps_for_budget([&](double n) { return total_artificial_fraction(p_n(n), e); }, budget);
     if (!std::isfinite(fraction)) {  // e_eff near 1: every p_n > 0 adds up without bound
       std::tie(steps, fraction) = steps_for_budget(p_n, budget);
+      advice.per_collision = true;
       advice.note = "rebounds do not die out (e_eff " + std::to_string(e) + "): the budget bounds one collision's p_n";
     }
-    if (steps >= most_steps && !(fraction <= budget))
-      advice.note = "the budget is not met within " + std::to_string(static_cast<int>(most_steps)) + " steps per contact";
+    if (!(fraction <= budget)) {
+      advice.budget_met = false;
+      advice.note += std::string(advice.note.empty() ? "" : "; ") + "the budget is not met within " +
+                     std::to_string(static_cast<int>(most_steps)) + " steps per contact";
+    }
     advice.steps_needed = steps;
     advice.p_total = fraction;
   }
@@ -162,6 +171,11 @@ TimestepAdvice advise_timestep(const Scenario& scenario, const PluginRegistry& r
 void resolve_auto_timestep(Scenario& scenario, const PluginRegistry& registry) {
   if (!scenario.time.dt_auto) return;
   const TimestepAdvice advice = advise_timestep(scenario, registry, scenario.time.energy_budget, scenario.time.impact_speed);
+  for (const ImpactAdvice& impact : advice.impacts)
+    if (!impact.budget_met)
+      fail_at_dt(scenario, "dt: auto cannot meet the energy budget " + std::to_string(scenario.time.energy_budget) +
+                               " for " + impact.kind + " (" + impact.note +
+                               "); give dt in seconds or a larger time.energy_budget (see millsim timestep)");
   scenario.time.dt = advice.dt;
   scenario.root["time"]["dt"] = advice.dt;  // the resolved scenario states the number that was used
 }
@@ -179,7 +193,7 @@ void print_advice(std::ostream& out, const TimestepAdvice& a) {
         << "    max overlap (" << a.impact_speed << " m/s)   " << k.timing.max_overlap * 1e3 << " mm\n"
         << "    stability bound             " << k.timing.stability_bound << " s\n"
         << "    steps per contact for " << a.energy_budget * 100 << " % artificial energy: " << k.steps_needed
-        << " (p_tot " << k.p_total * 100 << " %, dt = " << k.dt_budget << " s)\n";
+        << " (" << (k.per_collision ? "p_n " : "p_tot ") << k.p_total * 100 << " %, dt = " << k.dt_budget << " s)\n";
     if (!k.note.empty()) out << "    note: " << k.note << "\n";
   }
   out << "  stability bound 0.22 sqrt(m/k)  " << a.stability_bound << " s\n"

@@ -313,8 +313,8 @@ void ContactList::carry_packed(const ContactList& previous, CurAt cur_at, OldAt 
   for (std::int64_t c = 0; c < chunks; ++c) {
     std::int64_t begin = c * chunk, end = std::min(n, (c + 1) * chunk);
     while (begin > 0 && begin < end && key[cur_at(begin)] == key[cur_at(begin - 1)]) ++begin;
+    if (begin >= end) continue;  // the whole chunk continues a run an earlier chunk owns
     while (end < n && key[cur_at(end)] == key[cur_at(end - 1)]) ++end;
-    if (begin >= end) continue;
     std::size_t at = first_not_below(key[cur_at(begin)]);
     for (std::int64_t p = begin; p < end;) {
       const std::size_t i = cur_at(p);

@@ -39,8 +39,7 @@ std::string vector_text(const Vec3& v) {
 Simulation::Simulation(Scenario& scenario, const PluginRegistry& registry, const fs::path& output_dir)
     : scenario_(scenario), output_dir_(output_dir) {
   if (!(scenario.time.dt > 0.0))
-    throw InputError("time.dt: the scenario's time step is not set (dt: auto is resolved when load_scenario() loads "
-                     "it, or by resolve_auto_timestep())");
+    throw InputError("time.dt: the scenario's time step is not set (a `dt: auto` must be resolved before the run)");
   detector_ = create_plugin<Detector>(registry, scenario.detector, scenario, output_dir);
   law_ = create_plugin<ContactLaw>(registry, scenario.contact_law, scenario, output_dir);
   for (const auto& selection : scenario.recorders)
@@ -62,6 +61,10 @@ Simulation::Simulation(Scenario& scenario, const PluginRegistry& registry, const
   for (const auto& r : recorders_) context_.needs |= r->needs();
   for (const auto& w : wear_models_) context_.needs |= w->needs();
   if (context_.needs.energy) enable_energy();
+  if (context_.needs.contact_kinematics && !law_->provides_kinematics())
+    throw InputError("contact.type: the contact law '" + scenario.contact_law.name +
+                     "' does not provide the contact kinematics that a plugin of this scenario needs "
+                     "(ContactLaw::provides_kinematics); use a law that does, e.g. one of the built-in laws");
   for (ContactList* list : {&contacts_, &previous_}) {  // swapped every step: both carry the flags
     list->with_facet_shares = context_.needs.facet_shares;
     list->with_kinematics = context_.needs.contact_kinematics;

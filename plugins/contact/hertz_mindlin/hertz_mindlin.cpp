@@ -62,6 +62,7 @@ class HertzMindlin final : public ContactLaw, public TimestepData {
   }
 
   void declare_history(ContactList& contacts) override { spring_.declare(contacts); }
+  bool provides_kinematics() const override { return true; }
 
   void compute(const Scene& scene, ContactList& c, const StepContext& step) override {
     const Spheres& s = scene.spheres;
@@ -126,7 +127,6 @@ class HertzMindlin final : public ContactLaw, public TimestepData {
 
 namespace {
 
-std::unique_ptr<Plugin> create(const PluginArgs& args) { return std::make_unique<HertzMindlin>(args); }
 
 void check(const Params& p, const Scene&, Diagnostics& diagnostics) {
   if (p.has("youngs_modulus") == p.has("equivalent_kn"))
@@ -153,7 +153,7 @@ const PluginInfo& info() {
        ParamSpec::number("poisson_ratio", "-", "Poisson's ratio").with_default("0.3").at_least(0).below(0.5),
        ParamSpec::number("restitution", "-", "restitution coefficient e (damping as EDEM)").above(0).at_most(1),
        ParamSpec::number("mu", "-", "friction coefficient").non_negative()},
-      .create = &create,
+      .create = &make_plugin<HertzMindlin>,
       .check = &check};
   return plugin_info;
 }

@@ -110,6 +110,7 @@ class LinearSpringSliderDamper final : public ContactLaw, public TimestepData {
   }
 
   void declare_history(ContactList& contacts) override { spring_.declare(contacts); }
+  bool provides_kinematics() const override { return true; }
 
   void compute(const Scene& scene, ContactList& c, const StepContext& step) override {
     const Spheres& s = scene.spheres;
@@ -146,7 +147,8 @@ class LinearSpringSliderDamper final : public ContactLaw, public TimestepData {
     const double zeta = cn / (2.0 * std::sqrt(m_eff * v.kn));
     const double w0 = std::sqrt(v.kn / m_eff);
     ImpactTiming t;
-    t.contact_time = std::numbers::pi / (w0 * std::sqrt(std::max(1e-300, 1.0 - zeta * zeta)));
+    // overdamped (zeta >= 1): no oscillation; the undamped half period is the contact's time scale
+    t.contact_time = zeta < 1.0 ? std::numbers::pi / (w0 * std::sqrt(1.0 - zeta * zeta)) : std::numbers::pi / w0;
     t.stability_bound = 0.22 * std::sqrt(pair.lighter_mass() / std::max(v.kn, v.kt));
     t.nominal_restitution = zeta >= 1.0 ? 0.0 : std::exp(-std::numbers::pi * zeta / std::sqrt(1.0 - zeta * zeta));
     t.max_overlap = pair.impact_speed / w0;
@@ -190,7 +192,6 @@ class LinearSpringSliderDamper final : public ContactLaw, public TimestepData {
 
 namespace {
 
-std::unique_ptr<Plugin> create(const PluginArgs& args) { return std::make_unique<LinearSpringSliderDamper>(args); }
 
 void check(const Params& p, const Scene& scene, Diagnostics& diagnostics) {
   if (p.has("cn") && p.has("restitution"))
@@ -238,7 +239,7 @@ const PluginInfo& info() {
        ParamSpec::node("materials", "instead of pair values: material name -> elementary {kn, kt, cn, ct, mu}; a "
                                     "pair's springs and dampers act in series, its friction is the smaller mu")
            .with_default("null")},
-      .create = &create,
+      .create = &make_plugin<LinearSpringSliderDamper>,
       .check = &check};
   return plugin_info;
 }

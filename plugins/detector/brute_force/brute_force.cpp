@@ -42,7 +42,6 @@ class BruteForce final : public Detector {
 
 namespace {
 
-std::unique_ptr<Plugin> create(const PluginArgs& args) { return std::make_unique<BruteForce>(args); }
 
 const PluginInfo& info() {
   static const PluginInfo plugin_info{
@@ -51,7 +50,7 @@ const PluginInfo& info() {
       .summary = "tests every sphere pair, sphere-facet and sphere-plane pair each step (O(n^2): the reference for "
       "other detectors, and enough for small scenes)",
       .params = mesh_contact_param_specs(),
-      .create = &create};
+      .create = &make_plugin<BruteForce>};
   return plugin_info;
 }
 

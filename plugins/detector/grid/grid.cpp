@@ -228,7 +228,6 @@ class Grid final : public VerletDetector {
 
 namespace {
 
-std::unique_ptr<Plugin> create(const PluginArgs& args) { return std::make_unique<Grid>(args); }
 
 
 const PluginInfo& info() {
@@ -238,7 +237,7 @@ const PluginInfo& info() {
       .summary = "cell grid with Verlet lists (pairs and facets within a skin, listed again when a sphere has moved half the "
       "skin), and a static facet grid per mesh in the mesh's own frame; O(n), threads over sphere ranges",
       .params = VerletDetector::verlet_param_specs(),
-      .create = &create};
+      .create = &make_plugin<Grid>};
   return plugin_info;
 }
 

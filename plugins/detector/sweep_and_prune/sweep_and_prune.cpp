@@ -217,7 +217,6 @@ class SweepAndPrune final : public VerletDetector {
 
 namespace {
 
-std::unique_ptr<Plugin> create(const PluginArgs& args) { return std::make_unique<SweepAndPrune>(args); }
 
 const PluginInfo& info() {
   static const PluginInfo plugin_info{
@@ -226,7 +225,7 @@ const PluginInfo& info() {
       .summary = "Verlet lists found by sweep and prune (as YADE's InsertionSortCollider): sphere boxes insertion-sorted along "
       "the charge's longest axis and swept, facet boxes sorted once in each mesh's frame; same contacts as grid",
       .params = VerletDetector::verlet_param_specs(),
-      .create = &create};
+      .create = &make_plugin<SweepAndPrune>};
   return plugin_info;
 }
 

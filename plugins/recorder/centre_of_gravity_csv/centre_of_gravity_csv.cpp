@@ -28,7 +28,6 @@ class CentreOfGravityCsv final : public Recorder {
 
 namespace {
 
-std::unique_ptr<Plugin> create(const PluginArgs& args) { return std::make_unique<CentreOfGravityCsv>(args); }
 
 const PluginInfo& info() {
   static const PluginInfo plugin_info{
@@ -36,7 +35,7 @@ const PluginInfo& info() {
       .name = "centre_of_gravity_csv",
       .summary = "the spheres' centre of gravity (mass-weighted mean position) and total mass as a time series",
       .params = table_recorder_params("centre_of_gravity.csv", 10),
-      .create = &create};
+      .create = &make_plugin<CentreOfGravityCsv>};
   return plugin_info;
 }
 

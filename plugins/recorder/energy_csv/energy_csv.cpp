@@ -38,7 +38,6 @@ class EnergyCsv final : public Recorder {
 
 namespace {
 
-std::unique_ptr<Plugin> create(const PluginArgs& args) { return std::make_unique<EnergyCsv>(args); }
 
 const PluginInfo& info() {
   static const PluginInfo plugin_info{
@@ -47,7 +46,7 @@ const PluginInfo& info() {
       .summary = "power and energy time series (docs/physics.md#power-and-energy-bookkeeping): drive power per body, dissipation by kind and clamp loss, "
       "instantaneous and averaged over each interval, with their integrals and the kinetic and potential energy",
       .params = table_recorder_params("energy.csv", 10),
-      .create = &create};
+      .create = &make_plugin<EnergyCsv>};
   return plugin_info;
 }
 

@@ -132,7 +132,6 @@ class PositionDensity final : public Recorder {
 
 namespace {
 
-std::unique_ptr<Plugin> create(const PluginArgs& args) { return std::make_unique<PositionDensity>(args); }
 
 void check(const Params& p, const Scene& scene, Diagnostics& diagnostics) {
   const std::string mill = chosen_mill(p, scene);
@@ -173,7 +172,7 @@ const PluginInfo& info() {
        ParamSpec::number("y_low", "m", "top view's lower y (default: the mill's)").with_default("null"),
        ParamSpec::number("y_high", "m", "top view's upper y (default: the mill's)").with_default("null"),
        ParamSpec::string("file", "file name in the output folder").with_default("position_density.h5")},
-      .create = &create,
+      .create = &make_plugin<PositionDensity>,
       .check = &check};
   return plugin_info;
 }

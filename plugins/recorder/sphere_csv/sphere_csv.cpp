@@ -30,7 +30,6 @@ class SphereCsv final : public Recorder {
 
 namespace {
 
-std::unique_ptr<Plugin> create(const PluginArgs& args) { return std::make_unique<SphereCsv>(args); }
 
 const PluginInfo& info() {
   static const PluginInfo plugin_info{
@@ -38,7 +37,7 @@ const PluginInfo& info() {
       .name = "sphere_csv",
       .summary = "sphere positions, velocities (leapfrog half-step values) and radii every `interval`, as one CSV table",
       .params = table_recorder_params("spheres.csv", 9),
-      .create = &create};
+      .create = &make_plugin<SphereCsv>};
   return plugin_info;
 }
 

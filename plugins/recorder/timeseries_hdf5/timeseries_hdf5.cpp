@@ -44,7 +44,6 @@ class TimeseriesHdf5 final : public Recorder {
 
 namespace {
 
-std::unique_ptr<Plugin> create(const PluginArgs& args) { return std::make_unique<TimeseriesHdf5>(args); }
 
 const PluginInfo& info() {
   static const PluginInfo plugin_info{
@@ -54,7 +53,7 @@ const PluginInfo& info() {
       "dataset per quantity, written at the end",
       .params = {ParamSpec::number("interval", "s", "time between records (the first is at the start)").positive(),
        ParamSpec::string("file", "file name in the output folder").with_default("timeseries.h5")},
-      .create = &create};
+      .create = &make_plugin<TimeseriesHdf5>};
   return plugin_info;
 }
 

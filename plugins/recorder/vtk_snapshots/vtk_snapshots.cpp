@@ -180,7 +180,6 @@ class VtkSnapshots final : public Recorder {
 
 namespace {
 
-std::unique_ptr<Plugin> create(const PluginArgs& args) { return std::make_unique<VtkSnapshots>(args); }
 
 const PluginInfo& info() {
   static const PluginInfo plugin_info{
@@ -195,7 +194,7 @@ const PluginInfo& info() {
                                   "still, the charge moves through it)")
            .with_default("lab"),
        ParamSpec::boolean("meshes", "also write the meshes").with_default("true")},
-      .create = &create};
+      .create = &make_plugin<VtkSnapshots>};
   return plugin_info;
 }
 

@@ -22,7 +22,7 @@ namespace millsim {
 
 /// Bumped whenever an interface or PluginInfo changes; plugins built against another value are
 /// refused at load time.
-inline constexpr int plugin_api_version = 6;  // 6: PluginInfo without stub, kinds contact and wear, Needs::facet_shares, TimestepData, Plugin::save_state/restore_state; 5: PluginInfo::eigen_alignment, VerletDetector layout; 4: ContactList and VerletDetector layouts, TangentialSpring::bind; 3: sphere ids and reordering; 2: saved state, time origin, facet segments, VerletDetector
+inline constexpr int plugin_api_version = 6;  // 6: PluginInfo without stub, kinds contact and wear, Needs::facet_shares and contact_kinematics, ContactList kinematics columns, TimestepData, ContactLaw::provides_kinematics, Plugin::save_state/restore_state; 5: PluginInfo::eigen_alignment, VerletDetector layout; 4: ContactList and VerletDetector layouts, TangentialSpring::bind; 3: sphere ids and reordering; 2: saved state, time origin, facet segments, VerletDetector
 
 /// The kinds of plugin; each kind's name is also its scenario key (`detector`, `contact`, `wear`,
 /// `recorders`' items) and its folder under plugins/.
@@ -118,8 +118,12 @@ class MILLSIM_API ContactLaw : public Plugin {
   ~ContactLaw() override;
   /// Registers the history columns the law keeps per contact.
   virtual void declare_history(ContactList& contacts) = 0;
-  /// Fills force, torque_a and torque_b of every contact and updates its history.
+  /// Fills force, torque_a and torque_b of every contact and updates its history; with
+  /// step.needs.contact_kinematics also the contact list's kinematics columns (store_kinematics).
   virtual void compute(const Scene& scene, ContactList& contacts, const StepContext& step) = 0;
+  /// Whether compute() fills the kinematics columns when asked: a run whose plugins need them
+  /// with a law that does not is refused.
+  virtual bool provides_kinematics() const { return false; }
 };
 
 /// A head-on impact of a sphere on another sphere or on a wall (facet or plane): what a contact

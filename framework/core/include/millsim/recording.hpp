@@ -55,7 +55,7 @@ class IntervalAverages {
   bool started_ = false;
 };
 
-/// The energy bookkeeping's columns as the recorders write them (energy_csv, timeseries_hdf5):
+/// The energy bookkeeping's columns as recorders write them:
 /// names with their SI unit, then per record the values in the same order - time; drive power
 /// in total and per body; normal, tangential, sliding, clamp and total dissipation; the same as
 /// averages over the record interval, plus the artificial power; the work integrals; kinetic and

@@ -42,7 +42,7 @@ class MILLSIM_API PluginRegistry {
   void load_folder(const std::filesystem::path& folder);
   /// Loads one library file.
   void load_library(const std::filesystem::path& file);
-  /// Where messages such as "selecting contact_law x from path" go (nullptr: nowhere).
+  /// Where messages such as "selecting <kind> <name> from <path>" go (nullptr: nowhere).
   void set_log(std::ostream* log) { log_ = log; }
 
   bool contains(PluginKind kind, const std::string& name) const;

@@ -32,7 +32,7 @@ struct MILLSIM_API SavedState {
   StateHeader header;
   ContactList contacts;
   /// The plugins' saved states (Plugin::save_state), by plugin key: "<scenario block path>.<name>",
-  /// e.g. "wear.0.impact_counter", "recorders.2.energy_csv".
+  /// e.g. "wear.0.<name>", "recorders.2.<name>".
   std::map<std::string, PluginState> plugins;
   std::filesystem::path file;
   bool keep_contact_history = true;

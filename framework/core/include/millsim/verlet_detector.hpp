@@ -3,7 +3,7 @@
 /// and per mesh the facets within a skin in the mesh's own frame) are listed again only when a
 /// sphere has moved far enough, and each step tests only the candidates, threads over sphere
 /// ranges of equal work, with a contact list that is the same for any thread count. A detector
-/// plugin derives from it and says how candidates are found (`grid`, `sweep_and_prune`).
+/// plugin derives from it and says how candidates are found.
 #include <millsim/detection.hpp>
 #include <millsim/export.hpp>
 #include <millsim/plugin.hpp>

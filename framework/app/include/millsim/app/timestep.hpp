@@ -48,9 +48,11 @@ struct MILLSIM_API ImpactAdvice {
   ImpactTiming timing;    ///< the law's
   double e_effective = 0.0;   ///< converged, with the law's no-attraction clamp
   double steps_needed = 0.0;  ///< steps per contact for the energy budget
-  double p_total = 0.0;       ///< p_tot at steps_needed, worst onset phase
+  double p_total = 0.0;       ///< p_tot at steps_needed, worst onset phase (p_n when per_collision)
+  bool per_collision = false; ///< the budget bounds one collision's p_n: rebounds do not die out (e_eff near 1)
+  bool budget_met = true;     ///< false: not even most_steps per contact meet the budget
   double dt_budget = 0.0;     ///< s, contact time / steps_needed
-  std::string note;           ///< how the budget was applied, when not by p_tot
+  std::string note;           ///< how the budget was applied, when not plainly by p_tot
 };
 
 struct MILLSIM_API TimestepAdvice {
@@ -69,7 +71,8 @@ MILLSIM_API TimestepAdvice advise_timestep(const Scenario& scenario, const Plugi
                                            double energy_budget, double impact_speed);
 
 /// `dt: auto`: sets the scenario's dt (and the resolved YAML's) from the advice with the
-/// scenario's own budget and impact speed; nothing for a scenario with a number as dt.
+/// scenario's own budget and impact speed; nothing for a scenario with a number as dt. Throws
+/// InputError at time.dt when the budget cannot be met.
 MILLSIM_API void resolve_auto_timestep(Scenario& scenario, const PluginRegistry& registry);
 
 MILLSIM_API void print_advice(std::ostream& out, const TimestepAdvice& advice);
