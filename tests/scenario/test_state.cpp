@@ -196,5 +196,7 @@ TEST_CASE("a plugin that accumulates continues from the saved state as if the ru
   auto without = continued_overrides;
   without[1] = "wear=[]";
   Scenario plain = load_scenario(drum, without, registry);
-  REQUIRE_NOTHROW(Simulation(plain, registry, dir / "plain"));
+  Simulation plain_run(plain, registry, dir / "plain");
+  CHECK(plain_run.ignored_plugin_states() == std::vector<std::string>{"wear.0.test_wear"});
+  CHECK(continued.ignored_plugin_states().empty());
 }

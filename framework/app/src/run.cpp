@@ -131,6 +131,10 @@ RunSummary run_scenario(Scenario& scenario, const PluginRegistry& registry, cons
   };
   {
     Simulation simulation(scenario, registry, output_dir);
+    if (options.log)
+      for (const std::string& key : simulation.ignored_plugin_states())
+        *options.log << "note: " << summary.initial_state << " holds the saved state of plugin " << key
+                     << ", which this scenario does not have (same block, position and name): ignored\n";
     try {
       simulation.run(steps, progress);
     } catch (const NumericalError& e) {

@@ -93,8 +93,12 @@ void Simulation::adopt_state(const SavedState& state) {
   const bool same_dt = state.header.dt == context_.dt;
   scene.time_origin = same_dt ? state.header.time_origin : state.header.time;
   scene.step_origin = same_dt ? state.header.step_origin : state.header.step;
-  for (const auto& [key, plugin] : keyed_plugins_)
-    if (auto it = state.plugins.find(key); it != state.plugins.end()) plugin->restore_state(it->second);
+  ignored_plugin_states_.clear();
+  for (const auto& [key, saved] : state.plugins) {
+    const auto taker = std::find_if(keyed_plugins_.begin(), keyed_plugins_.end(), [&](const auto& p) { return p.first == key; });
+    if (taker == keyed_plugins_.end()) ignored_plugin_states_.push_back(key);
+    else taker->second->restore_state(saved);
+  }
   contacts_.clear();
   if (!state.keep_contact_history) return;
   const ContactList& saved = state.contacts;

@@ -53,6 +53,8 @@ class MILLSIM_API Simulation {
   /// the scene's (the state file reader does that); `ids_before` are the sphere ids in memory order
   /// before, so that the detector follows a state saved in another order.
   void adopt_state(const SavedState& state, const std::vector<int>& ids_before);
+  /// Keys of plugin states in the adopted state that no plugin of this run took (SavedState::plugins).
+  const std::vector<std::string>& ignored_plugin_states() const { return ignored_plugin_states_; }
 
  private:
   void adopt_state(const SavedState& state);
@@ -74,6 +76,7 @@ class MILLSIM_API Simulation {
   std::vector<PluginPtr<Recorder>> recorders_;
   std::vector<PluginPtr<WearModel>> wear_models_;
   std::vector<std::pair<std::string, Plugin*>> keyed_plugins_;  ///< every plugin by its SavedState::plugins key
+  std::vector<std::string> ignored_plugin_states_;
   ContactList contacts_;
   ContactList previous_;
   std::vector<std::uint32_t> scratch_;
