@@ -48,7 +48,8 @@ add_millsim_tests(millsim_unit_tests unit
   unit/test_detectors.cpp
   unit/test_liner.cpp
   unit/test_report.cpp
-  unit/test_layers.cpp)
+  unit/test_layers.cpp
+  unit/test_wear_kit.cpp)
 add_millsim_tests(millsim_physics_tests physics
   physics/test_basic_physics.cpp
   physics/test_analytic.cpp

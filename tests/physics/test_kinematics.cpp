@@ -3,6 +3,8 @@
 // shares likewise.
 #include "physics_support.hpp"
 
+#include <millsim/wear_kit.hpp>
+
 #include <catch2/catch.hpp>
 
 using namespace physics;
@@ -84,5 +86,21 @@ TEST_CASE("without a plugin asking, no kinematics and no facet shares are comput
     CHECK(c.normal_velocity.size() == (k.kinematics ? 1u : 0u));
     CHECK(c.share_facet.size() == (k.shares ? 1u : 0u));
     CHECK(c.force[0].z() < 0.0);  // the same contact either way: the floor pushed down
+  }
+}
+
+TEST_CASE("normal damping wear read from a run's contacts is the ledger's normal damping power", "[physics]") {
+  const Vec3 v(0.3, 0.1, -0.2), w(1.0, -2.0, 3.0);
+  Scenario s = scenario(floor_scene(v, w, facet, "[{type: test_kinematics}]"));
+  Simulation sim(s, registry(), test_support::scratch_dir("kinematics_wear"));
+  sim.enable_energy();
+  for (int step = 0; step < 3; ++step) {
+    sim.step();
+    const ContactList& c = sim.contacts();
+    REQUIRE(c.size() == 1);
+    const WearInputs in = wear_inputs(sim.scene(), c, 0);
+    CHECK(in.is_new == (step == 0));
+    CHECK(in.normal_force == Approx(-c.force[0].z()).epsilon(1e-12));
+    CHECK(wear_increment::normal_damping_energy(in, 1e-6) / 1e-6 == Approx(c.power_normal[0]).epsilon(1e-12));
   }
 }
