@@ -7,6 +7,7 @@
 #include <millsim/simulation.hpp>
 #include <millsim/app/timestep.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -52,6 +53,27 @@ struct LawOf {
 inline ImpactPair sphere_pair(const Scene& scene, double speed) {
   const Spheres& s = scene.spheres;
   return {s.material[0], s.m[0], s.r[0], false, s.material[1], s.m[1], s.r[1], speed};
+}
+
+/// A scenario's `plugins` block that loads the test plugins of the `kinds` set (test_wear,
+/// test_kinematics, ...).
+inline std::string test_plugins_block() {
+  return "plugins: {paths: [\"" + std::string(MILLSIM_TEST_PLUGIN_SETS) + "/kinds\"]}\n";
+}
+
+/// Steps a scene of one impact until its contact, once begun, has ended (at most `max_steps`);
+/// returns the largest overlap it had.
+inline double step_through_impact(Simulation& sim, std::int64_t max_steps) {
+  double max_overlap = 0.0;
+  bool touched = false;
+  for (std::int64_t k = 0; k < max_steps; ++k) {
+    sim.step();
+    const bool touching = sim.contacts().size() > 0;
+    if (touching) max_overlap = std::max(max_overlap, sim.contacts().overlap[0]);
+    if (touched && !touching) break;
+    touched = touched || touching;
+  }
+  return max_overlap;
 }
 
 inline std::string num(double x) {

@@ -28,14 +28,7 @@ Impact collide(const std::string& yaml) {
   Scenario s = scenario(yaml);
   Simulation sim(s, registry(), test_support::scratch_dir("hertz_impact"));
   Impact result;
-  bool touched = false;
-  for (std::int64_t k = 0; k < s.time.steps(); ++k) {
-    sim.step();
-    const bool touching = sim.contacts().size() > 0;
-    if (touching) result.max_overlap = std::max(result.max_overlap, sim.contacts().overlap[0]);
-    if (touched && !touching) break;
-    touched = touched || touching;
-  }
+  result.max_overlap = step_through_impact(sim, s.time.steps());
   const Spheres& sp = sim.scene().spheres;
   result.restitution = sp.v[1].x() - sp.v[0].x();  // separation speed; divide by the closing speed
   return result;

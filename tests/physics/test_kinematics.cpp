@@ -15,9 +15,7 @@ constexpr double kn_ = 1e5, kt_ = 8e4, cn_ = 7.0, ct_ = 3.0;
 
 /// A sphere pressed 0.1 mm into a floor (a plane, or a one-facet mesh), moving and spinning.
 std::string floor_scene(const Vec3& v, const Vec3& w, const std::string& floor, const std::string& wear) {
-  const std::filesystem::path kinds = std::filesystem::path(MILLSIM_TEST_PLUGIN_SETS) / "kinds";
-  return R"(
-plugins: {paths: [")" + kinds.string() + R"("]}
+  return test_plugins_block() + R"(
 materials: {steel: {density: 7640}}
 gravity: [0, 0, 0]
 time: {dt: 1.0e-6, end: 1.0}

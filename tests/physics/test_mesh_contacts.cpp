@@ -137,8 +137,7 @@ TEST_CASE("near-coplanar contacts merge into one and a real corner keeps two", "
     const double h = radius - 1e-4, d = h / std::cos(0.5 * a);
     const Vec3 c = d * Vec3(std::sin(0.5 * a), 0, std::cos(0.5 * a));
     // a plugin that asks for the facet shares (they are listed only then)
-    const std::string shares = "plugins: {paths: [\"" + std::string(MILLSIM_TEST_PLUGIN_SETS) + "/kinds\"]}\n"
-                               "wear: [{type: test_wear}]\n";
+    const std::string shares = test_plugins_block() + "wear: [{type: test_wear}]\n";
     Scenario s = physics::scenario(scene(mesh, "positions: [[" + num(c.x()) + ", 0, " + num(c.z()) + "]]") + shares);
     Simulation sim(s, registry(), test_support::scratch_dir("corner"));
     sim.step();

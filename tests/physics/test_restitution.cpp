@@ -50,13 +50,7 @@ contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: )" + num(e)
 double kernel_restitution(double e, double dt, double phase) {
   Scenario s = scenario(pair_yaml(e, dt, phase));
   Simulation sim(s, registry(), test_support::scratch_dir("restitution_probe"));
-  bool touched = false;
-  for (long k = 0; k < 200000; ++k) {
-    sim.step();
-    const bool touching = sim.contacts().size() > 0;
-    if (touched && !touching) break;
-    touched = touched || touching;
-  }
+  step_through_impact(sim, 200000);
   const Spheres& sp = sim.scene().spheres;
   return sp.v[1].x() - sp.v[0].x();
 }

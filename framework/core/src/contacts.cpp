@@ -249,6 +249,16 @@ MILLSIM_HOT_INLINE void match_facet_run(const ContactList& current, const Contac
   }
 }
 
+/// `index` = 0 .. n - 1 sorted by `less`, ties in index order (as a stable sort would leave them,
+/// without its buffer).
+template <class Less>
+void sort_positions(std::size_t n, Less less, std::vector<std::uint32_t>& index) {
+  index.resize(n);
+  for (std::uint32_t i = 0; i < index.size(); ++i) index[i] = i;
+  std::sort(index.begin(), index.end(),
+            [&](std::uint32_t i, std::uint32_t j) { return less(i, j) || (!less(j, i) && i < j); });
+}
+
 }  // namespace
 
 void ContactList::carry_history_from(const ContactList& previous, std::vector<std::uint32_t>& scratch) {
@@ -262,13 +272,9 @@ void ContactList::carry_history_from(const ContactList& previous, std::vector<st
     return;
   }
   // Both lists are walked in key order: detectors that list contacts sphere by sphere produce
-  // them in that order already; otherwise a sorted index stands in (ties in index order, as a
-  // stable sort would leave them but without its buffer).
+  // them in that order already; otherwise a sorted index stands in.
   auto sorted_index = [](const std::vector<std::uint64_t>& keys, std::vector<std::uint32_t>& index) {
-    index.resize(keys.size());
-    for (std::uint32_t i = 0; i < index.size(); ++i) index[i] = i;
-    std::sort(index.begin(), index.end(),
-              [&](std::uint32_t i, std::uint32_t j) { return keys[i] < keys[j] || (keys[i] == keys[j] && i < j); });
+    sort_positions(keys.size(), [&](std::uint32_t i, std::uint32_t j) { return keys[i] < keys[j]; }, index);
   };
   auto identity = [](std::size_t p) { return static_cast<std::uint32_t>(p); };
   if (!keys_sorted_) sorted_index(keys_, order_);
@@ -354,11 +360,7 @@ void ContactList::carry_history_by_fields(const ContactList& previous, std::vect
     return std::make_tuple(list.a[i], list.kind[i], list.body[i], by_mesh ? 0 : list.b[i]);
   };
   auto sorted_index = [&](const ContactList& list, std::vector<std::uint32_t>& index) {
-    index.resize(list.size());
-    for (std::uint32_t i = 0; i < index.size(); ++i) index[i] = i;
-    std::sort(index.begin(), index.end(), [&](std::uint32_t i, std::uint32_t j) {
-      return std::make_pair(key(list, i), i) < std::make_pair(key(list, j), j);
-    });
+    sort_positions(list.size(), [&](std::uint32_t i, std::uint32_t j) { return key(list, i) < key(list, j); }, index);
   };
   sorted_index(previous, scratch);
   sorted_index(*this, order_);
