@@ -178,6 +178,28 @@ TEST_CASE("the frozen lab liners have docs/lab-mill.md#study-definition's mean d
   }
 }
 
+TEST_CASE("the industrial Duolift profiles: 36 plates a ring, tangent-line datum, wearing over the hours", "[liner]") {
+  // tools/liners/make_industrial_liners.py from scenarios/industrial-wear/data (docs/decisions.md D47)
+  const fs::path liners = source_dir / "scenarios" / "industrial-wear" / "liners";
+  std::vector<ProfileCurve> profiles;
+  for (const char* hours : {"0h", "2383h", "7060h", "12120h"}) {
+    INFO(hours);
+    profiles.push_back(read_profile_csv(liners / ("duolift_5p8m_" + std::string(hours) + ".csv")));
+    const ProfileCurve& p = profiles.back();
+    CHECK(ring_problem(p, 36).empty());
+    REQUIRE(p.size() == 27u);  // 25 stations and the two plate ends
+    CHECK(p.angle[13] == Approx(5.0 * std::numbers::pi / 180.0));  // x = 0 at the plate's middle
+  }
+  // (the files hold 10 digits) x = 0: z is the height above the shell (134 mm at 2383 h); x = -240 mm: z = 99 mm less the
+  // shell's sagitta there (tangent-line datum): 2.9 m - hypot(0.240, 2.801 m)
+  CHECK(profiles[1].radius[13] == Approx(2.9 - 0.134).epsilon(1e-9));
+  CHECK(profiles[1].radius[1] == Approx(std::hypot(0.240, 2.9 - 0.099)).epsilon(1e-9));
+  // 7060 h: the mean of ridge and valley (130 and 127 mm at x = 0)
+  CHECK(profiles[2].radius[13] == Approx(2.9 - 0.1285).epsilon(1e-9));
+  for (std::size_t k = 1; k < profiles.size(); ++k)  // the plate's crest wears towards the shell
+    CHECK(profiles[k].radius[13] > profiles[k - 1].radius[13]);
+}
+
 TEST_CASE("a scenario builds a liner mesh from a profile file", "[liner]") {
   PluginRegistry registry;
   load_plugins(registry);

@@ -8,8 +8,8 @@ docs/lab-mill.md#study-definition says, and must not be changed to fit a power (
 - perfecto_abab (40 repeats of 9 degrees): an A plate and a B plate of 4.5 degrees each, each a
   raised-cosine wave over its sector starting and ending on the shell, B 0.6 as high as A; A's
   height chosen so that the mean diameter is 0.772 m.
-- duolift_eu (20 plates of 18 degrees): the industrial Duolift plate (../shared/data/
-  duolift_5p8m_profiles.csv, column 0h_avg), heights read with the tangent-line datum (z up from
+- duolift_eu (20 plates of 18 degrees): the industrial Duolift plate (scenarios/industrial-wear/
+  data/duolift_5p8m_profiles.csv, column 0h_avg), heights read with the tangent-line datum (z up from
   the horizontal tangent at the lowest point of the 2.9 m shell, as the file's note advises;
   height above the curved shell = R - |(x, z) - (0, R)|), extended to x = +-250 mm with both ends
   at the average of the two end values of z, x mapped linearly onto the 18 degree sector (the
@@ -17,7 +17,7 @@ docs/lab-mill.md#study-definition says, and must not be changed to fit a power (
   convention), heights scaled by one factor so that the mean diameter is 0.7636 m.
 
 Mean diameters use the same polygon area as millsim (millsim::mean_diameter).
-Usage: /usr/bin/python3 tools/liners/make_lab_liners.py [shared_data_dir]
+Usage: /usr/bin/python3 tools/liners/make_lab_liners.py [data_dir]
 """
 import csv
 import math
@@ -26,7 +26,7 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
-SHARED = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "..", "shared", "data")
+SHARED = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "scenarios", "industrial-wear", "data")
 OUT = os.path.join(ROOT, "scenarios", "lab-mill", "liners")
 SHELL_RADIUS = 0.400  # m, lab shell diameter 0.800 m
 
