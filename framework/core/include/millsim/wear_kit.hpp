@@ -4,10 +4,16 @@
 /// source study's definitions, deliberately, also where they differ from the energy ledger's
 /// power terms; every one is an energy (J; Archard's N m).
 #include <millsim/contacts.hpp>
+#include <millsim/error.hpp>
+#include <millsim/params.hpp>
+#include <millsim/plugin.hpp>
 #include <millsim/scene.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <string>
+#include <vector>
 
 namespace millsim {
 
@@ -76,5 +82,109 @@ inline double excess_kinetic_energy(const WearInputs& w) {
 }
 
 }  // namespace wear_increment
+
+/// Per-facet sums of one wear measure over every mesh of a scene: the measure's value split over
+/// a contact's facets by their shares (an edge or vertex contact wears each of its facets by its
+/// share), and per facet the contact-steps and the contacts that began there.
+class FacetTally {
+ public:
+  explicit FacetTally(const Scene& scene) {
+    for (const Mesh& mesh : scene.meshes) {
+      value_.emplace_back(mesh.facets(), 0.0);
+      contacts_.emplace_back(mesh.facets(), 0.0);
+      new_contacts_.emplace_back(mesh.facets(), 0.0);
+    }
+  }
+  /// Adds facet contact k's `value` (the contact list must list facet shares, Needs::facet_shares).
+  void add(const ContactList& c, std::size_t k, double value) {
+    const auto mesh = static_cast<std::size_t>(c.body[k]);
+    for (std::size_t s = c.share_begin[k]; s < c.share_end(k); ++s) {
+      const auto facet = static_cast<std::size_t>(c.share_facet[s]);
+      value_[mesh][facet] += value * c.share_weight[s];
+      contacts_[mesh][facet] += 1.0;
+      if (c.is_new[k]) new_contacts_[mesh][facet] += 1.0;
+    }
+  }
+  void add_recorded_time(double seconds) { recorded_ += seconds; }
+
+  const std::vector<std::vector<double>>& value() const { return value_; }  ///< [mesh][facet]
+  const std::vector<std::vector<double>>& contacts() const { return contacts_; }
+  const std::vector<std::vector<double>>& new_contacts() const { return new_contacts_; }
+  double recorded() const { return recorded_; }  ///< s of recording
+  double total() const {
+    double sum = 0.0;
+    for (const auto& mesh : value_)
+      for (double v : mesh) sum += v;
+    return sum;
+  }
+
+  /// The sums, to continue them after a restart (Plugin::save_state).
+  PluginState save_state() const {
+    PluginState state{{"recorded_s", {recorded_}}};
+    for (std::size_t m = 0; m < value_.size(); ++m) {
+      state["value_" + std::to_string(m)] = value_[m];
+      state["contacts_" + std::to_string(m)] = contacts_[m];
+      state["new_contacts_" + std::to_string(m)] = new_contacts_[m];
+    }
+    return state;
+  }
+  /// Takes them back; throws InputError when they do not fit this scene's meshes.
+  void restore_state(const PluginState& state) {
+    auto take = [&](const std::string& name, std::vector<double>& into) {
+      const auto it = state.find(name);
+      if (it == state.end() || it->second.size() != into.size())
+        throw InputError("the saved wear data '" + name + "' do not fit this scene's meshes (" +
+                         std::to_string(into.size()) + " facets): the state was saved with another liner");
+      into = it->second;
+    };
+    std::vector<double> recorded(1);
+    take("recorded_s", recorded);
+    recorded_ = recorded[0];
+    for (std::size_t m = 0; m < value_.size(); ++m) {
+      take("value_" + std::to_string(m), value_[m]);
+      take("contacts_" + std::to_string(m), contacts_[m]);
+      take("new_contacts_" + std::to_string(m), new_contacts_[m]);
+    }
+  }
+
+ private:
+  std::vector<std::vector<double>> value_, contacts_, new_contacts_;
+  double recorded_ = 0.0;
+};
+
+/// The `record_from` parameter of wear models.
+inline ParamSpec record_from_spec() {
+  return ParamSpec::node("record_from",
+                         "when accumulation starts: simulated seconds (absolute: a continued run continues the "
+                         "clock), or {rotations: N} of the scene's turning mesh counted from t = 0")
+      .with_default("0");
+}
+
+/// `record_from` in seconds: a number, or {rotations: N} times the rotation period of the first
+/// mesh that turns. Throws InputError naming the parameter otherwise.
+inline double recording_start(const Params& params, const Scene& scene) {
+  const YAML::Node node = params.node("record_from");
+  const std::string key = join_path(params.path(), "record_from");
+  auto fail = [&](const std::string& what) {
+    Diagnostics diagnostics;
+    diagnostics.add(params.location("record_from"), key, what);
+    diagnostics.throw_if_any();
+  };
+  if (node.IsScalar()) {
+    double seconds = 0.0;
+    if (!YAML::convert<double>::decode(node, seconds) || !std::isfinite(seconds) || seconds < 0.0)
+      fail("expected seconds >= 0 or {rotations: N}, got " + describe(node));
+    return seconds;
+  }
+  if (!node.IsMap() || node.size() != 1 || !node["rotations"])
+    fail("expected seconds >= 0 or {rotations: N}, got " + describe(node));
+  double rotations = 0.0;
+  if (!YAML::convert<double>::decode(node["rotations"], rotations) || !std::isfinite(rotations) || rotations < 0.0)
+    fail("expected {rotations: N} with N >= 0, got " + describe(node));
+  for (const Mesh& mesh : scene.meshes)
+    if (mesh.motion.omega != 0.0) return rotations * 2.0 * std::numbers::pi / std::abs(mesh.motion.omega);
+  fail("{rotations: N} needs a turning mesh (a mill's liner); this scene has none: give seconds");
+  return 0.0;
+}
 
 }  // namespace millsim
