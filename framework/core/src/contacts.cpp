@@ -47,6 +47,10 @@ void ContactList::keep_headroom() {
   share_facet.reserve(shares);
   share_weight.reserve(shares);
   for (auto& column : history_) column.reserve(want);
+  if (!with_kinematics) return;
+  for (auto* column : {&normal_velocity, &normal_damper}) column->reserve(want);
+  for (auto* column : {&tangential_velocity, &tangential_damper}) column->reserve(want);
+  clamped.reserve(want);
 }
 
 void ContactList::add(ContactKind contact_kind, int sphere, int other, int mesh, const Vec3& n, double dx,

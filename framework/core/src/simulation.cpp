@@ -3,14 +3,11 @@
 #include <millsim/state.hpp>
 #include <millsim/verlet_detector.hpp>
 
-
 #include <omp.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <fstream>
-#include <iomanip>
 #include <sstream>
 
 namespace millsim {
@@ -25,6 +22,9 @@ PluginPtr<T> create_plugin(const PluginRegistry& registry, const PluginSelection
   PluginArgs args{selection.params, scenario.scene, scenario.dir, output_dir};
   return registry.create<T>(selection.kind, selection.name, args);
 }
+
+/// A plugin's key in SavedState::plugins: its block path and name, e.g. "wear.0.impact_counter".
+std::string plugin_key(const PluginSelection& selection) { return selection.path + "." + selection.name; }
 
 double smallest_radius(const Spheres& s) { return s.r.empty() ? 0.0 : *std::min_element(s.r.begin(), s.r.end()); }
 
@@ -46,12 +46,11 @@ Simulation::Simulation(Scenario& scenario, const PluginRegistry& registry, const
     recorders_.push_back(create_plugin<Recorder>(registry, selection, scenario, output_dir));
   for (const auto& selection : scenario.wear_models)
     wear_models_.push_back(create_plugin<WearModel>(registry, selection, scenario, output_dir));
-  keyed_plugins_ = {{scenario.detector.path + "." + scenario.detector.name, detector_.get()},
-                    {scenario.contact_law.path + "." + scenario.contact_law.name, law_.get()}};
+  keyed_plugins_ = {{plugin_key(scenario.detector), detector_.get()}, {plugin_key(scenario.contact_law), law_.get()}};
   for (std::size_t i = 0; i < recorders_.size(); ++i)
-    keyed_plugins_.emplace_back(scenario.recorders[i].path + "." + scenario.recorders[i].name, recorders_[i].get());
+    keyed_plugins_.emplace_back(plugin_key(scenario.recorders[i]), recorders_[i].get());
   for (std::size_t i = 0; i < wear_models_.size(); ++i)
-    keyed_plugins_.emplace_back(scenario.wear_models[i].path + "." + scenario.wear_models[i].name, wear_models_[i].get());
+    keyed_plugins_.emplace_back(plugin_key(scenario.wear_models[i]), wear_models_[i].get());
   law_->declare_history(contacts_);
   law_->declare_history(previous_);
   context_.dt = scenario.time.dt;

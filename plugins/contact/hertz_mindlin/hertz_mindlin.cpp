@@ -57,7 +57,7 @@ class HertzMindlin final : public ContactLaw, public TimestepData {
     const double e_modulus = e_star_ * 2.0 * (1.0 - nu * nu);
     g_star_ = e_modulus / (2.0 * (1.0 + nu)) / (2.0 * (2.0 - nu));
     restitution_ = p.number("restitution");
-    beta_ = beta_of(restitution_);
+    damping_factor_ = -2.0 * std::sqrt(5.0 / 6.0) * beta_of(restitution_);
     mu_ = p.number("mu");
   }
 
@@ -67,7 +67,7 @@ class HertzMindlin final : public ContactLaw, public TimestepData {
   void compute(const Scene& scene, ContactList& c, const StepContext& step) override {
     const Spheres& s = scene.spheres;
     const double dt = step.dt;
-    const double damping_factor = -2.0 * std::sqrt(5.0 / 6.0) * beta_;
+    const double damping_factor = damping_factor_;
     const std::int64_t n = static_cast<std::int64_t>(c.size());
     const TangentialSpring::Bound spring_columns = spring_.bind(c);
     // contacts are independent: each writes only its own row
@@ -112,16 +112,17 @@ class HertzMindlin final : public ContactLaw, public TimestepData {
   }
 
   double effective_restitution(const ImpactPair& pair, double dt, double phase) const override {
-    const double damping_factor = -2.0 * std::sqrt(5.0 / 6.0) * beta_, m = pair.m_eff(), r = pair.r_eff();
+    const double m = pair.m_eff(), r = pair.r_eff();
     const auto force = [&](double overlap, double v_n) {
-      return hertz_normal(e_star_, damping_factor, std::sqrt(r * overlap), m, overlap, v_n).force;
+      return hertz_normal(e_star_, damping_factor_, std::sqrt(r * overlap), m, overlap, v_n).force;
     };
     const auto steps = static_cast<std::int64_t>(20.0 * impact_timing(pair).contact_time / dt) + 100;
     return normal_impact_restitution(force, m, pair.impact_speed, dt, phase, steps);
   }
 
  private:
-  double e_star_ = 0.0, g_star_ = 0.0, beta_ = 0.0, mu_ = 0.0, restitution_ = 1.0;
+  double e_star_ = 0.0, g_star_ = 0.0, mu_ = 0.0, restitution_ = 1.0;
+  double damping_factor_ = 0.0;  ///< -2 sqrt(5/6) beta: the damping coefficient is it times sqrt(S m*)
   TangentialSpring spring_;
 };
 

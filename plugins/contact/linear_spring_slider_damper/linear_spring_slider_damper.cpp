@@ -122,7 +122,7 @@ class LinearSpringSliderDamper final : public ContactLaw, public TimestepData {
     for (std::int64_t k = 0; k < n; ++k) {
       const PairKinematics p = pair_kinematics(scene, c, k, step.time);
       const PairValues& v = pairs_[s.material[c.a[k]] * materials_ + other_material(scene, c, k)];
-      const double cn = per_contact_damping_ ? damping_from_restitution(restitution_, p.m_eff, v.kn) : v.cn;
+      const double cn = damping(v, p.m_eff);
       const double ct = v.ct_follows_cn ? cn : v.ct;
       const double elastic = v.kn * c.overlap[k];
       const double normal_force = clamped_normal_force(elastic, cn, p.v_n);
@@ -169,10 +169,11 @@ class LinearSpringSliderDamper final : public ContactLaw, public TimestepData {
   const PairValues& values(const ImpactPair& pair) const {
     return pairs_[static_cast<std::size_t>(pair.sphere_material) * materials_ + static_cast<std::size_t>(pair.other_material)];
   }
-  /// cn of compute(): the pair's value, or from the restitution and this contact's m_eff.
-  double damping(const ImpactPair& pair) const {
-    return per_contact_damping_ ? damping_from_restitution(restitution_, pair.m_eff(), values(pair).kn) : values(pair).cn;
+  /// cn of a contact: the pair's value, or from the restitution and the contact's own m_eff.
+  MILLSIM_HOT_INLINE double damping(const PairValues& v, double m_eff) const {
+    return per_contact_damping_ ? damping_from_restitution(restitution_, m_eff, v.kn) : v.cn;
   }
+  double damping(const ImpactPair& pair) const { return damping(values(pair), pair.m_eff()); }
 
   static int other_material(const Scene& scene, const ContactList& c, std::size_t k) {
     switch (c.kind[k]) {
