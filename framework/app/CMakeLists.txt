@@ -6,7 +6,8 @@ add_library(millsim_app SHARED
   src/run.cpp
   src/scenario_file.cpp
   src/state_file.cpp
-  src/timestep.cpp)
+  src/timestep.cpp
+  src/wear_output.cpp)
 add_library(millsim::app ALIAS millsim_app)
 # The application's headers are not installed: plugins see the core (and io) only.
 target_include_directories(millsim_app PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

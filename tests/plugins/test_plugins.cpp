@@ -18,7 +18,7 @@ namespace test_plugins {
 
 using namespace millsim;
 
-/// Counts new contacts; writes the count so tests can see it ran. Asks for facet shares, or (as
+/// Counts new contacts, so tests can see it ran. Asks for facet shares, or (as
 /// test_kinematics) for the contact kinematics.
 class TestWear final : public WearModel {
  public:
@@ -31,9 +31,8 @@ class TestWear final : public WearModel {
   void accumulate(const Scene&, const ContactList& contacts, const StepContext&) override {
     for (std::size_t k = 0; k < contacts.size(); ++k) new_contacts_ += contacts.is_new[k];
   }
-  void write(const std::filesystem::path& dir) override {
-    std::ofstream(dir / "test_wear.txt") << new_contacts_ << "\n";
-  }
+  // tests read the count as `recorded` (a real model gives seconds there)
+  FacetWear facet_wear() const override { return {.unit = "1", .recorded = static_cast<double>(new_contacts_)}; }
   // the count continues across a restart
   PluginState save_state() const override { return {{"new_contacts", {static_cast<double>(new_contacts_)}}}; }
   void restore_state(const PluginState& state) override {

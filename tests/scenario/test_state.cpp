@@ -162,7 +162,7 @@ TEST_CASE("a plugin that accumulates continues from the saved state as if the ru
   load_plugins(registry);
   registry.load_folder(fs::path(MILLSIM_TEST_PLUGIN_SETS) / "kinds");
   const std::vector<std::string> with_wear{"recorders=[]", "wear=[{type: test_wear}]"};
-  auto count_in = [](const fs::path& run) { return std::stol(read_text(run / "test_wear.txt")); };
+  auto count_in = [](const Simulation& run) { return run.wear_models().at(0).second->facet_wear().recorded; };
   for (const char* run : {"whole", "first", "continued", "plain"}) fs::create_directories(dir / run);
 
   Scenario whole = load_scenario(drum, with_wear, registry);
@@ -185,12 +185,12 @@ TEST_CASE("a plugin that accumulates continues from the saved state as if the ru
   Simulation continued(continued_scenario, registry, dir / "continued");
   continued.run(25000);
   continued.finish();
-  const long whole_count = count_in(dir / "whole");
-  INFO("first part " << count_in(dir / "first") << ", continued " << count_in(dir / "continued") << ", whole "
+  const double whole_count = count_in(uninterrupted);
+  INFO("first part " << count_in(first) << ", continued " << count_in(continued) << ", whole "
                      << whole_count);
-  CHECK(count_in(dir / "first") > 100);         // contacts began in both parts
-  CHECK(count_in(dir / "first") < whole_count - 100);
-  CHECK(count_in(dir / "continued") == whole_count);
+  CHECK(count_in(first) > 100);         // contacts began in both parts
+  CHECK(count_in(first) < whole_count - 100);
+  CHECK(count_in(continued) == whole_count);
 
   // a scenario without that plugin continues from the same file, ignoring its state
   auto without = continued_overrides;

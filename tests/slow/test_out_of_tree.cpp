@@ -1,8 +1,13 @@
 #include "../support.hpp"
 
+#include <millsim/io/hdf5.hpp>
+
+#include <numeric>
+
 #include <catch2/catch.hpp>
 
 using namespace test_support;
+using millsim::H5File;
 using Catch::Matchers::Contains;
 
 TEST_CASE("an out-of-tree plugin builds against the installed millsim and runs", "[out-of-tree]") {
@@ -32,7 +37,10 @@ TEST_CASE("an out-of-tree plugin builds against the installed millsim and runs",
                  (example / "scenario.yaml").string() + "' -o '" + (dir / "run").string() + "'");
   INFO(ran.output);
   REQUIRE(ran.exit_code == 0);
-  const std::string counts = read_text(dir / "run" / "impact_counter.csv");
-  CHECK_THAT(counts, Contains("mesh,facet,impacts,impacts_per_m2"));
-  CHECK(std::count(counts.begin(), counts.end(), '\n') == 1 + 64);
+  const H5File wear = H5File::open(dir / "run" / "wear.h5");
+  CHECK(wear.string_attribute("/models/impact_counter", "unit") == "impacts");
+  const std::vector<double> counts = wear.read_doubles("/models/impact_counter/shell/value");
+  CHECK(counts.size() == 64);
+  CHECK(std::accumulate(counts.begin(), counts.end(), 0.0) > 0.0);  // balls have landed on the shell
+  CHECK(fs::exists(dir / "run" / "wear_shell.vtp"));
 }

@@ -109,9 +109,7 @@ TEST_CASE("a plugin object outlives the registry that created it", "[registry]")
   ContactList contacts;
   contacts.add(ContactKind::sphere_plane, 0, 0, -1, Vec3::UnitZ(), 1e-4, Vec3::Zero());
   wear->accumulate(scene, contacts, StepContext{});
-  const fs::path dir = scratch_dir("outlives");
-  wear->write(dir);
-  CHECK(read_text(dir / "test_wear.txt") == "1\n");
+  CHECK(wear->facet_wear().recorded == 1.0);
   wear.reset();
 }
 

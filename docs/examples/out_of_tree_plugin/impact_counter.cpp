@@ -1,9 +1,8 @@
-// Wear model `impact_counter`: counts, per facet, the contacts that start on it, and writes
-// the counts per square metre. A complete plugin in one file: interface, parameters, factory,
-// registration.
+// Wear model `impact_counter`: counts, per facet, the contacts that start on it; millsim writes
+// the counts (wear.h5, wear_<mesh>.vtp). A complete plugin in one file: interface, parameters,
+// factory, registration.
 #include <millsim/plugin.hpp>
 
-#include <fstream>
 #include <vector>
 
 namespace impact_counter {
@@ -13,9 +12,8 @@ using namespace millsim;
 class ImpactCounter final : public WearModel {
  public:
   explicit ImpactCounter(const PluginArgs& args)
-      : start_time_(args.params.number("start_time")), file_(args.params.string("file")) {
-    for (const Mesh& mesh : args.scene.meshes) counts_.emplace_back(mesh.facets(), 0);
-    for (const Mesh& mesh : args.scene.meshes) areas_.push_back(mesh.area);
+      : start_time_(args.params.number("start_time")) {
+    for (const Mesh& mesh : args.scene.meshes) counts_.emplace_back(mesh.facets(), 0.0);
   }
 
   // Ask the kernel for per-facet contact data; it skips that work when nobody asks.
@@ -24,24 +22,21 @@ class ImpactCounter final : public WearModel {
   // Called once per step with the whole contact list: loop over it here, not per contact.
   void accumulate(const Scene&, const ContactList& contacts, const StepContext& step) override {
     if (step.time < start_time_) return;
+    recorded_ += step.dt;
     for (std::size_t k = 0; k < contacts.size(); ++k)
       if (contacts.kind[k] == ContactKind::sphere_facet && contacts.is_new[k])
         ++counts_[contacts.body[k]][contacts.b[k]];
   }
 
-  void write(const std::filesystem::path& output_dir) override {
-    std::ofstream out(output_dir / file_);
-    out << "mesh,facet,impacts,impacts_per_m2\n";
-    for (std::size_t m = 0; m < counts_.size(); ++m)
-      for (std::size_t f = 0; f < counts_[m].size(); ++f)
-        out << m << ',' << f << ',' << counts_[m][f] << ',' << counts_[m][f] / areas_[m][f] << '\n';
+  // What millsim writes: one value per facet of every mesh, in the unit given here.
+  FacetWear facet_wear() const override {
+    return {.unit = "impacts", .record_from = start_time_, .recorded = recorded_, .value = counts_};
   }
 
  private:
   double start_time_;
-  std::string file_;
-  std::vector<std::vector<long>> counts_;
-  std::vector<std::vector<double>> areas_;
+  double recorded_ = 0.0;
+  std::vector<std::vector<double>> counts_;
 };
 
 
@@ -50,8 +45,7 @@ const PluginInfo& info() {
       .kind = PluginKind::wear,
       .name = "impact_counter",
       .summary = "counts the contacts that start on each facet (example out-of-tree plugin)",
-      .params = {ParamSpec::number("start_time", "s", "count only from this time on").with_default("0").non_negative(),
-       ParamSpec::string("file", "output file name").with_default("impact_counter.csv")},
+      .params = {ParamSpec::number("start_time", "s", "count only from this time on").with_default("0").non_negative()},
       .create = &make_plugin<ImpactCounter>};
   return plugin_info;
 }

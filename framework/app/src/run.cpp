@@ -1,5 +1,6 @@
 #include <millsim/app/run.hpp>
 #include <millsim/app/state_file.hpp>
+#include <millsim/app/wear_output.hpp>
 #include <millsim/version.hpp>
 
 #include "json.hpp"
@@ -135,8 +136,13 @@ RunSummary run_scenario(Scenario& scenario, const PluginRegistry& registry, cons
       for (const std::string& key : simulation.ignored_plugin_states())
         *options.log << "note: " << summary.initial_state << " holds the saved state of plugin " << key
                      << ", which this scenario does not have (same block, position and name): ignored\n";
+    WearOutput wear(simulation, output_dir);
+    auto step_done = [&](std::int64_t done) {
+      wear.after_step(simulation);
+      progress(done);
+    };
     try {
-      simulation.run(steps, progress);
+      simulation.run(steps, step_done);
     } catch (const NumericalError& e) {
       summary.status = "numerical_failure";
       summary.message = std::string(e.what()) + " The state at the failure is in failure_state.csv.";
@@ -144,6 +150,7 @@ RunSummary run_scenario(Scenario& scenario, const PluginRegistry& registry, cons
       write_sphere_state_csv(output_dir / "failure_state.csv", scenario.scene);
     }
     simulation.finish();
+    wear.write(simulation);  // also after a failure: what was accumulated up to it
     summary.contacts_final = simulation.contacts().size();
     summary.contacts_mean = simulation.mean_contacts();
     for (std::size_t p = 0; p < Simulation::phase_names().size(); ++p)

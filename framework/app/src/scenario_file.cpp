@@ -3,6 +3,7 @@
 #include <millsim/app/scenario_file.hpp>
 #include <millsim/app/state_file.hpp>
 #include <millsim/app/timestep.hpp>
+#include <millsim/wear_kit.hpp>
 
 #include <cmath>
 #include <fstream>
@@ -264,6 +265,26 @@ void read_checks(const BlockValidator& check, YAML::Node block, FailureChecks& c
   if (params.has("max_step_travel")) checks.max_step_travel = params.number("max_step_travel");
 }
 
+/// A wear model with wear_kit's `record_from` must start recording before the run ends.
+void check_recording_windows(const BlockValidator& check, const Scenario& scenario) {
+  for (const PluginSelection& wear : scenario.wear_models) {
+    if (!wear.params.has("record_from") || !(scenario.time.end > 0.0)) continue;
+    double start = 0.0;
+    try {
+      start = recording_start(wear.params, scenario.scene);
+    } catch (const InputError&) {
+      continue;  // the model's own check has reported it
+    }
+    if (start >= scenario.time.end) {
+      std::ostringstream message;
+      message << "recording starts at " << start << " s, not before time.end (" << scenario.time.end
+              << " s): nothing would be recorded";
+      check.diagnostics().add(wear.params.location("record_from"), join_path(wear.params.path(), "record_from"),
+                              message.str());
+    }
+  }
+}
+
 Scenario read_scenario(YAML::Node root, Scenario scenario, PluginRegistry& registry) {
   Diagnostics diagnostics;
   BlockValidator check(scenario.context, diagnostics);
@@ -313,6 +334,7 @@ Scenario read_scenario(YAML::Node root, Scenario scenario, PluginRegistry& regis
     scenario.contact_law = *law;
   read_plugin_list(check, root["recorders"], "recorders", PluginKind::recorder, registry, scene, scenario.recorders);
   read_plugin_list(check, root["wear"], "wear", PluginKind::wear, registry, scene, scenario.wear_models);
+  check_recording_windows(check, scenario);
 
   static const ParamSpecs output_specs{
       ParamSpec::string("dir", "output folder, relative to the working directory (default runs/<scenario>)")

@@ -519,11 +519,17 @@ void Simulation::run(std::int64_t steps, const std::function<void(std::int64_t)>
   }
 }
 
+std::vector<std::pair<std::string, const WearModel*>> Simulation::wear_models() const {
+  std::vector<std::pair<std::string, const WearModel*>> models;
+  for (std::size_t i = 0; i < wear_models_.size(); ++i)
+    models.emplace_back(plugin_key(scenario_.wear_models[i]), wear_models_[i].get());
+  return models;
+}
+
 void Simulation::finish() {
   if (finished_) return;
   finished_ = true;
   for (auto& recorder : recorders_) recorder->finish();
-  for (auto& wear : wear_models_) wear->write(output_dir_);
 }
 
 }  // namespace millsim

@@ -22,7 +22,7 @@ namespace millsim {
 
 /// Bumped whenever an interface or PluginInfo changes; plugins built against another value are
 /// refused at load time.
-inline constexpr int plugin_api_version = 6;  // 6: PluginInfo without stub, kinds contact and wear, Needs::facet_shares and contact_kinematics, ContactList kinematics columns, TimestepData, ContactLaw::provides_kinematics, Plugin::save_state/restore_state; 5: PluginInfo::eigen_alignment, VerletDetector layout; 4: ContactList and VerletDetector layouts, TangentialSpring::bind; 3: sphere ids and reordering; 2: saved state, time origin, facet segments, VerletDetector
+inline constexpr int plugin_api_version = 7;  // 7: WearModel::facet_wear instead of write, FacetWear; 6: PluginInfo without stub, kinds contact and wear, Needs::facet_shares and contact_kinematics, ContactList kinematics columns, TimestepData, ContactLaw::provides_kinematics, Plugin::save_state/restore_state; 5: PluginInfo::eigen_alignment, VerletDetector layout; 4: ContactList and VerletDetector layouts, TangentialSpring::bind; 3: sphere ids and reordering; 2: saved state, time origin, facet segments, VerletDetector
 
 /// The kinds of plugin; each kind's name is also its scenario key (`detector`, `contact`, `wear`,
 /// `recorders`' items) and its folder under plugins/.
@@ -38,7 +38,7 @@ struct MILLSIM_API PluginArgs {
   const Params& params;              ///< its validated YAML block
   const Scene& scene;                ///< the scene as built from the scenario
   std::filesystem::path scenario_dir;  ///< relative file names resolve against this
-  std::filesystem::path output_dir;    ///< where it may write (recorders, wear models)
+  std::filesystem::path output_dir;    ///< where it may write (recorders)
 };
 
 /// What a step needs beyond forces; the kernel computes the extras only when some plugin asks.
@@ -162,13 +162,26 @@ class MILLSIM_API TimestepData {
   virtual double effective_restitution(const ImpactPair& pair, double dt, double phase) const = 0;
 };
 
-/// Accumulates wear measures per facet.
+/// What a wear model has accumulated, per facet of every mesh of the scene: the application
+/// writes it (wear.h5 and the liner's .vtp, docs/wear.md), at the end of a run and after every
+/// full rotation of the recording window.
+struct MILLSIM_API FacetWear {
+  std::string unit = "J";     ///< of `value` (every measure is an energy; Archard's N m)
+  double record_from = 0.0;   ///< s, when accumulation starts (absolute simulated time)
+  double recorded = 0.0;      ///< s of simulated time accumulated so far
+  std::vector<std::vector<double>> value;         ///< [mesh][facet], in `unit`
+  std::vector<std::vector<double>> contacts;      ///< [mesh][facet] contact-steps while recording (may be empty)
+  std::vector<std::vector<double>> new_contacts;  ///< [mesh][facet] contacts begun there while recording (may be empty)
+};
+
+/// Accumulates a wear measure per facet.
 class MILLSIM_API WearModel : public Plugin {
  public:
   ~WearModel() override;
+  /// Called once per step, after the forces, with the whole contact list.
   virtual void accumulate(const Scene& scene, const ContactList& contacts, const StepContext& step) = 0;
-  /// Writes the accumulated data to the output folder at the end of a run.
-  virtual void write(const std::filesystem::path& output_dir) = 0;
+  /// The sums so far; the application writes them (the model writes no files itself).
+  virtual FacetWear facet_wear() const = 0;
 };
 
 /// Smooths a worn mesh in place.

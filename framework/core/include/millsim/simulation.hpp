@@ -30,7 +30,7 @@ class MILLSIM_API Simulation {
   void step();
   /// Steps until `steps` steps are done; `progress` (may be empty) is called now and then.
   void run(std::int64_t steps, const std::function<void(std::int64_t done)>& progress = {});
-  /// Closes recorders and writes wear data; safe to call after a failure.
+  /// Closes recorders; safe to call after a failure.
   void finish();
 
   Scene& scene() { return scenario_.scene; }
@@ -39,6 +39,8 @@ class MILLSIM_API Simulation {
   /// Mean number of contacts over the steps taken so far.
   double mean_contacts() const { return steps_taken_ ? contact_sum_ / static_cast<double>(steps_taken_) : 0.0; }
   const StepContext& step_context() const { return context_; }
+  /// The wear models, in scenario order, with their keys (`wear.<i>.<name>`, as in saved states).
+  std::vector<std::pair<std::string, const WearModel*>> wear_models() const;
   /// The phases of a step, in order, and the wall time each has taken over the steps so far.
   static const std::vector<std::string>& phase_names();
   const std::vector<double>& phase_seconds() const { return phase_seconds_; }

@@ -106,6 +106,10 @@ class FacetTally {
     }
   }
   void add_recorded_time(double seconds) { recorded_ += seconds; }
+  /// The sums as a wear model hands them to the application.
+  FacetWear facet_wear(const std::string& unit, double record_from) const {
+    return {unit, record_from, recorded_, value_, contacts_, new_contacts_};
+  }
 
   const std::vector<std::vector<double>>& value() const { return value_; }  ///< [mesh][facet]
   const std::vector<std::vector<double>>& contacts() const { return contacts_; }
@@ -185,6 +189,98 @@ inline double recording_start(const Params& params, const Scene& scene) {
     if (mesh.motion.omega != 0.0) return rotations * 2.0 * std::numbers::pi / std::abs(mesh.motion.omega);
   fail("{rotations: N} needs a turning mesh (a mill's liner); this scene has none: give seconds");
   return 0.0;
+}
+
+/// The `meshes` parameter of wear models: which meshes accumulate.
+inline ParamSpec wear_meshes_spec() {
+  return ParamSpec::node("meshes", "names of the meshes that accumulate wear (a name or a list); null: every mesh")
+      .with_default("null");
+}
+
+/// Per mesh of the scene, whether `meshes` (wear_meshes_spec) selects it. Reports an unknown name,
+/// a scene without meshes, or a malformed value to `diagnostics` (at the parameter's location).
+inline std::vector<char> selected_meshes(const Params& params, const Scene& scene, Diagnostics* diagnostics) {
+  const YAML::Node node = params.node("meshes");
+  const std::string key = join_path(params.path(), "meshes");
+  auto report = [&](const std::string& what) {
+    if (diagnostics) diagnostics->add(params.location("meshes"), key, what);
+  };
+  std::vector<std::string> names;
+  for (const Mesh& mesh : scene.meshes) names.push_back(mesh.name);
+  if (scene.meshes.empty())
+    report("a wear model needs a mesh (a liner) to accumulate on, and this scene has none");
+  if (!node.IsDefined() || node.IsNull()) return std::vector<char>(names.size(), 1);
+  std::vector<char> selected(names.size(), 0);
+  std::vector<std::string> wanted;
+  if (node.IsScalar()) wanted.push_back(node.Scalar());
+  else if (node.IsSequence())
+    for (const auto& item : node) wanted.push_back(item.IsScalar() ? item.Scalar() : describe(item));
+  else report("expected a mesh name or a list of mesh names, got " + describe(node));
+  for (const std::string& name : wanted) {
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it != names.end()) {
+      selected[static_cast<std::size_t>(it - names.begin())] = 1;
+      continue;
+    }
+    std::string message = "unknown mesh '" + name + "'";
+    const std::string suggestion = closest_match(name, names);
+    if (!suggestion.empty()) message += "; did you mean '" + suggestion + "'?";
+    std::string list;
+    for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+    report(message + " (meshes: " + (list.empty() ? "none" : list) + ")");
+  }
+  return selected;
+}
+
+/// One wear measure per ball-facet contact and step (docs/wear.md): `Measure` gives
+/// `static constexpr const char* unit` and `static double increment(const WearInputs&, double dt)`.
+/// Parameters: record_from_spec(), wear_meshes_spec(); checks: wear_model_check.
+template <class Measure>
+class IncrementWearModel final : public WearModel {
+ public:
+  explicit IncrementWearModel(const PluginArgs& args)
+      : tally_(args.scene),
+        record_from_(recording_start(args.params, args.scene)),
+        selected_(selected_meshes(args.params, args.scene, nullptr)) {}
+  Needs needs() const override { return {.facet_shares = true, .contact_kinematics = true}; }
+  void accumulate(const Scene& scene, const ContactList& c, const StepContext& step) override {
+    // the step's velocities stand for [t - dt/2, t + dt/2]: it counts when most of that is recorded
+    if (!(step.time + 0.5 * step.dt > record_from_)) return;
+    tally_.add_recorded_time(step.dt);
+    for (std::size_t k = 0; k < c.size(); ++k)
+      if (c.kind[k] == ContactKind::sphere_facet && selected_[static_cast<std::size_t>(c.body[k])])
+        tally_.add(c, k, Measure::increment(wear_inputs(scene, c, k), step.dt));
+  }
+  FacetWear facet_wear() const override { return tally_.facet_wear(Measure::unit, record_from_); }
+  PluginState save_state() const override { return tally_.save_state(); }
+  void restore_state(const PluginState& state) override { tally_.restore_state(state); }
+
+ private:
+  FacetTally tally_;
+  double record_from_;
+  std::vector<char> selected_;
+};
+
+/// PluginInfo::check of the kit's wear models: the meshes exist, record_from is well-formed.
+inline void wear_model_check(const Params& params, const Scene& scene, Diagnostics& diagnostics) {
+  selected_meshes(params, scene, &diagnostics);
+  if (scene.meshes.empty()) return;
+  try {
+    recording_start(params, scene);
+  } catch (const InputError& e) {
+    for (const Diagnostic& d : e.diagnostics()) diagnostics.add(d.where, d.key, d.message);
+  }
+}
+
+/// The PluginInfo of an IncrementWearModel<Measure> plugin named `name`.
+template <class Measure>
+PluginInfo increment_wear_model_info(std::string name, std::string summary) {
+  return {.kind = PluginKind::wear,
+          .name = std::move(name),
+          .summary = std::move(summary) + " (" + Measure::unit + ")",
+          .params = {record_from_spec(), wear_meshes_spec()},
+          .create = &make_plugin<IncrementWearModel<Measure>>,
+          .check = &wear_model_check};
 }
 
 }  // namespace millsim

@@ -1,0 +1,1 @@
+millsim_add_plugin(archard KIND wear SOURCES archard.cpp INSTALL)

@@ -1,0 +1,1 @@
+millsim_add_plugin(excess_kinetic_energy KIND wear SOURCES excess_kinetic_energy.cpp INSTALL)

@@ -1,0 +1,1 @@
+millsim_add_plugin(finnie KIND wear SOURCES finnie.cpp INSTALL)

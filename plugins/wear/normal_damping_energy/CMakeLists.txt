@@ -1,0 +1,1 @@
+millsim_add_plugin(normal_damping_energy KIND wear SOURCES normal_damping_energy.cpp INSTALL)

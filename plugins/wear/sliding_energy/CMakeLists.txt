@@ -1,0 +1,1 @@
+millsim_add_plugin(sliding_energy KIND wear SOURCES sliding_energy.cpp INSTALL)

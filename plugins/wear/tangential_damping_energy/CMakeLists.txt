@@ -1,0 +1,1 @@
+millsim_add_plugin(tangential_damping_energy KIND wear SOURCES tangential_damping_energy.cpp INSTALL)
