@@ -59,7 +59,8 @@ add_millsim_tests(millsim_physics_tests physics
   physics/test_hertz_mindlin.cpp
   physics/test_tangential.cpp
   physics/test_kinematics.cpp
-  physics/test_facet_tally.cpp)
+  physics/test_facet_tally.cpp
+  physics/test_wear_models.cpp)
 add_millsim_tests(millsim_scenario_tests scenario
   scenario/test_cli.cpp
   scenario/test_energy_balance.cpp

@@ -341,11 +341,12 @@ void Simulation::account_energy() {
   const std::int64_t m = static_cast<std::int64_t>(c.size());
   const std::int64_t chunks = (m + energy_chunk - 1) / energy_chunk;
   const double force_time = context_.time;  // the forces' time: the integrator has moved the scene on
-  chunk_power_.assign(static_cast<std::size_t>(chunks), PowerTerms{});
+  chunk_power_.assign(2 * static_cast<std::size_t>(chunks), PowerTerms{});  // all contacts, then sphere-facet ones
   chunk_drive_.assign(static_cast<std::size_t>(chunks) * (meshes + planes), 0.0);
 #pragma omp parallel for schedule(static) if (m > 4096)
   for (std::int64_t chunk = 0; chunk < chunks; ++chunk) {
-    PowerTerms& p = chunk_power_[chunk];
+    PowerTerms& p = chunk_power_[2 * chunk];
+    PowerTerms& on_meshes = chunk_power_[2 * chunk + 1];
     double* drive = chunk_drive_.data() + chunk * (meshes + planes);
     for (std::int64_t k = chunk * energy_chunk; k < std::min(m, (chunk + 1) * energy_chunk); ++k) {
       // Drive power: the work rate of the ball's contact force on the moving boundary's velocity.
@@ -358,34 +359,44 @@ void Simulation::account_energy() {
         drive[meshes + c.b[k]] -= c.force[k].dot(boundary_velocity);
       }
       rebooking.rebook(static_cast<std::size_t>(k), boundary_velocity);
-      p.normal += c.power_normal[k];
-      p.tangential += c.power_tangential[k];
-      p.sliding += c.power_sliding[k];
-      p.clamp += c.power_clamp[k];
+      PowerTerms& sums = c.kind[k] == ContactKind::sphere_facet ? on_meshes : p;
+      sums.normal += c.power_normal[k];
+      sums.tangential += c.power_tangential[k];
+      sums.sliding += c.power_sliding[k];
+      sums.clamp += c.power_clamp[k];
     }
   }
-  PowerTerms p;
+  PowerTerms p, on_meshes;
   std::fill(ledger_.mesh_drive.begin(), ledger_.mesh_drive.end(), 0.0);
   std::fill(ledger_.plane_drive.begin(), ledger_.plane_drive.end(), 0.0);
+  auto add = [](PowerTerms& to, const PowerTerms& q) {
+    to.normal += q.normal;
+    to.tangential += q.tangential;
+    to.sliding += q.sliding;
+    to.clamp += q.clamp;
+  };
   for (std::int64_t chunk = 0; chunk < chunks; ++chunk) {
-    const PowerTerms& q = chunk_power_[chunk];
-    p.normal += q.normal;
-    p.tangential += q.tangential;
-    p.sliding += q.sliding;
-    p.clamp += q.clamp;
+    add(p, chunk_power_[2 * chunk]);
+    add(on_meshes, chunk_power_[2 * chunk + 1]);
     const double* drive = chunk_drive_.data() + chunk * (meshes + planes);
     for (std::size_t b = 0; b < meshes; ++b) ledger_.mesh_drive[b] += drive[b];
     for (std::size_t b = 0; b < planes; ++b) ledger_.plane_drive[b] += drive[meshes + b];
   }
   for (double d : ledger_.mesh_drive) p.drive += d;
   for (double d : ledger_.plane_drive) p.drive += d;
+  add(p, on_meshes);  // the other contacts' sums first, then the meshes': one order for any thread count
   ledger_.power = p;
+  ledger_.mesh_power = on_meshes;
   const double dt = context_.dt;
-  ledger_.work.drive += p.drive * dt;
-  ledger_.work.normal += p.normal * dt;
-  ledger_.work.tangential += p.tangential * dt;
-  ledger_.work.sliding += p.sliding * dt;
-  ledger_.work.clamp += p.clamp * dt;
+  auto integrate = [dt](PowerTerms& work, const PowerTerms& power) {
+    work.drive += power.drive * dt;
+    work.normal += power.normal * dt;
+    work.tangential += power.tangential * dt;
+    work.sliding += power.sliding * dt;
+    work.clamp += power.clamp * dt;
+  };
+  integrate(ledger_.work, p);
+  integrate(ledger_.mesh_work, on_meshes);
   account_sphere_energy();
 }
 

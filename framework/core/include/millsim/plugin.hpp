@@ -65,6 +65,7 @@ struct MILLSIM_API PowerTerms {
 struct MILLSIM_API EnergyLedger {
   PowerTerms power;                   ///< this step, W
   PowerTerms work;                    ///< integrals from the start of the run, J
+  PowerTerms mesh_power, mesh_work;   ///< the part of `power` and `work` from sphere-facet contacts (drive 0: see mesh_drive)
   std::vector<double> mesh_drive;     ///< drive power per mesh, W
   std::vector<double> plane_drive;    ///< drive power per plane, W
   double kinetic = 0.0;               ///< of the spheres (translation and rotation), J

@@ -200,7 +200,7 @@ inline ParamSpec wear_meshes_spec() {
 /// Per mesh of the scene, whether `meshes` (wear_meshes_spec) selects it. Reports an unknown name,
 /// a scene without meshes, or a malformed value to `diagnostics` (at the parameter's location).
 inline std::vector<char> selected_meshes(const Params& params, const Scene& scene, Diagnostics* diagnostics) {
-  const YAML::Node node = params.node("meshes");
+  const YAML::Node node = params.has("meshes") ? params.node("meshes") : YAML::Node();
   const std::string key = join_path(params.path(), "meshes");
   auto report = [&](const std::string& what) {
     if (diagnostics) diagnostics->add(params.location("meshes"), key, what);
