@@ -49,7 +49,8 @@ add_millsim_tests(millsim_unit_tests unit
   unit/test_liner.cpp
   unit/test_report.cpp
   unit/test_layers.cpp
-  unit/test_wear_kit.cpp)
+  unit/test_wear_kit.cpp
+  unit/test_wear_report.cpp)
 add_millsim_tests(millsim_physics_tests physics
   physics/test_basic_physics.cpp
   physics/test_analytic.cpp
@@ -68,7 +69,8 @@ add_millsim_tests(millsim_scenario_tests scenario
   scenario/test_state.cpp
   scenario/test_reorder.cpp
   scenario/test_recorders.cpp
-  scenario/test_mill.cpp)
+  scenario/test_mill.cpp
+  scenario/test_wear_run.cpp)
 target_link_libraries(millsim_scenario_tests PRIVATE VTK::IOXML VTK::CommonDataModel VTK::CommonCore)
 add_millsim_tests(millsim_allocation_tests scenario
   scenario/test_allocation.cpp)

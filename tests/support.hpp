@@ -24,6 +24,8 @@ inline const fs::path source_dir{MILLSIM_SOURCE_DIR};
 inline const fs::path binary_dir{MILLSIM_BINARY_DIR};
 inline const fs::path plugin_sets{MILLSIM_TEST_PLUGIN_SETS};
 inline const std::string cli{MILLSIM_CLI};
+/// A path in single quotes, for a shell command line.
+inline std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
 
 struct CommandResult {
   int exit_code = -1;

@@ -9,8 +9,6 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
-
 fs::path example(const std::string& name) { return source_dir / "scenarios" / "examples" / name; }
 
 }  // namespace

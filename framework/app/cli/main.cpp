@@ -1,4 +1,4 @@
-// The `millsim` command line: run, check, timestep, mesh, report and plugins.
+// The `millsim` command line: run, check, timestep, mesh, report, wear and plugins.
 #include <millsim/io/meshes.hpp>
 #include <millsim/registry.hpp>
 #include <millsim/app/report.hpp>
@@ -7,12 +7,15 @@
 #include <millsim/scenario.hpp>
 #include <millsim/simulation.hpp>
 #include <millsim/app/timestep.hpp>
+#include <millsim/app/wear_report.hpp>
 #include <millsim/version.hpp>
 
 #include <CLI/CLI.hpp>
 
 #include <unistd.h>
 
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 
 namespace {
@@ -45,6 +48,8 @@ struct Options {
   std::string run_dir;
   ReportOptions report;
   std::string report_output;
+  std::string measured_profiles;
+  bool no_plots = false;
 };
 
 /// The numbers a scene builder derived (a mill's mean diameter, rpm, balls), one per line.
@@ -134,6 +139,41 @@ int command_report(Options& o) {
   return exit_ok;
 }
 
+/// tools/wear/plot_wear.py, installed or in the source tree, if there is one.
+std::filesystem::path wear_plot_script() {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  const fs::path exe = fs::canonical("/proc/self/exe", error);
+  for (const fs::path& candidate : {exe.parent_path().parent_path() / "share/millsim/tools/plot_wear.py",
+                                    fs::path(MILLSIM_SOURCE_DIR) / "tools/wear/plot_wear.py"})
+    if (fs::exists(candidate)) return candidate;
+  return {};
+}
+
+std::string shell_quote(const std::string& text) {
+  std::string quoted = "'";
+  for (char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+/// Master plate, spread and convergence of a run's wear outputs, and their plots (docs/wear.md).
+int command_wear(const Options& o) {
+  const WearReport r = make_wear_report(o.run_dir, o.report_output);
+  for (const std::string& line : r.lines) std::cout << "  " << line << "\n";
+  std::cout << "wrote " << (r.output / "master_plate.csv").string() << ", master_plate.h5 and convergence.csv\n";
+  if (o.no_plots) return exit_ok;
+  const std::filesystem::path script = wear_plot_script();
+  if (script.empty()) {
+    std::cout << "note: plot_wear.py not found: no plots\n";
+    return exit_ok;
+  }
+  std::string command = "python3 " + shell_quote(script.string()) + " " + shell_quote(r.output.string());
+  if (!o.measured_profiles.empty()) command += " --measured " + shell_quote(o.measured_profiles);
+  if (std::system(command.c_str()) != 0)
+    std::cout << "note: the plots failed (they need python3-matplotlib: tools/install-deps.sh --docs); the tables are written\n";
+  return exit_ok;
+}
+
 int command_timestep(const Options& o) {
   PluginRegistry registry;
   load_default_plugins(registry, o.plugin_folders);
@@ -218,6 +258,16 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   report->add_option("-o,--output", o.report_output, "output folder (default: RUN_DIR/report)");
 
+  auto* wear = app.add_subcommand("wear", "master plate of a run's wear rates (every plate and axial stripe averaged, "
+                                           "with spread), convergence per rotation, CSV, HDF5 and PNG plots");
+  wear->add_option("run_dir", o.run_dir, "a run's output folder (with wear.h5)")->required()->check(CLI::ExistingDirectory);
+  wear->add_option("-o,--output", o.report_output, "output folder (default: RUN_DIR/wear)");
+  wear->add_option("--measured", o.measured_profiles,
+                   "measured profiles CSV (e.g. scenarios/industrial-wear/data/duolift_5p8m_profiles.csv): the plots "
+                   "show the height loss between its 2383 h and 7060 h profiles beside the rates")
+      ->check(CLI::ExistingFile);
+  wear->add_flag("--no-plots", o.no_plots, "tables only");
+
   auto* plugins = app.add_subcommand("plugins", "list the available plugins and their parameters");
   plugins->add_option("--kind", o.kind, "only this kind: detector, contact, wear, smoother, recorder");
   plugins->add_flag("--markdown", o.markdown, "print the reference in Markdown (docs/plugins.md)");
@@ -237,6 +287,7 @@ int main(int argc, char** argv) {
     if (*timestep) return command_timestep(o);
     if (*mesh) return command_mesh(o);
     if (*report) return command_report(o);
+    if (*wear) return command_wear(o);
   } catch (const InputError& e) {
     std::cerr << "millsim: error:\n" << e.what() << "\n";
     return exit_input;

@@ -296,7 +296,9 @@ bool read_liner(const BlockValidator& check, YAML::Node block, const std::string
       ParamSpec::number("tolerance", "m", "curvature: largest distance of the file's points from the facets")
           .with_default("0.0002").non_negative(),
       ParamSpec::integer("vertices", "curvature: at most this many vertices per plate (0: no limit)").with_default("0").at_least(0),
-      ParamSpec::number("segment", "m", "equal: target segment length").with_default("0.015").positive()};
+      ParamSpec::number("segment", "m", "equal: target segment length").with_default("0.015").positive(),
+      ParamSpec::integer("segments", "equal: exactly this many segments per plate instead (0: from `segment`)")
+          .with_default("0").at_least(0)};
   Params p = check.validate(block, path, specs);
   if (!p.has("profile") || !p.has("plates") || !p.has("length")) return false;
   const ProfileCurve file = read_profile_csv(dir / p.string("profile"));
@@ -309,7 +311,8 @@ bool read_liner(const BlockValidator& check, YAML::Node block, const std::string
   const std::string method = p.string("discretisation");
   const ProfileCurve plate = method == "curvature"
                                  ? refine_by_curvature(file, p.number("tolerance"), static_cast<int>(p.integer("vertices")))
-                             : method == "equal" ? split_equal_segments(file, p.number("segment"))
+                             : method == "equal" ? split_equal_segments(file, p.number("segment"),
+                                                                        static_cast<int>(p.integer("segments")))
                                                  : file;
   const double y = p.number("y_centre"), half = 0.5 * p.number("length");
   mesh = build_liner_mesh(plate, {plates, y - half, y + half, static_cast<int>(p.integer("rows"))});
@@ -328,7 +331,7 @@ void read_mesh(const BlockValidator& check, YAML::Node block, const std::string&
       ParamSpec::node("cylinder", "generated inner cylinder surface about y: {radius, length, segments, rows}")
           .with_default("null"),
       ParamSpec::node("liner", "liner from a plate profile: {profile, plates, length, y_centre, rows, discretisation, "
-                               "tolerance, vertices, segment}, see docs/liners.md").with_default("null"),
+                               "tolerance, vertices, segment, segments}, see docs/liners.md").with_default("null"),
       ParamSpec::node("vertices", "inline vertices [x, y, z], m (with `triangles`)").with_default("null"),
       ParamSpec::node("triangles", "inline triangles [i, j, k], 0-based indices into `vertices`").with_default("null"),
       ParamSpec::node("motion", "prescribed rigid motion: {axis, point, rpm | omega, velocity}").with_default("null"),
@@ -453,7 +456,7 @@ void read_mill(const BlockValidator& check, YAML::Node block, const std::string&
       ParamSpec::string("material", "material of the liner and end walls"),
       ParamSpec::number("length", "m", "inner length along y").positive(),
       ParamSpec::number("y_centre", "m", "y of the mill's middle").with_default("0"),
-      ParamSpec::node("liner", "plate profile liner: {profile, plates, rows, discretisation, tolerance, vertices, segment}").with_default("null"),
+      ParamSpec::node("liner", "plate profile liner: {profile, plates, rows, discretisation, tolerance, vertices, segment, segments}").with_default("null"),
       ParamSpec::number("shell_diameter", "m", "instead of a liner: a smooth cylinder of this diameter").with_default("null").positive(),
       ParamSpec::integer("cylinder_segments", "facets around a smooth cylinder").with_default("96").at_least(3),
       ParamSpec::node("speed", "{rpm: N} or {critical_pct: P} (of sqrt(g / r_mean)); the mill turns negatively about +y"),

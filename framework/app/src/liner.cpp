@@ -192,13 +192,15 @@ std::vector<CurvePosition> walk_chords(const std::vector<Eigen::Vector2d>& point
 
 }  // namespace
 
-ProfileCurve split_equal_segments(const ProfileCurve& dense, double segment_length) {
-  if (!(segment_length > 0.0)) throw InputError("equal segments: the segment length must be positive");
+ProfileCurve split_equal_segments(const ProfileCurve& dense, double segment_length, int segment_count) {
+  if (!(segment_length > 0.0) && segment_count < 1)
+    throw InputError("equal segments: the segment length must be positive");
   const std::size_t n = dense.size();
   std::vector<Eigen::Vector2d> points(n);
   for (std::size_t k = 0; k < n; ++k) points[k] = dense.point(k);
   const double length = dense.length();
-  const int segments = std::max(1, static_cast<int>(std::lround(length / segment_length)));
+  const int segments =
+      segment_count > 0 ? segment_count : std::max(1, static_cast<int>(std::lround(length / segment_length)));
   // the chord with which `segments` equal chords end exactly at the profile's end (bisection:
   // a chord is at most the arc it spans, and one too long does not fit `segments` times)
   double low = 0.5 * length / segments, high = length / segments;

@@ -46,9 +46,10 @@ MILLSIM_API double mean_diameter(const ProfileCurve& profile, int plates);
 /// are added where the polyline deviates most from the dense profile until the deviation is at
 /// most `tolerance` (m) or `max_vertices` are used (0: no limit). Keeps both ends.
 MILLSIM_API ProfileCurve refine_by_curvature(const ProfileCurve& dense, double tolerance, int max_vertices = 0);
-/// The profile cut into a whole number of equal straight segments (chords) as close to
-/// `segment_length` (m) as the profile's length allows; the points lie on the dense profile.
-MILLSIM_API ProfileCurve split_equal_segments(const ProfileCurve& dense, double segment_length);
+/// The profile cut into `segment_count` equal straight segments (chords), or, with a count of 0, a
+/// whole number of them as close to `segment_length` (m) as the profile's length allows; the
+/// points lie on the dense profile.
+MILLSIM_API ProfileCurve split_equal_segments(const ProfileCurve& dense, double segment_length, int segment_count = 0);
 
 struct MILLSIM_API LinerLayout {
   int plates = 1;        ///< plates per ring

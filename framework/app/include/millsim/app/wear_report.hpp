@@ -1,0 +1,53 @@
+#pragma once
+/// The master plate of a run's wear outputs (docs/wear.md#master-plate-and-convergence): every
+/// facet averaged with the same facet of every plate (and, on a 1D mesh, with the facets of its
+/// axial stripe), with its spread; the convergence of the rates over the recorded rotations;
+/// CSV and HDF5 for `millsim wear RUN`.
+#include <millsim/export.hpp>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace millsim {
+
+/// Which master facet each facet of a liner mesh is.
+struct MILLSIM_API PlateMap {
+  int plates = 0;
+  bool one_dimensional = false;  ///< master facets are the profile's segments (stripes over rows)
+  std::vector<int> master;       ///< per facet
+  // per master facet, from the mesh (mean over its facets)
+  std::vector<double> angle;     ///< rad, of the facets' centroids from the plate's start
+  std::vector<double> radius;    ///< m, centroids' distance from the axis
+  std::vector<int> count;        ///< facets mapped onto it
+  std::size_t masters() const { return angle.size(); }
+  double sector() const;         ///< rad per plate
+};
+
+/// From the mesh as wear.h5 stores it: vertices (x, y, z), triangles, and per facet its plate and
+/// segment (-1 where unknown). The mill axis is y; plate p starts at angle p * 360 / plates.
+/// A mesh with segments is mapped by segment; otherwise each plate must hold the same number of
+/// facets in the same order (the 2D mesh copied to every plate). Throws InputError otherwise.
+MILLSIM_API PlateMap map_master_plate(const std::vector<double>& vertices, const std::vector<std::int32_t>& triangles,
+                                      const std::vector<std::int32_t>& plate, const std::vector<std::int32_t>& segment);
+
+struct MILLSIM_API MasterStats {
+  std::vector<double> mean, std, min, max;  ///< per master facet (std: population, over its facets)
+};
+MILLSIM_API MasterStats master_stats(const PlateMap& map, const std::vector<double>& per_facet);
+
+/// c_k = sum |R_k - R_(k-1)| / sum R_k over the master facets, for k = 2..K (R_k: the master
+/// rates after k rotations, `rotation_rates` row k-1); entry k-2 holds c_k.
+MILLSIM_API std::vector<double> rate_convergence(const PlateMap& map, const std::vector<std::vector<double>>& rotation_rates);
+
+struct MILLSIM_API WearReport {
+  std::filesystem::path output;
+  std::vector<std::string> models, meshes;
+  std::vector<std::string> lines;  ///< a summary per model and mesh, for the terminal
+};
+
+/// Reads RUN/wear.h5 and writes master_plate.csv, master_plate.h5 and convergence.csv to
+/// `output` (default RUN/wear).
+MILLSIM_API WearReport make_wear_report(const std::filesystem::path& run_dir, std::filesystem::path output = {});
+
+}  // namespace millsim

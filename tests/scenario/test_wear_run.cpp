@@ -1,0 +1,146 @@
+// A mill run with wear models end to end (docs/wear.md): wear.h5 with a snapshot per recorded
+// rotation, the liner's .vtp, `millsim wear` with the master plate and convergence, accumulators
+// across a restart, and bad input refused before anything runs.
+#include "../support.hpp"
+
+#include <millsim/io/hdf5.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <numeric>
+
+using namespace test_support;
+using millsim::H5File;
+using Catch::Matchers::Contains;
+
+namespace {
+
+/// A 40 mm slice of the lab Duolift mill at 60 rpm (1 s a rotation; above the critical speed, so the
+/// balls mostly ride with the liner: a test of the bookkeeping, not of a mill) with 60 balls.
+std::string small_mill(const std::string& wear, double end = 2.25) {
+  return R"(scenario: small_wear_mill
+materials:
+  steel: {density: 7640}
+time: {dt: 2.0e-5, end: )" + std::to_string(end) + R"(}
+bodies:
+  - type: mill
+    name: liner
+    material: steel
+    length: 0.04
+    liner: {profile: )" + (source_dir / "scenarios/lab-mill/liners/duolift_eu.csv").string() +
+         R"(, plates: 20, discretisation: equal, segments: 10, rows: 2}
+    speed: {rpm: 60}
+    ends: periodic
+    charge: {material: steel, ball_diameter: 0.015, balls: 60, seed: 3}
+contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.5, mu: 0.5}
+recorders: []
+wear: )" + wear + "\n";
+}
+
+fs::path write_scenario(const std::string& name, const std::string& yaml) {
+  const fs::path file = scratch_dir("wear_scenarios") / (name + ".yaml");
+  write_text(file, yaml);
+  return file;
+}
+
+double sum(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); }
+
+}  // namespace
+
+TEST_CASE("a mill run writes wear.h5 with a snapshot per recorded rotation, the liner's .vtp, and millsim wear maps it",
+          "[wear]") {
+  const fs::path out = scratch_dir("wear_run");
+  const fs::path file = write_scenario(
+      "wear_run", small_mill("[{type: archard, record_from: 0.2}, {type: excess_kinetic_energy, record_from: 0.2}]"));
+  auto ran = run(cli + " run " + quoted(file) + " -o " + quoted(out));
+  INFO(ran.output);
+  REQUIRE(ran.exit_code == 0);
+  const H5File wear = H5File::open(out / "wear.h5");
+  CHECK(wear.members("/models") == std::vector<std::string>{"archard", "excess_kinetic_energy"});
+  CHECK(wear.string_attribute("/models/archard", "unit") == "N m");
+  CHECK(wear.string_attribute("/models/archard", "rate_unit") == "W/m^2");
+  CHECK(wear.double_attribute("/models/archard", "record_from_s") == 0.2);
+  const double recorded = wear.double_attribute("/models/archard", "recorded_s");
+  CHECK(recorded == Approx(2.05).margin(1e-9));
+  const std::size_t facets = 20 * 10 * 2 * 2;
+  const std::vector<double> rate = wear.read_doubles("/models/archard/liner/rate");
+  const std::vector<double> value = wear.read_doubles("/models/archard/liner/value");
+  const std::vector<double> area = wear.read_doubles("/meshes/liner/area");
+  REQUIRE(rate.size() == facets);
+  CHECK(sum(value) > 0.0);
+  for (std::size_t f = 0; f < facets; f += 37) CHECK(rate[f] == Approx(value[f] / area[f] / recorded).epsilon(1e-12));
+  CHECK(sum(wear.read_doubles("/models/excess_kinetic_energy/liner/new_contacts")) > 0.0);
+  // after 1 and 2 rotations of the recording window (1.2 s and 2.2 s)
+  const std::vector<double> ends = wear.read_doubles("/models/archard/liner/rotations/end_s");
+  REQUIRE(ends.size() == 2);
+  CHECK(ends[0] == Approx(1.2).margin(2e-5));
+  CHECK(ends[1] == Approx(2.2).margin(2e-5));
+  const std::vector<double> rotations = wear.read_doubles("/models/archard/liner/rotations/rate", facets);
+  CHECK(rotations.size() == 2 * facets);
+  CHECK(fs::exists(out / "wear_liner.vtp"));
+  CHECK_THAT(read_text(out / "wear_liner.vtp"), Contains("archard_rate"));
+
+  auto mapped = run(cli + " wear " + quoted(out) + " --no-plots");
+  INFO(mapped.output);
+  REQUIRE(mapped.exit_code == 0);
+  CHECK_THAT(mapped.output, Contains("archard on liner: mean"));
+  const std::string table = read_text(out / "wear" / "master_plate.csv");
+  CHECK(std::count(table.begin(), table.end(), '\n') == 1 + 2 * 10);  // two models x 10 master facets
+  const std::string convergence = read_text(out / "wear" / "convergence.csv");
+  CHECK_THAT(convergence, Contains("archard,liner,2,"));
+  const H5File master = H5File::open(out / "wear" / "master_plate.h5");
+  const std::vector<double> master_rate = master.read_doubles("/liner/archard/rate_mean");
+  REQUIRE(master_rate.size() == 10);
+  CHECK(sum(master_rate) / 10.0 == Approx(sum(rate) / static_cast<double>(facets)).epsilon(1e-12));  // equal areas
+}
+
+TEST_CASE("a continued run keeps accumulating wear where the first part stopped", "[wear]") {
+  const std::string models = "[{type: archard}, {type: finnie}]";
+  const fs::path whole = scratch_dir("wear_whole"), first = scratch_dir("wear_first"), rest = scratch_dir("wear_rest");
+  REQUIRE(run(cli + " run " + quoted(write_scenario("whole", small_mill(models, 0.4))) + " -o " + quoted(whole)).exit_code == 0);
+  REQUIRE(run(cli + " run " + quoted(write_scenario("first", small_mill(models, 0.25))) + " -o " + quoted(first)).exit_code == 0);
+  auto continued = run(cli + " run " + quoted(write_scenario("rest", small_mill(models, 0.4))) + " -o " + quoted(rest) +
+                       " --set initial_state.file=" + quoted(first / "final_state.h5"));
+  INFO(continued.output);
+  REQUIRE(continued.exit_code == 0);
+  for (const char* model : {"archard", "finnie"}) {
+    const std::string at = std::string("/models/") + model + "/liner/value";
+    CHECK(H5File::open(rest / "wear.h5").read_doubles(at) == H5File::open(whole / "wear.h5").read_doubles(at));
+  }
+}
+
+TEST_CASE("bad wear input is refused with file:line before anything runs", "[wear]") {
+  struct Case {
+    std::string name, yaml, message;
+  };
+  const std::string no_mesh = std::string(minimal_scenario) + "wear: [{type: archard}]\n";
+  const std::vector<Case> cases{
+      {"no_mesh", no_mesh, "no_mesh.yaml:19:8: wear.0.meshes: a wear model needs a mesh (a liner) to accumulate on"},
+      {"late", small_mill("[{type: archard, record_from: {rotations: 3}}]"),
+       "late.yaml:16:37: wear.0.record_from: recording starts at 3 s, not before time.end (2.25 s)"},
+      {"unknown_mesh", small_mill("[{type: sliding_energy, meshes: [linr]}]"),
+       "unknown_mesh.yaml:16:39: wear.0.meshes: unknown mesh 'linr'; did you mean 'liner'? (meshes: liner)"},
+      {"bad_window", small_mill("[{type: finnie, record_from: {turns: 2}}]"),
+       "wear.0.record_from: expected seconds >= 0 or {rotations: N}"}};
+  for (const Case& c : cases) {
+    const fs::path out = scratch_dir("wear_bad") / c.name;
+    auto result = run(cli + " run " + quoted(write_scenario(c.name, c.yaml)) + " -o " + quoted(out));
+    INFO(c.name << ": " << result.output);
+    CHECK(result.exit_code == 2);
+    CHECK_THAT(result.output, Contains(c.message));
+    CHECK_FALSE(fs::exists(out / "summary.json"));  // nothing ran
+  }
+  // a liner profile with stations out of order, or one missing its value
+  const fs::path profiles = scratch_dir("wear_bad_profiles");
+  write_text(profiles / "unordered.csv", "angle_deg,radius_m\n0,0.38\n9,0.37\n4.5,0.36\n18,0.38\n");
+  write_text(profiles / "missing.csv", "angle_deg,radius_m\n0,0.38\n9,\n18,0.38\n");
+  for (const char* profile : {"unordered.csv", "missing.csv"}) {
+    std::string yaml = small_mill("[{type: archard}]");
+    yaml.replace(yaml.find((source_dir / "scenarios/lab-mill/liners/duolift_eu.csv").string()),
+                 (source_dir / "scenarios/lab-mill/liners/duolift_eu.csv").string().size(), (profiles / profile).string());
+    auto result = run(cli + " check " + quoted(write_scenario("profile", yaml)));
+    INFO(result.output);
+    CHECK(result.exit_code == 2);
+    CHECK_THAT(result.output, Contains(std::string(profile) + (std::string(profile) == "missing.csv" ? ":3: expected two numbers" : ":4: angles must rise")));
+  }
+}

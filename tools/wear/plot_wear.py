@@ -1,0 +1,129 @@
+#!/usr/bin/python3
+"""Plots of a run's master plate (what `millsim wear RUN` writes): each wear model's rate along the
+plate with its spread over plates and axial stripes, the plate profile beneath, optionally the
+measured height loss between the 2383 h and 7060 h profiles beside it, and the convergence per
+rotation.
+
+Usage: millsim wear RUN [--measured CSV]   (runs this script), or
+       /usr/bin/python3 tools/wear/plot_wear.py WEAR_DIR [--measured CSV]
+Needs Debian's python3-matplotlib (tools/install-deps.sh --docs).
+"""
+import argparse
+import csv
+from collections import defaultdict
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def read_rows(path):
+    with open(path) as f:
+        return list(csv.DictReader(line for line in f if not line.startswith("#")))
+
+
+def measured_loss(path):
+    """x (mm) and the 2383-7060 h height loss (mm); 7060 h is the mean of its max and min columns."""
+    x, loss, profile = [], [], []
+    for row in read_rows(path):
+        later = 0.5 * (float(row["7060h_max"]) + float(row["7060h_min"]))
+        x.append(float(row["x_mm"]))
+        loss.append(float(row["2383h_avg"]) - later)
+        profile.append(float(row["2383h_avg"]))
+    return x, loss, profile
+
+
+def by_model(rows):
+    groups = defaultdict(list)
+    for row in rows:
+        groups[(row["model"], row["mesh"])].append(row)
+    for key in groups:
+        groups[key].sort(key=lambda r: float(r["x_nominal_mm"]))
+    return groups
+
+
+def column(rows, name):
+    return [float(r[name]) for r in rows]
+
+
+def plot_model(model, mesh, rows, measured, out):
+    fig, (ax, prof) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True, gridspec_kw={"height_ratios": [3, 1.3]})
+    x = column(rows, "x_nominal_mm")
+    mean, std = column(rows, "rate_mean"), column(rows, "rate_std")
+    ax.fill_between(x, column(rows, "rate_min"), column(rows, "rate_max"), color="C0", alpha=0.15, label="min-max")
+    ax.fill_between(x, [m - s for m, s in zip(mean, std)], [m + s for m, s in zip(mean, std)], color="C0", alpha=0.3,
+                    label="mean +- std")
+    ax.plot(x, mean, "C0-", label=f"{model}, master plate")
+    ax.set(ylabel="rate (W/m$^2$)", title=f"{model} on {mesh}: rate along the plate")
+    handles, labels = ax.get_legend_handles_labels()
+    if measured:
+        twin = ax.twinx()
+        twin.plot(measured[0], measured[1], "C3o--", ms=3, label="measured loss 2383-7060 h")
+        twin.set_ylabel("measured height loss (mm)", color="C3")
+        h2, l2 = twin.get_legend_handles_labels()
+        handles, labels = handles + h2, labels + l2
+    ax.legend(handles, labels, fontsize=8, loc="upper left")
+    prof.plot(x, [1e3 * r for r in column(rows, "radius_m")], "k-", label="model plate (facet centres)")
+    prof.set(xlabel="position along the plate, x (mm; the mill turns from -x to +x at the bottom)",
+             ylabel="radius (mm)")
+    prof.invert_yaxis()  # the axis is up: a lifter (smaller radius) points up on the plot
+    prof.legend(fontsize=8, loc="lower left")
+    fig.tight_layout()
+    fig.savefig(out / f"rate_{model}_{mesh}.png", dpi=120)
+    plt.close(fig)
+
+
+def plot_all(groups, measured, out):
+    fig, ax = plt.subplots(figsize=(8, 5))
+    for (model, mesh), rows in sorted(groups.items()):
+        mean = column(rows, "rate_mean")
+        average = sum(mean) / len(mean)
+        if average > 0:
+            ax.plot(column(rows, "x_nominal_mm"), [m / average for m in mean], label=f"{model} ({mesh})")
+    if measured:
+        average = sum(measured[1]) / len(measured[1])
+        ax.plot(measured[0], [v / average for v in measured[1]], "ko--", ms=3, label="measured loss 2383-7060 h")
+    ax.set(xlabel="position along the plate, x (mm)", ylabel="rate / its plate mean",
+           title="master-plate rates, each relative to its mean")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "rates_all.png", dpi=120)
+    plt.close(fig)
+
+
+def plot_convergence(path, out):
+    rows = read_rows(path)
+    if not rows:
+        return
+    fig, ax = plt.subplots(figsize=(6, 4))
+    series = defaultdict(list)
+    for r in rows:
+        series[(r["model"], r["mesh"])].append((int(r["rotation"]), float(r["convergence"])))
+    for (model, mesh), points in sorted(series.items()):
+        ax.plot([p[0] for p in points], [p[1] for p in points], "o-", label=f"{model} ({mesh})")
+    ax.set(xlabel="rotations recorded, k", ylabel="c$_k$ = sum|R$_k$ - R$_{k-1}$| / sum R$_k$", yscale="log",
+           title="convergence of the master-plate rates")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out / "convergence.png", dpi=120)
+    plt.close(fig)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("wear_dir", type=Path)
+    parser.add_argument("--measured", type=Path, help="measured profiles CSV (x_mm, 2383h_avg, 7060h_max, 7060h_min)")
+    args = parser.parse_args()
+    measured = measured_loss(args.measured) if args.measured else None
+    groups = by_model(read_rows(args.wear_dir / "master_plate.csv"))
+    for (model, mesh), rows in groups.items():
+        plot_model(model, mesh, rows, measured, args.wear_dir)
+    plot_all(groups, measured, args.wear_dir)
+    plot_convergence(args.wear_dir / "convergence.csv", args.wear_dir)
+    print(f"wrote the plots in {args.wear_dir}")
+
+
+if __name__ == "__main__":
+    main()
