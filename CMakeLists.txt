@@ -33,6 +33,9 @@ find_package(CLI11 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(VTK 9 REQUIRED COMPONENTS IOGeometry IOXML CommonCore CommonDataModel)
+# gmsh (Debian's libgmsh-dev) ships no CMake package: its C++ API is one header and one library
+find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
+find_library(GMSH_LIBRARY gmsh REQUIRED)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(MillsimPlugin)

@@ -7,7 +7,7 @@ set -euo pipefail
 packages=(
   g++ cmake make pkg-config
   libyaml-cpp-dev libeigen3-dev libboost-dev libcli11-dev
-  libhdf5-dev libvtk9-dev catch2
+  libhdf5-dev libvtk9-dev libgmsh-dev catch2
 )
 if [ "${1:-}" = "--docs" ]; then packages+=(python3-matplotlib python3-numpy python3-yaml); fi
 

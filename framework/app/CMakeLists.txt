@@ -1,6 +1,7 @@
 add_library(millsim_app SHARED
   src/bodies.cpp
   src/liner.cpp
+  src/liner_2d.cpp
   src/mill.cpp
   src/report.cpp
   src/run.cpp
@@ -15,7 +16,8 @@ target_include_directories(millsim_app PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_
 target_compile_options(millsim_app PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(millsim_app
   PUBLIC millsim millsim_io
-  PRIVATE OpenMP::OpenMP_CXX)
+  PRIVATE OpenMP::OpenMP_CXX ${GMSH_LIBRARY})
+target_include_directories(millsim_app PRIVATE ${GMSH_INCLUDE_DIR})
 set_target_properties(millsim_app PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 
 add_executable(millsim_cli cli/main.cpp)

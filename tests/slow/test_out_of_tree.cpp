@@ -44,3 +44,38 @@ TEST_CASE("an out-of-tree plugin builds against the installed millsim and runs",
   CHECK(std::accumulate(counts.begin(), counts.end(), 0.0) > 0.0);  // balls have landed on the shell
   CHECK(fs::exists(dir / "run" / "wear_shell.vtp"));
 }
+
+TEST_CASE("the wear-model tutorial's plugin builds out of tree, runs, and agrees with excess_kinetic_energy", "[out-of-tree]") {
+  const fs::path dir = scratch_dir("out_of_tree_wear");
+  const fs::path prefix = dir / "prefix", build = dir / "build";
+  const std::string cmake = MILLSIM_CMAKE_COMMAND;
+  const fs::path example = source_dir / "docs" / "examples" / "wear_model";
+  REQUIRE(run(cmake + " --install '" + binary_dir.string() + "' --prefix '" + prefix.string() + "'").exit_code == 0);
+  auto configure = run(cmake + " -S '" + example.string() + "' -B '" + build.string() +
+                       "' -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH='" + prefix.string() + "'");
+  INFO(configure.output);
+  REQUIRE(configure.exit_code == 0);
+  auto compile = run(cmake + " --build '" + build.string() + "'");
+  INFO(compile.output);
+  REQUIRE(compile.exit_code == 0);
+
+  const std::string installed = (prefix / "bin" / "millsim").string();
+  auto ran = run("MILLSIM_PLUGIN_PATH='" + build.string() + "' '" + installed + "' run '" +
+                 (example / "scenario.yaml").string() + "' -o '" + (dir / "run").string() + "'");
+  INFO(ran.output);
+  REQUIRE(ran.exit_code == 0);
+  const H5File wear = H5File::open(dir / "run" / "wear.h5");
+  auto total = [&](const std::string& model, const std::string& field) {
+    const std::vector<double> v = wear.read_doubles("/models/" + model + "/shell/" + field);
+    return std::accumulate(v.begin(), v.end(), 0.0);
+  };
+  const double mine = total("impact_power", "value"), reference = total("excess_kinetic_energy", "value");
+  const double ball = 4.0 / 3.0 * 3.141592653589793 * 7640.0 * 0.005 * 0.005 * 0.005;
+  CHECK(reference > 0.0);
+  // m v_n^2 on every new contact; the reference leaves out those at 0.1 m/s or less
+  CHECK(mine >= reference);
+  CHECK(mine <= reference + total("impact_power", "new_contacts") * ball * 0.01);
+  CHECK(wear.double_attribute("/models/impact_power_2", "record_from_s") == 0.1);
+  CHECK(total("impact_power_2", "value") < 3.0 * mine);
+  CHECK(fs::exists(dir / "run" / "wear_shell.vtp"));
+}

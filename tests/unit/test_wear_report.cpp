@@ -109,3 +109,68 @@ TEST_CASE("convergence per rotation: sum |R_k - R_(k-1)| / sum R_k over the mast
   CHECK(c[0] == Approx(0.1 / 1.1).epsilon(1e-12));
   CHECK(c[1] == 0.0);
 }
+
+TEST_CASE("the axial spectrum finds a field's lanes: amplitude and wavelength of a cosine along the axis", "[wear]") {
+  PlateMap map;
+  map.y_low = 0.0;
+  map.y_high = 0.25;
+  std::vector<double> field;
+  for (int i = 0; i < 1000; ++i) {  // master facets spread evenly along the axis
+    map.y.push_back(0.25 * (i + 0.5) / 1000.0);
+    map.angle.push_back(0.0);
+    field.push_back(10.0 + 3.0 * std::cos(2 * pi * 4 * map.y.back() / 0.25));  // 4 lanes: 62.5 mm apart
+  }
+  const AxialSpectrum s = axial_spectrum(map, field, 50);
+  REQUIRE(s.amplitude.size() == 25);
+  CHECK(s.mean == Approx(10.0).epsilon(1e-12));
+  CHECK(s.wavelength[3] == Approx(0.0625).epsilon(1e-12));
+  const double bin_average = std::sin(pi * 4 / 50) / (pi * 4 / 50);  // a bin of 5 mm averages the cosine
+  CHECK(s.amplitude[3] == Approx(3.0 * bin_average).epsilon(1e-4));
+  for (std::size_t k = 0; k < s.amplitude.size(); ++k)
+    if (k != 3) CHECK(s.amplitude[k] < 1e-9);
+  CHECK_THAT(input_error_of([&] { axial_spectrum(map, std::vector<double>(1000, 1.0), 2000); }), Contains("holds no facet"));
+}
+
+TEST_CASE("the 2D liner mesh: one gmsh triangulation of about 15 mm per plate, tiling the ring without gaps", "[wear]") {
+  ProfileCurve dense;
+  for (int k = 0; k <= 200; ++k) {
+    dense.angle.push_back(2 * pi / 36 * k / 200.0);
+    dense.radius.push_back(2.83 - 0.03 * (1.0 - std::cos(2 * pi * k / 200.0)));
+  }
+  const Mesh mesh = build_unstructured_liner_mesh(dense, {36, 0.0, 0.25, 1}, 0.015);
+  const std::size_t per_plate = mesh.facets() / 36;
+  INFO(per_plate << " triangles per plate");
+  CHECK(mesh.facets() % 36 == 0);
+  CHECK(per_plate > 900);   // 0.5 m x 0.25 m in triangles of about 15 mm: about 1,300
+  CHECK(per_plate < 2000);
+  for (std::size_t f = 0; f < mesh.facets(); ++f) REQUIRE(mesh.plate[f] == static_cast<int>(f / per_plate));
+  // plates tile: every edge has a neighbour but those on the two ends y = 0 and y = 0.25
+  for (std::size_t f = 0; f < mesh.facets(); ++f)
+    for (int e = 0; e < 3; ++e)
+      if (mesh.edge_neighbour[f][e] < 0) {
+        const double y0 = mesh.vertices[mesh.triangles[f][e]].y(), y1 = mesh.vertices[mesh.triangles[f][(e + 1) % 3]].y();
+        REQUIRE(((std::abs(y0) < 1e-12 && std::abs(y1) < 1e-12) || (std::abs(y0 - 0.25) < 1e-12 && std::abs(y1 - 0.25) < 1e-12)));
+      }
+  // the ends' vertices match, so the mesh can be continued periodically along the axis
+  std::vector<double> low, high;
+  for (const Vec3& v : mesh.vertices) {
+    if (std::abs(v.y()) < 1e-12) low.push_back(std::atan2(v.z(), v.x()));
+    if (std::abs(v.y() - 0.25) < 1e-12) high.push_back(std::atan2(v.z(), v.x()));
+  }
+  std::sort(low.begin(), low.end());
+  std::sort(high.begin(), high.end());
+  REQUIRE(low.size() == high.size());
+  for (std::size_t k = 0; k < low.size(); ++k) CHECK(low[k] == Approx(high[k]).margin(1e-9));
+  double area = 0.0;
+  for (std::size_t f = 0; f < mesh.facets(); ++f) {
+    area += mesh.area[f];
+    const Eigen::Vector3i& t = mesh.triangles[f];
+    const Vec3 c = (mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) / 3.0;
+    REQUIRE(mesh.normal[f].dot(Vec3(c.x(), 0.0, c.z())) < 0.0);  // towards the axis
+  }
+  CHECK(area == Approx(36 * dense.length() * 0.25).epsilon(2e-3));  // developable: flat triangles, chords of the profile
+  const PlateMap map = map_master_plate(tables_of(mesh).vertices, tables_of(mesh).triangles, tables_of(mesh).plate,
+                                        tables_of(mesh).segment);
+  CHECK_FALSE(map.one_dimensional);
+  CHECK(map.masters() == per_plate);
+}

@@ -2,7 +2,7 @@
 """Plots of a run's master plate (what `millsim wear RUN` writes): each wear model's rate along the
 plate with its spread over plates and axial stripes, the plate profile beneath, optionally the
 measured height loss between the 2383 h and 7060 h profiles beside it, and the convergence per
-rotation.
+rotation; on a 2D mesh also the plate seen from the axis and the axial spectrum.
 
 Usage: millsim wear RUN [--measured CSV]   (runs this script), or
        /usr/bin/python3 tools/wear/plot_wear.py WEAR_DIR [--measured CSV]
@@ -48,7 +48,68 @@ def column(rows, name):
     return [float(r[name]) for r in rows]
 
 
+def is_2d(rows):
+    return len({round(float(r["y_m"]), 4) for r in rows}) > 3
+
+
+def binned_along_plate(rows, bins=35):
+    """A 2D master plate's rates averaged in equal bins of x: its profile along the plate."""
+    sums, counts = [0.0] * bins, [0] * bins
+    for r in rows:
+        b = min(bins - 1, max(0, int((float(r["x_nominal_mm"]) + 250.0) / 500.0 * bins)))
+        sums[b] += float(r["rate_mean"])
+        counts[b] += 1
+    x = [-250.0 + 500.0 * (b + 0.5) / bins for b in range(bins) if counts[b]]
+    return x, [sums[b] / counts[b] for b in range(bins) if counts[b]]
+
+
+def plot_top_view(model, mesh, rows, out):
+    """The master plate seen from the axis, unrolled: rate over (x along the plate, y along the axis)."""
+    fig, ax = plt.subplots(figsize=(9, 4.8))
+    x, y = column(rows, "x_nominal_mm"), [1e3 * v for v in column(rows, "y_m")]
+    shade = ax.tricontourf(x, y, column(rows, "rate_mean"), levels=30, cmap="viridis")
+    fig.colorbar(shade, ax=ax, label="rate (W/m$^2$)")
+    ax.set(xlabel="position along the plate, x (mm)", ylabel="axial position y (mm)", aspect="equal",
+           title=f"{model} on {mesh}: master plate seen from the axis")
+    fig.tight_layout()
+    fig.savefig(out / f"top_{model}_{mesh}.png", dpi=120)
+    plt.close(fig)
+
+
+def plot_spectra(path, out):
+    if not path.exists():
+        return
+    series = defaultdict(list)
+    for r in read_rows(path):
+        series[(r["model"], r["mesh"])].append((float(r["wavelength_mm"]), float(r["relative_amplitude"])))
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for (model, mesh), points in sorted(series.items()):
+        ax.plot([p[0] for p in points], [p[1] for p in points], "o-", ms=3, label=f"{model} ({mesh})")
+    ax.axvspan(50, 85, color="0.9", label="50-85 mm")
+    ax.set(xscale="log", xlabel="axial wavelength (mm)", ylabel="amplitude / plate mean",
+           title="axial spectrum of the master-plate rates")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out / "axial_spectrum.png", dpi=120)
+    plt.close(fig)
+
+
 def plot_model(model, mesh, rows, measured, out):
+    if is_2d(rows):
+        plot_top_view(model, mesh, rows, out)
+        x, mean = binned_along_plate(rows)
+        fig, ax = plt.subplots(figsize=(8, 4.5))
+        ax.plot(x, mean, "C0-", label=f"{model}, master plate averaged over y")
+        ax.set(xlabel="position along the plate, x (mm)", ylabel="rate (W/m$^2$)", title=f"{model} on {mesh}")
+        if measured:
+            twin = ax.twinx()
+            twin.plot(measured[0], measured[1], "C3o--", ms=3, label="measured loss 2383-7060 h")
+            twin.set_ylabel("measured height loss (mm)", color="C3")
+        ax.legend(fontsize=8, loc="upper left")
+        fig.tight_layout()
+        fig.savefig(out / f"rate_{model}_{mesh}.png", dpi=120)
+        plt.close(fig)
+        return
     fig, (ax, prof) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True, gridspec_kw={"height_ratios": [3, 1.3]})
     x = column(rows, "x_nominal_mm")
     mean, std = column(rows, "rate_mean"), column(rows, "rate_std")
@@ -78,10 +139,10 @@ def plot_model(model, mesh, rows, measured, out):
 def plot_all(groups, measured, out):
     fig, ax = plt.subplots(figsize=(8, 5))
     for (model, mesh), rows in sorted(groups.items()):
-        mean = column(rows, "rate_mean")
+        x, mean = binned_along_plate(rows) if is_2d(rows) else (column(rows, "x_nominal_mm"), column(rows, "rate_mean"))
         average = sum(mean) / len(mean)
         if average > 0:
-            ax.plot(column(rows, "x_nominal_mm"), [m / average for m in mean], label=f"{model} ({mesh})")
+            ax.plot(x, [m / average for m in mean], label=f"{model} ({mesh})")
     if measured:
         average = sum(measured[1]) / len(measured[1])
         ax.plot(measured[0], [v / average for v in measured[1]], "ko--", ms=3, label="measured loss 2383-7060 h")
@@ -122,6 +183,7 @@ def main():
         plot_model(model, mesh, rows, measured, args.wear_dir)
     plot_all(groups, measured, args.wear_dir)
     plot_convergence(args.wear_dir / "convergence.csv", args.wear_dir)
+    plot_spectra(args.wear_dir / "axial_spectrum.csv", args.wear_dir)
     print(f"wrote the plots in {args.wear_dir}")
 
 

@@ -167,7 +167,9 @@ int command_wear(const Options& o) {
     std::cout << "note: plot_wear.py not found: no plots\n";
     return exit_ok;
   }
-  std::string command = "python3 " + shell_quote(script.string()) + " " + shell_quote(r.output.string());
+  // Debian's python3, where python3-matplotlib installs (tools/install-deps.sh --docs), before any other on PATH
+  const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  std::string command = python + " " + shell_quote(script.string()) + " " + shell_quote(r.output.string());
   if (!o.measured_profiles.empty()) command += " --measured " + shell_quote(o.measured_profiles);
   if (std::system(command.c_str()) != 0)
     std::cout << "note: the plots failed (they need python3-matplotlib: tools/install-deps.sh --docs); the tables are written\n";

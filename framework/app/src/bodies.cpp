@@ -289,16 +289,18 @@ bool read_liner(const BlockValidator& check, YAML::Node block, const std::string
       ParamSpec::number("length", "m", "length along y").positive(),
       ParamSpec::number("y_centre", "m", "y of the liner's middle").with_default("0"),
       ParamSpec::integer("rows", "facet rows along the axis (2 triangles per segment and row)").with_default("1").at_least(1),
-      ParamSpec::choice("discretisation", {"as_given", "curvature", "equal"},
-                        "profile points as in the file; curvature-refined (tolerance and/or vertex budget); or equal "
-                        "segments of about `segment`")
+      ParamSpec::choice("discretisation", {"as_given", "curvature", "equal", "unstructured"},
+                        "profile points as in the file; curvature-refined (tolerance and/or vertex budget); equal "
+                        "segments of about `segment` (or `segments` of them); or unstructured triangles of about `size` "
+                        "(the 2D mesh, gmsh; `rows` unused)")
           .with_default("as_given"),
       ParamSpec::number("tolerance", "m", "curvature: largest distance of the file's points from the facets")
           .with_default("0.0002").non_negative(),
       ParamSpec::integer("vertices", "curvature: at most this many vertices per plate (0: no limit)").with_default("0").at_least(0),
       ParamSpec::number("segment", "m", "equal: target segment length").with_default("0.015").positive(),
       ParamSpec::integer("segments", "equal: exactly this many segments per plate instead (0: from `segment`)")
-          .with_default("0").at_least(0)};
+          .with_default("0").at_least(0),
+      ParamSpec::number("size", "m", "unstructured: target triangle edge length").with_default("0.015").positive()};
   Params p = check.validate(block, path, specs);
   if (!p.has("profile") || !p.has("plates") || !p.has("length")) return false;
   const ProfileCurve file = read_profile_csv(dir / p.string("profile"));
@@ -309,13 +311,16 @@ bool read_liner(const BlockValidator& check, YAML::Node block, const std::string
     return false;
   }
   const std::string method = p.string("discretisation");
-  const ProfileCurve plate = method == "curvature"
-                                 ? refine_by_curvature(file, p.number("tolerance"), static_cast<int>(p.integer("vertices")))
-                             : method == "equal" ? split_equal_segments(file, p.number("segment"),
-                                                                        static_cast<int>(p.integer("segments")))
-                                                 : file;
   const double y = p.number("y_centre"), half = 0.5 * p.number("length");
-  mesh = build_liner_mesh(plate, {plates, y - half, y + half, static_cast<int>(p.integer("rows"))});
+  if (method == "unstructured") {
+    mesh = build_unstructured_liner_mesh(file, {plates, y - half, y + half, 1}, p.number("size"));
+  } else {
+    const ProfileCurve plate =
+        method == "curvature" ? refine_by_curvature(file, p.number("tolerance"), static_cast<int>(p.integer("vertices")))
+        : method == "equal"   ? split_equal_segments(file, p.number("segment"), static_cast<int>(p.integer("segments")))
+                              : file;
+    mesh = build_liner_mesh(plate, {plates, y - half, y + half, static_cast<int>(p.integer("rows"))});
+  }
   if (profile) *profile = file;
   if (plate_count) *plate_count = plates;
   return true;
@@ -331,7 +336,7 @@ void read_mesh(const BlockValidator& check, YAML::Node block, const std::string&
       ParamSpec::node("cylinder", "generated inner cylinder surface about y: {radius, length, segments, rows}")
           .with_default("null"),
       ParamSpec::node("liner", "liner from a plate profile: {profile, plates, length, y_centre, rows, discretisation, "
-                               "tolerance, vertices, segment, segments}, see docs/liners.md").with_default("null"),
+                               "tolerance, vertices, segment, segments, size}, see docs/liners.md").with_default("null"),
       ParamSpec::node("vertices", "inline vertices [x, y, z], m (with `triangles`)").with_default("null"),
       ParamSpec::node("triangles", "inline triangles [i, j, k], 0-based indices into `vertices`").with_default("null"),
       ParamSpec::node("motion", "prescribed rigid motion: {axis, point, rpm | omega, velocity}").with_default("null"),
@@ -456,7 +461,7 @@ void read_mill(const BlockValidator& check, YAML::Node block, const std::string&
       ParamSpec::string("material", "material of the liner and end walls"),
       ParamSpec::number("length", "m", "inner length along y").positive(),
       ParamSpec::number("y_centre", "m", "y of the mill's middle").with_default("0"),
-      ParamSpec::node("liner", "plate profile liner: {profile, plates, rows, discretisation, tolerance, vertices, segment, segments}").with_default("null"),
+      ParamSpec::node("liner", "plate profile liner: {profile, plates, rows, discretisation, tolerance, vertices, segment, segments, size}").with_default("null"),
       ParamSpec::number("shell_diameter", "m", "instead of a liner: a smooth cylinder of this diameter").with_default("null").positive(),
       ParamSpec::integer("cylinder_segments", "facets around a smooth cylinder").with_default("96").at_least(3),
       ParamSpec::node("speed", "{rpm: N} or {critical_pct: P} (of sqrt(g / r_mean)); the mill turns negatively about +y"),

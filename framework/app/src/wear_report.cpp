@@ -64,23 +64,33 @@ PlateMap map_master_plate(const std::vector<double>& vertices, const std::vector
   const std::size_t masters = static_cast<std::size_t>(*std::max_element(map.master.begin(), map.master.end()) + 1);
   map.angle.assign(masters, 0.0);
   map.radius.assign(masters, 0.0);
+  map.y.assign(masters, 0.0);
   map.count.assign(masters, 0);
+  map.y_low = INFINITY;
+  map.y_high = -INFINITY;
+  for (std::size_t v = 0; 3 * v + 1 < vertices.size(); ++v) {
+    map.y_low = std::min(map.y_low, vertices[3 * v + 1]);
+    map.y_high = std::max(map.y_high, vertices[3 * v + 1]);
+  }
   for (std::size_t f = 0; f < facets; ++f) {
-    double x = 0.0, z = 0.0;
+    double x = 0.0, y = 0.0, z = 0.0;
     for (int corner = 0; corner < 3; ++corner) {
       const auto v = static_cast<std::size_t>(triangles[3 * f + corner]);
       x += vertices[3 * v] / 3.0;
+      y += vertices[3 * v + 1] / 3.0;
       z += vertices[3 * v + 2] / 3.0;
     }
     const auto m = static_cast<std::size_t>(map.master[f]);
     map.angle[m] += wrap_angle(std::atan2(z, x) - plate[f] * map.sector());
     map.radius[m] += std::hypot(x, z);
+    map.y[m] += y;
     ++map.count[m];
   }
   for (std::size_t m = 0; m < masters; ++m) {
     if (map.count[m] == 0) throw InputError("master facet " + std::to_string(m) + " has no facet in any plate");
     map.angle[m] /= map.count[m];
     map.radius[m] /= map.count[m];
+    map.y[m] /= map.count[m];
   }
   return map;
 }
@@ -118,7 +128,42 @@ std::vector<double> rate_convergence(const PlateMap& map, const std::vector<std:
   return c;
 }
 
+AxialSpectrum axial_spectrum(const PlateMap& map, const std::vector<double>& master_field, int bins) {
+  AxialSpectrum spectrum;
+  spectrum.bin_mean.assign(static_cast<std::size_t>(bins), 0.0);
+  std::vector<int> count(static_cast<std::size_t>(bins), 0);
+  const double width = map.y_high - map.y_low;
+  for (std::size_t m = 0; m < master_field.size(); ++m) {
+    const int b = std::clamp(static_cast<int>((map.y[m] - map.y_low) / width * bins), 0, bins - 1);
+    spectrum.bin_mean[static_cast<std::size_t>(b)] += master_field[m];
+    ++count[static_cast<std::size_t>(b)];
+  }
+  for (int b = 0; b < bins; ++b) {
+    if (count[static_cast<std::size_t>(b)] == 0)
+      throw InputError("axial bin " + std::to_string(b) + " of " + std::to_string(bins) + " holds no facet: use fewer bins");
+    spectrum.bin_mean[static_cast<std::size_t>(b)] /= count[static_cast<std::size_t>(b)];
+    spectrum.mean += spectrum.bin_mean[static_cast<std::size_t>(b)] / bins;
+  }
+  for (int k = 1; k <= bins / 2; ++k) {
+    double re = 0.0, im = 0.0;
+    for (int b = 0; b < bins; ++b) {
+      const double phase = two_pi * k * b / bins, value = spectrum.bin_mean[static_cast<std::size_t>(b)] - spectrum.mean;
+      re += value * std::cos(phase);
+      im -= value * std::sin(phase);
+    }
+    spectrum.wavelength.push_back(width / k);
+    spectrum.amplitude.push_back(2.0 / bins * std::hypot(re, im));
+  }
+  return spectrum;
+}
+
 namespace {
+
+/// Axial bins of the spectrum: about 5 mm each, at most one per two master facets' worth.
+int spectrum_bins(const PlateMap& map) {
+  const int by_width = static_cast<int>(std::lround((map.y_high - map.y_low) / 0.005));
+  return std::max(4, std::min(by_width, static_cast<int>(map.masters() / 20)));
+}
 
 struct MeshTables {
   std::string name;
@@ -164,9 +209,15 @@ WearReport make_wear_report(const fs::path& run_dir, fs::path output) {
   std::ofstream csv(report.output / "master_plate.csv"), convergence(report.output / "convergence.csv");
   csv << std::setprecision(10);
   convergence << std::setprecision(10);
-  csv << "model,mesh,master_facet,angle_deg,x_nominal_mm,radius_m,facets,rate_mean,rate_std,rate_min,rate_max,"
+  csv << "model,mesh,master_facet,angle_deg,x_nominal_mm,radius_m,y_m,facets,rate_mean,rate_std,rate_min,rate_max,"
          "value_per_area_mean,contacts_mean,new_contacts_mean\n";
   convergence << "model,mesh,rotation,recorded_s,convergence\n";
+  std::ofstream spectra;
+  const bool any_2d = std::any_of(meshes.begin(), meshes.end(), [](const MeshTables& m) { return !m.map.one_dimensional; });
+  if (any_2d) {
+    spectra.open(report.output / "axial_spectrum.csv");
+    spectra << std::setprecision(10) << "model,mesh,k,wavelength_mm,amplitude,relative_amplitude\n";
+  }
   H5File out = H5File::create(report.output / "master_plate.h5");
   for (const MeshTables& mesh : meshes) {
     const PlateMap& map = mesh.map;
@@ -178,6 +229,7 @@ WearReport make_wear_report(const fs::path& run_dir, fs::path output) {
     out.write("/" + mesh.name + "/angle_deg", angle_deg);
     out.write("/" + mesh.name + "/x_nominal_mm", x_mm);
     out.write("/" + mesh.name + "/radius_m", map.radius);
+    out.write("/" + mesh.name + "/y_m", map.y);
     out.write("/" + mesh.name + "/facets", std::vector<std::int32_t>(map.count.begin(), map.count.end()));
     out.set_attribute("/" + mesh.name, "plates", static_cast<std::int64_t>(map.plates));
     out.set_attribute("/" + mesh.name, "one_dimensional", static_cast<std::int64_t>(map.one_dimensional));
@@ -192,7 +244,7 @@ WearReport make_wear_report(const fs::path& run_dir, fs::path output) {
       const std::vector<double> contacts = optional_mean("contacts"), new_contacts = optional_mean("new_contacts");
       for (std::size_t m = 0; m < map.masters(); ++m)
         csv << model << ',' << mesh.name << ',' << m << ',' << angle_deg[m] << ',' << x_mm[m] << ',' << map.radius[m]
-            << ',' << map.count[m] << ',' << rate.mean[m] << ',' << rate.std[m] << ',' << rate.min[m] << ','
+            << ',' << map.y[m] << ',' << map.count[m] << ',' << rate.mean[m] << ',' << rate.std[m] << ',' << rate.min[m] << ','
             << rate.max[m] << ',' << per_area[m] << ',' << contacts[m] << ',' << new_contacts[m] << '\n';
       const std::string group = "/" + mesh.name + "/" + model + "/";
       out.write(group + "rate_mean", rate.mean);
@@ -218,6 +270,15 @@ WearReport make_wear_report(const fs::path& run_dir, fs::path output) {
         for (std::size_t k = 0; k < c.size(); ++k)
           convergence << model << ',' << mesh.name << ',' << k + 2 << ',' << recorded[k + 1] << ',' << c[k] << '\n';
       }
+      if (!map.one_dimensional) {
+        const AxialSpectrum spectrum = axial_spectrum(map, rate.mean, spectrum_bins(map));
+        for (std::size_t k = 0; k < spectrum.amplitude.size(); ++k)
+          spectra << model << ',' << mesh.name << ',' << k + 1 << ',' << 1e3 * spectrum.wavelength[k] << ','
+                  << spectrum.amplitude[k] << ',' << spectrum.amplitude[k] / spectrum.mean << '\n';
+        out.write(group + "axial/bin_mean", spectrum.bin_mean);
+        out.write(group + "axial/wavelength_m", spectrum.wavelength);
+        out.write(group + "axial/amplitude", spectrum.amplitude);
+      }
       const auto peak = std::max_element(rate.mean.begin(), rate.mean.end()) - rate.mean.begin();
       double mean = 0.0;
       for (double r : rate.mean) mean += r / static_cast<double>(map.masters());
@@ -229,7 +290,7 @@ WearReport make_wear_report(const fs::path& run_dir, fs::path output) {
       report.lines.push_back(line.str());
     }
   }
-  if (!csv || !convergence) throw std::runtime_error("cannot write the wear report in " + report.output.string());
+  if (!csv || !convergence || (any_2d && !spectra)) throw std::runtime_error("cannot write the wear report in " + report.output.string());
   return report;
 }
 

@@ -71,6 +71,8 @@ class EnergyColumns {
                              "artificial_avg_W", "drive_J", "normal_J", "tangential_J", "sliding_J", "clamp_J",
                              "kinetic_J", "potential_J"})
       names_.push_back(name);
+    if (!scene.meshes.empty())  // the ball-liner part of the dissipation integrals (what wear measures compare with)
+      for (const char* name : {"mesh_normal_J", "mesh_tangential_J", "mesh_sliding_J", "mesh_clamp_J"}) names_.push_back(name);
   }
   const std::vector<std::string>& names() const { return names_; }
 
@@ -84,6 +86,10 @@ class EnergyColumns {
     values_.insert(values_.end(), {p.normal, p.tangential, p.sliding, p.clamp, p.dissipation(), a.drive, a.normal,
                                    a.tangential, a.sliding, a.clamp, a.dissipation(), a.drive - a.dissipation(), w.drive,
                                    w.normal, w.tangential, w.sliding, w.clamp, e.kinetic, e.potential});
+    if (values_.size() < names_.size()) {
+      const PowerTerms& m = e.mesh_work;
+      values_.insert(values_.end(), {m.normal, m.tangential, m.sliding, m.clamp});
+    }
     return values_;
   }
 

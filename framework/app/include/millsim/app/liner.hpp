@@ -63,4 +63,11 @@ struct MILLSIM_API LinerLayout {
 /// edge vertices, normals point towards the axis. Facet order: plate, then segment, then row.
 MILLSIM_API Mesh build_liner_mesh(const ProfileCurve& plate, const LinerLayout& layout);
 
+/// The 2D liner mesh: one unstructured triangulation (gmsh, triangles of about `size` m) of the
+/// plate surface, the profile extruded over [y_low, y_high], copied to every plate; vertices on
+/// opposite plate edges (and on the two ends) match, so plates tile without gaps and the mesh
+/// can be continued periodically. Facets in plate order, the same order in every plate (plate
+/// set, segment and row -1); normals point towards the axis; `layout.rows` is not used.
+MILLSIM_API Mesh build_unstructured_liner_mesh(const ProfileCurve& plate, const LinerLayout& layout, double size);
+
 }  // namespace millsim

@@ -19,6 +19,8 @@ struct MILLSIM_API PlateMap {
   // per master facet, from the mesh (mean over its facets)
   std::vector<double> angle;     ///< rad, of the facets' centroids from the plate's start
   std::vector<double> radius;    ///< m, centroids' distance from the axis
+  std::vector<double> y;         ///< m, centroids' axial position
+  double y_low = 0.0, y_high = 0.0;  ///< the mesh's axial extent
   std::vector<int> count;        ///< facets mapped onto it
   std::size_t masters() const { return angle.size(); }
   double sector() const;         ///< rad per plate
@@ -40,14 +42,25 @@ MILLSIM_API MasterStats master_stats(const PlateMap& map, const std::vector<doub
 /// rates after k rotations, `rotation_rates` row k-1); entry k-2 holds c_k.
 MILLSIM_API std::vector<double> rate_convergence(const PlateMap& map, const std::vector<std::vector<double>>& rotation_rates);
 
+/// The axial spectrum of a master-plate field on a 2D mesh: the field averaged over the plate in
+/// `bins` equal axial bins, and the amplitude of its Fourier components k = 1..bins/2 (wavelength
+/// (y_high - y_low) / k): 2/bins |sum_b (F_b - mean) exp(-2 pi i k b / bins)|.
+struct MILLSIM_API AxialSpectrum {
+  std::vector<double> bin_mean;   ///< per axial bin
+  std::vector<double> wavelength; ///< m, per k = 1..bins/2
+  std::vector<double> amplitude;  ///< per k, in the field's unit
+  double mean = 0.0;
+};
+MILLSIM_API AxialSpectrum axial_spectrum(const PlateMap& map, const std::vector<double>& master_field, int bins);
+
 struct MILLSIM_API WearReport {
   std::filesystem::path output;
   std::vector<std::string> models, meshes;
   std::vector<std::string> lines;  ///< a summary per model and mesh, for the terminal
 };
 
-/// Reads RUN/wear.h5 and writes master_plate.csv, master_plate.h5 and convergence.csv to
-/// `output` (default RUN/wear).
+/// Reads RUN/wear.h5 and writes master_plate.csv, master_plate.h5, convergence.csv and, for a 2D
+/// mesh, axial_spectrum.csv to `output` (default RUN/wear).
 MILLSIM_API WearReport make_wear_report(const std::filesystem::path& run_dir, std::filesystem::path output = {});
 
 }  // namespace millsim
