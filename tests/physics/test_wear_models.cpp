@@ -147,8 +147,8 @@ TEST_CASE("a rolling (sticking) contact: no sliding energy, tangential damping o
   sim.run(static_cast<std::int64_t>(0.05 / dt));
   const auto sum = totals(sim);
   CHECK(sum.at("sliding_energy") == 0.0);
-  CHECK(sum.at("tangential_damping_energy") >= 0.0);
   CHECK(sum.at("tangential_damping_energy") < 1e-6 * mass * v0 * v0);  // rolls without slip: hardly any
+  CHECK(sum.at("archard") < 1e-6 * mass * v0 * v0);
   CHECK(sum.at("normal_damping_energy") < 1e-6 * mass * v0 * v0);
   CHECK(sum.at("excess_kinetic_energy") == 0.0);  // it began at rest on the floor
 }

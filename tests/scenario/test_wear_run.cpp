@@ -109,6 +109,23 @@ TEST_CASE("a continued run keeps accumulating wear where the first part stopped"
   }
 }
 
+TEST_CASE("a continued run takes the rotation snapshots the uninterrupted run takes, numbered on", "[wear]") {
+  const std::string models = "[{type: tangential_damping_energy, record_from: 0.2}]";
+  const fs::path whole = scratch_dir("wear_rot_whole"), first = scratch_dir("wear_rot_first"),
+                 rest = scratch_dir("wear_rot_rest");
+  REQUIRE(run(cli + " run " + quoted(write_scenario("rot_whole", small_mill(models))) + " -o " + quoted(whole)).exit_code == 0);
+  REQUIRE(run(cli + " run " + quoted(write_scenario("rot_first", small_mill(models, 1.7))) + " -o " + quoted(first)).exit_code == 0);
+  REQUIRE(run(cli + " run " + quoted(write_scenario("rot_rest", small_mill(models))) + " -o " + quoted(rest) +
+              " --set initial_state.file=" + quoted(first / "final_state.h5")).exit_code == 0);
+  const std::string at = "/models/tangential_damping_energy/liner/rotations/";
+  const H5File all = H5File::open(whole / "wear.h5"), continued = H5File::open(rest / "wear.h5");
+  CHECK(all.read_ints(at + "index") == std::vector<std::int32_t>{1, 2});
+  CHECK(H5File::open(first / "wear.h5").read_ints(at + "index") == std::vector<std::int32_t>{1});
+  REQUIRE(continued.read_ints(at + "index") == std::vector<std::int32_t>{2});  // rotation 1 ended in the first part
+  const std::vector<double> both = all.read_doubles(at + "rate", 800), second = continued.read_doubles(at + "rate", 800);
+  CHECK(std::vector<double>(both.begin() + 800, both.end()) == second);
+}
+
 TEST_CASE("bad wear input is refused with file:line before anything runs", "[wear]") {
   struct Case {
     std::string name, yaml, message;
@@ -138,9 +155,34 @@ TEST_CASE("bad wear input is refused with file:line before anything runs", "[wea
     std::string yaml = small_mill("[{type: archard}]");
     yaml.replace(yaml.find((source_dir / "scenarios/lab-mill/liners/duolift_eu.csv").string()),
                  (source_dir / "scenarios/lab-mill/liners/duolift_eu.csv").string().size(), (profiles / profile).string());
-    auto result = run(cli + " check " + quoted(write_scenario("profile", yaml)));
+    const fs::path out = scratch_dir("wear_bad") / profile;
+    auto result = run(cli + " run " + quoted(write_scenario("profile", yaml)) + " -o " + quoted(out));
     INFO(result.output);
     CHECK(result.exit_code == 2);
+    CHECK_FALSE(fs::exists(out / "summary.json"));
     CHECK_THAT(result.output, Contains(std::string(profile) + (std::string(profile) == "missing.csv" ? ":3: expected two numbers" : ":4: angles must rise")));
+  }
+}
+
+TEST_CASE("millsim wear refuses a measured-profiles file with stations out of order or a value missing", "[wear]") {
+  const fs::path out = scratch_dir("wear_measured");
+  REQUIRE(run(cli + " run " + quoted(write_scenario("measured", small_mill("[{type: archard}]", 0.05))) + " -o " + quoted(out))
+              .exit_code == 0);
+  const fs::path dir = scratch_dir("wear_measured_files");
+  const std::string header = "# measured\nx_mm,0h_avg,2383h_avg,7060h_max,7060h_min,12120h_avg\n";
+  write_text(dir / "order.csv", header + "-240,108,99,95.5,92.5,89.5\n-200,92.5,84,77,76,71\n-220,104.5,96.5,90.5,88,82\n");
+  write_text(dir / "gap.csv", header + "-240,108,99,95.5,92.5,89.5\n-220,104.5,96.5,,88,82\n");
+  write_text(dir / "columns.csv", "x_mm,2383h_avg\n-240,99\n");
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"order.csv", "order.csv:5: stations must rise"},
+      {"gap.csv", "gap.csv:4: column '7060h_max': expected a number, got ''"},
+      {"columns.csv", "columns.csv:1: expected a header with the column '7060h_max'"}};
+  for (const auto& [file, message] : cases) {
+    auto result = run(cli + " wear " + quoted(out) + " --no-plots -o " + quoted(dir / ("out_" + file)) + " --measured " +
+                      quoted(dir / file));
+    INFO(result.output);
+    CHECK(result.exit_code == 2);
+    CHECK_THAT(result.output, Contains(message));
+    CHECK_FALSE(fs::exists(dir / ("out_" + file)));
   }
 }

@@ -76,6 +76,8 @@ TEST_CASE("the wear-model tutorial's plugin builds out of tree, runs, and agrees
   CHECK(mine >= reference);
   CHECK(mine <= reference + total("impact_power", "new_contacts") * ball * 0.01);
   CHECK(wear.double_attribute("/models/impact_power_2", "record_from_s") == 0.1);
+  CHECK(wear.double_attribute("/models/impact_power_2", "recorded_s") == Approx(0.2).margin(1e-9));
+  CHECK(total("impact_power_2", "value") > 0.0);  // impacts after 0.1 s, three times as heavy
   CHECK(total("impact_power_2", "value") < 3.0 * mine);
   CHECK(fs::exists(dir / "run" / "wear_shell.vtp"));
 }

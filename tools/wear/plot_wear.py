@@ -4,8 +4,8 @@ plate with its spread over plates and axial stripes, the plate profile beneath, 
 measured height loss between the 2383 h and 7060 h profiles beside it, and the convergence per
 rotation; on a 2D mesh also the plate seen from the axis and the axial spectrum.
 
-Usage: millsim wear RUN [--measured CSV]   (runs this script), or
-       /usr/bin/python3 tools/wear/plot_wear.py WEAR_DIR [--measured CSV]
+Usage: millsim wear RUN [--measured PROFILES_CSV]   (runs this script), or
+       /usr/bin/python3 tools/wear/plot_wear.py WEAR_DIR [--measured WEAR_DIR/measured_loss.csv]
 Needs Debian's python3-matplotlib (tools/install-deps.sh --docs).
 """
 import argparse
@@ -25,14 +25,10 @@ def read_rows(path):
 
 
 def measured_loss(path):
-    """x (mm) and the 2383-7060 h height loss (mm); 7060 h is the mean of its max and min columns."""
-    x, loss, profile = [], [], []
-    for row in read_rows(path):
-        later = 0.5 * (float(row["7060h_max"]) + float(row["7060h_min"]))
-        x.append(float(row["x_mm"]))
-        loss.append(float(row["2383h_avg"]) - later)
-        profile.append(float(row["2383h_avg"]))
-    return x, loss, profile
+    """x (mm) and the 2383-7060 h height loss (mm) from the measured_loss.csv `millsim wear
+    --measured` writes (checked there)."""
+    rows = read_rows(path)
+    return column(rows, "x_mm"), column(rows, "loss_mm"), column(rows, "z_2383h_mm")
 
 
 def by_model(rows):
@@ -53,14 +49,14 @@ def is_2d(rows):
 
 
 def binned_along_plate(rows, bins=35):
-    """A 2D master plate's rates averaged in equal bins of x: its profile along the plate."""
-    sums, counts = [0.0] * bins, [0] * bins
+    """A 2D master plate's rates averaged (by area) in equal bins of x: its profile along the plate."""
+    sums, areas = [0.0] * bins, [0.0] * bins
     for r in rows:
         b = min(bins - 1, max(0, int((float(r["x_nominal_mm"]) + 250.0) / 500.0 * bins)))
-        sums[b] += float(r["rate_mean"])
-        counts[b] += 1
-    x = [-250.0 + 500.0 * (b + 0.5) / bins for b in range(bins) if counts[b]]
-    return x, [sums[b] / counts[b] for b in range(bins) if counts[b]]
+        sums[b] += float(r["rate_mean"]) * float(r["area_m2"])  # area-weighted: the triangles differ in size
+        areas[b] += float(r["area_m2"])
+    x = [-250.0 + 500.0 * (b + 0.5) / bins for b in range(bins) if areas[b] > 0]
+    return x, [sums[b] / areas[b] for b in range(bins) if areas[b] > 0]
 
 
 def plot_top_view(model, mesh, rows, out):
@@ -175,7 +171,7 @@ def plot_convergence(path, out):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("wear_dir", type=Path)
-    parser.add_argument("--measured", type=Path, help="measured profiles CSV (x_mm, 2383h_avg, 7060h_max, 7060h_min)")
+    parser.add_argument("--measured", type=Path, help="measured_loss.csv as millsim wear --measured writes it")
     args = parser.parse_args()
     measured = measured_loss(args.measured) if args.measured else None
     groups = by_model(read_rows(args.wear_dir / "master_plate.csv"))

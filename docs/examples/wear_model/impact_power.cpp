@@ -24,7 +24,7 @@ class ImpactPower final : public WearModel {
 
   // Once per step, the whole contact list.
   void accumulate(const Scene& scene, const ContactList& c, const StepContext& step) override {
-    if (!(step.time + 0.5 * step.dt > record_from_)) return;
+    if (step.time < record_from_ - 1e-9 * step.dt) return;  // the step's force time t counts
     tally_.add_recorded_time(step.dt);
     for (std::size_t k = 0; k < c.size(); ++k) {
       if (c.kind[k] != ContactKind::sphere_facet || !selected_[static_cast<std::size_t>(c.body[k])]) continue;

@@ -158,7 +158,7 @@ std::string shell_quote(const std::string& text) {
 
 /// Master plate, spread and convergence of a run's wear outputs, and their plots (docs/wear.md).
 int command_wear(const Options& o) {
-  const WearReport r = make_wear_report(o.run_dir, o.report_output);
+  const WearReport r = make_wear_report(o.run_dir, o.report_output, o.measured_profiles);
   for (const std::string& line : r.lines) std::cout << "  " << line << "\n";
   std::cout << "wrote " << (r.output / "master_plate.csv").string() << ", master_plate.h5 and convergence.csv\n";
   if (o.no_plots) return exit_ok;
@@ -170,7 +170,7 @@ int command_wear(const Options& o) {
   // Debian's python3, where python3-matplotlib installs (tools/install-deps.sh --docs), before any other on PATH
   const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
   std::string command = python + " " + shell_quote(script.string()) + " " + shell_quote(r.output.string());
-  if (!o.measured_profiles.empty()) command += " --measured " + shell_quote(o.measured_profiles);
+  if (!o.measured_profiles.empty()) command += " --measured " + shell_quote((r.output / "measured_loss.csv").string());
   if (std::system(command.c_str()) != 0)
     std::cout << "note: the plots failed (they need python3-matplotlib: tools/install-deps.sh --docs); the tables are written\n";
   return exit_ok;

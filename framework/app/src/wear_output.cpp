@@ -28,6 +28,18 @@ void check_shape(const std::string& key, const Scene& scene, const std::vector<s
 
 std::vector<std::int32_t> as_ints(const std::vector<int>& values) { return {values.begin(), values.end()}; }
 
+/// Each facet's index within its plate (facets are in plate order): -1 for a mesh without plates.
+std::vector<std::int32_t> local_facet_index(const Mesh& mesh) {
+  std::vector<std::int32_t> local(mesh.facets(), -1);
+  std::int32_t first = 0;
+  for (std::size_t f = 0; f < mesh.facets(); ++f) {
+    if (mesh.plate[f] < 0) continue;
+    if (f == 0 || mesh.plate[f] != mesh.plate[f - 1]) first = static_cast<std::int32_t>(f);
+    local[f] = static_cast<std::int32_t>(f) - first;
+  }
+  return local;
+}
+
 std::vector<double> per_area(const std::vector<double>& value, const Mesh& mesh, double seconds) {
   std::vector<double> out(value.size());
   for (std::size_t f = 0; f < value.size(); ++f) out[f] = seconds > 0.0 ? value[f] / mesh.area[f] / seconds : 0.0;
@@ -48,12 +60,16 @@ WearOutput::WearOutput(const Simulation& simulation, fs::path output_dir) : outp
   for (const Mesh& mesh : simulation.scene().meshes)
     if (mesh.motion.omega != 0.0 && period_ == 0.0) period_ = 2.0 * std::numbers::pi / std::abs(mesh.motion.omega);
   std::map<std::string, int> of_type;
+  const double start = simulation.scene().time, dt = simulation.step_context().dt;
   for (const auto& [key, plugin] : simulation.wear_models()) {
     const std::string type = key.substr(key.rfind('.') + 1);
     const int earlier = of_type[type]++;
+    const double record_from = plugin->facet_wear().record_from;
+    const int completed = period_ > 0.0 && start > record_from
+                              ? static_cast<int>(std::floor((start - record_from + 0.5 * dt) / period_))
+                              : 0;
     // two models of one type (e.g. with other meshes): archard, archard_2
-    models_.push_back({key, earlier ? type + "_" + std::to_string(earlier + 1) : type, plugin,
-                       plugin->facet_wear().record_from, {}});
+    models_.push_back({key, earlier ? type + "_" + std::to_string(earlier + 1) : type, plugin, record_from, completed, {}});
   }
 }
 
@@ -62,11 +78,11 @@ void WearOutput::after_step(const Simulation& simulation) {
   const double time = simulation.scene().time, dt = simulation.step_context().dt;
   bool taken = false;
   for (Model& model : models_) {
-    const double next = model.record_from + period_ * static_cast<double>(model.rotations.size() + 1);
+    const double next = model.record_from + period_ * static_cast<double>(model.completed + 1);
     if (time < next - 0.5 * dt) continue;
     const FacetWear wear = model.plugin->facet_wear();
     check_shape(model.key, simulation.scene(), wear.value, "values", false);
-    model.rotations.push_back({time, wear.recorded, wear.value});
+    model.rotations.push_back({++model.completed, time, wear.recorded, wear.value});
     taken = true;
   }
   if (taken) write(simulation);
@@ -99,6 +115,7 @@ void WearOutput::write(const Simulation& simulation) const {
       }
       h5.write(group + "facet", ids);
       h5.write(group + "plate", as_ints(mesh.plate));
+      h5.write(group + "local_facet", local_facet_index(mesh));
       h5.write(group + "segment", as_ints(mesh.segment));
       h5.write(group + "row", as_ints(mesh.row));
       h5.write(group + "area", mesh.area);
@@ -122,13 +139,16 @@ void WearOutput::write(const Simulation& simulation) const {
         if (!wear.new_contacts.empty()) h5.write(at + "new_contacts", wear.new_contacts[m]);
         if (model.rotations.empty()) continue;
         std::vector<double> rates, ends, recorded;
+        std::vector<std::int32_t> index;
         for (const Snapshot& s : model.rotations) {
           const std::vector<double> rate = per_area(s.value[m], mesh, s.recorded);
           rates.insert(rates.end(), rate.begin(), rate.end());
           ends.push_back(s.time);
           recorded.push_back(s.recorded);
+          index.push_back(s.rotation);
         }
         h5.write(at + "rotations/rate", rates, mesh.facets());
+        h5.write(at + "rotations/index", index);
         h5.write(at + "rotations/end_s", ends);
         h5.write(at + "rotations/recorded_s", recorded);
       }

@@ -1,12 +1,14 @@
 #include <millsim/app/wear_report.hpp>
 #include <millsim/error.hpp>
 #include <millsim/io/hdf5.hpp>
+#include <millsim/scene.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <numbers>
+#include <numeric>
 #include <sstream>
 
 namespace millsim {
@@ -65,6 +67,7 @@ PlateMap map_master_plate(const std::vector<double>& vertices, const std::vector
   map.angle.assign(masters, 0.0);
   map.radius.assign(masters, 0.0);
   map.y.assign(masters, 0.0);
+  map.area.assign(masters, 0.0);
   map.count.assign(masters, 0);
   map.y_low = INFINITY;
   map.y_high = -INFINITY;
@@ -74,8 +77,10 @@ PlateMap map_master_plate(const std::vector<double>& vertices, const std::vector
   }
   for (std::size_t f = 0; f < facets; ++f) {
     double x = 0.0, y = 0.0, z = 0.0;
+    Vec3 corners[3];
     for (int corner = 0; corner < 3; ++corner) {
       const auto v = static_cast<std::size_t>(triangles[3 * f + corner]);
+      corners[corner] = Vec3(vertices[3 * v], vertices[3 * v + 1], vertices[3 * v + 2]);
       x += vertices[3 * v] / 3.0;
       y += vertices[3 * v + 1] / 3.0;
       z += vertices[3 * v + 2] / 3.0;
@@ -84,6 +89,7 @@ PlateMap map_master_plate(const std::vector<double>& vertices, const std::vector
     map.angle[m] += wrap_angle(std::atan2(z, x) - plate[f] * map.sector());
     map.radius[m] += std::hypot(x, z);
     map.y[m] += y;
+    map.area[m] += 0.5 * (corners[1] - corners[0]).cross(corners[2] - corners[0]).norm();
     ++map.count[m];
   }
   for (std::size_t m = 0; m < masters; ++m) {
@@ -91,6 +97,7 @@ PlateMap map_master_plate(const std::vector<double>& vertices, const std::vector
     map.angle[m] /= map.count[m];
     map.radius[m] /= map.count[m];
     map.y[m] /= map.count[m];
+    map.area[m] /= map.count[m];
   }
   return map;
 }
@@ -131,17 +138,18 @@ std::vector<double> rate_convergence(const PlateMap& map, const std::vector<std:
 AxialSpectrum axial_spectrum(const PlateMap& map, const std::vector<double>& master_field, int bins) {
   AxialSpectrum spectrum;
   spectrum.bin_mean.assign(static_cast<std::size_t>(bins), 0.0);
-  std::vector<int> count(static_cast<std::size_t>(bins), 0);
+  std::vector<double> weight(static_cast<std::size_t>(bins), 0.0);
   const double width = map.y_high - map.y_low;
   for (std::size_t m = 0; m < master_field.size(); ++m) {
     const int b = std::clamp(static_cast<int>((map.y[m] - map.y_low) / width * bins), 0, bins - 1);
-    spectrum.bin_mean[static_cast<std::size_t>(b)] += master_field[m];
-    ++count[static_cast<std::size_t>(b)];
+    const double w = map.area.size() == master_field.size() ? map.area[m] : 1.0;
+    spectrum.bin_mean[static_cast<std::size_t>(b)] += w * master_field[m];
+    weight[static_cast<std::size_t>(b)] += w;
   }
   for (int b = 0; b < bins; ++b) {
-    if (count[static_cast<std::size_t>(b)] == 0)
+    if (!(weight[static_cast<std::size_t>(b)] > 0.0))
       throw InputError("axial bin " + std::to_string(b) + " of " + std::to_string(bins) + " holds no facet: use fewer bins");
-    spectrum.bin_mean[static_cast<std::size_t>(b)] /= count[static_cast<std::size_t>(b)];
+    spectrum.bin_mean[static_cast<std::size_t>(b)] /= weight[static_cast<std::size_t>(b)];
     spectrum.mean += spectrum.bin_mean[static_cast<std::size_t>(b)] / bins;
   }
   for (int k = 1; k <= bins / 2; ++k) {
@@ -159,10 +167,17 @@ AxialSpectrum axial_spectrum(const PlateMap& map, const std::vector<double>& mas
 
 namespace {
 
-/// Axial bins of the spectrum: about 5 mm each, at most one per two master facets' worth.
-int spectrum_bins(const PlateMap& map) {
-  const int by_width = static_cast<int>(std::lround((map.y_high - map.y_low) / 0.005));
-  return std::max(4, std::min(by_width, static_cast<int>(map.masters() / 20)));
+/// The axial spectrum with bins of about 12.5 mm (a 15 mm mesh's centroids leave finer bins
+/// empty), at most one per 20 master facets, and fewer where a bin would hold no facet.
+AxialSpectrum master_axial_spectrum(const PlateMap& map, const std::vector<double>& field) {
+  const int by_width = static_cast<int>(std::lround((map.y_high - map.y_low) / 0.0125));
+  for (int bins = std::max(2, std::min(by_width, static_cast<int>(map.masters() / 20))); bins > 2; --bins) {
+    try {
+      return axial_spectrum(map, field, bins);
+    } catch (const InputError&) {  // an empty bin: try wider ones
+    }
+  }
+  return axial_spectrum(map, field, 2);
 }
 
 struct MeshTables {
@@ -183,14 +198,75 @@ double nominal_x_mm(const PlateMap& map, std::size_t m) { return -250.0 + 500.0 
 
 }  // namespace
 
-WearReport make_wear_report(const fs::path& run_dir, fs::path output) {
+MeasuredLoss read_measured_loss(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string() + ": cannot read the measured profiles");
+  auto fail = [&](int line, const std::string& what) {
+    throw InputError(file.string() + ":" + std::to_string(line) + ": " + what);
+  };
+  std::string text;
+  std::vector<std::string> header;
+  MeasuredLoss loss;
+  int line = 0;
+  std::size_t x = 0, earlier = 0, later_max = 0, later_min = 0;
+  while (std::getline(in, text)) {
+    ++line;
+    if (text.empty() || text[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream row(text);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    if (header.empty()) {
+      header = cells;
+      auto column = [&](const std::string& name) {
+        const auto it = std::find(header.begin(), header.end(), name);
+        if (it == header.end()) fail(line, "expected a header with the column '" + name + "'");
+        return static_cast<std::size_t>(it - header.begin());
+      };
+      x = column("x_mm");
+      earlier = column("2383h_avg");
+      later_max = column("7060h_max");
+      later_min = column("7060h_min");
+      continue;
+    }
+    if (cells.size() != header.size())
+      fail(line, "expected " + std::to_string(header.size()) + " values, got " + std::to_string(cells.size()));
+    auto number = [&](std::size_t k) {
+      try {
+        std::size_t used = 0;
+        const double value = std::stod(cells[k], &used);
+        if (used == cells[k].size() && std::isfinite(value)) return value;
+      } catch (const std::exception&) {
+      }
+      fail(line, "column '" + header[k] + "': expected a number, got '" + cells[k] + "'");
+      return 0.0;
+    };
+    const double at = number(x);
+    if (!loss.x_mm.empty() && !(at > loss.x_mm.back()))
+      fail(line, "stations must rise: x_mm " + cells[x] + " after " + std::to_string(loss.x_mm.back()));
+    loss.x_mm.push_back(at);
+    loss.earlier_mm.push_back(number(earlier));
+    loss.loss_mm.push_back(loss.earlier_mm.back() - 0.5 * (number(later_max) + number(later_min)));
+  }
+  if (loss.x_mm.size() < 2) throw InputError(file.string() + ": expected a header and at least two stations");
+  return loss;
+}
+
+WearReport make_wear_report(const fs::path& run_dir, fs::path output, const fs::path& measured) {
   const fs::path file = run_dir / "wear.h5";
   if (!fs::exists(file))
     throw InputError(file.string() + ": no such file (a run writes it when its scenario has wear models)");
   const H5File in = H5File::open(file);
   WearReport report;
   report.output = output.empty() ? run_dir / "wear" : output;
+  const MeasuredLoss loss = measured.empty() ? MeasuredLoss{} : read_measured_loss(measured);  // bad input first
   fs::create_directories(report.output);
+  if (!measured.empty()) {
+    std::ofstream table(report.output / "measured_loss.csv");
+    table << "# from " << measured.string() << ": z(2383 h) - z(7060 h), z(7060 h) = (max + min) / 2\n"
+          << "x_mm,loss_mm,z_2383h_mm\n";
+    for (std::size_t k = 0; k < loss.x_mm.size(); ++k)
+      table << loss.x_mm[k] << ',' << loss.loss_mm[k] << ',' << loss.earlier_mm[k] << '\n';
+  }
   std::vector<MeshTables> meshes;
   for (const std::string& mesh : in.members("/meshes")) {
     const std::string at = "/meshes/" + mesh + "/";
@@ -209,7 +285,7 @@ WearReport make_wear_report(const fs::path& run_dir, fs::path output) {
   std::ofstream csv(report.output / "master_plate.csv"), convergence(report.output / "convergence.csv");
   csv << std::setprecision(10);
   convergence << std::setprecision(10);
-  csv << "model,mesh,master_facet,angle_deg,x_nominal_mm,radius_m,y_m,facets,rate_mean,rate_std,rate_min,rate_max,"
+  csv << "model,mesh,master_facet,angle_deg,x_nominal_mm,radius_m,y_m,area_m2,facets,rate_mean,rate_std,rate_min,rate_max,"
          "value_per_area_mean,contacts_mean,new_contacts_mean\n";
   convergence << "model,mesh,rotation,recorded_s,convergence\n";
   std::ofstream spectra;
@@ -244,7 +320,7 @@ WearReport make_wear_report(const fs::path& run_dir, fs::path output) {
       const std::vector<double> contacts = optional_mean("contacts"), new_contacts = optional_mean("new_contacts");
       for (std::size_t m = 0; m < map.masters(); ++m)
         csv << model << ',' << mesh.name << ',' << m << ',' << angle_deg[m] << ',' << x_mm[m] << ',' << map.radius[m]
-            << ',' << map.y[m] << ',' << map.count[m] << ',' << rate.mean[m] << ',' << rate.std[m] << ',' << rate.min[m] << ','
+            << ',' << map.y[m] << ',' << map.area[m] << ',' << map.count[m] << ',' << rate.mean[m] << ',' << rate.std[m] << ',' << rate.min[m] << ','
             << rate.max[m] << ',' << per_area[m] << ',' << contacts[m] << ',' << new_contacts[m] << '\n';
       const std::string group = "/" + mesh.name + "/" + model + "/";
       out.write(group + "rate_mean", rate.mean);
@@ -256,10 +332,15 @@ WearReport make_wear_report(const fs::path& run_dir, fs::path output) {
       out.set_attribute("/" + mesh.name + "/" + model, "recorded_s", in.double_attribute("/models/" + model, "recorded_s"));
 
       std::vector<double> c;
+      int last_rotation = 0;
       if (in.has(at + "rotations/rate")) {
         const std::vector<double> recorded = in.read_doubles(at + "rotations/recorded_s");
         const auto rotations = rows_of(in.read_doubles(at + "rotations/rate", map.master.size()), map.master.size());
+        std::vector<std::int32_t> index(rotations.size());
+        std::iota(index.begin(), index.end(), 1);  // files of millsim before 0.1's rotation index: 1..K
+        if (in.has(at + "rotations/index")) index = in.read_ints(at + "rotations/index");
         c = rate_convergence(map, rotations);
+        if (!index.empty()) last_rotation = index.back();
         std::vector<double> master_rates;
         for (const auto& r : rotations) {
           const std::vector<double> mean = master_stats(map, r).mean;
@@ -268,16 +349,18 @@ WearReport make_wear_report(const fs::path& run_dir, fs::path output) {
         out.write(group + "rotations/rate_mean", master_rates, map.masters());
         out.write(group + "rotations/convergence", c);
         for (std::size_t k = 0; k < c.size(); ++k)
-          convergence << model << ',' << mesh.name << ',' << k + 2 << ',' << recorded[k + 1] << ',' << c[k] << '\n';
+          convergence << model << ',' << mesh.name << ',' << index[k + 1] << ',' << recorded[k + 1] << ',' << c[k] << '\n';
       }
-      if (!map.one_dimensional) {
-        const AxialSpectrum spectrum = axial_spectrum(map, rate.mean, spectrum_bins(map));
+      if (!map.one_dimensional) try {
+        const AxialSpectrum spectrum = master_axial_spectrum(map, rate.mean);
         for (std::size_t k = 0; k < spectrum.amplitude.size(); ++k)
           spectra << model << ',' << mesh.name << ',' << k + 1 << ',' << 1e3 * spectrum.wavelength[k] << ','
                   << spectrum.amplitude[k] << ',' << spectrum.amplitude[k] / spectrum.mean << '\n';
         out.write(group + "axial/bin_mean", spectrum.bin_mean);
         out.write(group + "axial/wavelength_m", spectrum.wavelength);
         out.write(group + "axial/amplitude", spectrum.amplitude);
+      } catch (const InputError& e) {
+        report.lines.push_back(model + " on " + mesh.name + ": no axial spectrum (" + e.what() + ")");
       }
       const auto peak = std::max_element(rate.mean.begin(), rate.mean.end()) - rate.mean.begin();
       double mean = 0.0;
@@ -286,7 +369,7 @@ WearReport make_wear_report(const fs::path& run_dir, fs::path output) {
       line << std::setprecision(4) << model << " on " << mesh.name << ": mean " << mean << " W/m^2, peak "
            << rate.mean[static_cast<std::size_t>(peak)] << " W/m^2 at x = " << std::setprecision(3)
            << x_mm[static_cast<std::size_t>(peak)] << " mm";
-      if (!c.empty()) line << std::setprecision(3) << ", convergence c_" << c.size() + 1 << " = " << c.back();
+      if (!c.empty()) line << std::setprecision(3) << ", convergence c_" << last_rotation << " = " << c.back();
       report.lines.push_back(line.str());
     }
   }

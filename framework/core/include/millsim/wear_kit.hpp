@@ -244,8 +244,9 @@ class IncrementWearModel final : public WearModel {
         selected_(selected_meshes(args.params, args.scene, nullptr)) {}
   Needs needs() const override { return {.facet_shares = true, .contact_kinematics = true}; }
   void accumulate(const Scene& scene, const ContactList& c, const StepContext& step) override {
-    // the step's velocities stand for [t - dt/2, t + dt/2]: it counts when most of that is recorded
-    if (!(step.time + 0.5 * step.dt > record_from_)) return;
+    // the step's velocities stand for [t - dt/2, t + dt/2]: it counts when its middle, the force
+    // time t, is not before record_from (to a rounding margin)
+    if (step.time < record_from_ - 1e-9 * step.dt) return;
     tally_.add_recorded_time(step.dt);
     for (std::size_t k = 0; k < c.size(); ++k)
       if (c.kind[k] == ContactKind::sphere_facet && selected_[static_cast<std::size_t>(c.body[k])])

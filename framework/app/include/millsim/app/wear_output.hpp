@@ -17,13 +17,15 @@ class MILLSIM_API WearOutput {
   WearOutput(const Simulation& simulation, std::filesystem::path output_dir);
   bool active() const { return !models_.empty(); }
   /// After each step: snapshots the models whose recording window has just completed a rotation
-  /// of the scene's turning mesh, and then rewrites the files.
+  /// of the scene's turning mesh, and then rewrites the files. A run continued from a saved state
+  /// counts on from the rotations its window had completed before.
   void after_step(const Simulation& simulation);
   /// Writes wear.h5 and the .vtp files with the models' sums now.
   void write(const Simulation& simulation) const;
 
  private:
   struct Snapshot {
+    int rotation = 0;  ///< k: the window's k-th rotation ends here
     double time = 0.0, recorded = 0.0;
     std::vector<std::vector<double>> value;  ///< [mesh][facet]
   };
@@ -31,7 +33,8 @@ class MILLSIM_API WearOutput {
     std::string key, name;  ///< plugin key (wear.<i>.<type>) and the group name in wear.h5
     const WearModel* plugin = nullptr;
     double record_from = 0.0;
-    std::vector<Snapshot> rotations;
+    int completed = 0;  ///< rotations of the window completed (before this run too: a continued run)
+    std::vector<Snapshot> rotations;  ///< those completed in this run
   };
   std::filesystem::path output_dir_;
   std::vector<Model> models_;

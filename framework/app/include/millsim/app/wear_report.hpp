@@ -20,6 +20,7 @@ struct MILLSIM_API PlateMap {
   std::vector<double> angle;     ///< rad, of the facets' centroids from the plate's start
   std::vector<double> radius;    ///< m, centroids' distance from the axis
   std::vector<double> y;         ///< m, centroids' axial position
+  std::vector<double> area;      ///< m^2, of one of its facets (their mean)
   double y_low = 0.0, y_high = 0.0;  ///< the mesh's axial extent
   std::vector<int> count;        ///< facets mapped onto it
   std::size_t masters() const { return angle.size(); }
@@ -43,7 +44,7 @@ MILLSIM_API MasterStats master_stats(const PlateMap& map, const std::vector<doub
 MILLSIM_API std::vector<double> rate_convergence(const PlateMap& map, const std::vector<std::vector<double>>& rotation_rates);
 
 /// The axial spectrum of a master-plate field on a 2D mesh: the field averaged over the plate in
-/// `bins` equal axial bins, and the amplitude of its Fourier components k = 1..bins/2 (wavelength
+/// `bins` equal axial bins (weighted by the master facets' areas where the map has them), and the amplitude of its Fourier components k = 1..bins/2 (wavelength
 /// (y_high - y_low) / k): 2/bins |sum_b (F_b - mean) exp(-2 pi i k b / bins)|.
 struct MILLSIM_API AxialSpectrum {
   std::vector<double> bin_mean;   ///< per axial bin
@@ -59,8 +60,18 @@ struct MILLSIM_API WearReport {
   std::vector<std::string> lines;  ///< a summary per model and mesh, for the terminal
 };
 
+/// The measured height loss between two profiles of a measured-profiles CSV ('#' comments, a
+/// header naming its columns, a row per station x_mm rising): z(2383 h) - z(7060 h), z(7060 h)
+/// the mean of its max and min columns. Throws InputError with file:line on a bad file.
+struct MILLSIM_API MeasuredLoss {
+  std::vector<double> x_mm, loss_mm, earlier_mm;
+};
+MILLSIM_API MeasuredLoss read_measured_loss(const std::filesystem::path& file);
+
 /// Reads RUN/wear.h5 and writes master_plate.csv, master_plate.h5, convergence.csv and, for a 2D
-/// mesh, axial_spectrum.csv to `output` (default RUN/wear).
-MILLSIM_API WearReport make_wear_report(const std::filesystem::path& run_dir, std::filesystem::path output = {});
+/// mesh, axial_spectrum.csv to `output` (default RUN/wear); with `measured`, also measured_loss.csv
+/// (read_measured_loss) for the plots.
+MILLSIM_API WearReport make_wear_report(const std::filesystem::path& run_dir, std::filesystem::path output = {},
+                                        const std::filesystem::path& measured = {});
 
 }  // namespace millsim
