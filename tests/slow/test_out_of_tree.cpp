@@ -10,12 +10,13 @@ using namespace test_support;
 using millsim::H5File;
 using Catch::Matchers::Contains;
 
-TEST_CASE("an out-of-tree plugin builds against the installed millsim and runs", "[out-of-tree]") {
-  const fs::path dir = scratch_dir("out_of_tree");
+namespace {
+
+/// Installs the build tree into `dir`/prefix and builds the example folder against it in
+/// `dir`/build (REQUIRE on every step); returns the installed millsim.
+std::string install_and_build(const fs::path& dir, const fs::path& example) {
   const fs::path prefix = dir / "prefix", build = dir / "build";
   const std::string cmake = MILLSIM_CMAKE_COMMAND;
-  const fs::path example = source_dir / "docs" / "examples" / "out_of_tree_plugin";
-
   auto install = run(cmake + " --install '" + binary_dir.string() + "' --prefix '" + prefix.string() + "'");
   INFO(install.output);
   REQUIRE(install.exit_code == 0);
@@ -26,8 +27,17 @@ TEST_CASE("an out-of-tree plugin builds against the installed millsim and runs",
   auto compile = run(cmake + " --build '" + build.string() + "'");
   INFO(compile.output);
   REQUIRE(compile.exit_code == 0);
+  return (prefix / "bin" / "millsim").string();
+}
 
-  const std::string installed = (prefix / "bin" / "millsim").string();
+}  // namespace
+
+TEST_CASE("an out-of-tree plugin builds against the installed millsim and runs", "[out-of-tree]") {
+  const fs::path dir = scratch_dir("out_of_tree");
+  const fs::path prefix = dir / "prefix", build = dir / "build";
+  const fs::path example = source_dir / "docs" / "examples" / "out_of_tree_plugin";
+  const std::string installed = install_and_build(dir, example);
+
   auto listed = run("'" + installed + "' plugins --kind wear --plugin-path '" + build.string() + "'");
   CHECK_THAT(listed.output, Contains("impact_counter"));
   auto builtin = run("'" + installed + "' plugins --kind contact");
@@ -47,19 +57,9 @@ TEST_CASE("an out-of-tree plugin builds against the installed millsim and runs",
 
 TEST_CASE("the wear-model tutorial's plugin builds out of tree, runs, and agrees with excess_kinetic_energy", "[out-of-tree]") {
   const fs::path dir = scratch_dir("out_of_tree_wear");
-  const fs::path prefix = dir / "prefix", build = dir / "build";
-  const std::string cmake = MILLSIM_CMAKE_COMMAND;
+  const fs::path build = dir / "build";
   const fs::path example = source_dir / "docs" / "examples" / "wear_model";
-  REQUIRE(run(cmake + " --install '" + binary_dir.string() + "' --prefix '" + prefix.string() + "'").exit_code == 0);
-  auto configure = run(cmake + " -S '" + example.string() + "' -B '" + build.string() +
-                       "' -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH='" + prefix.string() + "'");
-  INFO(configure.output);
-  REQUIRE(configure.exit_code == 0);
-  auto compile = run(cmake + " --build '" + build.string() + "'");
-  INFO(compile.output);
-  REQUIRE(compile.exit_code == 0);
-
-  const std::string installed = (prefix / "bin" / "millsim").string();
+  const std::string installed = install_and_build(dir, example);
   auto ran = run("MILLSIM_PLUGIN_PATH='" + build.string() + "' '" + installed + "' run '" +
                  (example / "scenario.yaml").string() + "' -o '" + (dir / "run").string() + "'");
   INFO(ran.output);

@@ -72,6 +72,16 @@ def plot_top_view(model, mesh, rows, out):
     plt.close(fig)
 
 
+def plot_series(fig, ax, series, file, **style):
+    """One line per (model, mesh) of (x, y) points, a legend, and the figure saved and closed."""
+    for (model, mesh), points in sorted(series.items()):
+        ax.plot([p[0] for p in points], [p[1] for p in points], "o-", label=f"{model} ({mesh})", **style)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(file, dpi=120)
+    plt.close(fig)
+
+
 def plot_spectra(path, out):
     if not path.exists():
         return
@@ -79,15 +89,10 @@ def plot_spectra(path, out):
     for r in read_rows(path):
         series[(r["model"], r["mesh"])].append((float(r["wavelength_mm"]), float(r["relative_amplitude"])))
     fig, ax = plt.subplots(figsize=(7, 4))
-    for (model, mesh), points in sorted(series.items()):
-        ax.plot([p[0] for p in points], [p[1] for p in points], "o-", ms=3, label=f"{model} ({mesh})")
     ax.axvspan(50, 85, color="0.9", label="50-85 mm")
     ax.set(xscale="log", xlabel="axial wavelength (mm)", ylabel="amplitude / plate mean",
            title="axial spectrum of the master-plate rates")
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(out / "axial_spectrum.png", dpi=120)
-    plt.close(fig)
+    plot_series(fig, ax, series, out / "axial_spectrum.png", ms=3)
 
 
 def plot_model(model, mesh, rows, measured, out):
@@ -158,14 +163,9 @@ def plot_convergence(path, out):
     series = defaultdict(list)
     for r in rows:
         series[(r["model"], r["mesh"])].append((int(r["rotation"]), float(r["convergence"])))
-    for (model, mesh), points in sorted(series.items()):
-        ax.plot([p[0] for p in points], [p[1] for p in points], "o-", label=f"{model} ({mesh})")
     ax.set(xlabel="rotations recorded, k", ylabel="c$_k$ = sum|R$_k$ - R$_{k-1}$| / sum R$_k$", yscale="log",
            title="convergence of the master-plate rates")
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(out / "convergence.png", dpi=120)
-    plt.close(fig)
+    plot_series(fig, ax, series, out / "convergence.png")
 
 
 def main():
