@@ -50,7 +50,8 @@ add_millsim_tests(millsim_unit_tests unit
   unit/test_report.cpp
   unit/test_layers.cpp
   unit/test_wear_kit.cpp
-  unit/test_wear_report.cpp)
+  unit/test_wear_report.cpp
+  unit/test_real_wear.cpp)
 add_millsim_tests(millsim_physics_tests physics
   physics/test_basic_physics.cpp
   physics/test_analytic.cpp

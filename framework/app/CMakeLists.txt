@@ -3,6 +3,7 @@ add_library(millsim_app SHARED
   src/liner.cpp
   src/liner_2d.cpp
   src/mill.cpp
+  src/real_wear.cpp
   src/report.cpp
   src/run.cpp
   src/scenario_file.cpp

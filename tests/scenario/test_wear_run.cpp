@@ -186,3 +186,20 @@ TEST_CASE("millsim wear refuses a measured-profiles file with stations out of or
     CHECK_FALSE(fs::exists(dir / ("out_" + file)));
   }
 }
+
+TEST_CASE("millsim real-wear writes the height loss per segment between two measured profiles", "[wear]") {
+  const fs::path liners = source_dir / "scenarios/industrial-wear/liners";
+  const fs::path out = scratch_dir("real_wear") / "real.csv";
+  auto result = run(cli + " real-wear " + quoted(liners / "duolift_5p8m_2383h.csv") + " " +
+                    quoted(liners / "duolift_5p8m_7060h.csv") + " --hours 4677 -o " + quoted(out));
+  INFO(result.output);
+  REQUIRE(result.exit_code == 0);
+  CHECK_THAT(result.output, Contains("mean loss"));
+  const std::string table = read_text(out);
+  CHECK_THAT(table, Contains("segment,angle_deg,x_nominal_mm,loss_mm,rate_m_s"));
+  CHECK(std::count(table.begin(), table.end(), '\n') == 2 + 35);
+  auto mismatched = run(cli + " real-wear " + quoted(liners / "duolift_5p8m_2383h.csv") + " " +
+                        quoted(liners / "duolift_5p8m_7060h.csv") + " --hours 4677 --plates 40 -o " + quoted(out));
+  CHECK(mismatched.exit_code == 2);
+  CHECK_THAT(mismatched.output, Contains("real wear"));
+}

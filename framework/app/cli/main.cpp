@@ -1,6 +1,8 @@
 // The `millsim` command line: run, check, timestep, mesh, report, wear and plugins.
 #include <millsim/io/meshes.hpp>
 #include <millsim/registry.hpp>
+#include <millsim/app/liner.hpp>
+#include <millsim/app/real_wear.hpp>
 #include <millsim/app/report.hpp>
 #include <millsim/app/run.hpp>
 #include <millsim/app/scenario_file.hpp>
@@ -15,6 +17,10 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <algorithm>
+#include <numbers>
+#include <iomanip>
+#include <fstream>
 #include <filesystem>
 #include <iostream>
 
@@ -50,6 +56,9 @@ struct Options {
   std::string report_output;
   std::string measured_profiles;
   bool no_plots = false;
+  std::string earlier_profile, later_profile;
+  double hours = 0.0;
+  int plates = 36, segments = 35;
 };
 
 /// The numbers a scene builder derived (a mill's mean diameter, rpm, balls), one per line.
@@ -176,6 +185,28 @@ int command_wear(const Options& o) {
   return exit_ok;
 }
 
+/// Real height loss per segment between two measured plate profiles (docs/wear.md).
+int command_real_wear(const Options& o) {
+  const RealWear w = real_wear(read_profile_csv(o.earlier_profile), read_profile_csv(o.later_profile), o.plates,
+                               o.segments, o.hours);
+  std::ofstream out(o.mesh_file);
+  out << "# real wear from " << o.earlier_profile << " to " << o.later_profile << " over " << o.hours
+      << " h (docs/wear.md#real-wear-from-measured-profiles)\n"
+      << std::setprecision(10) << "segment,angle_deg,x_nominal_mm,loss_mm,rate_m_s\n";
+  const double sector = 2.0 * std::numbers::pi / o.plates;
+  double mean = 0.0;
+  for (std::size_t s = 0; s < w.loss.size(); ++s) {
+    out << s << ',' << w.angle[s] * 180.0 / std::numbers::pi << ',' << -250.0 + 500.0 * w.angle[s] / sector << ','
+        << 1e3 * w.loss[s] << ',' << w.rate[s] << '\n';
+    mean += w.loss[s] / static_cast<double>(w.loss.size());
+  }
+  if (!out) throw std::runtime_error("cannot write " + o.mesh_file);
+  const auto peak = std::max_element(w.loss.begin(), w.loss.end()) - w.loss.begin();
+  std::cout << "mean loss " << 1e3 * mean << " mm, largest " << 1e3 * w.loss[peak] << " mm at x = "
+            << -250.0 + 500.0 * w.angle[peak] / sector << " mm; wrote " << o.mesh_file << "\n";
+  return exit_ok;
+}
+
 int command_timestep(const Options& o) {
   PluginRegistry registry;
   load_default_plugins(registry, o.plugin_folders);
@@ -270,6 +301,15 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   wear->add_flag("--no-plots", o.no_plots, "tables only");
 
+  auto* real = app.add_subcommand("real-wear", "real height loss per segment between two measured plate profiles "
+                                              "(the earlier one cut in equal segments, projected along its normals)");
+  real->add_option("earlier", o.earlier_profile, "earlier plate profile (angle_deg,radius_m)")->required()->check(CLI::ExistingFile);
+  real->add_option("later", o.later_profile, "later plate profile")->required()->check(CLI::ExistingFile);
+  real->add_option("--hours", o.hours, "operating hours between them")->required()->check(CLI::PositiveNumber);
+  real->add_option("--plates", o.plates, "plates per ring (default 36)")->check(CLI::PositiveNumber);
+  real->add_option("--segments", o.segments, "equal segments per plate, as the 1D mesh (default 35)")->check(CLI::PositiveNumber);
+  real->add_option("-o,--output", o.mesh_file, "CSV to write")->required();
+
   auto* plugins = app.add_subcommand("plugins", "list the available plugins and their parameters");
   plugins->add_option("--kind", o.kind, "only this kind: detector, contact, wear, smoother, recorder");
   plugins->add_flag("--markdown", o.markdown, "print the reference in Markdown (docs/plugins.md)");
@@ -290,6 +330,7 @@ int main(int argc, char** argv) {
     if (*mesh) return command_mesh(o);
     if (*report) return command_report(o);
     if (*wear) return command_wear(o);
+    if (*real) return command_real_wear(o);
   } catch (const InputError& e) {
     std::cerr << "millsim: error:\n" << e.what() << "\n";
     return exit_input;
