@@ -30,13 +30,13 @@ Mesh industrial_like_liner(int rows = 3) {
 }
 
 struct Tables {
-  std::vector<double> vertices;
+  std::vector<Vec3> vertices;
   std::vector<std::int32_t> triangles, plate, segment;
 };
 
 Tables tables_of(const Mesh& mesh) {
   Tables t;
-  for (const Vec3& v : mesh.vertices) t.vertices.insert(t.vertices.end(), {v.x(), v.y(), v.z()});
+  t.vertices = mesh.vertices;
   for (const Eigen::Vector3i& f : mesh.triangles) t.triangles.insert(t.triangles.end(), {f[0], f[1], f[2]});
   t.plate.assign(mesh.plate.begin(), mesh.plate.end());
   t.segment.assign(mesh.segment.begin(), mesh.segment.end());
@@ -104,7 +104,8 @@ TEST_CASE("convergence per rotation: sum |R_k - R_(k-1)| / sum R_k over the mast
     r2[f] = 1.1 * r1[f];
     r3[f] = r2[f];
   }
-  const std::vector<double> c = rate_convergence(map, {r1, r2, r3});
+  const std::vector<double> c =
+      rate_convergence({master_stats(map, r1).mean, master_stats(map, r2).mean, master_stats(map, r3).mean});
   REQUIRE(c.size() == 2);
   CHECK(c[0] == Approx(0.1 / 1.1).epsilon(1e-12));
   CHECK(c[1] == 0.0);
@@ -169,8 +170,7 @@ TEST_CASE("the 2D liner mesh: one gmsh triangulation of about 15 mm per plate, t
     REQUIRE(mesh.normal[f].dot(Vec3(c.x(), 0.0, c.z())) < 0.0);  // towards the axis
   }
   CHECK(area == Approx(36 * dense.length() * 0.25).epsilon(2e-3));  // developable: flat triangles, chords of the profile
-  const PlateMap map = map_master_plate(tables_of(mesh).vertices, tables_of(mesh).triangles, tables_of(mesh).plate,
-                                        tables_of(mesh).segment);
+  const PlateMap map = map_of(tables_of(mesh));
   CHECK_FALSE(map.one_dimensional);
   CHECK(map.masters() == per_plate);
 }

@@ -16,13 +16,14 @@
 
 #include <unistd.h>
 
-#include <cstdlib>
 #include <algorithm>
-#include <numbers>
-#include <iomanip>
-#include <fstream>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iomanip>
 #include <iostream>
+#include <numbers>
+#include <numeric>
 
 namespace {
 
@@ -50,7 +51,7 @@ struct Options {
   double energy_budget = 0.0;  // 0: the scenario's
   double impact_speed = 0.0;
   std::string mesh_name;
-  std::string mesh_file;
+  std::string output_file;  // mesh, real-wear: the file to write
   std::string run_dir;
   ReportOptions report;
   std::string report_output;
@@ -120,11 +121,11 @@ int command_mesh(const Options& o) {
   if (chosen == nullptr)
     throw InputError(o.mesh_name.empty() ? "the scenario has several meshes: choose one with --name (" + names + ")"
                                          : "no mesh named '" + o.mesh_name + "' (the scenario has: " + names + ")");
-  const std::filesystem::path file = o.mesh_file;
+  const std::filesystem::path file = o.output_file;
   if (file.extension() == ".stl") write_stl(*chosen, file);
   else if (file.extension() == ".vtp") write_vtp(*chosen, file);
-  else throw InputError(o.mesh_file + ": the file name must end in .stl or .vtp");
-  std::cout << "wrote mesh '" << chosen->name << "' (" << chosen->facets() << " facets, its own frame) to " << o.mesh_file
+  else throw InputError(o.output_file + ": the file name must end in .stl or .vtp");
+  std::cout << "wrote mesh '" << chosen->name << "' (" << chosen->facets() << " facets, its own frame) to " << o.output_file
             << "\n";
   return exit_ok;
 }
@@ -189,21 +190,19 @@ int command_wear(const Options& o) {
 int command_real_wear(const Options& o) {
   const RealWear w = real_wear(read_profile_csv(o.earlier_profile), read_profile_csv(o.later_profile), o.plates,
                                o.segments, o.hours);
-  std::ofstream out(o.mesh_file);
+  const double sector = 2.0 * std::numbers::pi / o.plates;
+  std::ofstream out(o.output_file);
   out << "# real wear from " << o.earlier_profile << " to " << o.later_profile << " over " << o.hours
       << " h (docs/wear.md#real-wear-from-measured-profiles)\n"
       << std::setprecision(10) << "segment,angle_deg,x_nominal_mm,loss_mm,rate_m_s\n";
-  const double sector = 2.0 * std::numbers::pi / o.plates;
-  double mean = 0.0;
-  for (std::size_t s = 0; s < w.loss.size(); ++s) {
-    out << s << ',' << w.angle[s] * 180.0 / std::numbers::pi << ',' << -250.0 + 500.0 * w.angle[s] / sector << ','
+  for (std::size_t s = 0; s < w.loss.size(); ++s)
+    out << s << ',' << w.angle[s] * 180.0 / std::numbers::pi << ',' << nominal_plate_x_mm(w.angle[s], sector) << ','
         << 1e3 * w.loss[s] << ',' << w.rate[s] << '\n';
-    mean += w.loss[s] / static_cast<double>(w.loss.size());
-  }
-  if (!out) throw std::runtime_error("cannot write " + o.mesh_file);
+  if (!out) throw std::runtime_error("cannot write " + o.output_file);
   const auto peak = std::max_element(w.loss.begin(), w.loss.end()) - w.loss.begin();
+  const double mean = std::accumulate(w.loss.begin(), w.loss.end(), 0.0) / static_cast<double>(w.loss.size());
   std::cout << "mean loss " << 1e3 * mean << " mm, largest " << 1e3 * w.loss[peak] << " mm at x = "
-            << -250.0 + 500.0 * w.angle[peak] / sector << " mm; wrote " << o.mesh_file << "\n";
+            << nominal_plate_x_mm(w.angle[peak], sector) << " mm; wrote " << o.output_file << "\n";
   return exit_ok;
 }
 
@@ -275,7 +274,7 @@ int main(int argc, char** argv) {
   auto* mesh = app.add_subcommand("mesh", "write a scenario's mesh (a built liner) to STL or VTK (.vtp, with plate, "
                                            "segment, row and area per facet)");
   mesh->add_option("scenario", o.scenario, "scenario YAML file")->required()->check(CLI::ExistingFile);
-  mesh->add_option("-o,--output", o.mesh_file, "output file, .stl or .vtp")->required();
+  mesh->add_option("-o,--output", o.output_file, "output file, .stl or .vtp")->required();
   mesh->add_option("--name", o.mesh_name, "which mesh (needed when the scenario has several)");
   mesh->add_option("--set", o.overrides, "override a scenario key: a.b.c=value (repeatable)");
   mesh->add_option("--plugin-path", o.plugin_folders, "extra plugin folder (repeatable)");
@@ -308,7 +307,7 @@ int main(int argc, char** argv) {
   real->add_option("--hours", o.hours, "operating hours between them")->required()->check(CLI::PositiveNumber);
   real->add_option("--plates", o.plates, "plates per ring (default 36)")->check(CLI::PositiveNumber);
   real->add_option("--segments", o.segments, "equal segments per plate, as the 1D mesh (default 35)")->check(CLI::PositiveNumber);
-  real->add_option("-o,--output", o.mesh_file, "CSV to write")->required();
+  real->add_option("-o,--output", o.output_file, "CSV to write")->required();
 
   auto* plugins = app.add_subcommand("plugins", "list the available plugins and their parameters");
   plugins->add_option("--kind", o.kind, "only this kind: detector, contact, wear, smoother, recorder");

@@ -80,12 +80,14 @@ CsvColumns read_csv_columns(const fs::path& file) {
     if (table.names.empty()) {
       table.names = cells;
       table.columns.resize(cells.size());
+      table.header_line = number;
       continue;
     }
     if (cells.size() != table.names.size())
       throw InputError(file.string() + ":" + std::to_string(number) + ": expected " + std::to_string(table.names.size()) +
                        " values, got " + std::to_string(cells.size()));
     for (std::size_t c = 0; c < cells.size(); ++c) table.columns[c].push_back(parse_cell(cells[c], file, number, table.names[c]));
+    table.lines.push_back(number);
   }
   if (table.names.empty()) throw InputError(file.string() + ": empty file (expected a header row)");
   return table;

@@ -54,7 +54,62 @@ void write_atomically(const fs::path& file, Writer&& writer) {
   fs::rename(temporary, file);
 }
 
+/// A mesh's facet tables under /meshes/<name>/ (docs/wear.md#outputs-of-a-run).
+void write_mesh_tables(H5File& h5, const Mesh& mesh) {
+  const std::string group = "/meshes/" + mesh.name + "/";
+  std::vector<std::int32_t> ids(mesh.facets()), triangles;
+  std::vector<Vec3> centroid(mesh.facets());
+  for (std::size_t f = 0; f < mesh.facets(); ++f) {
+    const Eigen::Vector3i& t = mesh.triangles[f];
+    ids[f] = static_cast<std::int32_t>(f);
+    centroid[f] = (mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) / 3.0;
+    triangles.insert(triangles.end(), {t[0], t[1], t[2]});
+  }
+  h5.write(group + "facet", ids);
+  h5.write(group + "plate", as_ints(mesh.plate));
+  h5.write(group + "local_facet", local_facet_index(mesh));
+  h5.write(group + "segment", as_ints(mesh.segment));
+  h5.write(group + "row", as_ints(mesh.row));
+  h5.write(group + "area", mesh.area);
+  h5.write(group + "centroid", centroid);
+  h5.write(group + "vertices", mesh.vertices);
+  h5.write(group + "triangles", triangles, 3);
+}
+
 }  // namespace
+
+/// One model's sums per mesh, its rotation snapshots and its attributes under /models/<name>/.
+void WearOutput::write_model(H5File& h5, const Model& model, const FacetWear& wear, const Scene& scene) const {
+  const std::string group = "/models/" + model.name;
+  for (std::size_t m = 0; m < scene.meshes.size(); ++m) {
+    const Mesh& mesh = scene.meshes[m];
+    const std::string at = group + "/" + mesh.name + "/";
+    h5.write(at + "value", wear.value[m]);
+    h5.write(at + "value_per_area", per_area(wear.value[m], mesh, 1.0));
+    h5.write(at + "rate", per_area(wear.value[m], mesh, wear.recorded));
+    if (!wear.contacts.empty()) h5.write(at + "contacts", wear.contacts[m]);
+    if (!wear.new_contacts.empty()) h5.write(at + "new_contacts", wear.new_contacts[m]);
+    if (model.rotations.empty()) continue;
+    std::vector<double> rates, ends, recorded;
+    std::vector<std::int32_t> index;
+    for (const Snapshot& s : model.rotations) {
+      const std::vector<double> rate = per_area(s.value[m], mesh, s.recorded);
+      rates.insert(rates.end(), rate.begin(), rate.end());
+      ends.push_back(s.time);
+      recorded.push_back(s.recorded);
+      index.push_back(s.rotation);
+    }
+    h5.write(at + "rotations/rate", rates, mesh.facets());
+    h5.write(at + "rotations/index", index);
+    h5.write(at + "rotations/end_s", ends);
+    h5.write(at + "rotations/recorded_s", recorded);
+  }
+  h5.set_attribute(group, "plugin", model.key);
+  h5.set_attribute(group, "unit", wear.unit);
+  h5.set_attribute(group, "rate_unit", wear.unit == "J" || wear.unit == "N m" ? std::string("W/m^2") : wear.unit + "/(m^2 s)");
+  h5.set_attribute(group, "record_from_s", wear.record_from);
+  h5.set_attribute(group, "recorded_s", wear.recorded);
+}
 
 WearOutput::WearOutput(const Simulation& simulation, fs::path output_dir) : output_dir_(std::move(output_dir)) {
   for (const Mesh& mesh : simulation.scene().meshes)
@@ -103,61 +158,8 @@ void WearOutput::write(const Simulation& simulation) const {
     h5.set_attribute("/", "millsim_version", std::string(MILLSIM_VERSION));
     h5.set_attribute("/", "time_s", scene.time);
     h5.set_attribute("/", "rotation_period_s", period_);
-    for (std::size_t m = 0; m < scene.meshes.size(); ++m) {
-      const Mesh& mesh = scene.meshes[m];
-      const std::string group = "/meshes/" + mesh.name + "/";
-      std::vector<std::int32_t> ids(mesh.facets());
-      for (std::size_t f = 0; f < ids.size(); ++f) ids[f] = static_cast<std::int32_t>(f);
-      std::vector<Vec3> centroid(mesh.facets());
-      for (std::size_t f = 0; f < centroid.size(); ++f) {
-        const Eigen::Vector3i& t = mesh.triangles[f];
-        centroid[f] = (mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) / 3.0;
-      }
-      h5.write(group + "facet", ids);
-      h5.write(group + "plate", as_ints(mesh.plate));
-      h5.write(group + "local_facet", local_facet_index(mesh));
-      h5.write(group + "segment", as_ints(mesh.segment));
-      h5.write(group + "row", as_ints(mesh.row));
-      h5.write(group + "area", mesh.area);
-      h5.write(group + "centroid", centroid);
-      h5.write(group + "vertices", mesh.vertices);
-      std::vector<std::int32_t> triangles;
-      for (const Eigen::Vector3i& t : mesh.triangles) triangles.insert(triangles.end(), {t[0], t[1], t[2]});
-      h5.write(group + "triangles", triangles, 3);
-    }
-    for (std::size_t i = 0; i < models_.size(); ++i) {
-      const Model& model = models_[i];
-      const FacetWear& wear = sums[i];
-      const std::string group = "/models/" + model.name;
-      for (std::size_t m = 0; m < scene.meshes.size(); ++m) {
-        const Mesh& mesh = scene.meshes[m];
-        const std::string at = group + "/" + mesh.name + "/";
-        h5.write(at + "value", wear.value[m]);
-        h5.write(at + "value_per_area", per_area(wear.value[m], mesh, 1.0));
-        h5.write(at + "rate", per_area(wear.value[m], mesh, wear.recorded));
-        if (!wear.contacts.empty()) h5.write(at + "contacts", wear.contacts[m]);
-        if (!wear.new_contacts.empty()) h5.write(at + "new_contacts", wear.new_contacts[m]);
-        if (model.rotations.empty()) continue;
-        std::vector<double> rates, ends, recorded;
-        std::vector<std::int32_t> index;
-        for (const Snapshot& s : model.rotations) {
-          const std::vector<double> rate = per_area(s.value[m], mesh, s.recorded);
-          rates.insert(rates.end(), rate.begin(), rate.end());
-          ends.push_back(s.time);
-          recorded.push_back(s.recorded);
-          index.push_back(s.rotation);
-        }
-        h5.write(at + "rotations/rate", rates, mesh.facets());
-        h5.write(at + "rotations/index", index);
-        h5.write(at + "rotations/end_s", ends);
-        h5.write(at + "rotations/recorded_s", recorded);
-      }
-      h5.set_attribute(group, "plugin", model.key);
-      h5.set_attribute(group, "unit", wear.unit);
-      h5.set_attribute(group, "rate_unit", wear.unit == "J" || wear.unit == "N m" ? std::string("W/m^2") : wear.unit + "/(m^2 s)");
-      h5.set_attribute(group, "record_from_s", wear.record_from);
-      h5.set_attribute(group, "recorded_s", wear.recorded);
-    }
+    for (const Mesh& mesh : scene.meshes) write_mesh_tables(h5, mesh);
+    for (std::size_t i = 0; i < models_.size(); ++i) write_model(h5, models_[i], sums[i], scene);
   });
   for (std::size_t m = 0; m < scene.meshes.size(); ++m) {
     const Mesh& mesh = scene.meshes[m];

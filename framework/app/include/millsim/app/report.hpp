@@ -21,6 +21,8 @@ struct MILLSIM_API CsvColumns {
   /// The column of that name; throws InputError naming the file if it is missing.
   const std::vector<double>& operator[](const std::string& name) const;
   std::filesystem::path file;
+  int header_line = 0;     ///< the file's line of the header row (1-based)
+  std::vector<int> lines;  ///< the file's line of each row, for messages about a row
 };
 
 /// Reads a recorder's CSV; throws InputError with the file and line of a bad value.

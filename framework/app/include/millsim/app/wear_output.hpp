@@ -11,6 +11,8 @@
 
 namespace millsim {
 
+class H5File;
+
 class MILLSIM_API WearOutput {
  public:
   /// Nothing is written for a run without wear models (active() is false).
@@ -36,6 +38,8 @@ class MILLSIM_API WearOutput {
     int completed = 0;  ///< rotations of the window completed (before this run too: a continued run)
     std::vector<Snapshot> rotations;  ///< those completed in this run
   };
+  void write_model(H5File& h5, const Model& model, const FacetWear& wear, const Scene& scene) const;
+
   std::filesystem::path output_dir_;
   std::vector<Model> models_;
   double period_ = 0.0;  ///< s per rotation of the first turning mesh, 0 without one

@@ -4,6 +4,7 @@
 /// axial stripe), with its spread; the convergence of the rates over the recorded rotations;
 /// CSV and HDF5 for `millsim wear RUN`.
 #include <millsim/export.hpp>
+#include <millsim/scene.hpp>
 
 #include <filesystem>
 #include <string>
@@ -31,8 +32,12 @@ struct MILLSIM_API PlateMap {
 /// segment (-1 where unknown). The mill axis is y; plate p starts at angle p * 360 / plates.
 /// A mesh with segments is mapped by segment; otherwise each plate must hold the same number of
 /// facets in the same order (the 2D mesh copied to every plate). Throws InputError otherwise.
-MILLSIM_API PlateMap map_master_plate(const std::vector<double>& vertices, const std::vector<std::int32_t>& triangles,
+MILLSIM_API PlateMap map_master_plate(const std::vector<Vec3>& vertices, const std::vector<std::int32_t>& triangles,
                                       const std::vector<std::int32_t>& plate, const std::vector<std::int32_t>& segment);
+
+/// Position along a plate as the measured profiles give it (docs/decisions.md D49): x from -250 to
+/// +250 mm over the plate's sector, for `angle` from the plate's start.
+MILLSIM_API double nominal_plate_x_mm(double angle, double sector);
 
 struct MILLSIM_API MasterStats {
   std::vector<double> mean, std, min, max;  ///< per master facet (std: population, over its facets)
@@ -40,8 +45,8 @@ struct MILLSIM_API MasterStats {
 MILLSIM_API MasterStats master_stats(const PlateMap& map, const std::vector<double>& per_facet);
 
 /// c_k = sum |R_k - R_(k-1)| / sum R_k over the master facets, for k = 2..K (R_k: the master
-/// rates after k rotations, `rotation_rates` row k-1); entry k-2 holds c_k.
-MILLSIM_API std::vector<double> rate_convergence(const PlateMap& map, const std::vector<std::vector<double>>& rotation_rates);
+/// rates after k rotations, `master_rates` row k-1, master_stats' means); entry k-2 holds c_k.
+MILLSIM_API std::vector<double> rate_convergence(const std::vector<std::vector<double>>& master_rates);
 
 /// The axial spectrum of a master-plate field on a 2D mesh: the field averaged over the plate in
 /// `bins` equal axial bins (weighted by the master facets' areas where the map has them), and the amplitude of its Fourier components k = 1..bins/2 (wavelength
