@@ -84,6 +84,7 @@ TEST_CASE("a mill run writes wear.h5 with a snapshot per recorded rotation, the 
   INFO(mapped.output);
   REQUIRE(mapped.exit_code == 0);
   CHECK_THAT(mapped.output, Contains("archard on liner: mean"));
+  CHECK_THAT(mapped.output, Contains("peaks (W/m^2) x = "));
   const std::string table = read_text(out / "wear" / "master_plate.csv");
   CHECK(std::count(table.begin(), table.end(), '\n') == 1 + 2 * 10);  // two models x 10 master facets
   const std::string convergence = read_text(out / "wear" / "convergence.csv");

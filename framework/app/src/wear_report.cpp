@@ -309,6 +309,21 @@ void report_spectrum(ReportFiles& files, const std::string& model, const std::st
   files.h5.write(group + "amplitude", spectrum.amplitude);
 }
 
+/// The two highest local maxima of a field along the plate (values in plate order), as
+/// "x = X mm (V)" for the summary lines; the highest value alone when the field has no interior maximum.
+std::string peaks_text(const std::vector<double>& x_mm, const std::vector<double>& value, int digits) {
+  std::vector<std::size_t> maxima;
+  for (std::size_t k = 1; k + 1 < value.size(); ++k)
+    if (value[k] > value[k - 1] && value[k] >= value[k + 1]) maxima.push_back(k);
+  if (maxima.empty()) maxima.push_back(static_cast<std::size_t>(std::max_element(value.begin(), value.end()) - value.begin()));
+  std::sort(maxima.begin(), maxima.end(), [&](std::size_t a, std::size_t b) { return value[a] > value[b]; });
+  std::ostringstream text;
+  for (std::size_t i = 0; i < std::min<std::size_t>(2, maxima.size()); ++i)
+    text << (i ? ", then " : "") << "x = " << std::setprecision(3) << x_mm[maxima[i]] << " mm (" << std::setprecision(digits)
+         << value[maxima[i]] << ")";
+  return text.str();
+}
+
 /// One model on one mesh: the master plate's table rows and datasets, rotations, spectrum, and
 /// the terminal's summary line.
 void report_model(const H5File& in, ReportFiles& files, const std::string& model, const MeshTables& mesh,
@@ -342,11 +357,15 @@ void report_model(const H5File& in, ReportFiles& files, const std::string& model
     } catch (const InputError& e) {
       report.lines.push_back(model + " on " + mesh.name + ": no axial spectrum (" + e.what() + ")");
     }
-  const auto peak = static_cast<std::size_t>(std::max_element(rate.mean.begin(), rate.mean.end()) - rate.mean.begin());
   const double mean = std::accumulate(rate.mean.begin(), rate.mean.end(), 0.0) / static_cast<double>(map.masters());
   std::ostringstream line;
-  line << std::setprecision(4) << model << " on " << mesh.name << ": mean " << mean << " W/m^2, peak " << rate.mean[peak]
-       << " W/m^2 at x = " << std::setprecision(3) << x_mm[peak] << " mm";
+  line << std::setprecision(4) << model << " on " << mesh.name << ": mean " << mean << " W/m^2, peaks (W/m^2) ";
+  if (map.one_dimensional) {
+    line << peaks_text(x_mm, rate.mean, 4);  // master facets in plate order
+  } else {
+    const auto peak = static_cast<std::size_t>(std::max_element(rate.mean.begin(), rate.mean.end()) - rate.mean.begin());
+    line << "highest at x = " << std::setprecision(3) << x_mm[peak] << " mm (" << std::setprecision(4) << rate.mean[peak] << ")";
+  }
   if (std::isfinite(last_c)) line << std::setprecision(3) << ", convergence c_" << last_rotation << " = " << last_c;
   report.lines.push_back(line.str());
 }
@@ -362,7 +381,10 @@ WearReport make_wear_report(const fs::path& run_dir, fs::path output, const fs::
   report.output = output.empty() ? run_dir / "wear" : output;
   const MeasuredLoss loss = measured.empty() ? MeasuredLoss{} : read_measured_loss(measured);  // bad input first
   fs::create_directories(report.output);
-  if (!measured.empty()) write_measured_loss(report.output / "measured_loss.csv", measured, loss);
+  if (!measured.empty()) {
+    write_measured_loss(report.output / "measured_loss.csv", measured, loss);
+    report.lines.push_back("measured loss 2383-7060 h, peaks (mm) " + peaks_text(loss.x_mm, loss.loss_mm, 3));
+  }
   const std::vector<MeshTables> meshes = read_plate_maps(in, report);
   report.models = in.members("/models");
   for (const MeshTables& m : meshes) report.meshes.push_back(m.name);

@@ -28,8 +28,8 @@ void keep_headroom(Vector& v) {
 inline Vec3 minimum_image(const Periodicity& periodic, const Vec3& d) {
   Vec3 shift = Vec3::Zero();
   if (!periodic.enabled()) return shift;
-  // nearbyint, not round: it compiles to one instruction (round is a library call, 4 % of a
-  // periodic slice's run); they differ only at exactly half a period, where both images are as near
+  // nearbyint, not round: it compiles to one instruction (round is a library call, which showed in
+  // a periodic slice's profile); they differ only at exactly half a period, where both images are as near
   shift[periodic.axis] = -periodic.length() * std::nearbyint(d[periodic.axis] / periodic.length());
   return shift;
 }
