@@ -60,3 +60,17 @@ run_case1_from_steady() {
   "${LAUNCH[@]}" "$MILLSIM" run "$CASE1" -q -o "$out" --threads "$threads" --set "initial_state.file=$CASE1_STATE" \
     --set "time.end=$end" --set output.final_state=false "$@"
 }
+
+# The industrial 1D periodic slice at the end of a full run (runs/slice-1d-periodic, made once if
+# missing: about 9 minutes on 2 cores): sets SLICE, STATE and SLICE_END (SECONDS after the state).
+SLICE=scenarios/industrial-wear/slice-1d-periodic.yaml
+STATE=runs/slice-1d-periodic/final_state.h5
+slice_state() {
+  if [ ! -f "$STATE" ]; then
+    echo "bench: running $SLICE once (2 + 3 rotations) -> $STATE" >&2
+    "$MILLSIM" run "$SLICE" -q -o runs/slice-1d-periodic --threads 2
+  fi
+  local start
+  start=$("$PY" -c "import json; print(json.load(open('runs/slice-1d-periodic/summary.json'))['simulated_s'])")
+  SLICE_END=$("$PY" -c "print($start + $1)")
+}

@@ -5,16 +5,9 @@
 # Needs Debian's linux-perf (perf) and permission to profile (root, or kernel.perf_event_paranoid <= 1).
 # Usage: tools/bench/profile_slice.sh
 source "$(dirname "$0")/common.sh"
-SLICE=scenarios/industrial-wear/slice-1d-periodic.yaml
-STATE=runs/slice-1d-periodic/final_state.h5
-if [ ! -f "$STATE" ]; then
-  echo "bench: running $SLICE once (2 + 3 rotations) -> $STATE" >&2
-  "$MILLSIM" run "$SLICE" -q -o runs/slice-1d-periodic --threads 2
-fi
-start=$("$PY" -c "import json; print(json.load(open('runs/slice-1d-periodic/summary.json'))['simulated_s'])")
-end=$("$PY" -c "print($start + 0.2)")
+slice_state 0.2
 out=$(mktemp -d)
 perf record -q -o "$out/perf.data" "$MILLSIM" run "$SLICE" -q -o "$out/run" --threads 1 --set "initial_state.file=$STATE" \
-  --set "time.end=$end" --set recorders=[] --set wear=[] --set output.final_state=false > /dev/null 2>&1
+  --set "time.end=$SLICE_END" --set recorders=[] --set wear=[] --set output.final_state=false > /dev/null 2>&1
 perf report -i "$out/perf.data" --no-children --stdio 2> /dev/null |
   awk '/^ +[0-9]+\.[0-9]+%/ && $1 + 0 >= 0.5 {share = $1; sub(/.*\[[.k]\] /, ""); print share, $0}'

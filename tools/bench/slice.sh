@@ -7,14 +7,7 @@
 # Prints wall time, particle-steps/s and the detection and wear phases of each run.
 # Usage: [REPEATS=n] tools/bench/slice.sh
 source "$(dirname "$0")/common.sh"
-SLICE=scenarios/industrial-wear/slice-1d-periodic.yaml
-STATE=runs/slice-1d-periodic/final_state.h5
-if [ ! -f "$STATE" ]; then
-  echo "bench: running $SLICE once (2 + 3 rotations) -> $STATE" >&2
-  "$MILLSIM" run "$SLICE" -q -o runs/slice-1d-periodic --threads 2
-fi
-start=$("$PY" -c "import json; print(json.load(open('runs/slice-1d-periodic/summary.json'))['simulated_s'])")
-end=$("$PY" -c "print($start + 0.5)")
+slice_state 0.5
 out=$(mktemp -d)
 for repeat in $(seq "${REPEATS:-2}"); do
   for variant in "wear" "no_wear --set wear=[]" "skin_17.5mm --set detector.skin=0.0175" "skin_26mm --set detector.skin=0.026"; do
@@ -22,7 +15,7 @@ for repeat in $(seq "${REPEATS:-2}"); do
     extra=()
     [ "$name" = "$variant" ] || read -r -a extra <<< "${variant#* }"
     OMP_PROC_BIND=true OMP_PLACES=cores "$MILLSIM" run "$SLICE" -q -o "$out/$name" --threads 2 \
-      --set "initial_state.file=$STATE" --set "time.end=$end" --set recorders=[] --set output.final_state=false "${extra[@]}"
+      --set "initial_state.file=$STATE" --set "time.end=$SLICE_END" --set recorders=[] --set output.final_state=false "${extra[@]}"
     "$PY" -c "
 import json; s = json.load(open('$out/$name/summary.json')); p = s['phase_wall_s']
 print(f\"round $repeat  {'$name':12s} {s['wall_s']:6.2f} s  {s['particle_steps_per_s']:.3g} particle-steps/s  detect {p['detect']:.2f} s  wear {p['wear']:.2f} s\")"
