@@ -51,7 +51,9 @@ add_millsim_tests(millsim_unit_tests unit
   unit/test_layers.cpp
   unit/test_wear_kit.cpp
   unit/test_wear_report.cpp
-  unit/test_real_wear.cpp)
+  unit/test_real_wear.cpp
+  unit/test_liner_update.cpp
+  unit/test_smoothers.cpp)
 add_millsim_tests(millsim_physics_tests physics
   physics/test_basic_physics.cpp
   physics/test_analytic.cpp

@@ -2,6 +2,7 @@ add_library(millsim_app SHARED
   src/bodies.cpp
   src/liner.cpp
   src/liner_2d.cpp
+  src/liner_update.cpp
   src/mill.cpp
   src/real_wear.cpp
   src/report.cpp

@@ -5,6 +5,7 @@ add_library(millsim SHARED
   src/error.cpp
   src/mesh_contacts.cpp
   src/params.cpp
+  src/plate_surface.cpp
   src/plugin.cpp
   src/registry.cpp
   src/scenario.cpp

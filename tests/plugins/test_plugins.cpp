@@ -45,8 +45,8 @@ class TestWear final : public WearModel {
 class TestSmoother final : public Smoother {
  public:
   explicit TestSmoother(const PluginArgs& args) : offset_(args.params.number("offset")) {}
-  void smooth(Mesh& mesh) override {
-    for (auto& v : mesh.vertices) v.z() += offset_;
+  void smooth(PlateSurface& plate) override {
+    for (auto& v : plate.vertices) v.z() += offset_;
   }
   double offset_;
 };

@@ -52,10 +52,10 @@ TEST_CASE("a plugin of every kind loads by name and has the right interface", "[
   auto smoother_specs = registry.info(PluginKind::smoother, "test_smoother").params;
   auto smoother = registry.create<Smoother>(PluginKind::smoother, "test_smoother",
                                             args_for(validated(smoother_specs), scene));
-  Mesh mesh;
-  mesh.vertices = {Vec3::Zero()};
-  smoother->smooth(mesh);
-  CHECK(mesh.vertices[0].z() == Approx(0.001));
+  PlateSurface plate;
+  plate.vertices = {Vec3::Zero()};
+  smoother->smooth(plate);
+  CHECK(plate.vertices[0].z() == Approx(0.001));
 }
 
 TEST_CASE("an unknown plugin name lists the valid names", "[registry]") {

@@ -1,3 +1,4 @@
+#include <millsim/app/atomic_file.hpp>
 #include <millsim/app/wear_output.hpp>
 #include <millsim/error.hpp>
 #include <millsim/io/hdf5.hpp>
@@ -44,14 +45,6 @@ std::vector<double> per_area(const std::vector<double>& value, const Mesh& mesh,
   std::vector<double> out(value.size());
   for (std::size_t f = 0; f < value.size(); ++f) out[f] = seconds > 0.0 ? value[f] / mesh.area[f] / seconds : 0.0;
   return out;
-}
-
-/// Writes through a temporary file and a rename, so a reader never sees a half-written file.
-template <class Writer>
-void write_atomically(const fs::path& file, Writer&& writer) {
-  const fs::path temporary = file.string() + ".part";
-  writer(temporary);
-  fs::rename(temporary, file);
 }
 
 /// A mesh's facet tables under /meshes/<name>/ (docs/wear.md#outputs-of-a-run).

@@ -5,6 +5,7 @@
 #include <millsim/contacts.hpp>
 #include <millsim/export.hpp>
 #include <millsim/params.hpp>
+#include <millsim/plate_surface.hpp>
 #include <millsim/scene.hpp>
 
 #include <boost/dll/alias.hpp>
@@ -22,7 +23,7 @@ namespace millsim {
 
 /// Bumped whenever an interface or PluginInfo changes; plugins built against another value are
 /// refused at load time.
-inline constexpr int plugin_api_version = 7;  // 7: WearModel::facet_wear instead of write, FacetWear; 6: PluginInfo without stub, kinds contact and wear, Needs::facet_shares and contact_kinematics, ContactList kinematics columns, TimestepData, ContactLaw::provides_kinematics, Plugin::save_state/restore_state; 5: PluginInfo::eigen_alignment, VerletDetector layout; 4: ContactList and VerletDetector layouts, TangentialSpring::bind; 3: sphere ids and reordering; 2: saved state, time origin, facet segments, VerletDetector
+inline constexpr int plugin_api_version = 8;  // 8: Smoother::smooth(PlateSurface&); 7: WearModel::facet_wear instead of write, FacetWear; 6: PluginInfo without stub, kinds contact and wear, Needs::facet_shares and contact_kinematics, ContactList kinematics columns, TimestepData, ContactLaw::provides_kinematics, Plugin::save_state/restore_state; 5: PluginInfo::eigen_alignment, VerletDetector layout; 4: ContactList and VerletDetector layouts, TangentialSpring::bind; 3: sphere ids and reordering; 2: saved state, time origin, facet segments, VerletDetector
 
 /// The kinds of plugin; each kind's name is also its scenario key (`detector`, `contact`, `wear`,
 /// `recorders`' items) and its folder under plugins/.
@@ -185,11 +186,13 @@ class MILLSIM_API WearModel : public Plugin {
   virtual FacetWear facet_wear() const = 0;
 };
 
-/// Smooths a worn mesh in place.
+/// Smooths the master plate after a wear update (docs/wear-study.md), in place: it sees the
+/// plate's vertices, triangles and periodic neighbourhood (rings across plate edges). The study
+/// regularises the plate afterwards (twins averaged, lateral vertices back on the end planes).
 class MILLSIM_API Smoother : public Plugin {
  public:
   ~Smoother() override;
-  virtual void smooth(Mesh& mesh) = 0;
+  virtual void smooth(PlateSurface& plate) = 0;
 };
 
 /// Writes data during a run. Called every step after integration; it decides itself whether

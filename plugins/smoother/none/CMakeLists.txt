@@ -1,0 +1,1 @@
+millsim_add_plugin(none KIND smoother SOURCES none.cpp INSTALL)

@@ -1,0 +1,1 @@
+millsim_add_plugin(relaxation KIND smoother SOURCES relaxation.cpp INSTALL)

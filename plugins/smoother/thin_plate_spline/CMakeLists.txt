@@ -1,0 +1,1 @@
+millsim_add_plugin(thin_plate_spline KIND smoother SOURCES thin_plate_spline.cpp INSTALL)
