@@ -11,7 +11,8 @@ add_library(millsim_app SHARED
   src/state_file.cpp
   src/timestep.cpp
   src/wear_output.cpp
-  src/wear_report.cpp)
+  src/wear_report.cpp
+  src/wear_study.cpp)
 add_library(millsim::app ALIAS millsim_app)
 # The application's headers are not installed: plugins see the core (and io) only.
 target_include_directories(millsim_app PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
@@ -25,11 +26,11 @@ set_target_properties(millsim_app PROPERTIES VERSION ${PROJECT_VERSION} SOVERSIO
 add_executable(millsim_cli cli/main.cpp)
 target_link_libraries(millsim_cli PRIVATE millsim_app CLI11::CLI11)
 target_compile_options(millsim_cli PRIVATE -Wall -Wextra)
-# `millsim wear` runs tools/wear/plot_wear.py: installed beside the binary, else the source tree's
+# `millsim wear` runs tools/wear/plot_wear.py, a study tools/wear/plot_study.py: installed beside the binary, else the source tree's
 target_compile_definitions(millsim_cli PRIVATE MILLSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(millsim_cli PROPERTIES OUTPUT_NAME millsim
   BUILD_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}" INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 install(TARGETS millsim_app LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS millsim_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES ${PROJECT_SOURCE_DIR}/tools/wear/plot_wear.py DESTINATION ${CMAKE_INSTALL_DATADIR}/millsim/tools)
+install(FILES ${PROJECT_SOURCE_DIR}/tools/wear/plot_wear.py ${PROJECT_SOURCE_DIR}/tools/wear/plot_study.py DESTINATION ${CMAKE_INSTALL_DATADIR}/millsim/tools)

@@ -69,38 +69,42 @@ TEST_CASE("a uniform loss moves a cylinder's vertices radially and removes the p
   const PlateSurface before = plate;
   const double loss = 0.001;
   const WearUpdate update = apply_wear(plate, std::vector<double>(plate.facets(), loss));
+  // the vertices move radially, each chord by the loss along its own normal: the ring's radius
+  // grows by loss / cos(h / 2) (h the angle a chord spans), the prisms widen outward by (1 + loss / 2 R)
+  const double h = 30.0 * degree / 10;
   for (std::size_t v = 0; v < plate.size(); ++v) {
-    CHECK(std::hypot(plate.vertices[v].x(), plate.vertices[v].z()) == Approx(1.0 + loss).epsilon(1e-12));
+    CHECK(std::hypot(plate.vertices[v].x(), plate.vertices[v].z()) == Approx(1.0 + loss / std::cos(0.5 * h)).epsilon(1e-12));
     CHECK(plate.vertices[v].y() == Approx(before.vertices[v].y()).margin(1e-15));
   }
-  // vertices move radially by the loss, so each chord moves by loss cos(h / 2) (h the angle it spans),
-  // and the prisms widen outward by (1 + loss / 2 R)
-  const double h = 30.0 * degree / 10;
-  CHECK(update.removed_m3 == Approx(update.predicted_m3 * std::cos(0.5 * h) * (1.0 + 0.5 * loss)).epsilon(1e-9));
+  CHECK(update.removed_m3 == Approx(update.predicted_m3 * (1.0 + 0.5 * loss / std::cos(0.5 * h))).epsilon(1e-9));
   CHECK(volume_between(before, plate) == Approx(update.removed_m3));
   CHECK(volume_between(plate, before) == Approx(-update.removed_m3));
 }
 
-TEST_CASE("a vertex moves by the area-weighted mean loss of the facets round it, across plate edges", "[liner_update]") {
+TEST_CASE("a vertex moves so that the facets round it recede by their area-weighted mean loss", "[liner_update]") {
   PlateSurface plate = plate_of(plate_profile(12, 11, bumpy), 12, 2, true);
   std::vector<double> loss(plate.facets());
   for (std::size_t f = 0; f < plate.facets(); ++f) loss[f] = 1e-4 * (1 + plate.segment[f]);  // linear along the plate
   const PlateSurface before = plate;
+  const std::vector<Vec3> normals = outward_vertex_normals(before);
   const WearUpdate update = apply_wear(plate, loss);
   for (std::size_t v = 0; v < plate.size(); ++v) {
-    double weighted = 0.0, area = 0.0;
+    double weighted = 0.0, area = 0.0, along = 0.0;
     for (const auto& around : plate.facets_around[v]) {
       const auto f = static_cast<std::size_t>(around.vertex);
       weighted += before.facet_area(f) * loss[f];
       area += before.facet_area(f);
+      // how far the facet's plane moved at this vertex, along the facet's normal
+      along += before.facet_area(f) * (plate.vertices[v] - before.vertices[v]).dot(-before.moved_direction(before.facet_normal(f), around.shift));
     }
-    CHECK(update.vertex_move[v] == Approx(weighted / area));
+    CHECK(along / area == Approx(weighted / area).epsilon(1e-3));  // exact up to the spread of the cosines
+    CHECK((plate.vertices[v] - before.vertices[v]).normalized().dot(normals[v]) == Approx(1.0));
   }
   // the leading edge (segment 0, loss 1e-4) and the trailing edge (segment 9, 1e-3) meet: their
-  // vertices move by the mean, 5.5e-4, on both sides of the plate edge
+  // vertices move alike on both sides of the plate edge, by about the mean, 5.5e-4
   for (std::size_t v = 0; v < plate.size(); ++v)
     if (plate.twins[static_cast<std::size_t>(plate.point[v])].size() > 1 && std::abs(plate.angle(before.vertices[v])) < 1e-9)
-      CHECK(update.vertex_move[v] == Approx(5.5e-4));
+      CHECK(update.vertex_move[v] == Approx(5.5e-4).epsilon(0.01));
   CHECK(update.removed_m3 == Approx(update.predicted_m3).epsilon(0.01));
 }
 
@@ -111,20 +115,17 @@ TEST_CASE("the update's checks stop a wrong update with a clear message", "[line
     loss[3] = -1e-4;
     CHECK_THROWS_WITH(apply_wear(plate, loss), Contains("facet 3") && Contains("must be finite and >= 0"));
   }
-  SECTION("a loss of the order of the radius: the volume does not add up") {
-    // a 0.2 m loss on a 1 m ring: prisms 10 % larger than loss x area
-    CHECK_THROWS_WITH(apply_wear(plate, std::vector<double>(plate.facets(), 0.2)),
-                      Contains("removed") && Contains("apart"));
+  SECTION("a loss of the order of the radius still adds up: the update goes in increments") {
+    const WearUpdate update = apply_wear(plate, std::vector<double>(plate.facets(), 0.2));
+    CHECK(update.increments > 10);
+    CHECK(update.removed_m3 == Approx(update.predicted_m3).epsilon(0.01));
   }
-  SECTION("a deliberately wrong update: the surface moved twice as far as the losses say") {
+  SECTION("a deliberately wrong update fails the volume check: the surface moved twice as far as the losses say") {
     const PlateSurface before = plate;
-    apply_wear(plate, std::vector<double>(plate.facets(), 2e-3));
-    const double predicted = 1e-3 * [&] {
-      double a = 0.0;
-      for (std::size_t f = 0; f < before.facets(); ++f) a += before.facet_area(f);
-      return a;
-    }();
-    CHECK(std::abs(volume_between(before, plate) - predicted) > 0.5 * predicted);
+    const WearUpdate right = apply_wear(plate, std::vector<double>(plate.facets(), 2e-3));
+    CHECK(volume_problem(volume_between(before, plate), right.predicted_m3).empty());
+    CHECK_THAT(volume_problem(volume_between(before, plate), 0.5 * right.predicted_m3),
+               Contains("the wear update removed") && Contains("apart"));
   }
   SECTION("a folded facet") {
     PlateSurface folded = plate;
@@ -194,4 +195,13 @@ TEST_CASE("a liner ring's mean radius encloses its volume", "[liner_update]") {
   const Mesh cylinder = build_liner_mesh(plate_profile(12, 11, unit_circle), {12, 0.0, 0.3, 2});
   const double n = 120.0;  // chords round the ring
   CHECK(ring_mean_radius(cylinder, 0.3) == Approx(std::sqrt(n * std::sin(2.0 * std::numbers::pi / n) / (2.0 * std::numbers::pi))));
+}
+
+TEST_CASE("a uniform 5 mm loss on the industrial slice's 1D plate removes the predicted volume within 1 %", "[liner_update]") {
+  const ProfileCurve profile = read_profile_csv(source_dir / "scenarios/industrial-wear/liners/duolift_5p8m_2383h.csv");
+  const Mesh liner = build_liner_mesh(split_equal_segments(profile, 0.015, 35), {36, 0.0, 0.25, 3});
+  PlateSurface plate = master_plate_surface(liner, 36, true, 2.9);
+  const WearUpdate update = apply_wear(plate, std::vector<double>(plate.facets(), 0.005));
+  INFO("removed / predicted - 1 = " << update.removed_m3 / update.predicted_m3 - 1.0);
+  CHECK(std::abs(update.removed_m3 / update.predicted_m3 - 1.0) < 0.01);
 }

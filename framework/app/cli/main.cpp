@@ -10,6 +10,7 @@
 #include <millsim/simulation.hpp>
 #include <millsim/app/timestep.hpp>
 #include <millsim/app/wear_report.hpp>
+#include <millsim/app/wear_study.hpp>
 #include <millsim/version.hpp>
 
 #include <CLI/CLI.hpp>
@@ -60,7 +61,34 @@ struct Options {
   std::string earlier_profile, later_profile;
   double hours = 0.0;
   int plates = 36, segments = 35;
+  int stop_after_steps = -1;
 };
+
+std::string shell_quote(const std::string& text) {
+  std::string quoted = "'";
+  for (char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+/// Runs tools/wear/<script> (installed or in the source tree) with Debian's python3, where
+/// python3-matplotlib installs (tools/install-deps.sh --docs), before any other on PATH.
+void run_plot_script(const std::string& script, const std::string& arguments) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  const fs::path exe = fs::canonical("/proc/self/exe", error);
+  fs::path found;
+  for (const fs::path& candidate : {exe.parent_path().parent_path() / "share/millsim/tools" / script,
+                                    fs::path(MILLSIM_SOURCE_DIR) / "tools/wear" / script})
+    if (found.empty() && fs::exists(candidate)) found = candidate;
+  if (found.empty()) {
+    std::cout << "note: " << script << " not found: no plots\n";
+    return;
+  }
+  const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string command = python + " " + shell_quote(found.string()) + " " + arguments;
+  if (std::system(command.c_str()) != 0)
+    std::cout << "note: the plots failed (they need python3-matplotlib: tools/install-deps.sh --docs); the tables are written\n";
+}
 
 /// The numbers a scene builder derived (a mill's mean diameter, rpm, balls), one per line.
 void print_derived(const Scene& scene) {
@@ -70,6 +98,12 @@ void print_derived(const Scene& scene) {
 int command_check(const Options& o) {
   PluginRegistry registry;
   load_default_plugins(registry, o.plugin_folders);
+  if (is_study_file(o.scenario)) {
+    const WearStudy study = read_wear_study(o.scenario, o.overrides, registry);
+    std::cout << o.scenario << ": ok (wear study " << study.name << ", " << study.steps.size() - 1 << " steps from "
+              << study.steps.front() << " to " << study.steps.back() << " h)\n";
+    return exit_ok;
+  }
   Scenario scenario = load_scenario(o.scenario, o.overrides, registry);
   std::cout << o.scenario << ": ok (" << scenario.scene.spheres.size() << " spheres, "
             << scenario.scene.facet_count() << " facets, " << scenario.scene.planes.size() << " planes, "
@@ -78,11 +112,25 @@ int command_check(const Options& o) {
   return exit_ok;
 }
 
+/// A study file: the wear study's steps (docs/wear-study.md), then its report and plots.
+int command_run_study(const Options& o, PluginRegistry& registry) {
+  const WearStudy study = read_wear_study(o.scenario, o.overrides, registry);
+  StudyOptions options;
+  options.output_dir = o.output_dir;
+  options.threads = o.threads;
+  options.log = o.quiet ? nullptr : &std::cout;
+  options.stop_after_steps = o.stop_after_steps;
+  const std::filesystem::path out = run_wear_study(study, registry, options);
+  if (o.stop_after_steps < 0) run_plot_script("plot_study.py", shell_quote(out.string()));
+  return exit_ok;
+}
+
 int command_run(const Options& o) {
   PluginRegistry registry;
   const bool terminal = isatty(STDOUT_FILENO) != 0;
   if (!o.quiet) registry.set_log(&std::cout);
   load_default_plugins(registry, o.plugin_folders);
+  if (is_study_file(o.scenario)) return command_run_study(o, registry);
   Scenario scenario = load_scenario(o.scenario, o.overrides, registry);
   RunOptions options;
   options.output_dir = o.output_dir;
@@ -132,6 +180,11 @@ int command_mesh(const Options& o) {
 
 /// Steady state, window averages, density and shoulder/toe of a finished run (docs/report.md).
 int command_report(Options& o) {
+  if (std::filesystem::exists(std::filesystem::path(o.run_dir) / "study_info.yaml")) {
+    for (const std::string& line : report_wear_study(o.run_dir)) std::cout << line << "\n";
+    run_plot_script("plot_study.py", shell_quote(o.run_dir));
+    return exit_ok;
+  }
   o.report.output = o.report_output;
   const Report r = make_report(o.run_dir, o.report);
   std::cout << "window " << r.window_start << "-" << r.window_end << " s, " << r.samples << " samples";
@@ -149,40 +202,15 @@ int command_report(Options& o) {
   return exit_ok;
 }
 
-/// tools/wear/plot_wear.py, installed or in the source tree, if there is one.
-std::filesystem::path wear_plot_script() {
-  namespace fs = std::filesystem;
-  std::error_code error;
-  const fs::path exe = fs::canonical("/proc/self/exe", error);
-  for (const fs::path& candidate : {exe.parent_path().parent_path() / "share/millsim/tools/plot_wear.py",
-                                    fs::path(MILLSIM_SOURCE_DIR) / "tools/wear/plot_wear.py"})
-    if (fs::exists(candidate)) return candidate;
-  return {};
-}
-
-std::string shell_quote(const std::string& text) {
-  std::string quoted = "'";
-  for (char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
-
 /// Master plate, spread and convergence of a run's wear outputs, and their plots (docs/wear.md).
 int command_wear(const Options& o) {
   const WearReport r = make_wear_report(o.run_dir, o.report_output, o.measured_profiles);
   for (const std::string& line : r.lines) std::cout << "  " << line << "\n";
   std::cout << "wrote " << (r.output / "master_plate.csv").string() << ", master_plate.h5 and convergence.csv\n";
   if (o.no_plots) return exit_ok;
-  const std::filesystem::path script = wear_plot_script();
-  if (script.empty()) {
-    std::cout << "note: plot_wear.py not found: no plots\n";
-    return exit_ok;
-  }
-  // Debian's python3, where python3-matplotlib installs (tools/install-deps.sh --docs), before any other on PATH
-  const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  std::string command = python + " " + shell_quote(script.string()) + " " + shell_quote(r.output.string());
-  if (!o.measured_profiles.empty()) command += " --measured " + shell_quote((r.output / "measured_loss.csv").string());
-  if (std::system(command.c_str()) != 0)
-    std::cout << "note: the plots failed (they need python3-matplotlib: tools/install-deps.sh --docs); the tables are written\n";
+  std::string arguments = shell_quote(r.output.string());
+  if (!o.measured_profiles.empty()) arguments += " --measured " + shell_quote((r.output / "measured_loss.csv").string());
+  run_plot_script("plot_wear.py", arguments);
   return exit_ok;
 }
 
@@ -247,7 +275,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   Options o;
 
-  auto* run = app.add_subcommand("run", "run a scenario and write its outputs");
+  auto* run = app.add_subcommand("run", "run a scenario or a study (a file with a `study:` block) and write its outputs");
   run->add_option("scenario", o.scenario, "scenario YAML file")->required()->check(CLI::ExistingFile);
   run->add_option("-o,--output", o.output_dir, "output folder (default: the scenario's output.dir)");
   run->add_option("--set", o.overrides, "override a scenario key: a.b.c=value (repeatable)");
@@ -255,6 +283,8 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   run->add_option("--plugin-path", o.plugin_folders, "extra plugin folder (repeatable)");
   run->add_flag("-q,--quiet", o.quiet, "print nothing but errors");
+  run->add_option("--stop-after-steps", o.stop_after_steps, "a study: stop after this many finished steps (a rerun goes on)")
+      ->check(CLI::NonNegativeNumber);
 
   auto* check = app.add_subcommand("check", "validate a scenario without running it (exit 0 if valid, 2 if not)");
   check->add_option("scenario", o.scenario, "scenario YAML file")->required()->check(CLI::ExistingFile);
@@ -281,7 +311,7 @@ int main(int argc, char** argv) {
 
   auto* report = app.add_subcommand("report", "steady state, window averages with standard errors, artificial power, "
                                                "position density, limit contour, shoulder and toe of a run");
-  report->add_option("run_dir", o.run_dir, "a run's output folder")->required()->check(CLI::ExistingDirectory);
+  report->add_option("run_dir", o.run_dir, "a run's or a study's output folder")->required()->check(CLI::ExistingDirectory);
   report->add_option("--from", o.report.from, "window start, s (default: the detected steady state)")
       ->check(CLI::NonNegativeNumber);
   report->add_option("--to", o.report.to, "window end, s (default: the run's end)")->check(CLI::NonNegativeNumber);

@@ -1,6 +1,7 @@
 #include "bodies.hpp"
 
 #include <millsim/app/liner.hpp>
+#include <millsim/app/liner_update.hpp>
 #include <millsim/app/mill.hpp>
 #include <millsim/io/meshes.hpp>
 
@@ -280,11 +281,38 @@ bool read_inline_mesh(const BlockValidator& check, const Params& params, const s
   return true;
 }
 
-/// A liner mesh from a plate profile file (docs/liners.md).
+/// Radii of a mill's shell: mean (equal-area circle), innermost and outermost point.
+struct MillRadii {
+  double mean = 0.0, inner = 0.0, outer = 0.0;
+};
+
+/// A worn liner from a plate file of the wear study (docs/wear-study.md#files): the plate tiled
+/// round the ring; it must span 360 / plates degrees and the liner's axial extent.
+Mesh read_plate_liner(const fs::path& file, int plates, double y_low, double y_high) {
+  const PlateSurface plate = read_plate_file(file);
+  if (std::abs(plate.sector * plates - 2.0 * std::numbers::pi) > 1e-9)
+    throw InputError(file.string() + ": the plate spans " + std::to_string(plate.sector * 180.0 / std::numbers::pi) +
+                     " deg, but " + std::to_string(plates) + " plates need " + std::to_string(360.0 / plates) + " deg");
+  if (std::abs(plate.y_low - y_low) > 1e-9 || std::abs(plate.y_high - y_high) > 1e-9)
+    throw InputError(file.string() + ": the plate spans y = " + std::to_string(plate.y_low) + " .. " +
+                     std::to_string(plate.y_high) + " m, but the liner spans " + std::to_string(y_low) + " .. " +
+                     std::to_string(y_high) + " m");
+  return tile_plates(plate, plates);
+}
+
+MillRadii radii_of(const Mesh& mesh, double length) {
+  MillRadii r{ring_mean_radius(mesh, length), INFINITY, 0.0};
+  for (const Vec3& v : mesh.vertices) r.inner = std::min(r.inner, std::hypot(v.x(), v.z())), r.outer = std::max(r.outer, std::hypot(v.x(), v.z()));
+  return r;
+}
+
+/// A liner mesh from a plate profile file or a plate file (docs/liners.md).
 bool read_liner(const BlockValidator& check, YAML::Node block, const std::string& path, const fs::path& dir, Mesh& mesh,
-                ProfileCurve* profile = nullptr, int* plate_count = nullptr) {
+                MillRadii* radii = nullptr) {
   static const ParamSpecs specs{
-      ParamSpec::string("profile", "plate profile CSV (angle_deg,radius_m), relative to the scenario"),
+      ParamSpec::string("profile", "plate profile CSV (angle_deg,radius_m), relative to the scenario").with_default("null"),
+      ParamSpec::string("plate_mesh", "instead of a profile: a plate file (HDF5) of the wear study, tiled to every plate "
+                                      "(docs/wear-study.md)").with_default("null"),
       ParamSpec::integer("plates", "plates per ring; the profile must span 360 / plates degrees").at_least(1),
       ParamSpec::number("length", "m", "length along y").positive(),
       ParamSpec::number("y_centre", "m", "y of the liner's middle").with_default("0"),
@@ -302,16 +330,25 @@ bool read_liner(const BlockValidator& check, YAML::Node block, const std::string
           .with_default("0").at_least(0),
       ParamSpec::number("size", "m", "unstructured: target triangle edge length").with_default("0.015").positive()};
   Params p = check.validate(block, path, specs);
-  if (!p.has("profile") || !p.has("plates") || !p.has("length")) return false;
-  const ProfileCurve file = read_profile_csv(dir / p.string("profile"));
+  if (p.has("profile") == p.has("plate_mesh")) {
+    check.error(block, path, "a liner needs exactly one of 'profile' (a plate profile CSV) or 'plate_mesh' (a plate file)");
+    return false;
+  }
+  if (!p.has("plates") || !p.has("length")) return false;
   const int plates = static_cast<int>(p.integer("plates"));
+  const double y = p.number("y_centre"), half = 0.5 * p.number("length");
+  if (p.has("plate_mesh")) {
+    mesh = read_plate_liner(dir / p.string("plate_mesh"), plates, y - half, y + half);
+    if (radii) *radii = radii_of(mesh, 2.0 * half);
+    return true;
+  }
+  const ProfileCurve file = read_profile_csv(dir / p.string("profile"));
   const std::string problem = ring_problem(file, plates);
   if (!problem.empty()) {
     check.error(block["plates"], join_path(path, "plates"), p.string("profile") + ": " + problem);
     return false;
   }
   const std::string method = p.string("discretisation");
-  const double y = p.number("y_centre"), half = 0.5 * p.number("length");
   if (method == "unstructured") {
     mesh = build_unstructured_liner_mesh(file, {plates, y - half, y + half, 1}, p.number("size"));
   } else {
@@ -321,8 +358,10 @@ bool read_liner(const BlockValidator& check, YAML::Node block, const std::string
                               : file;
     mesh = build_liner_mesh(plate, {plates, y - half, y + half, static_cast<int>(p.integer("rows"))});
   }
-  if (profile) *profile = file;
-  if (plate_count) *plate_count = plates;
+  if (radii) {
+    const auto [inner, outer] = std::minmax_element(file.radius.begin(), file.radius.end());
+    *radii = {0.5 * mean_diameter(file, plates), *inner, *outer};
+  }
   return true;
 }
 
@@ -335,7 +374,7 @@ void read_mesh(const BlockValidator& check, YAML::Node block, const std::string&
       ParamSpec::number("scale", "-", "factor applied to STL coordinates (0.001 for mm)").with_default("1").positive(),
       ParamSpec::node("cylinder", "generated inner cylinder surface about y: {radius, length, segments, rows}")
           .with_default("null"),
-      ParamSpec::node("liner", "liner from a plate profile: {profile, plates, length, y_centre, rows, discretisation, "
+      ParamSpec::node("liner", "liner from a plate profile or plate file: {profile | plate_mesh, plates, length, y_centre, rows, discretisation, "
                                "tolerance, vertices, segment, segments, size}, see docs/liners.md").with_default("null"),
       ParamSpec::node("vertices", "inline vertices [x, y, z], m (with `triangles`)").with_default("null"),
       ParamSpec::node("triangles", "inline triangles [i, j, k], 0-based indices into `vertices`").with_default("null"),
@@ -406,11 +445,6 @@ void read_plane(const BlockValidator& check, YAML::Node block, const std::string
   scene.planes.push_back(plane);
 }
 
-/// Radii of a mill's shell: mean (equal-area circle), innermost and outermost point.
-struct MillRadii {
-  double mean = 0.0, inner = 0.0, outer = 0.0;
-};
-
 /// The shell of a `mill` body: a liner from a profile, or a smooth cylinder of the shell
 /// diameter. Returns its radii (all 0 on error).
 MillRadii read_mill_shell(const BlockValidator& check, const Params& params, const std::string& path,
@@ -441,16 +475,14 @@ MillRadii read_mill_shell(const BlockValidator& check, const Params& params, con
       check.error(liner[key], join_path(join_path(path, "liner"), key), std::string("the mill's ") + key + " applies; remove it here");
   liner["length"] = length;
   liner["y_centre"] = y;
-  ProfileCurve profile;
-  int plates = 0;
+  MillRadii radii;
   try {
-    if (!read_liner(check, liner, join_path(path, "liner"), dir, mesh, &profile, &plates)) return {};
+    if (!read_liner(check, liner, join_path(path, "liner"), dir, mesh, &radii)) return {};
   } catch (const InputError& e) {
     check.error(params.node("liner"), join_path(path, "liner"), e.what());
     return {};
   }
-  const auto [inner, outer] = std::minmax_element(profile.radius.begin(), profile.radius.end());
-  return {0.5 * mean_diameter(profile, plates), *inner, *outer};
+  return radii;
 }
 
 /// `type: mill`: shell or liner, end walls or a periodic axis, rotation, and the charge on its
@@ -461,7 +493,7 @@ void read_mill(const BlockValidator& check, YAML::Node block, const std::string&
       ParamSpec::string("material", "material of the liner and end walls"),
       ParamSpec::number("length", "m", "inner length along y").positive(),
       ParamSpec::number("y_centre", "m", "y of the mill's middle").with_default("0"),
-      ParamSpec::node("liner", "plate profile liner: {profile, plates, rows, discretisation, tolerance, vertices, segment, segments, size}").with_default("null"),
+      ParamSpec::node("liner", "plate profile liner: {profile | plate_mesh, plates, rows, discretisation, tolerance, vertices, segment, segments, size}").with_default("null"),
       ParamSpec::number("shell_diameter", "m", "instead of a liner: a smooth cylinder of this diameter").with_default("null").positive(),
       ParamSpec::integer("cylinder_segments", "facets around a smooth cylinder").with_default("96").at_least(3),
       ParamSpec::node("speed", "{rpm: N} or {critical_pct: P} (of sqrt(g / r_mean)); the mill turns negatively about +y"),

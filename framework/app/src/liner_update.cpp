@@ -165,43 +165,79 @@ std::string surface_problem(const PlateSurface& before, const PlateSurface& afte
   return "";
 }
 
-WearUpdate apply_wear(PlateSurface& plate, const std::vector<double>& facet_loss, double volume_tolerance) {
-  if (facet_loss.size() != plate.facets())
-    throw GeometryError("the wear update has " + std::to_string(facet_loss.size()) + " losses for " +
-                        std::to_string(plate.facets()) + " facets");
-  WearUpdate update;
-  for (std::size_t f = 0; f < plate.facets(); ++f) {
-    if (!(facet_loss[f] >= 0.0) || !std::isfinite(facet_loss[f]))
-      throw GeometryError("facet " + std::to_string(f) + " has height loss " + std::to_string(facet_loss[f]) +
-                          " m: a loss must be finite and >= 0");
-    update.predicted_m3 += facet_loss[f] * plate.facet_area(f);
-  }
+namespace {
+
+double shortest_edge(const PlateSurface& plate, std::size_t f) {
+  double shortest = INFINITY;
+  for (int k = 0; k < 3; ++k) shortest = std::min(shortest, (vertex_of(plate, f, (k + 1) % 3) - vertex_of(plate, f, k)).norm());
+  return shortest;
+}
+
+/// One increment of the update: every vertex along its normal (outward_vertex_normals) so that
+/// the facets round it recede along their own normals by their area-weighted mean loss (least
+/// squares: s = d sum(A c) / sum(A c^2), c the cosine between vertex and facet normal).
+void move_vertices(PlateSurface& plate, const std::vector<double>& loss, WearUpdate& update) {
   const PlateSurface before = plate;
   const std::vector<Vec3> normals = outward_vertex_normals(before);
-  update.vertex_move.resize(plate.size());
   for (std::size_t v = 0; v < plate.size(); ++v) {
-    double weighted = 0.0, area = 0.0;
+    double weighted = 0.0, area = 0.0, cosine = 0.0, cosine2 = 0.0;
     for (const auto& around : before.facets_around[v]) {
       const auto f = static_cast<std::size_t>(around.vertex);
-      weighted += before.facet_area(f) * facet_loss[f];
-      area += before.facet_area(f);
+      const double a = before.facet_area(f);
+      const double c = -normals[v].dot(before.moved_direction(before.facet_normal(f), around.shift));
+      weighted += a * loss[f];
+      area += a;
+      cosine += a * c;
+      cosine2 += a * c * c;
     }
-    update.vertex_move[v] = weighted / area;
-    update.max_move_m = std::max(update.max_move_m, update.vertex_move[v]);
-    plate.vertices[v] = before.vertices[v] + update.vertex_move[v] * normals[v];
+    const double move = weighted / area * cosine / cosine2;
+    update.vertex_move[v] += move;
+    plate.vertices[v] = before.vertices[v] + move * normals[v];
     const double r0 = std::hypot(before.vertices[v].x(), before.vertices[v].z());
     if (std::hypot(plate.vertices[v].x(), plate.vertices[v].z()) < r0 - 1e-12)
       throw GeometryError("the wear update moved vertex " + std::to_string(v) +
                           " towards the mill axis: its normal points out of the liner material");
   }
+  for (std::size_t f = 0; f < plate.facets(); ++f) update.predicted_m3 += loss[f] * before.facet_area(f);
   if (const std::string problem = surface_problem(before, plate); !problem.empty())
     throw GeometryError("the wear update broke the plate: " + problem + " (steps too long for this loss?)");
+}
+
+}  // namespace
+
+WearUpdate apply_wear(PlateSurface& plate, const std::vector<double>& facet_loss, double volume_tolerance) {
+  if (facet_loss.size() != plate.facets())
+    throw GeometryError("the wear update has " + std::to_string(facet_loss.size()) + " losses for " +
+                        std::to_string(plate.facets()) + " facets");
+  double largest = 0.0;  // loss over a quarter of the facet's shortest edge
+  for (std::size_t f = 0; f < plate.facets(); ++f) {
+    if (!(facet_loss[f] >= 0.0) || !std::isfinite(facet_loss[f]))
+      throw GeometryError("facet " + std::to_string(f) + " has height loss " + std::to_string(facet_loss[f]) +
+                          " m: a loss must be finite and >= 0");
+    largest = std::max(largest, facet_loss[f] / (0.25 * shortest_edge(plate, f)));
+  }
+  WearUpdate update;
+  update.vertex_move.assign(plate.size(), 0.0);
+  // increments of at most a quarter of a facet's shortest edge: the normals follow the receding
+  // surface, and each increment's volume is loss x area of the surface it starts from (D52)
+  update.increments = std::max(1, static_cast<int>(std::ceil(largest)));
+  std::vector<double> part(facet_loss);
+  for (double& l : part) l /= update.increments;
+  const PlateSurface before = plate;
+  for (int i = 0; i < update.increments; ++i) move_vertices(plate, part, update);
+  update.max_move_m = *std::max_element(update.vertex_move.begin(), update.vertex_move.end());
   update.removed_m3 = volume_between(before, plate);
-  if (std::abs(update.removed_m3 - update.predicted_m3) > volume_tolerance * std::abs(update.predicted_m3))
-    throw GeometryError("the wear update removed " + format_volume(update.removed_m3) + " per plate, but the losses add up to " +
-                        format_volume(update.predicted_m3) + ": more than " + std::to_string(100 * volume_tolerance) +
-                        " % apart (steps too long for the plate's curvature?)");
+  if (const std::string problem = volume_problem(update.removed_m3, update.predicted_m3, volume_tolerance); !problem.empty())
+    throw GeometryError(problem);
   return update;
+}
+
+std::string volume_problem(double removed_m3, double predicted_m3, double tolerance) {
+  if (std::abs(removed_m3 - predicted_m3) <= tolerance * std::abs(predicted_m3)) return "";
+  std::ostringstream out;
+  out << "the wear update removed " << format_volume(removed_m3) << " per plate, but the losses add up to "
+      << format_volume(predicted_m3) << ": more than " << 100 * tolerance << " % apart";
+  return out.str();
 }
 
 void regularise(PlateSurface& plate) {

@@ -227,6 +227,10 @@ void read_initial_state(const BlockValidator& check, YAML::Node root, Scenario& 
       ParamSpec::choice("contact_history", {"keep", "drop"},
                         "keep: contacts continue with their tangential springs (the same contact law); drop: "
                         "they start afresh (another law)")
+          .with_default("keep"),
+      ParamSpec::choice("plugin_state", {"keep", "drop"},
+                        "keep: wear models and recorders continue their sums from the state; drop: they start afresh "
+                        "(e.g. a new recording on a worn liner)")
           .with_default("keep")};
   Params params = check.validate(block, "initial_state", specs);
   if (!params.has("file")) return;
@@ -236,6 +240,7 @@ void read_initial_state(const BlockValidator& check, YAML::Node root, Scenario& 
   try {
     SavedState state = read_state(file, scenario.scene);
     state.keep_contact_history = params.string("contact_history") == "keep";
+    state.keep_plugin_states = params.string("plugin_state") == "keep";
     scenario.initial_state = std::move(state);
   } catch (const InputError& e) {
     check.error(block["file"], "initial_state.file", e.what());

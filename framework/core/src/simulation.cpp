@@ -94,6 +94,7 @@ void Simulation::adopt_state(const SavedState& state) {
   scene.step_origin = same_dt ? state.header.step_origin : state.header.step;
   ignored_plugin_states_.clear();
   for (const auto& [key, saved] : state.plugins) {
+    if (!state.keep_plugin_states) break;
     const auto taker = std::find_if(keyed_plugins_.begin(), keyed_plugins_.end(), [&](const auto& p) { return p.first == key; });
     if (taker == keyed_plugins_.end()) ignored_plugin_states_.push_back(key);
     else taker->second->restore_state(saved);

@@ -36,6 +36,7 @@ struct MILLSIM_API SavedState {
   std::map<std::string, PluginState> plugins;
   std::filesystem::path file;
   bool keep_contact_history = true;
+  bool keep_plugin_states = true;  ///< false: plugins start afresh (a wear study's next step)
 };
 
 }  // namespace millsim

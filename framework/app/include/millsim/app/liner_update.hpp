@@ -44,18 +44,26 @@ MILLSIM_API std::vector<Vec3> outward_vertex_normals(const PlateSurface& plate);
 MILLSIM_API double volume_between(const PlateSurface& before, const PlateSurface& after);
 
 struct MILLSIM_API WearUpdate {
-  double predicted_m3 = 0.0;  ///< sum of facet loss x area
+  int increments = 1;         ///< the update's equal parts (each at most a quarter of a facet's shortest edge)
+  double predicted_m3 = 0.0;  ///< sum of facet loss x area (per increment, the area it starts from)
   double removed_m3 = 0.0;    ///< volume_between(before, after)
   double max_move_m = 0.0;    ///< largest vertex displacement
-  std::vector<double> vertex_move;  ///< m, per vertex
+  std::vector<double> vertex_move;  ///< m, per vertex, along its normal
 };
 
-/// SPEC 4 stage 6: each vertex moves along its outward normal by the area-weighted mean loss of
-/// the facets round it (across plate edges). `facet_loss` (m, >= 0) per facet of the plate.
+/// SPEC 4 stage 6: each vertex moves along its outward normal so that the facets round it
+/// (across plate edges) recede along their own normals by their area-weighted mean loss (in the
+/// least-squares sense: a vertex at a bend moves a little farther than the loss), in equal
+/// increments of at most a quarter of a facet's shortest edge, normals and areas taken anew for
+/// each (D52). `facet_loss` (m, >= 0) per facet of the plate.
 /// Throws GeometryError when a vertex moved towards the axis, a facet inverted, or the removed
 /// volume differs from the predicted by more than `volume_tolerance` (relative).
 MILLSIM_API WearUpdate apply_wear(PlateSurface& plate, const std::vector<double>& facet_loss,
                                   double volume_tolerance = 0.01);
+
+/// "" or the message when the volume between the surfaces differs from the losses' by more than
+/// `tolerance` (relative): the update's volume check.
+MILLSIM_API std::string volume_problem(double removed_m3, double predicted_m3, double tolerance = 0.01);
 
 /// SPEC 4 stage 6's regularisation: twins (the same point on opposite plate edges, and on the two
 /// ends when periodic) set to their mean, lateral vertices put back on y_low and y_high.

@@ -1,0 +1,168 @@
+// The multi-step wear study end to end (docs/wear-study.md) on a small mill: calibration on two
+// profiles, steps with geometry updates, profiles at output hours, the report, a resumed study
+// bitwise identical to an uninterrupted one, and bad study files refused with file:line.
+#include "../support.hpp"
+
+#include <millsim/app/liner.hpp>
+#include <millsim/app/report.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <sstream>
+
+using namespace test_support;
+using Catch::Matchers::Contains;
+
+namespace {
+
+/// A 40 mm slice of the lab Duolift mill at 40 rpm (83 % of critical, 1.5 s a rotation) with 60
+/// balls (as test_wear_run.cpp's), two wear models.
+fs::path small_study(const std::string& name, const std::string& extra = "") {
+  const fs::path dir = scratch_dir("study_" + name);
+  const fs::path profile = source_dir / "scenarios/lab-mill/liners/duolift_eu.csv";
+  // the "later" measured liner: 1 mm deeper everywhere after 100 h
+  millsim::ProfileCurve later = millsim::read_profile_csv(profile);
+  for (double& r : later.radius) r += 0.001;
+  millsim::write_profile_csv(dir / "later.csv", later, "# the lab plate 1 mm deeper");
+  write_text(dir / "mill.yaml", R"(scenario: small_study_mill
+materials:
+  steel: {density: 7640}
+time: {dt: 4.0e-5, end: 1.0}
+bodies:
+  - type: mill
+    name: liner
+    material: steel
+    length: 0.04
+    liner: {profile: )" + profile.string() + R"(, plates: 20, discretisation: as_given, rows: 2}
+    speed: {rpm: 40}
+    ends: periodic
+    charge: {material: steel, ball_diameter: 0.015, balls: 60, seed: 3}
+contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.5, mu: 0.5}
+recorders: [{type: energy_csv, interval: 0.01}]
+wear: [{type: archard}, {type: normal_damping_energy}]
+)");
+  write_text(dir / "study.yaml", R"(study:
+  type: wear
+  name: small
+  scenario: mill.yaml
+  wear_model: archard
+  calibration: {profiles: {0: )" + profile.string() + R"(, 100: later.csv}}
+  smoother: {type: relaxation, passes: 1}
+  steps: [0, 100, 200]
+  outputs: [50, 100, 200]
+  shell_radius: 0.39
+  first_rotations: 1
+  settle_rotations: 1
+  record_rotations: 1
+  life_limit_mm: 5
+)" + extra);
+  return dir;
+}
+
+}  // namespace
+
+TEST_CASE("a wear study calibrates K, moves the liner step by step and reports", "[study]") {
+  const fs::path dir = small_study("full");
+  // without smoothing, so that the profile can only sink (relaxation fills a sharp valley a little)
+  const auto ran = run(cli + " run " + quoted(dir / "study.yaml") + " -o " + quoted(dir / "out") +
+                       " --threads 1 --set 'study.smoother={type: none}'");
+  INFO(ran.output);
+  REQUIRE(ran.exit_code == 0);
+  const fs::path out = dir / "out";
+  CHECK_THAT(ran.output, Contains("calibrated K ="));
+  // calibration.csv: model,from_h,to_h,K_m2_per_N,...; archard's interval row first
+  std::istringstream calibration(read_text(out / "calibration.csv"));
+  std::string header, archard_row;
+  std::getline(calibration, header);
+  std::getline(calibration, archard_row);
+  CHECK(header == "model,from_h,to_h,K_m2_per_N,mse,relative_error");
+  REQUIRE_THAT(archard_row, Contains("archard,0,100,"));
+  const double k_interval = std::stod(archard_row.substr(std::string("archard,0,100,").size()));
+  CHECK(k_interval > 0.0);
+  // K from the one interval: sum(a b) / sum(a^2); b, measured along the surface normals, is 1 mm /
+  // 100 h where the plate faces the axis and 1 mm cos(tilt) / 100 h on the lifter's flanks
+  const millsim::CsvColumns plot = millsim::read_csv_columns(out / "calibration_archard_0h-100h.csv");
+  const double radial = 0.001 / 100 / 3600;
+  double ab = 0.0, aa = 0.0;
+  std::size_t facing = 0;
+  for (std::size_t m = 0; m < plot["real_m_s"].size(); ++m) {
+    CHECK(plot["real_m_s"][m] > 0.2 * radial);
+    CHECK(plot["real_m_s"][m] < 1.001 * radial);
+    facing += plot["real_m_s"][m] > 0.98 * radial;
+    ab += plot["dem_rate_W_m2"][m] * plot["real_m_s"][m], aa += plot["dem_rate_W_m2"][m] * plot["dem_rate_W_m2"][m];
+  }
+  CHECK(facing >= plot["real_m_s"].size() / 3);
+  CHECK(k_interval == Approx(ab / aa).epsilon(1e-6));
+  for (const char* h : {"0h", "50h", "100h", "200h"}) {
+    CHECK(fs::exists(out / "profiles" / (std::string("profile_") + h + ".csv")));
+    CHECK(fs::exists(out / "liners" / (std::string("liner_") + h + ".vtp")));
+  }
+  // wear only removes material: the profile sinks everywhere, further by 200 h
+  const auto z0 = millsim::read_csv_columns(out / "profiles/profile_0h.csv")["z_mm"];
+  const auto z100 = millsim::read_csv_columns(out / "profiles/profile_100h.csv")["z_mm"];
+  const auto z200 = millsim::read_csv_columns(out / "profiles/profile_200h.csv")["z_mm"];
+  REQUIRE(z0.size() == 25);
+  double mean_loss = 0.0, later_loss = 0.0;
+  for (std::size_t k = 0; k < z0.size(); ++k) {
+    CHECK(z100[k] < z0[k]);
+    CHECK(z200[k] <= z100[k]);  // a facet no ball touched in step 2's recording keeps its height
+    mean_loss += (z0[k] - z100[k]) / 25.0;
+    later_loss += (z100[k] - z200[k]) / 25.0;
+  }
+  CHECK(later_loss > 0.0);
+  CHECK(mean_loss > 0.3);  // about the calibrated 1 mm in 100 h, where the DEM wears as the profiles say
+  CHECK(mean_loss < 3.0);
+  CHECK(fs::exists(out / "report.md"));
+  CHECK_THAT(read_text(out / "report.md"), Contains("| 200 |"));
+  CHECK(fs::exists(out / "steps/2_100h/step.json"));
+  const auto report = run(cli + " report " + quoted(out));
+  CHECK(report.exit_code == 0);
+  CHECK_THAT(report.output, Contains("study report"));
+}
+
+TEST_CASE("a resumed wear study skips finished steps and ends bitwise as the uninterrupted one", "[study]") {
+  const fs::path full = small_study("resume_full"), parts = small_study("resume_parts");
+  REQUIRE(run(cli + " run " + quoted(full / "study.yaml") + " -o " + quoted(full / "out") + " -q --threads 1").exit_code == 0);
+  const auto first = run(cli + " run " + quoted(parts / "study.yaml") + " -o " + quoted(parts / "out") +
+                         " --stop-after-steps 1 --threads 2");
+  REQUIRE(first.exit_code == 0);
+  CHECK(fs::exists(parts / "out/steps/1_0h/step.json"));
+  CHECK(!fs::exists(parts / "out/steps/2_100h"));
+  // a step killed mid-run leaves a run folder without summary: it is run again
+  fs::create_directories(parts / "out/steps/2_100h/run");
+  write_text(parts / "out/steps/2_100h/run/energy.csv", "half-written");
+  const auto second = run(cli + " run " + quoted(parts / "study.yaml") + " -o " + quoted(parts / "out") + " --threads 1");
+  INFO(second.output);
+  REQUIRE(second.exit_code == 0);
+  CHECK_THAT(second.output, Contains("done before"));
+  for (const char* file : {"plates/plate_200h.h5", "profiles/profile_200h.csv", "steps/2_100h/run/final_state.h5",
+                           "calibration.csv"})
+    CHECK(read_text(full / "out" / file) == read_text(parts / "out" / file));
+}
+
+TEST_CASE("a bad study file is refused with file:line before anything runs", "[study]") {
+  const fs::path dir = small_study("bad", "  detail: 1\n");
+  auto bad = run(cli + " check " + quoted(dir / "study.yaml"));
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.output, Contains("study.yaml:15") && Contains("detail"));
+  const fs::path dir2 = small_study("bad_smoother");
+  auto smoother = run(cli + " run " + quoted(dir2 / "study.yaml") + " --set 'study.smoother={type: relaxation, passes: -1}'" +
+                      " -o " + quoted(dir2 / "out"));
+  CHECK(smoother.exit_code == 2);
+  CHECK_THAT(smoother.output, Contains("study.smoother.passes"));
+  CHECK(!fs::exists(dir2 / "out"));
+  auto model = run(cli + " check " + quoted(dir2 / "study.yaml") + " --set study.wear_model=finnie");
+  CHECK(model.exit_code == 2);
+  CHECK_THAT(model.output, Contains("no wear model 'finnie'"));
+  auto ok = run(cli + " check " + quoted(dir2 / "study.yaml"));
+  CHECK(ok.exit_code == 0);
+}
+
+TEST_CASE("every shipped wear study is valid", "[study]") {
+  for (const char* name : {"study-1d-4-steps", "study-1d-8-steps", "study-2d-4-steps", "study-new-liner", "study-1d-2k",
+                           "study-1d-k-first-interval"}) {
+    const auto checked = run(cli + " check " + quoted(source_dir / "scenarios/industrial-wear" / (std::string(name) + ".yaml")));
+    INFO(name << ": " << checked.output);
+    CHECK(checked.exit_code == 0);
+  }
+}

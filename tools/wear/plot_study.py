@@ -1,0 +1,113 @@
+#!/usr/bin/python3
+"""Plots of a wear study's folder (what `millsim run STUDY.yaml` and `millsim report STUDY_DIR` write):
+profiles.png, the predicted master-plate profiles at every written hour over the measured ones
+(solid: predicted, dashed: measured, same colour for the same hour), and, after a calibration,
+calibration_<model>.png: per interval, the real height-loss rate along the plate against K x the
+DEM rate (K of the interval and the hour-weighted K).
+
+Usage: /usr/bin/python3 tools/wear/plot_study.py STUDY_DIR   (millsim runs it after a study and its report)
+Needs Debian's python3-matplotlib (tools/install-deps.sh --docs).
+"""
+import csv
+import re
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def read_rows(path):
+    with open(path) as f:
+        return list(csv.DictReader(line for line in f if not line.startswith("#")))
+
+
+def study_info(folder):
+    """The flat `key: value` lines of study_info.yaml that the plots need."""
+    info = {}
+    for line in (folder / "study_info.yaml").read_text().splitlines():
+        key, _, value = line.partition(":")
+        info[key.strip()] = value.strip().strip('"')
+    return info
+
+
+def hours_of(path):
+    return float(re.search(r"_([0-9.]+)h\.csv$", path.name).group(1))
+
+
+def measured_columns(path):
+    """hours -> z (mm) from the measured profiles: <h>h_avg, or the mean of <h>h_max and <h>h_min."""
+    rows = read_rows(path)
+    x = [float(r["x_mm"]) for r in rows]
+    found = {}
+    for name in rows[0]:
+        m = re.match(r"([0-9.]+)h_(avg|max)$", name)
+        if not m:
+            continue
+        h = m.group(1)
+        if m.group(2) == "avg":
+            found[float(h)] = [float(r[name]) for r in rows]
+        else:
+            found[float(h)] = [0.5 * (float(r[h + "h_max"]) + float(r[h + "h_min"])) for r in rows]
+    return x, found
+
+
+def plot_profiles(folder, info):
+    fig, ax = plt.subplots(figsize=(9, 5))
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    predicted = sorted((folder / "profiles").glob("profile_*h.csv"), key=hours_of)
+    measured_x, measured = measured_columns(Path(info["measured"])) if info.get("measured") else ([], {})
+    hours = sorted(set(hours_of(p) for p in predicted) | set(measured))
+    colour = {h: colours[i % len(colours)] for i, h in enumerate(hours)}
+    for path in predicted:
+        rows = read_rows(path)
+        h = hours_of(path)
+        ax.plot([float(r["x_mm"]) for r in rows], [float(r["z_mm"]) for r in rows], "-", color=colour[h],
+                label=f"{h:g} h predicted")
+    for h, z in sorted(measured.items()):
+        ax.plot(measured_x, z, "--o", ms=3, color=colour[h], label=f"{h:g} h measured")
+    ax.set_xlabel("x along the plate (mm)")
+    ax.set_ylabel("z (mm, tangent-line datum)")
+    ax.set_title(f"{info.get('name', folder.name)}: master-plate profiles")
+    ax.legend(fontsize=7, ncol=2)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(folder / "profiles.png", dpi=120)
+    plt.close(fig)
+
+
+def plot_calibration(folder):
+    files = sorted(folder.glob("calibration_*_*h-*h.csv"))
+    models = sorted(set(re.match(r"calibration_(.+)_[0-9.]+h-[0-9.]+h\.csv", f.name).group(1) for f in files))
+    for model in models:
+        mine = [f for f in files if re.match(rf"calibration_{model}_[0-9.]+h-[0-9.]+h\.csv", f.name)]
+        fig, axes = plt.subplots(1, len(mine), figsize=(5 * len(mine), 4), squeeze=False)
+        for ax, path in zip(axes[0], mine):
+            rows = read_rows(path)
+            x = [float(r["x_mm"]) for r in rows]
+            scale = 1e3 * 3600 * 1000  # m/s -> mm per 1000 h
+            ax.plot(x, [scale * float(r["real_m_s"]) for r in rows], "k-o", ms=3, label="real (measured profiles)")
+            ax.plot(x, [scale * float(r["K_interval_x_dem_m_s"]) for r in rows], "-", label="K of the interval x DEM")
+            ax.plot(x, [scale * float(r["K_x_dem_m_s"]) for r in rows], "--", label="hour-weighted K x DEM")
+            ax.set_title(path.stem.replace("calibration_", ""), fontsize=9)
+            ax.set_xlabel("x along the plate (mm)")
+            ax.set_ylabel("height-loss rate (mm / 1000 h)")
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7)
+        fig.tight_layout()
+        fig.savefig(folder / f"calibration_{model}.png", dpi=110)
+        plt.close(fig)
+
+
+def main():
+    folder = Path(sys.argv[1])
+    info = study_info(folder)
+    plot_profiles(folder, info)
+    plot_calibration(folder)
+    print(f"wrote {folder / 'profiles.png'}" + (" and calibration_<model>.png" if (folder / "calibration.csv").exists() else ""))
+
+
+if __name__ == "__main__":
+    main()
