@@ -36,7 +36,7 @@ double bumpy(double f) { return 1.0 - 0.02 * std::sin(std::numbers::pi * f) * st
 
 PlateSurface plate_of(const ProfileCurve& profile, int plates, int rows, bool periodic) {
   const Mesh liner = build_liner_mesh(profile, {plates, 0.0, 0.3, rows});
-  return master_plate_surface(liner, plates, periodic, 1.0);
+  return master_plate_surface(liner, plates, periodic, 1.5);  // plates 0.5 m thick: never worn through here
 }
 
 }  // namespace
@@ -114,6 +114,9 @@ TEST_CASE("the update's checks stop a wrong update with a clear message", "[line
     std::vector<double> loss(plate.facets(), 1e-4);
     loss[3] = -1e-4;
     CHECK_THROWS_WITH(apply_wear(plate, loss), Contains("facet 3") && Contains("must be finite and >= 0"));
+  }
+  SECTION("a loss larger than the plate's height above the shell: worn through") {
+    CHECK_THROWS_WITH(apply_wear(plate, std::vector<double>(plate.facets(), 0.6)), Contains("worn through"));
   }
   SECTION("a loss of the order of the radius still adds up: the update goes in increments") {
     const WearUpdate update = apply_wear(plate, std::vector<double>(plate.facets(), 0.2));
@@ -204,4 +207,33 @@ TEST_CASE("a uniform 5 mm loss on the industrial slice's 1D plate removes the pr
   const WearUpdate update = apply_wear(plate, std::vector<double>(plate.facets(), 0.005));
   INFO("removed / predicted - 1 = " << update.removed_m3 / update.predicted_m3 - 1.0);
   CHECK(std::abs(update.removed_m3 / update.predicted_m3 - 1.0) < 0.01);
+}
+
+namespace {
+double lopsided(double f) { return 1.0 - 0.02 * std::sin(std::numbers::pi * f) * std::sin(std::numbers::pi * f) * (1.0 + 0.8 * f); }
+}  // namespace
+
+TEST_CASE("a worn, relaxed and regularised lopsided plate keeps its twins through a plate file", "[liner_update]") {
+  // edge vertices move along normals with a tangential part; regularisation puts them back on the edge planes
+  for (bool periodic : {false, true}) {
+    PlateSurface plate = plate_of(plate_profile(12, 11, lopsided), 12, 3, periodic);
+    const std::size_t twins = plate.twins.size();
+    std::vector<double> loss(plate.facets());
+    for (std::size_t f = 0; f < plate.facets(); ++f) loss[f] = 2e-3 * (1.0 + plate.segment[f] % 3);
+    apply_wear(plate, loss);
+    for (std::size_t v = 0; v < plate.size(); ++v) plate.vertices[v] += 1e-4 * Vec3(std::cos(3.0 * v), 0.0, std::sin(5.0 * v));
+    regularise(plate);
+    const fs::path file = scratch_dir("plate_twins") / "plate.h5";
+    write_plate_file(file, plate, "test");
+    const PlateSurface back = read_plate_file(file);
+    CHECK(back.twins.size() == twins);
+    const Mesh ring = tile_plates(back, 12);
+    std::size_t open_edges = 0;
+    for (const auto& n : ring.edge_neighbour)
+      for (int k = 0; k < 3; ++k) open_edges += n[k] < 0;
+    CHECK(open_edges == 2 * 12 * 10);
+  }
+  PlateSurface off = plate_of(plate_profile(12, 11, lopsided), 12, 3, true);
+  for (Vec3& v : off.vertices) v = off.moved(v, {0, 0}) + Vec3(0.0, 0.0, 1e-3);  // edges off their planes
+  CHECK_THROWS_WITH(off.update_topology(), Contains("no vertex on its leading edge"));
 }

@@ -214,7 +214,17 @@ WearUpdate apply_wear(PlateSurface& plate, const std::vector<double>& facet_loss
     if (!(facet_loss[f] >= 0.0) || !std::isfinite(facet_loss[f]))
       throw GeometryError("facet " + std::to_string(f) + " has height loss " + std::to_string(facet_loss[f]) +
                           " m: a loss must be finite and >= 0");
+  }
+  for (std::size_t f = 0; f < plate.facets(); ++f) {
     largest = std::max(largest, facet_loss[f] / (0.25 * shortest_edge(plate, f)));
+    if (plate.shell_radius > 0.0) {
+      double thickness = INFINITY;
+      for (int k = 0; k < 3; ++k) thickness = std::min(thickness, plate.height(vertex_of(plate, f, k)));
+      if (facet_loss[f] > thickness)
+        throw GeometryError("facet " + std::to_string(f) + " would lose " + std::to_string(1e3 * facet_loss[f]) +
+                            " mm, more than the plate's height above the shell there (" + std::to_string(1e3 * thickness) +
+                            " mm): the liner is worn through (or K is far too large)");
+    }
   }
   WearUpdate update;
   update.vertex_move.assign(plate.size(), 0.0);
@@ -247,6 +257,13 @@ void regularise(PlateSurface& plate) {
     for (int m : members)
       mean += plate.moved(plate.vertices[static_cast<std::size_t>(m)], negated(plate.offset[static_cast<std::size_t>(m)]));
     mean /= static_cast<double>(members.size());
+    // back on the reference's edge plane (angle 0 or the sector), at the same distance from the axis
+    const int side = plate.edge_side[static_cast<std::size_t>(members.front())];
+    if (side != 0) {
+      const double r = std::hypot(mean.x(), mean.z()), a = side < 0 ? 0.0 : plate.sector;
+      mean.x() = r * std::cos(a);
+      mean.z() = r * std::sin(a);
+    }
     for (int m : members) plate.vertices[static_cast<std::size_t>(m)] = plate.moved(mean, plate.offset[static_cast<std::size_t>(m)]);
   }
   for (std::size_t v = 0; v < plate.size(); ++v) {

@@ -254,7 +254,7 @@ double calibrate(const StudyRun& s, const fs::path& first_run, double first_end_
       const std::vector<double>& a = in.dem.master_rate.at(model);
       double ab = 0.0, aa = 0.0;
       for (std::size_t m = 0; m < a.size(); ++m) ab += a[m] * in.real[m], aa += a[m] * a[m];
-      k_of[model].push_back(aa > 0.0 ? ab / aa : NAN);
+      k_of[model].push_back(aa > 0.0 && ab > 0.0 ? ab / aa : NAN);  // no DEM rate, or rates opposite to the real: no K
       weighted += k_of[model].back() * (in.to_h - in.from_h);
     }
     average_k[model] = weighted / total_hours;
@@ -277,14 +277,21 @@ double calibrate(const StudyRun& s, const fs::path& first_run, double first_end_
     for (const std::string& model : models) {
       const double relative = worst > 0.0 ? mse_of[model][i] / worst : NAN;
       score[model] += relative;
-      csv << model << ',' << intervals[i].from_h << ',' << intervals[i].to_h << ',' << std::setprecision(8)
-          << k_of[model][i] << ',' << mse_of[model][i] << ',' << relative << '\n';
+      csv << model << ',' << exact(intervals[i].from_h) << ',' << exact(intervals[i].to_h) << ',' << exact(k_of[model][i])
+          << ',' << exact(mse_of[model][i]) << ',' << exact(relative) << '\n';
     }
   }
   for (const std::string& model : models)
-    csv << model << ",all,all," << average_k[model] << ",," << score[model] << '\n';
-  const std::string best = *std::min_element(models.begin(), models.end(),
-                                             [&](const std::string& a, const std::string& b) { return score[a] < score[b]; });
+    csv << model << ",all,all," << exact(average_k[model]) << ",," << exact(score[model]) << '\n';
+  if (!average_k.count(study.model)) throw InputError("the calibration runs have no wear model " + study.model);
+  if (!(average_k.at(study.model) > 0.0) || !std::isfinite(average_k.at(study.model)))
+    throw NumericalError("the calibration gives no positive K for " + study.model +
+                         " (its DEM rates are zero on some interval's liner, or do not correlate with the real rates): see " +
+                         (s.out / "calibration.csv").string());
+  std::string best;
+  for (const std::string& model : models)  // a model without a finite score cannot be best
+    if (std::isfinite(score[model]) && (best.empty() || score[model] < score[best])) best = model;
+  if (best.empty()) best = "none";
   table << "| model | ";
   for (const Interval& in : intervals) table << "K " << in.from_h << "-" << in.to_h << " h (m^2/N) | ";
   table << "K, hour-weighted (m^2/N) | ";
@@ -311,7 +318,6 @@ double calibrate(const StudyRun& s, const fs::path& first_run, double first_end_
                   "averaged K relative to the worst model of the interval. Best: the smallest sum.\n\n" + table.str() +
                   "\nBest model: " + best + "; the study's model " + study.model + " has K = " + exact(average_k.at(study.model)) +
                   " m^2/N.\n");
-  if (!average_k.count(study.model)) throw InputError("the calibration runs have no wear model " + study.model);
   s.log() << "study " << study.name << ": calibrated K = " << average_k.at(study.model) << " m^2/N for " << study.model
           << " (best model: " << best << ")\n";
   return average_k.at(study.model);
@@ -409,8 +415,20 @@ void read_wear_constant(const BlockValidator& check, const YAML::Node& where, co
     study.constant_from = study.dir / p.string("from_study");
     study.constant_interval = p.string("interval");
     study.constant_scale = p.number("scale");
-    if (!fs::exists(study.constant_from))
+    char* end = nullptr;
+    std::strtod(study.constant_interval.c_str(), &end);
+    if (study.constant_interval != "all" && (end == study.constant_interval.c_str() || *end != '\0'))
+      check.error(value["interval"], "study.wear_constant.interval", "expected `all` or the hours an interval starts at, got '" +
+                                                                         study.constant_interval + "'");
+    if (!fs::exists(study.constant_from)) {
       check.error(value["from_study"], "study.wear_constant.from_study", study.constant_from.string() + ": no such study file");
+      return;
+    }
+    // the source must calibrate (and so names no source itself: no loop)
+    const YAML::Node source = load_yaml_file(study.constant_from)["study"];
+    if (!source.IsMap() || source["wear_constant"].as<std::string>("calibrate") != "calibrate")
+      check.error(value["from_study"], "study.wear_constant.from_study",
+                  study.constant_from.string() + " is not a study with `wear_constant: calibrate`");
     return;
   }
   const std::string k = value.IsScalar() ? value.Scalar() : "";
@@ -524,15 +542,16 @@ WearStudy read_wear_study(const fs::path& file, const std::vector<std::string>& 
     }
   }
   diagnostics.throw_if_any();
-  if (!study.constant_from.empty()) {
-    const WearStudy source = read_wear_study(study.constant_from, {}, registry);
-    if (!source.calibrate)
-      throw InputError(file.string() + ": study.wear_constant.from_study: " + study.constant_from.string() +
-                       " does not calibrate its K (wear_constant: calibrate)");
-  }
+  if (!study.constant_from.empty()) read_wear_study(study.constant_from, {}, registry);  // valid as a whole
   Scenario scenario = load_scenario(study.scenario, study.scenario_overrides, registry);
   const MillFacts facts = mill_facts(scenario);
   if (facts.body < 0) throw InputError(study.scenario.string() + ": the study needs a `mill` body with a `liner`");
+  const YAML::Node critical = scenario.root["bodies"][facts.body]["speed"]["critical_pct"];
+  if (critical.IsDefined() && !critical.IsNull())
+    throw InputError(study.scenario.string() + ": bodies." + std::to_string(facts.body) +
+                     ".speed: give the study's mill its speed in rpm (a critical_pct speed would change with the worn "
+                     "liner's diameter from step to step)");
+  study.resolved = root;
   if (std::find(facts.wear_models.begin(), facts.wear_models.end(), study.model) == facts.wear_models.end())
     throw InputError(file.string() + ": study.wear_model: the scenario has no wear model '" + study.model + "' in its `wear` list");
   return study;
@@ -554,8 +573,12 @@ fs::path run_wear_study(const WearStudy& study, PluginRegistry& registry, const 
          << "calibrate" << YAML::Value << study.calibrate << YAML::EndMap;
     write_text_file(out / "study_info.yaml", std::string(info.c_str()) + "\n");
   }
-  write_text_file(out / "study.resolved.yaml", "# resolved by millsim " + std::string(MILLSIM_VERSION) + " from " +
-                                                   study.file.string() + "\n" + read_text_file(study.file));
+  {
+    std::ostringstream resolved;
+    resolved << "# resolved by millsim " << MILLSIM_VERSION << " from " << study.file.string() << " (after --set)\n"
+             << study.resolved << "\n";
+    write_text_file(out / "study.resolved.yaml", resolved.str());
+  }
   double k = study.wear_constant;
   if (!study.constant_from.empty()) {
     const WearStudy source = read_wear_study(study.constant_from, {}, registry);
@@ -740,6 +763,19 @@ std::vector<std::string> report_wear_study(const fs::path& out, bool) {
     life = text.str();
   }
   lines.push_back(life);
+  double dem_wall_s = 0.0;
+  int dem_runs = 0;
+  for (const char* group : {"steps", "calibration"})
+    if (fs::exists(out / group))
+      for (const auto& entry : fs::directory_iterator(out / group))
+        if (run_finished(entry.path() / "run")) {
+          dem_wall_s += YAML::LoadFile((entry.path() / "run" / "summary.json").string())["wall_s"].as<double>(0.0);
+          ++dem_runs;
+        }
+  std::ostringstream timing;
+  timing << std::fixed << std::setprecision(1) << dem_runs << " DEM runs, " << dem_wall_s / 60.0
+         << " min of wall time together (their summary.json wall_s)";
+  lines.push_back(timing.str());
   std::string calibration;
   if (fs::exists(out / "calibration.md")) calibration = "\n## Calibration\n\n" + read_text_file(out / "calibration.md").substr(read_text_file(out / "calibration.md").find("\n\n") + 2);
   write_text_file(out / "study.csv", csv.str());
@@ -747,7 +783,7 @@ std::vector<std::string> report_wear_study(const fs::path& out, bool) {
                                          info["wear_model"].as<std::string>() + "; profiles in profiles/, liners in liners/ "
                                          "(ParaView), plates in plates/. Errors against the measured average profile at "
                                          "its 20 mm stations; a uniform loss: the first measured profile lowered by the "
-                                         "measured mean loss.\n\n" + table.str() + "\n" + life + ".\n\n![profiles](profiles.png)\n" +
+                                         "measured mean loss.\n\n" + table.str() + "\n" + life + ".\n\n" + timing.str() + ".\n\n![profiles](profiles.png)\n" +
                                          calibration);
   lines.insert(lines.begin(), "study report: " + (out / "report.md").string());
   return lines;

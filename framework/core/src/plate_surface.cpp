@@ -39,6 +39,10 @@ void link_twins(const PlateSurface& plate, const std::vector<int>& sources, cons
     if (best == sources.end())
       throw InputError(std::string("the plate's ") + edges + " do not match: vertex " + std::to_string(w) +
                        " has no twin on the opposite edge (plates would not tile)");
+    for (const TwinLink& l : links)
+      if (l.from == *best && l.shift == shift)
+        throw InputError(std::string("the plate's ") + edges + " do not match: vertex " + std::to_string(*best) +
+                         " is the twin of two vertices");
     links.push_back({*best, w, shift});
   }
 }
@@ -86,14 +90,19 @@ void PlateSurface::update_topology(double tolerance) {
   }
   std::vector<int> leading, trailing, low, high;
   end_side.assign(size(), 0);
+  edge_side.assign(size(), 0);
   for (int v = 0; v < n; ++v) {
     const Vec3& p = vertices[static_cast<std::size_t>(v)];
     const double arc_tolerance = tolerance / std::max(1e-9, std::hypot(p.x(), p.z()));
-    if (std::abs(angle(p)) <= arc_tolerance) leading.push_back(v);
-    if (std::abs(angle(p) - sector) <= arc_tolerance) trailing.push_back(v);
+    if (std::abs(angle(p)) <= arc_tolerance) edge_side[static_cast<std::size_t>(v)] = -1, leading.push_back(v);
+    if (std::abs(angle(p) - sector) <= arc_tolerance) edge_side[static_cast<std::size_t>(v)] = 1, trailing.push_back(v);
     if (std::abs(p.y() - y_low) <= tolerance) end_side[static_cast<std::size_t>(v)] = -1, low.push_back(v);
     if (std::abs(p.y() - y_high) <= tolerance) end_side[static_cast<std::size_t>(v)] = 1, high.push_back(v);
   }
+  if (leading.empty() || trailing.empty())
+    throw InputError("the plate has no vertex on its " + std::string(leading.empty() ? "leading" : "trailing") +
+                     " edge (angle " + (leading.empty() ? std::string("0") : std::to_string(sector)) +
+                     " rad): it does not span its sector, or its edges are off their planes");
   std::vector<TwinLink> links;
   link_twins(*this, leading, trailing, {1, 0}, tolerance, "leading and trailing edges", links);
   if (periodic_ends) link_twins(*this, low, high, {0, 1}, tolerance, "two ends", links);

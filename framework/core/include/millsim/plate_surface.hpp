@@ -37,6 +37,7 @@ struct MILLSIM_API PlateSurface {
   std::vector<Shift> offset;                ///< per vertex: where it lies relative to its point's first vertex
   std::vector<std::vector<int>> twins;      ///< per point: its vertices (first: the reference)
   std::vector<int> end_side;                ///< per vertex: -1 on y_low, +1 on y_high, 0 inside
+  std::vector<int> edge_side;               ///< per vertex: -1 on the leading edge (angle 0), +1 on the trailing (the sector), 0 inside
   std::vector<std::vector<Neighbour>> ring; ///< per vertex: its 1-ring across plate edges
   /// per vertex: the facets round it across plate edges (the copy's rotation only matters for normals)
   std::vector<std::vector<Neighbour>> facets_around;
@@ -55,7 +56,8 @@ struct MILLSIM_API PlateSurface {
 
   /// Finds twins (vertices on opposite plate edges, and on the two ends when periodic, that are
   /// the same point of the ring), the lateral vertices, rings and facets round each vertex.
-  /// Throws InputError when an edge vertex has no twin or a triangle is degenerate.
+  /// Throws InputError when the plate has no vertex on an edge, an edge vertex has no twin, or
+  /// a triangle is degenerate.
   void update_topology(double tolerance = 1e-7);
 };
 

@@ -66,7 +66,8 @@ MILLSIM_API WearUpdate apply_wear(PlateSurface& plate, const std::vector<double>
 MILLSIM_API std::string volume_problem(double removed_m3, double predicted_m3, double tolerance = 0.01);
 
 /// SPEC 4 stage 6's regularisation: twins (the same point on opposite plate edges, and on the two
-/// ends when periodic) set to their mean, lateral vertices put back on y_low and y_high.
+/// ends when periodic) set to their mean, put back on their edge planes (angle 0 and the sector,
+/// at their distance from the axis), lateral vertices back on y_low and y_high.
 MILLSIM_API void regularise(PlateSurface& plate);
 
 /// "" or what is wrong with `after` against `before` (same triangles): a facet inverted or folded

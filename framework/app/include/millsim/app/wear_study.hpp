@@ -41,6 +41,7 @@ struct MILLSIM_API WearStudy {
   double life_limit_mm = 0.0;       ///< smallest plate height above the shell the liner may reach
   std::filesystem::path output_dir;
   std::vector<std::string> scenario_overrides;  ///< --set of the study file's `set:` list
+  YAML::Node resolved;              ///< the study file after --set overrides, with defaults
 };
 
 /// Reads and validates a study file (every problem at once, InputError with file:line), loading
