@@ -166,3 +166,14 @@ TEST_CASE("every shipped wear study is valid", "[study]") {
     CHECK(checked.exit_code == 0);
   }
 }
+
+TEST_CASE("a mill liner from a plate file: clear errors for a missing file or two sources", "[study]") {
+  const fs::path dir = small_study("plate_mesh_errors");
+  const std::string base = cli + " check " + quoted(dir / "mill.yaml");
+  auto both = run(base + " --set 'bodies.0.liner.plate_mesh=plate.h5'");
+  CHECK(both.exit_code == 2);
+  CHECK_THAT(both.output, Contains("exactly one of 'profile'") && Contains("'plate_mesh'"));
+  auto missing = run(base + " --set 'bodies.0.liner={plate_mesh: nowhere.h5, plates: 20}'");
+  CHECK(missing.exit_code == 2);
+  CHECK_THAT(missing.output, Contains("nowhere.h5: no such plate file"));
+}

@@ -8,20 +8,12 @@ DEM rate (K of the interval and the hour-weighted K).
 Usage: /usr/bin/python3 tools/wear/plot_study.py STUDY_DIR   (millsim runs it after a study and its report)
 Needs Debian's python3-matplotlib (tools/install-deps.sh --docs).
 """
-import csv
 import re
 import sys
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-
-def read_rows(path):
-    with open(path) as f:
-        return list(csv.DictReader(line for line in f if not line.startswith("#")))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from plot_wear import plt, read_rows  # noqa: E402  (installed beside this script; sets the Agg backend)
 
 
 def study_info(folder):
