@@ -731,7 +731,7 @@ std::vector<std::string> report_wear_study(const fs::path& out, bool) {
     csv << h << ',' << low << ',' << volume << ',' << volume * density << ',' << e.rms << ',' << e.max << ',' << uniform.rms << '\n';
     auto cell = [](double v, int digits) {
       std::ostringstream c;
-      if (std::isfinite(v)) c << std::fixed << std::setprecision(digits) << v;
+      if (std::isfinite(v)) c << std::fixed << std::setprecision(digits) << (std::abs(v) < 0.5 * std::pow(10.0, -digits) ? 0.0 : v);
       else c << "-";
       return c.str();
     };
