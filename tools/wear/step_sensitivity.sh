@@ -13,6 +13,9 @@ base=runs/study-1d-4-steps
 for study in study-1d-2k study-1d-k-first-interval; do
   mkdir -p "runs/$study/steps/1_2383h"
   [ -d "runs/$study/steps/1_2383h/run" ] || cp -r "$base/steps/1_2383h/run" "runs/$study/steps/1_2383h/run"
-  build/bin/millsim run "scenarios/industrial-wear/$study.yaml" --threads "$threads" -o "runs/$study"
+  # a study that stops (e.g. 2K folds the lifter's top within a step) still leaves its profiles so far
+  build/bin/millsim run "scenarios/industrial-wear/$study.yaml" --threads "$threads" -o "runs/$study" || echo "($study stopped: its profiles so far are compared)"
 done
 /usr/bin/python3 tools/wear/step_sensitivity.py "$base" runs/study-1d-2k
+build/bin/millsim report runs/study-1d-k-first-interval | grep 'profile at'
+
