@@ -763,6 +763,18 @@ std::vector<std::string> report_wear_study(const fs::path& out, bool) {
     life = text.str();
   }
   lines.push_back(life);
+  std::vector<std::pair<double, double>> powers;  // (hours, W) per step's recording window
+  if (fs::exists(out / "steps"))
+    for (const auto& entry : fs::directory_iterator(out / "steps"))
+      if (fs::exists(entry.path() / "step.json")) {
+        const YAML::Node step = YAML::LoadFile((entry.path() / "step.json").string());
+        powers.emplace_back(step["from_h"].as<double>(), step["power_W"].IsNull() ? NAN : step["power_W"].as<double>(NAN));
+      }
+  std::sort(powers.begin(), powers.end());
+  std::ostringstream power_text;
+  power_text << "Power (drive, mean over each step's recording window):";
+  for (const auto& [h, w] : powers) power_text << " " << h << " h: " << std::fixed << std::setprecision(1) << w / 1e3 << " kW;";
+  if (!powers.empty()) lines.push_back(power_text.str());
   double dem_wall_s = 0.0;
   int dem_runs = 0;
   for (const char* group : {"steps", "calibration"})
@@ -783,7 +795,8 @@ std::vector<std::string> report_wear_study(const fs::path& out, bool) {
                                          info["wear_model"].as<std::string>() + "; profiles in profiles/, liners in liners/ "
                                          "(ParaView), plates in plates/. Errors against the measured average profile at "
                                          "its 20 mm stations; a uniform loss: the first measured profile lowered by the "
-                                         "measured mean loss.\n\n" + table.str() + "\n" + life + ".\n\n" + timing.str() + ".\n\n![profiles](profiles.png)\n" +
+                                         "measured mean loss.\n\n" + table.str() + "\n" + life + ".\n\n" + (powers.empty() ? std::string() : power_text.str() + "\n\n") +
+                                         timing.str() + ".\n\n![profiles](profiles.png)\n" +
                                          calibration);
   lines.insert(lines.begin(), "study report: " + (out / "report.md").string());
   return lines;
