@@ -773,7 +773,7 @@ std::vector<std::string> report_wear_study(const fs::path& out, bool) {
   std::sort(powers.begin(), powers.end());
   std::ostringstream power_text;
   power_text << "Power (drive, mean over each step's recording window):";
-  for (const auto& [h, w] : powers) power_text << " " << h << " h: " << std::fixed << std::setprecision(1) << w / 1e3 << " kW;";
+  for (const auto& [h, w] : powers) power_text << " " << hours_text(h) << ": " << std::fixed << std::setprecision(1) << w / 1e3 << " kW;";
   if (!powers.empty()) lines.push_back(power_text.str());
   double dem_wall_s = 0.0;
   int dem_runs = 0;
