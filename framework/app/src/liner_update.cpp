@@ -85,6 +85,12 @@ PlateSurface master_plate_surface(const Mesh& liner, int plates, bool periodic_e
                               periodic_ends, shell_radius);
 }
 
+std::vector<Eigen::Vector3i> triangles_of(const std::vector<std::int32_t>& flat) {
+  std::vector<Eigen::Vector3i> triangles;
+  for (std::size_t k = 0; k + 2 < flat.size(); k += 3) triangles.emplace_back(flat[k], flat[k + 1], flat[k + 2]);
+  return triangles;
+}
+
 Mesh tile_plates(const PlateSurface& plate, int plates) {
   // a vertex's tiled identity: the twin with the same axial copy and the lowest plate copy
   std::vector<std::pair<int, int>> identity(plate.size());  // (reference vertex, plate copies to add)
@@ -334,9 +340,7 @@ PlateSurface read_plate_file(const fs::path& file) {
     throw InputError(file.string() + ": not a millsim plate file (format attribute 'millsim-plate' expected)");
   PlateSurface plate;
   plate.vertices = h5.read_vec3("/vertices");
-  const std::vector<std::int32_t> triangles = h5.read_ints("/triangles", 3);
-  for (std::size_t k = 0; k + 2 < triangles.size(); k += 3)
-    plate.triangles.emplace_back(triangles[k], triangles[k + 1], triangles[k + 2]);
+  plate.triangles = triangles_of(h5.read_ints("/triangles", 3));
   const std::vector<std::int32_t> segment = h5.read_ints("/segment"), row = h5.read_ints("/row");
   plate.segment.assign(segment.begin(), segment.end());
   plate.row.assign(row.begin(), row.end());

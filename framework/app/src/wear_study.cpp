@@ -42,19 +42,8 @@ std::string exact(double value) {
   return out.str();
 }
 
-/// What the study needs from its scenario: the mill body, its rotation, plates and wear models.
-struct MillFacts {
-  int body = -1;             ///< index in `bodies` of the mill with a liner
-  std::string mesh_name;     ///< its liner mesh
-  int plates = 0;
-  bool periodic = false;
-  double period_s = 0.0;     ///< one rotation
-  double density = 0.0;      ///< of the liner material, kg/m^3
-  std::vector<std::string> wear_models;  ///< types, in the scenario's order
-};
-
-MillFacts mill_facts(const Scenario& scenario) {
-  MillFacts facts;
+StudyMill mill_facts(const Scenario& scenario) {
+  StudyMill facts;
   const YAML::Node bodies = scenario.root["bodies"];
   for (std::size_t b = 0; b < bodies.size(); ++b)
     if (bodies[b]["type"].as<std::string>("") == "mill" && bodies[b]["liner"].IsMap()) {
@@ -88,8 +77,9 @@ struct StudyRun {
   PluginRegistry& registry;
   const StudyOptions& options;
   fs::path out;
-  MillFacts mill;
+  const StudyMill& mill;
   std::vector<double> stations_mm;
+  PluginPtr<Smoother> smoother;
 
   std::ostream& log() const {
     static std::ostringstream sink;
@@ -119,18 +109,22 @@ struct StudyRun {
 
   /// Overrides for a run that continues `state` on another liner, recording after `settle` rotations.
   std::vector<std::string> continued(const fs::path& state, double start_s, const std::string& liner) const {
-    std::vector<std::string> o{"initial_state={file: '" + fs::absolute(state).string() + "', plugin_state: drop}",
-                               "time.end=" + exact(start_s + (study.settle_rotations + study.record_rotations) * mill.period_s),
-                               "bodies." + std::to_string(mill.body) + ".liner" + liner};
-    for (std::size_t w = 0; w < mill.wear_models.size(); ++w)
-      o.push_back("wear." + std::to_string(w) + ".record_from=" + exact(start_s + study.settle_rotations * mill.period_s));
+    std::vector<std::string> o = recording(start_s + (study.settle_rotations + study.record_rotations) * mill.period_s,
+                                           start_s + study.settle_rotations * mill.period_s);
+    o.push_back("initial_state={file: '" + fs::absolute(state).string() + "', plugin_state: drop}");
+    o.push_back("bodies." + std::to_string(mill.body) + ".liner" + liner);
     return o;
   }
 
   std::vector<std::string> from_rest() const {
-    std::vector<std::string> o{"time.end=" + exact((study.first_rotations + study.record_rotations) * mill.period_s)};
+    return recording((study.first_rotations + study.record_rotations) * mill.period_s, study.first_rotations * mill.period_s);
+  }
+
+  /// The run ends at `end_s`; every wear model records from `record_from_s`.
+  std::vector<std::string> recording(double end_s, double record_from_s) const {
+    std::vector<std::string> o{"time.end=" + exact(end_s)};
     for (std::size_t w = 0; w < mill.wear_models.size(); ++w)
-      o.push_back("wear." + std::to_string(w) + ".record_from=" + exact(study.first_rotations * mill.period_s));
+      o.push_back("wear." + std::to_string(w) + ".record_from=" + exact(record_from_s));
     return o;
   }
 };
@@ -158,9 +152,7 @@ RunWear read_run_wear(const fs::path& run_dir, const StudyRun& s) {
                                   segment = in.read_ints(at + "segment"), row = in.read_ints(at + "row");
   RunWear w;
   w.map = map_master_plate(vertices, triangles, plate, segment);
-  std::vector<Eigen::Vector3i> tri;
-  for (std::size_t k = 0; k + 2 < triangles.size(); k += 3) tri.emplace_back(triangles[k], triangles[k + 1], triangles[k + 2]);
-  w.plate = master_plate_surface(vertices, tri, {plate.begin(), plate.end()}, {segment.begin(), segment.end()},
+  w.plate = master_plate_surface(vertices, triangles_of(triangles), {plate.begin(), plate.end()}, {segment.begin(), segment.end()},
                                  {row.begin(), row.end()}, s.mill.plates, s.mill.periodic, s.study.shell_radius);
   for (std::size_t f = 0; f < plate.size(); ++f)
     if (plate[f] == 0) w.plate_facets.push_back(f);
@@ -271,11 +263,13 @@ double calibrate(const StudyRun& s, const fs::path& first_run, double first_end_
     }
   }
   std::map<std::string, double> score;
+  std::map<std::string, std::vector<double>> relative_of;  // mse over the interval's worst model's
   for (std::size_t i = 0; i < intervals.size(); ++i) {
     double worst = 0.0;
     for (const std::string& model : models) worst = std::max(worst, mse_of[model][i]);
     for (const std::string& model : models) {
       const double relative = worst > 0.0 ? mse_of[model][i] / worst : NAN;
+      relative_of[model].push_back(relative);
       score[model] += relative;
       csv << model << ',' << exact(intervals[i].from_h) << ',' << exact(intervals[i].to_h) << ',' << exact(k_of[model][i])
           << ',' << exact(mse_of[model][i]) << ',' << exact(relative) << '\n';
@@ -303,11 +297,7 @@ double calibrate(const StudyRun& s, const fs::path& first_run, double first_end_
     table << "| " << model << (model == best ? " (best)" : "") << " | ";
     for (double k : k_of[model]) table << k << " | ";
     table << average_k[model] << " | ";
-    for (std::size_t i = 0; i < intervals.size(); ++i) {
-      double worst = 0.0;
-      for (const std::string& m : models) worst = std::max(worst, mse_of[m][i]);
-      table << mse_of[model][i] / worst << " | ";
-    }
+    for (double relative : relative_of[model]) table << relative << " | ";
     table << score[model] << " |\n";
   }
   write_text_file(s.out / "calibration.csv", csv.str());
@@ -336,20 +326,10 @@ Advanced advance(const StudyRun& s, const PlateSurface& start, const std::vector
   std::vector<double> loss(rate.size());
   for (std::size_t f = 0; f < rate.size(); ++f) loss[f] = k * rate[f] * hours * seconds_per_hour;
   a.update = apply_wear(a.plate, loss);
-  static const Scene no_scene;
-  YAML::Node block = YAML::Clone(s.study.smoother);
-  const std::string type = block["type"].as<std::string>();
-  block.remove("type");
-  YamlContext context{s.study.file.string(), {}};
-  Diagnostics diagnostics;
-  const Params params = BlockValidator(context, diagnostics)
-                            .validate(block, "study.smoother", s.registry.info(PluginKind::smoother, type).params);
-  diagnostics.throw_if_any();
-  const auto smoother = s.registry.create<Smoother>(PluginKind::smoother, type, PluginArgs{params, no_scene, s.study.dir, s.out});
-  smoother->smooth(a.plate);
+  s.smoother->smooth(a.plate);
   regularise(a.plate);
   if (const std::string problem = surface_problem(start, a.plate); !problem.empty())
-    throw GeometryError("smoother " + type + " broke the plate: " + problem);
+    throw GeometryError("smoother " + s.study.smoother["type"].as<std::string>() + " broke the plate: " + problem);
   a.smoothed_m3 = volume_between(start, a.plate);
   return a;
 }
@@ -381,6 +361,33 @@ std::vector<double> default_stations() {
   std::vector<double> x;
   for (int k = -240; k <= 240; k += 20) x.push_back(k);
   return x;
+}
+
+/// The smoother block's parameters, validated against its plugin's (errors into `check`'s diagnostics).
+Params smoother_params(const BlockValidator& check, const YAML::Node& where, const YAML::Node& smoother,
+                       const PluginRegistry& registry) {
+  if (!smoother.IsMap() || !smoother["type"].IsScalar()) {
+    check.error(where, "study.smoother", "expected a map with a `type` (none, relaxation, thin_plate_spline)");
+    return {};
+  }
+  try {
+    YAML::Node params = YAML::Clone(smoother);
+    params.remove("type");
+    return check.validate(params, "study.smoother", registry.info(PluginKind::smoother, smoother["type"].as<std::string>()).params);
+  } catch (const InputError& e) {
+    check.error(where["type"], "study.smoother.type", e.what());
+    return {};
+  }
+}
+
+PluginPtr<Smoother> make_smoother(const WearStudy& study, const PluginRegistry& registry, const fs::path& out) {
+  static const Scene no_scene;
+  YamlContext context{study.file.string(), {}};
+  Diagnostics diagnostics;
+  const Params params = smoother_params(BlockValidator(context, diagnostics), study.smoother, study.smoother, registry);
+  diagnostics.throw_if_any();
+  return registry.create<Smoother>(PluginKind::smoother, study.smoother["type"].as<std::string>(),
+                                   PluginArgs{params, no_scene, study.dir, out});
 }
 
 /// K from a calibrated study's calibration.csv: the model's hour-weighted K ("all") or one interval's.
@@ -509,18 +516,7 @@ WearStudy read_wear_study(const fs::path& file, const std::vector<std::string>& 
   study.record_rotations = static_cast<int>(p.integer("record_rotations"));
   study.life_limit_mm = p.number("life_limit_mm");
   study.smoother = p.node("smoother");
-  if (!study.smoother.IsMap() || !study.smoother["type"].IsScalar()) {
-    check.error(block["smoother"], "study.smoother", "expected a map with a `type` (none, relaxation, thin_plate_spline)");
-  } else {
-    try {
-      YAML::Node params = YAML::Clone(study.smoother);
-      params.remove("type");
-      check.validate(params, "study.smoother",
-                     registry.info(PluginKind::smoother, study.smoother["type"].as<std::string>()).params);
-    } catch (const InputError& e) {
-      check.error(block["smoother"]["type"], "study.smoother.type", e.what());
-    }
-  }
+  smoother_params(check, block["smoother"], study.smoother, registry);
   const YAML::Node calibration = p.has("calibration") ? p.node("calibration") : YAML::Node();
   if (study.calibrate) {
     if (!calibration.IsMap() || !calibration["profiles"].IsMap() || calibration["profiles"].size() < 2) {
@@ -544,7 +540,7 @@ WearStudy read_wear_study(const fs::path& file, const std::vector<std::string>& 
   diagnostics.throw_if_any();
   if (!study.constant_from.empty()) read_wear_study(study.constant_from, {}, registry);  // valid as a whole
   Scenario scenario = load_scenario(study.scenario, study.scenario_overrides, registry);
-  const MillFacts facts = mill_facts(scenario);
+  const StudyMill facts = mill_facts(scenario);
   if (facts.body < 0) throw InputError(study.scenario.string() + ": the study needs a `mill` body with a `liner`");
   const YAML::Node critical = scenario.root["bodies"][facts.body]["speed"]["critical_pct"];
   if (critical.IsDefined() && !critical.IsNull())
@@ -552,6 +548,7 @@ WearStudy read_wear_study(const fs::path& file, const std::vector<std::string>& 
                      ".speed: give the study's mill its speed in rpm (a critical_pct speed would change with the worn "
                      "liner's diameter from step to step)");
   study.resolved = root;
+  study.mill = facts;
   if (std::find(facts.wear_models.begin(), facts.wear_models.end(), study.model) == facts.wear_models.end())
     throw InputError(file.string() + ": study.wear_model: the scenario has no wear model '" + study.model + "' in its `wear` list");
   return study;
@@ -560,9 +557,9 @@ WearStudy read_wear_study(const fs::path& file, const std::vector<std::string>& 
 fs::path run_wear_study(const WearStudy& study, PluginRegistry& registry, const StudyOptions& options) {
   const fs::path out = options.output_dir.empty() ? fs::path("runs") / study.name : options.output_dir;
   fs::create_directories(out);
-  Scenario base = load_scenario(study.scenario, study.scenario_overrides, registry);
-  StudyRun s{study, registry, options, out, mill_facts(base),
-             study.measured.empty() ? default_stations() : read_csv_columns(study.measured)["x_mm"]};
+  StudyRun s{study, registry, options, out, study.mill,
+             study.measured.empty() ? default_stations() : read_csv_columns(study.measured)["x_mm"],
+             make_smoother(study, registry, out)};
   {
     YAML::Emitter info;
     info << YAML::BeginMap << YAML::Key << "name" << YAML::Value << study.name << YAML::Key << "measured" << YAML::Value
@@ -604,13 +601,13 @@ fs::path run_wear_study(const WearStudy& study, PluginRegistry& registry, const 
     const double from_h = study.steps[i], to_h = study.steps[i + 1];
     const fs::path step_dir = out / "steps" / (std::to_string(i + 1) + "_" + hours_text(from_h));
     const fs::path run_dir = step_dir / "run";
+    const fs::path start_plate = out / "plates" / ("plate_" + hours_text(from_h) + ".h5");  // written by the step before
     if (i == 0) {
       s.ensure_run(run_dir, s.from_rest(), "step 1 (" + hours_text(from_h) + ", from rest)");
     } else {
-      const fs::path plate = out / "plates" / ("plate_" + hours_text(from_h) + ".h5");
       s.ensure_run(run_dir,
                    s.continued(previous_run / "final_state.h5", end_s,
-                               "={plate_mesh: '" + fs::absolute(plate).string() + "', plates: " + std::to_string(s.mill.plates) + "}"),
+                               "={plate_mesh: '" + fs::absolute(start_plate).string() + "', plates: " + std::to_string(s.mill.plates) + "}"),
                    "step " + std::to_string(i + 1) + " (" + hours_text(from_h) + ")");
       end_s += (study.settle_rotations + study.record_rotations) * s.mill.period_s;
     }
@@ -624,8 +621,7 @@ fs::path run_wear_study(const WearStudy& study, PluginRegistry& registry, const 
       continue;
     }
     const RunWear wear = read_run_wear(run_dir, s);
-    const PlateSurface start =
-        i == 0 ? wear.plate : read_plate_file(out / "plates" / ("plate_" + hours_text(from_h) + ".h5"));
+    const PlateSurface start = i == 0 ? wear.plate : read_plate_file(start_plate);
     if (i == 0) write_liner(s, start, from_h, "the scenario's liner");
     const std::vector<double> rate = wear.plate_rate(study.model);
     std::vector<double> hours;

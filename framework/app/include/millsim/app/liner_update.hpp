@@ -30,6 +30,9 @@ MILLSIM_API PlateSurface master_plate_surface(const std::vector<Vec3>& vertices,
                                               double shell_radius);
 MILLSIM_API PlateSurface master_plate_surface(const Mesh& liner, int plates, bool periodic_ends, double shell_radius);
 
+/// Triangles from a flat list of vertex indices, three per triangle (as HDF5 files store them).
+MILLSIM_API std::vector<Eigen::Vector3i> triangles_of(const std::vector<std::int32_t>& flat);
+
 /// The ring of `plates` copies of the plate (plate p rotated by p sectors), vertices on plate
 /// edges shared with the neighbouring plate, facets labelled with plate, segment and row.
 MILLSIM_API Mesh tile_plates(const PlateSurface& plate, int plates);

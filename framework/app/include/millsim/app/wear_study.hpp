@@ -21,6 +21,17 @@ namespace millsim {
 /// Whether a YAML file is a study file (a top-level `study` key) rather than a scenario.
 MILLSIM_API bool is_study_file(const std::filesystem::path& file);
 
+/// What a study needs from its scenario, found when the study is read.
+struct MILLSIM_API StudyMill {
+  int body = -1;             ///< index in `bodies` of the mill with a liner
+  std::string mesh_name;     ///< its liner mesh
+  int plates = 0;
+  bool periodic = false;
+  double period_s = 0.0;     ///< one rotation
+  double density = 0.0;      ///< of the liner material, kg/m^3
+  std::vector<std::string> wear_models;  ///< types, in the scenario's order
+};
+
 struct MILLSIM_API WearStudy {
   std::filesystem::path file, dir;  ///< the study file and its folder (relative paths resolve here)
   std::string name;
@@ -42,6 +53,7 @@ struct MILLSIM_API WearStudy {
   std::filesystem::path output_dir;
   std::vector<std::string> scenario_overrides;  ///< --set of the study file's `set:` list
   YAML::Node resolved;              ///< the study file after --set overrides, with defaults
+  StudyMill mill;                   ///< from the scenario
 };
 
 /// Reads and validates a study file (every problem at once, InputError with file:line), loading
