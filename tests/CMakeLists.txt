@@ -74,7 +74,8 @@ add_millsim_tests(millsim_scenario_tests scenario
   scenario/test_recorders.cpp
   scenario/test_mill.cpp
   scenario/test_wear_run.cpp
-  scenario/test_wear_study.cpp)
+  scenario/test_wear_study.cpp
+  scenario/test_sweep.cpp)
 target_link_libraries(millsim_scenario_tests PRIVATE VTK::IOXML VTK::CommonDataModel VTK::CommonCore)
 add_millsim_tests(millsim_allocation_tests scenario
   scenario/test_allocation.cpp)

@@ -9,6 +9,10 @@ add_library(millsim_app SHARED
   src/run.cpp
   src/scenario_file.cpp
   src/state_file.cpp
+  src/sweep.cpp
+  src/sweep_report.cpp
+  src/sweep_run.cpp
+  src/sweep_slurm.cpp
   src/timestep.cpp
   src/wear_output.cpp
   src/wear_report.cpp
@@ -26,11 +30,13 @@ set_target_properties(millsim_app PROPERTIES VERSION ${PROJECT_VERSION} SOVERSIO
 add_executable(millsim_cli cli/main.cpp)
 target_link_libraries(millsim_cli PRIVATE millsim_app CLI11::CLI11)
 target_compile_options(millsim_cli PRIVATE -Wall -Wextra)
-# `millsim wear` runs tools/wear/plot_wear.py, a study tools/wear/plot_study.py: installed beside the binary, else the source tree's
+# `millsim wear` runs tools/wear/plot_wear.py, a study tools/wear/plot_study.py, a sweep tools/sweep/plot_sweep.py:
+# installed beside the binary, else the source tree's
 target_compile_definitions(millsim_cli PRIVATE MILLSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(millsim_cli PROPERTIES OUTPUT_NAME millsim
   BUILD_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}" INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 install(TARGETS millsim_app LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS millsim_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES ${PROJECT_SOURCE_DIR}/tools/wear/plot_wear.py ${PROJECT_SOURCE_DIR}/tools/wear/plot_study.py DESTINATION ${CMAKE_INSTALL_DATADIR}/millsim/tools)
+install(FILES ${PROJECT_SOURCE_DIR}/tools/wear/plot_wear.py ${PROJECT_SOURCE_DIR}/tools/wear/plot_study.py
+  ${PROJECT_SOURCE_DIR}/tools/sweep/plot_sweep.py DESTINATION ${CMAKE_INSTALL_DATADIR}/millsim/tools)

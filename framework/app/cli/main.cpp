@@ -6,6 +6,7 @@
 #include <millsim/app/report.hpp>
 #include <millsim/app/run.hpp>
 #include <millsim/app/scenario_file.hpp>
+#include <millsim/app/sweep.hpp>
 #include <millsim/scenario.hpp>
 #include <millsim/simulation.hpp>
 #include <millsim/app/timestep.hpp>
@@ -62,6 +63,11 @@ struct Options {
   double hours = 0.0;
   int plates = 36, segments = 35;
   int stop_after_steps = -1;
+  int jobs = 1;                  // a sweep: variants at a time
+  std::string variant;           // a sweep: run this variant only (the pool's child, a Slurm task)
+  bool prerequisites_only = false;
+  bool slurm = false, emit_only = false;
+  std::vector<std::string> sbatch_options;
 };
 
 std::string shell_quote(const std::string& text) {
@@ -70,15 +76,15 @@ std::string shell_quote(const std::string& text) {
   return quoted + "'";
 }
 
-/// Runs tools/wear/<script> (installed or in the source tree) with Debian's python3, where
+/// Runs tools/<folder>/<script> (installed or in the source tree) with Debian's python3, where
 /// python3-matplotlib installs (tools/install-deps.sh --docs), before any other on PATH.
-void run_plot_script(const std::string& script, const std::string& arguments) {
+void run_plot_script(const std::string& script, const std::string& arguments, const std::string& folder = "wear") {
   namespace fs = std::filesystem;
   std::error_code error;
   const fs::path exe = fs::canonical("/proc/self/exe", error);
   fs::path found;
   for (const fs::path& candidate : {exe.parent_path().parent_path() / "share/millsim/tools" / script,
-                                    fs::path(MILLSIM_SOURCE_DIR) / "tools/wear" / script})
+                                    fs::path(MILLSIM_SOURCE_DIR) / "tools" / folder / script})
     if (found.empty() && fs::exists(candidate)) found = candidate;
   if (found.empty()) {
     std::cout << "note: " << script << " not found: no plots\n";
@@ -98,6 +104,15 @@ void print_derived(const Scene& scene) {
 int command_check(const Options& o) {
   PluginRegistry registry;
   load_default_plugins(registry, o.plugin_folders);
+  if (is_sweep_file(o.scenario)) {
+    const Sweep sweep = read_sweep(o.scenario, o.overrides, registry);
+    std::vector<std::string> notes;
+    validate_variants(sweep, registry, &notes);
+    std::cout << o.scenario << ": ok (sweep " << sweep.name << ", " << sweep.variants.size() << " variants, every one valid)\n";
+    for (const SweepVariant& v : sweep.variants) std::cout << "  " << v.name << "\n";
+    for (const std::string& note : notes) std::cout << "  note: " << note << "\n";
+    return exit_ok;
+  }
   if (is_study_file(o.scenario)) {
     const WearStudy study = read_wear_study(o.scenario, o.overrides, registry);
     std::cout << o.scenario << ": ok (wear study " << study.name << ", " << study.steps.size() - 1 << " steps from "
@@ -125,11 +140,44 @@ int command_run_study(const Options& o, PluginRegistry& registry) {
   return exit_ok;
 }
 
+/// A sweep file (docs/sweeps.md): the local pool, one variant (a pool's child or a Slurm task),
+/// the prerequisites alone, or the Slurm job scripts.
+int command_run_sweep(const Options& o, PluginRegistry& registry) {
+  registry.set_log(nullptr);  // every variant is loaded to check it: its plugin choices are in its own log
+  const Sweep sweep = read_sweep(o.scenario, o.overrides, registry);
+  SweepOptions options;
+  options.output_dir = o.output_dir;
+  options.jobs = o.jobs;
+  const int cores = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
+  options.threads = o.threads > 0 ? o.threads : std::max(1, cores / std::max(1, o.jobs));
+  options.log = o.quiet ? nullptr : &std::cout;
+  options.sweep_overrides = o.overrides;
+  options.executable = std::filesystem::canonical("/proc/self/exe");
+  for (const std::string& folder : o.plugin_folders) options.plugin_folders.emplace_back(folder);
+  if (!o.variant.empty()) return run_sweep_variant(sweep, o.variant, registry, options);
+  if (o.prerequisites_only) {
+    validate_variants(sweep, registry);
+    run_sweep_prerequisites(sweep, registry, options);
+    return exit_ok;
+  }
+  if (o.slurm) {
+    SlurmOptions slurm;
+    slurm.emit_only = o.emit_only;
+    slurm.sbatch_options = o.sbatch_options;
+    for (const std::string& line : submit_sweep_to_slurm(sweep, registry, options, slurm)) std::cout << line << "\n";
+    return exit_ok;
+  }
+  const int failed = run_sweep(sweep, registry, options);
+  run_plot_script("plot_sweep.py", shell_quote(sweep_output_dir(sweep, options).string()), "sweep");
+  return failed == 0 ? exit_ok : exit_numerical;
+}
+
 int command_run(const Options& o) {
   PluginRegistry registry;
   const bool terminal = isatty(STDOUT_FILENO) != 0;
   if (!o.quiet) registry.set_log(&std::cout);
   load_default_plugins(registry, o.plugin_folders);
+  if (is_sweep_file(o.scenario)) return command_run_sweep(o, registry);
   if (is_study_file(o.scenario)) return command_run_study(o, registry);
   Scenario scenario = load_scenario(o.scenario, o.overrides, registry);
   RunOptions options;
@@ -180,6 +228,11 @@ int command_mesh(const Options& o) {
 
 /// Steady state, window averages, density and shoulder/toe of a finished run (docs/report.md).
 int command_report(Options& o) {
+  if (std::filesystem::exists(std::filesystem::path(o.run_dir) / "sweep_info.yaml")) {
+    for (const std::string& line : report_sweep(o.run_dir)) std::cout << line << "\n";
+    run_plot_script("plot_sweep.py", shell_quote(o.run_dir), "sweep");
+    return exit_ok;
+  }
   if (std::filesystem::exists(std::filesystem::path(o.run_dir) / "study_info.yaml")) {
     for (const std::string& line : report_wear_study(o.run_dir)) std::cout << line << "\n";
     run_plot_script("plot_study.py", shell_quote(o.run_dir));
@@ -285,6 +338,16 @@ int main(int argc, char** argv) {
   run->add_flag("-q,--quiet", o.quiet, "print nothing but errors");
   run->add_option("--stop-after-steps", o.stop_after_steps, "a study: stop after this many finished steps (a rerun goes on)")
       ->check(CLI::NonNegativeNumber);
+  run->add_option("-j,--jobs", o.jobs, "a sweep: variants run at a time (default 1; threads per variant: --threads, "
+                                       "default cores / jobs)")
+      ->check(CLI::PositiveNumber);
+  run->add_option("--variant", o.variant, "a sweep: run only this variant (by name), in this process");
+  run->add_flag("--prerequisites-only", o.prerequisites_only, "a sweep: run only the base run its variants continue");
+  auto* slurm = run->add_flag("--slurm", o.slurm, "a sweep: write the Slurm job scripts to OUT/slurm/ and submit them");
+  run->add_flag("--emit-only", o.emit_only, "with --slurm: write the scripts, do not submit")->needs(slurm);
+  run->add_option("--sbatch", o.sbatch_options, "with --slurm: an sbatch option, e.g. --sbatch=--partition=long (repeatable)")
+      ->needs(slurm)
+      ->allow_extra_args(false);
 
   auto* check = app.add_subcommand("check", "validate a scenario without running it (exit 0 if valid, 2 if not)");
   check->add_option("scenario", o.scenario, "scenario YAML file")->required()->check(CLI::ExistingFile);

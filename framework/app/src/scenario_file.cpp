@@ -61,28 +61,41 @@ void set_path(YAML::Node node, const std::vector<std::string>& parts, const YAML
   }
 }
 
+/// One "a.b.c=value" override; errors name it as "--set ...".
+std::string apply_override(YAML::Node root, const std::string& text) {
+  const auto equals = text.find('=');
+  if (equals == std::string::npos || equals == 0) throw InputError("--set " + text + ": expected key.path=value");
+  const std::string path = text.substr(0, equals);
+  std::vector<std::string> parts;
+  std::stringstream stream(path);
+  for (std::string part; std::getline(stream, part, '.');) {
+    if (part.empty()) throw InputError("--set " + text + ": empty key in '" + path + "'");
+    parts.push_back(part);
+  }
+  YAML::Node value;
+  try {
+    value = YAML::Load(text.substr(equals + 1));
+  } catch (const YAML::Exception& e) {
+    throw InputError("--set " + text + ": the value is not valid YAML: " + e.msg);
+  }
+  set_path(root, parts, value, text);
+  return path;
+}
+
 }  // namespace
 
-void apply_overrides(YAML::Node root, const std::vector<std::string>& overrides, YamlContext& context) {
-  for (const auto& text : overrides) {
-    const auto equals = text.find('=');
-    if (equals == std::string::npos || equals == 0)
-      throw InputError("--set " + text + ": expected key.path=value");
-    const std::string path = text.substr(0, equals);
-    std::vector<std::string> parts;
-    std::stringstream stream(path);
-    for (std::string part; std::getline(stream, part, '.');) {
-      if (part.empty()) throw InputError("--set " + text + ": empty key in '" + path + "'");
-      parts.push_back(part);
-    }
-    YAML::Node value;
+void apply_overrides(YAML::Node root, const std::vector<std::string>& overrides, YamlContext& context,
+                     const std::vector<std::string>& sources) {
+  for (std::size_t i = 0; i < overrides.size(); ++i) {
+    const bool sourced = i < sources.size();
+    std::string path;
     try {
-      value = YAML::Load(text.substr(equals + 1));
-    } catch (const YAML::Exception& e) {
-      throw InputError("--set " + text + ": the value is not valid YAML: " + e.msg);
+      path = apply_override(root, overrides[i]);
+    } catch (const InputError& e) {
+      if (!sourced) throw;
+      throw InputError(sources[i] + ": " + e.what());
     }
-    set_path(root, parts, value, text);
-    context.overrides[path] = "--set " + text;
+    context.overrides[path] = sourced ? sources[i] : "--set " + overrides[i];
   }
 }
 
@@ -357,14 +370,15 @@ Scenario read_scenario(YAML::Node root, Scenario scenario, PluginRegistry& regis
 
 }  // namespace
 
-Scenario load_scenario(const fs::path& file, const std::vector<std::string>& overrides, PluginRegistry& registry) {
+Scenario load_scenario(const fs::path& file, const std::vector<std::string>& overrides, PluginRegistry& registry,
+                       const std::vector<std::string>& override_sources) {
   YAML::Node root = load_yaml_file(file);
   Scenario scenario;
   scenario.file = file;
   scenario.dir = file.parent_path().empty() ? fs::path(".") : file.parent_path();
   scenario.name = file.stem().string();
   scenario.context.file = file.string();
-  apply_overrides(root, overrides, scenario.context);
+  apply_overrides(root, overrides, scenario.context, override_sources);
   scenario = read_scenario(root, std::move(scenario), registry);
   resolve_auto_timestep(scenario, registry);
   return scenario;

@@ -459,10 +459,11 @@ bool is_study_file(const fs::path& file) {
   }
 }
 
-WearStudy read_wear_study(const fs::path& file, const std::vector<std::string>& overrides, PluginRegistry& registry) {
+WearStudy read_wear_study(const fs::path& file, const std::vector<std::string>& overrides, PluginRegistry& registry,
+                          const std::vector<std::string>& override_sources) {
   YAML::Node root = load_yaml_file(file);
   YamlContext context{file.string(), {}};
-  apply_overrides(root, overrides, context);
+  apply_overrides(root, overrides, context, override_sources);
   Diagnostics diagnostics;
   BlockValidator check(context, diagnostics);
   WearStudy study;
@@ -470,7 +471,7 @@ WearStudy read_wear_study(const fs::path& file, const std::vector<std::string>& 
   study.dir = fs::absolute(file).parent_path();
   check.reject_unknown_keys(root, "", {"study"});
   static const ParamSpecs specs{
-      ParamSpec::choice("type", {"wear"}, "the kind of study: wear, the multi-step liner-wear study"),
+      ParamSpec::choice("type", {"wear", "sweep"}, "the kind of study: wear, the multi-step liner-wear study (sweep: docs/sweeps.md)"),
       ParamSpec::string("name", "study name (output folder runs/<name>)"),
       ParamSpec::string("scenario", "the mill scenario (balls, contact law, wear models), relative to the study file"),
       ParamSpec::node("set", "overrides of the scenario's keys, [\"a.b=value\", ...]").with_default("[]"),
@@ -492,6 +493,7 @@ WearStudy read_wear_study(const fs::path& file, const std::vector<std::string>& 
   if (!check.expect_map(block, "study")) diagnostics.throw_if_any();
   const Params p = check.validate(block, "study", specs);
   diagnostics.throw_if_any();
+  if (p.string("type") != "wear") throw InputError(file.string() + ": a " + p.string("type") + " study, not a wear study");
   study.name = p.string("name");
   study.scenario = study.dir / p.string("scenario");
   for (const YAML::Node& o : p.node("set")) study.scenario_overrides.push_back(o.as<std::string>());

@@ -140,7 +140,8 @@ ParamSpec& ParamSpec::below(double value) {
 SourceLocation YamlContext::locate(const YAML::Node& node, const std::string& key_path) const {
   for (const auto& [path, text] : overrides) {
     bool inside = key_path == path || key_path.rfind(path + ".", 0) == 0;
-    if (inside) return {"command line " + text, 0, 0};
+    // a --set from the command line, or a location a driver recorded (a sweep file's line)
+    if (inside) return {text.rfind("--set ", 0) == 0 ? "command line " + text : text, 0, 0};
   }
   const YAML::Mark mark = node.IsDefined() ? node.Mark() : YAML::Mark::null_mark();
   if (mark.is_null()) return {file, 0, 0};

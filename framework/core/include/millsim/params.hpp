@@ -59,7 +59,7 @@ using ParamSpecs = std::vector<ParamSpec>;
 /// so that every message can say where a value came from.
 struct MILLSIM_API YamlContext {
   std::string file;
-  std::map<std::string, std::string> overrides;  ///< key path -> "--set key=value"
+  std::map<std::string, std::string> overrides;  ///< key path -> "--set key=value", or where a driver took it from
   SourceLocation locate(const YAML::Node& node, const std::string& key_path) const;
 };
 

@@ -19,15 +19,17 @@ namespace millsim {
 MILLSIM_API YAML::Node load_yaml_file(const std::filesystem::path& file);
 
 /// Applies "a.b.c=value" overrides (value parsed as YAML; numeric parts index sequences).
-/// Records each overridden path in `context` so messages can point at the command line.
+/// Records each overridden path in `context` so messages can point at the command line, or at
+/// `sources[i]` where given (a sweep file's "file:line:col (variant ...)").
 MILLSIM_API void apply_overrides(YAML::Node root, const std::vector<std::string>& overrides,
-                                 YamlContext& context);
+                                 YamlContext& context, const std::vector<std::string>& sources = {});
 
 /// Reads, overrides and validates a scenario, loading plugin folders it lists into `registry`.
-/// Throws InputError listing every problem found.
+/// Throws InputError listing every problem found; `override_sources` as for apply_overrides.
 MILLSIM_API Scenario load_scenario(const std::filesystem::path& file,
                                    const std::vector<std::string>& overrides,
-                                   PluginRegistry& registry);
+                                   PluginRegistry& registry,
+                                   const std::vector<std::string>& override_sources = {});
 
 /// The same from YAML text (tests, tools); `name` stands in for the file name in messages.
 MILLSIM_API Scenario load_scenario_text(const std::string& yaml, const std::string& name,

@@ -58,8 +58,9 @@ struct MILLSIM_API WearStudy {
 
 /// Reads and validates a study file (every problem at once, InputError with file:line), loading
 /// its scenario once to check the wear model, the smoother's block and the liner.
+/// `override_sources` as for apply_overrides (a sweep's file:line of each override).
 MILLSIM_API WearStudy read_wear_study(const std::filesystem::path& file, const std::vector<std::string>& overrides,
-                                      PluginRegistry& registry);
+                                      PluginRegistry& registry, const std::vector<std::string>& override_sources = {});
 
 struct MILLSIM_API StudyOptions {
   std::filesystem::path output_dir;  ///< empty: runs/<study name>

@@ -1,0 +1,212 @@
+// Sweeps (docs/sweeps.md): expansion and naming, validation that names the variant, the local
+// pool with resume, failed variants, fingerprints of the inputs, continuation of a base run, and
+// the report against the variants' own reports.
+#include "../support.hpp"
+
+#include <millsim/app/report.hpp>
+#include <millsim/app/sweep.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <yaml-cpp/yaml.h>
+
+#include <map>
+
+using namespace test_support;
+using Catch::Matchers::Contains;
+
+namespace {
+
+const fs::path drum = source_dir / "scenarios" / "examples" / "drum.yaml";
+
+fs::path write_sweep(const fs::path& dir, const std::string& body) {
+  const fs::path file = dir / "sweep.yaml";
+  write_text(file, "study:\n  type: sweep\n" + body);
+  return file;
+}
+
+std::vector<std::string> names_of(const millsim::Sweep& sweep) {
+  std::vector<std::string> names;
+  for (const auto& v : sweep.variants) names.push_back(v.name);
+  return names;
+}
+
+/// The drum with its shell as an STL file, so that a test can edit a file a variant reads.
+fs::path drum_with_stl_shell(const fs::path& dir) {
+  const auto mesh = run(cli + " mesh " + quoted(drum) + " --name shell -o " + quoted(dir / "shell.stl"));
+  REQUIRE(mesh.exit_code == 0);
+  std::string text = read_text(drum);
+  const std::string cylinder = "cylinder: {radius: 0.1, length: 0.04, segments: 48, rows: 2}";
+  REQUIRE(text.find(cylinder) != std::string::npos);
+  text.replace(text.find(cylinder), cylinder.size(), "stl: shell.stl");
+  write_text(dir / "drum.yaml", text);
+  return dir / "drum.yaml";
+}
+
+/// A CSV file's rows as column -> text (the sweep index has text columns).
+std::vector<std::map<std::string, std::string>> csv_rows(const fs::path& file) {
+  std::istringstream in(read_text(file));
+  auto fields = [](const std::string& line) {
+    std::vector<std::string> out;
+    std::stringstream s(line);
+    for (std::string f; std::getline(s, f, ',');) out.push_back(f);
+    if (!line.empty() && line.back() == ',') out.emplace_back();
+    return out;
+  };
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> header = fields(line);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> f = fields(line);
+    REQUIRE(f.size() == header.size());
+    std::map<std::string, std::string> row;
+    for (std::size_t k = 0; k < f.size(); ++k) row[header[k]] = f[k];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+double number_of(const std::string& text) { return std::stod(text); }
+
+YAML::Node variant_record(const fs::path& out, const std::string& name) {
+  return YAML::LoadFile((out / "variants" / name / "variant.json").string());
+}
+
+}  // namespace
+
+TEST_CASE("a sweep's grids and list expand to variants named from their values", "[sweep]") {
+  const fs::path dir = scratch_dir("sweep_expand");
+  millsim::PluginRegistry registry;
+  load_plugins(registry);
+  const fs::path file = write_sweep(dir, "  name: s\n  base: " + drum.string() +
+                                             "\n"
+                                             "  grid:\n"
+                                             "    - {contact.restitution: [0.3, 0.6], contact.mu: [0.25, 0.5, 0.75]}\n"
+                                             "    - {contact.kn: [1.0e6], contact.mu: [0.5]}\n"
+                                             "  variants:\n"
+                                             "    - {materials.steel.density: 7000, contact.type: {type: hertz_mindlin}}\n"
+                                             "    - {name: reference}\n");
+  const millsim::Sweep sweep = millsim::read_sweep(file, {}, registry);
+  CHECK(names_of(sweep) == std::vector<std::string>{"restitution=0.3_mu=0.25", "restitution=0.3_mu=0.5",
+                                                     "restitution=0.3_mu=0.75", "restitution=0.6_mu=0.25",
+                                                     "restitution=0.6_mu=0.5", "restitution=0.6_mu=0.75",
+                                                     "kn=1.0e6_mu=0.5", "density=7000_type=hertz_mindlin", "reference"});
+  CHECK(sweep.keys == std::vector<std::string>{"contact.restitution", "contact.mu", "contact.kn", "materials.steel.density",
+                                               "contact.type"});
+  REQUIRE(sweep.variants[6].overrides == std::vector<std::string>{"contact.kn=1.0e6", "contact.mu=0.5"});
+  CHECK_THAT(sweep.variants[6].sources[0], Contains("sweep.yaml:7:") && Contains("(variant kn=1.0e6_mu=0.5)"));
+  CHECK(sweep.variants[7].overrides[1] == "contact.type={type: hertz_mindlin}");
+
+  SECTION("two keys with the same last part are named by their whole path") {
+    const millsim::Sweep two = millsim::read_sweep(
+        write_sweep(dir, "  name: s\n  base: " + drum.string() + "\n  grid: {contact.mu: [0.5], materials.mu: [1]}\n"), {}, registry);
+    CHECK(names_of(two) == std::vector<std::string>{"contact.mu=0.5_materials.mu=1"});
+  }
+  SECTION("structural errors come all at once, with the sweep file's line") {
+    const std::string message = input_error_of([&] {
+      millsim::read_sweep(write_sweep(dir, "  name: s\n  base: nowhere.yaml\n  grid: {contact.mu: 0.5}\n"
+                                           "  variants: [{name: a, contact.kn: 1}, {name: a, contact.kn: 2}]\n"),
+                          {}, registry);
+    });
+    CHECK_THAT(message, Contains("sweep.yaml:4:") && Contains("study.base") && Contains("no such file"));
+    CHECK_THAT(message, Contains("sweep.yaml:5:") && Contains("study.grid.contact.mu") && Contains("non-empty list"));
+    const std::string twins = input_error_of([&] {
+      millsim::read_sweep(write_sweep(dir, "  name: s\n  base: " + drum.string() +
+                                               "\n  variants: [{name: a, contact.kn: 1}, {name: a, contact.kn: 2}]\n"),
+                          {}, registry);
+    });
+    CHECK_THAT(twins, Contains("two variants are both named 'a'"));
+    CHECK_THAT(input_error_of([&] { millsim::read_sweep(write_sweep(dir, "  name: s\n  base: " + drum.string() + "\n"), {}, registry); }),
+               Contains("no variants"));
+  }
+}
+
+TEST_CASE("every variant is validated before any runs, each error naming the variant and its line", "[sweep]") {
+  const fs::path dir = scratch_dir("sweep_validate");
+  const fs::path file = write_sweep(dir, "  name: bad\n  base: " + drum.string() +
+                                             "\n  grid:\n    contact.mu: [0.5, -1]\n"
+                                             "  variants:\n    - {contact.kn: fast}\n");
+  const auto check = run(cli + " check " + quoted(file));
+  CHECK(check.exit_code == 2);
+  CHECK_THAT(check.output, Contains("sweep.yaml:6:") && Contains("(variant mu=-1)") && Contains("contact.mu"));
+  CHECK_THAT(check.output, Contains("sweep.yaml:8:") && Contains("(variant kn=fast)") && Contains("contact.kn"));
+  CHECK_THAT(check.output, !Contains("variant mu=0.5"));
+  const auto run_it = run(cli + " run " + quoted(file) + " -o " + quoted(dir / "out"));
+  CHECK(run_it.exit_code == 2);
+  CHECK_FALSE(fs::exists(dir / "out" / "variants"));  // nothing ran
+
+  const auto ok = run(cli + " check " + quoted(file) + " --set 'study.grid={contact.mu: [0.5]}' --set study.variants=[]");
+  CHECK(ok.exit_code == 0);
+  CHECK_THAT(ok.output, Contains("1 variants, every one valid") && Contains("mu=0.5"));
+}
+
+TEST_CASE("a sweep continues a base run, resumes finished variants, reruns failed and edited ones", "[sweep]") {
+  const fs::path dir = scratch_dir("sweep_run");
+  const fs::path base = drum_with_stl_shell(dir);
+  {  // the continued scenario: the same drum for 0.2 s, in its own output folder
+    std::string text = read_text(base);
+    text.replace(text.find("end: 0.5"), 8, "end: 0.2");
+    text.replace(text.find("dir: runs/drum"), 14, "dir: " + (dir / "base-run").string());
+    write_text(dir / "base.yaml", text);
+  }
+  const fs::path file = write_sweep(dir, "  name: pool\n  base: drum.yaml\n"
+                                         "  set: [\"recorders=[{type: energy_csv, interval: 0.005}]\"]\n"
+                                         "  continue: {from: base.yaml, settle_s: 0.05, record_s: 0.15}\n"
+                                         "  grid: {contact.mu: [0.3, 0.6]}\n"
+                                         "  variants:\n"
+                                         "    - {name: blows-up, contact.kn: 1.0e9, contact.restitution: 1, time.dt: 1.0e-3}\n");
+  const fs::path out = dir / "out";
+  const std::string command = "cd " + quoted(dir) + " && " + cli + " run sweep.yaml -o out -j 2 --threads 1";
+  const auto first = run(command);
+  CHECK(first.exit_code == 3);  // one variant failed
+  CHECK_THAT(first.output, Contains("has not run: running it first"));
+  CHECK_THAT(first.output, Contains("3 to run") && Contains("variant blows-up failed"));
+  REQUIRE(fs::exists(dir / "base-run" / "final_state.h5"));
+  CHECK(variant_record(out, "mu=0.3")["status"].as<std::string>() == "ok");
+  CHECK(variant_record(out, "blows-up")["status"].as<std::string>() == "failed");
+  CHECK(variant_record(out, "blows-up")["exit_code"].as<int>() == 3);
+  CHECK_THAT(variant_record(out, "blows-up")["message"].as<std::string>(), Contains("faster than anything"));
+  const YAML::Node resolved = YAML::LoadFile((out / "variants" / "mu=0.3" / "scenario.resolved.yaml").string());
+  CHECK(resolved["time"]["end"].as<double>() == Approx(0.4));  // the state's 0.2 s + settle + record
+  CHECK(resolved["initial_state"]["file"].as<std::string>() == (dir / "base-run" / "final_state.h5").string());
+
+  SECTION("the report's averages are each variant's own report over the sweep's window") {
+    const auto index = csv_rows(out / "sweep.csv");
+    millsim::ReportOptions window;
+    window.from = 0.25;
+    window.output = dir / "own-report";
+    const millsim::Report own = millsim::make_report(out / "variants" / "mu=0.6", window);
+    REQUIRE(index.size() == 3);
+    CHECK(index[1].at("name") == "mu=0.6");
+    CHECK(number_of(index[1].at("drive_W")) == Approx(own.power.at("drive_avg_W").mean).epsilon(1e-9));
+    CHECK(number_of(index[1].at("drive_W_err")) == Approx(own.power.at("drive_avg_W").error).epsilon(1e-9));
+    CHECK(number_of(index[1].at("tangential_share_pct")) == Approx(own.dissipation_share_pct.at("tangential")).epsilon(1e-9));
+    CHECK(index[0].at("contact.mu") == "0.3");
+    CHECK(index[2].at("status") == "failed");
+    CHECK(index[2].at("exit_code") == "3");
+    CHECK_THAT(read_text(out / "report.md"), Contains("| mu=0.6 | 0.6 |") && Contains("failed (exit 3)"));
+    CHECK(fs::exists(out / "sweep.h5"));
+  }
+  SECTION("a rerun skips the finished variants and reruns the failed one") {
+    const auto before = fs::last_write_time(out / "variants" / "mu=0.3" / "variant.json");
+    const auto again = run(command);
+    CHECK(again.exit_code == 3);
+    CHECK_THAT(again.output, Contains("2 done before, 1 to run"));
+    CHECK(fs::last_write_time(out / "variants" / "mu=0.3" / "variant.json") == before);
+  }
+  SECTION("an edited input file invalidates the results that read it") {
+    std::string stl = read_text(dir / "shell.stl");
+    stl.replace(0, 6, "edited");  // the binary STL's header: the same facets, other bytes
+    write_text(dir / "shell.stl", stl);
+    const auto after_edit = run(command + " --set study.variants=[]");
+    CHECK(after_edit.exit_code == 0);
+    CHECK_THAT(after_edit.output, Contains("0 done before, 2 to run"));
+  }
+  SECTION("a variant runs alone in this process as a Slurm task does") {
+    const auto alone = run("cd " + quoted(dir) + " && " + cli + " run sweep.yaml -o out --variant mu=0.3");
+    CHECK(alone.exit_code == 0);
+    CHECK_THAT(alone.output, Contains("variant mu=0.3: done before"));
+    CHECK(run("cd " + quoted(dir) + " && " + cli + " run sweep.yaml -o out --variant nope").exit_code == 2);
+  }
+}
