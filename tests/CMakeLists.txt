@@ -77,6 +77,8 @@ add_millsim_tests(millsim_scenario_tests scenario
   scenario/test_wear_study.cpp
   scenario/test_sweep.cpp)
 target_link_libraries(millsim_scenario_tests PRIVATE VTK::IOXML VTK::CommonDataModel VTK::CommonCore)
+add_millsim_tests(millsim_slurm_tests slurm
+  scenario/test_sweep_slurm.cpp)
 add_millsim_tests(millsim_allocation_tests scenario
   scenario/test_allocation.cpp)
 target_link_libraries(millsim_allocation_tests PRIVATE OpenMP::OpenMP_CXX)

@@ -4,6 +4,14 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/install-deps.sh
 tools/build.sh
+# The Slurm test (label slurm) needs a Slurm: a one-node one on this machine, started as root.
+# Where that is possible, a Slurm that does not come up fails the suite (MILLSIM_REQUIRE_SLURM).
+if [ "$(id -u)" -eq 0 ] || sudo -n true 2>/dev/null; then
+  tools/slurm/local-slurm.sh start
+  export MILLSIM_REQUIRE_SLURM=1
+else
+  echo "test: not root and no sudo: no local Slurm, the Slurm test is skipped"
+fi
 cd build
 # ctest runs tests side by side and many use every core: threads that sleep at OpenMP barriers
 # instead of spinning keep that oversubscription cheap (docs/performance.md: 3.1x on a shared

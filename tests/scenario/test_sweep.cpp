@@ -210,3 +210,22 @@ TEST_CASE("a sweep continues a base run, resumes finished variants, reruns faile
     CHECK(run("cd " + quoted(dir) + " && " + cli + " run sweep.yaml -o out --variant nope").exit_code == 2);
   }
 }
+
+TEST_CASE("the shipped sweeps are valid, every variant", "[sweep]") {
+  millsim::PluginRegistry registry;
+  load_plugins(registry);
+  const fs::path folder = source_dir / "scenarios" / "sweeps";
+  const bool peers_files = fs::exists(source_dir / "scenarios" / "examples" / "peers-data" / "liner.stl");
+  int checked = 0;
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    INFO(entry.path().string());
+    const millsim::Sweep sweep = millsim::read_sweep(entry.path(), {}, registry);
+    CHECK_FALSE(sweep.variants.empty());
+    if (sweep.name == "peers-drum-detectors" && !peers_files) continue;  // tools/peers/generate.sh writes its files
+    CHECK_NOTHROW(millsim::validate_variants(sweep, registry));
+    ++checked;
+  }
+  CHECK(checked >= 2);
+  const millsim::Sweep a = millsim::read_sweep(folder / "case1-e-mu.yaml", {}, registry);
+  CHECK(a.variants.size() == 12);
+}

@@ -11,6 +11,7 @@ import os
 import sys
 
 import matplotlib
+import yaml
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -46,12 +47,21 @@ def read_index(folder):
     return rows, keys
 
 
-def figure_against(ax, rows, key, figure, others):
+def set_values(folder):
+    """Each variant's own values (what it sets), by name: lines are grouped by these, not by values
+    the base derives per variant (time.dt: auto)."""
+    with open(os.path.join(folder, "sweep_info.yaml")) as f:
+        info = yaml.safe_load(f)
+    return {v["name"]: {k: str(x) for k, x in (v.get("values") or {}).items()} for v in info["variants"]}
+
+
+def figure_against(ax, rows, key, figure, others, own):
     groups = {}
     for r in rows:
         if r["status"] != "ok" or math.isnan(number(r.get(figure))) or math.isnan(number(r[key])):
             continue
-        label = ", ".join(f"{o}={r[o]}" for o in others)
+        mine = own.get(r["name"], {})
+        label = ", ".join(f"{o}={mine[o]}" for o in others if o in mine)
         groups.setdefault(label, []).append((number(r[key]), number(r[figure]), number(r.get(figure + "_err"))))
     for label, points in sorted(groups.items()):
         points.sort()
@@ -66,8 +76,10 @@ def figure_against(ax, rows, key, figure, others):
 
 
 def plot_figures(folder, rows, keys):
-    figures = [f for f in LABELS if any(not math.isnan(number(r.get(f))) for r in rows)]
-    numeric = [k for k in keys if any(not math.isnan(number(r[k])) for r in rows)]
+    own = set_values(folder)
+    ok = [r for r in rows if r["status"] == "ok"]
+    figures = [f for f in LABELS if any(not math.isnan(number(r.get(f))) for r in ok)]
+    numeric = [k for k in keys if len({number(r[k]) for r in ok if not math.isnan(number(r[k]))}) > 1]
     if not figures or not numeric:
         print("plot_sweep: no numeric swept value or figure to plot")
         return
@@ -75,7 +87,7 @@ def plot_figures(folder, rows, keys):
     for j, key in enumerate(numeric):
         others = [k for k in keys if k != key]
         for i, figure in enumerate(figures):
-            figure_against(axes[i][j], rows, key, figure, others)
+            figure_against(axes[i][j], rows, key, figure, others, own)
     fig.tight_layout()
     fig.savefig(os.path.join(folder, "sweep.png"), dpi=110)
     print("wrote", os.path.join(folder, "sweep.png"))
