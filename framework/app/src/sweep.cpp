@@ -158,7 +158,7 @@ void read_continuation(const BlockValidator& check, const YAML::Node& block, Swe
   const Params p = check.validate(block, "study.continue", specs);
   if (!p.has("from")) return;
   SweepContinuation c;
-  c.scenario = sweep.dir / p.string("from");
+  c.scenario = (sweep.dir / p.string("from")).lexically_normal();
   c.settle_s = p.number("settle_s");
   c.record_s = p.number("record_s");
   if (!fs::exists(c.scenario)) check.error(block["from"], "study.continue.from", c.scenario.string() + ": no such file");
@@ -225,7 +225,7 @@ Sweep read_sweep(const fs::path& file, const std::vector<std::string>& overrides
   const Params p = check.validate(block, "study", specs);
   diagnostics.throw_if_any();
   sweep.name = p.string("name");
-  sweep.base = sweep.dir / p.string("base");
+  sweep.base = (sweep.dir / p.string("base")).lexically_normal();
   if (!fs::exists(sweep.base)) {
     check.error(block["base"], "study.base", sweep.base.string() + ": no such file");
   } else if (is_study_file(sweep.base)) {
@@ -293,8 +293,13 @@ VariantInputs variant_inputs(const Sweep& sweep, const SweepVariant& variant, co
     in.sources.insert(in.sources.end(), 2, source);
     in.window_from_s = start + sweep.continuation->settle_s;
   }
-  in.overrides.insert(in.overrides.end(), variant.overrides.begin(), variant.overrides.end());
-  in.sources.insert(in.sources.end(), variant.sources.begin(), variant.sources.end());
+  for (std::size_t k = 0; k < variant.overrides.size(); ++k) {
+    // without the continued state (not run yet: validation only) its options have nothing to apply to
+    const bool state_option = variant.overrides[k].rfind("initial_state", 0) == 0;
+    if (sweep.continuation && state.empty() && state_option) continue;
+    in.overrides.push_back(variant.overrides[k]);
+    in.sources.push_back(variant.sources[k]);
+  }
   return in;
 }
 
