@@ -151,7 +151,7 @@ TEST_CASE("a sweep continues a base run, resumes finished variants, reruns faile
     write_text(dir / "base.yaml", text);
   }
   const fs::path file = write_sweep(dir, "  name: pool\n  base: drum.yaml\n"
-                                         "  set: [\"recorders=[{type: energy_csv, interval: 0.005}]\"]\n"
+                                         "  set: [\"recorders=[{type: energy_csv, interval: 0.005}]\", \"wear=[{type: archard}]\"]\n"
                                          "  continue: {from: base.yaml, settle_s: 0.05, record_s: 0.15}\n"
                                          "  grid: {contact.mu: [0.3, 0.6]}\n"
                                          "  variants:\n"
@@ -183,6 +183,7 @@ TEST_CASE("a sweep continues a base run, resumes finished variants, reruns faile
     CHECK(number_of(index[1].at("drive_W_err")) == Approx(own.power.at("drive_avg_W").error).epsilon(1e-9));
     CHECK(number_of(index[1].at("tangential_share_pct")) == Approx(own.dissipation_share_pct.at("tangential")).epsilon(1e-9));
     CHECK(index[0].at("contact.mu") == "0.3");
+    CHECK(number_of(index[0].at("wear_archard_W_m2")) > 0.0);  // the liner-area mean of the wear model's rate
     CHECK(index[2].at("status") == "failed");
     CHECK(index[2].at("exit_code") == "3");
     CHECK_THAT(read_text(out / "report.md"), Contains("| mu=0.6 | 0.6 |") && Contains("failed (exit 3)"));

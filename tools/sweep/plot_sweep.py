@@ -78,6 +78,9 @@ def figure_against(ax, rows, key, figure, others, own):
 def plot_figures(folder, rows, keys):
     own = set_values(folder)
     ok = [r for r in rows if r["status"] == "ok"]
+    wear = [c for c in (rows[0].keys() if rows else []) if c.startswith("wear_") and not c.endswith("_err")]
+    for c in wear:
+        LABELS.setdefault(c, c[len("wear_"):-len("_W_m2")] + " (W/m^2)")
     figures = [f for f in LABELS if any(not math.isnan(number(r.get(f))) for r in ok)]
     numeric = [k for k in keys if len({number(r[k]) for r in ok if not math.isnan(number(r[k]))}) > 1]
     if not figures or not numeric:

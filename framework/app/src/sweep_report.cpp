@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iomanip>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace millsim {
@@ -22,8 +23,8 @@ using namespace sweep_detail;
 namespace {
 
 /// The figures compared across variants, in the index's column order (with a standard error for
-/// the powers).
-const std::vector<std::string>& figure_names() {
+/// the powers); wear-model rates (wear_<model>_W_m2) follow where a run has them.
+const std::vector<std::string>& fixed_figure_names() {
   static const std::vector<std::string> names{
       "drive_W", "dissipation_W", "normal_W", "tangential_W", "sliding_W", "clamp_W", "artificial_pct",
       "normal_share_pct", "tangential_share_pct", "sliding_share_pct", "clamp_share_pct", "shoulder_deg", "toe_deg",
@@ -66,6 +67,25 @@ std::string value_at(const YAML::Node& tree, const std::string& key) {
   return out.c_str();
 }
 
+/// Every wear model's rate averaged over every liner mesh's area (W/m^2), from the run's wear.h5.
+void wear_figures(const fs::path& file, VariantRow& row) {
+  const H5File in = H5File::open(file);
+  for (const std::string& model : in.members("/models"))
+    for (const std::string& mesh : in.members("/models/" + model)) {
+      const std::vector<Vec3> x = in.read_vec3("/meshes/" + mesh + "/vertices");
+      const std::vector<std::int32_t> t = in.read_ints("/meshes/" + mesh + "/triangles", 3);
+      const std::vector<double> rate = in.read_doubles("/models/" + model + "/" + mesh + "/rate");
+      double power = 0.0, area = 0.0;
+      for (std::size_t f = 0; f < rate.size() && 3 * f + 2 < t.size(); ++f) {
+        const Vec3& a = x[static_cast<std::size_t>(t[3 * f])];
+        const double facet = 0.5 * (x[static_cast<std::size_t>(t[3 * f + 1])] - a).cross(x[static_cast<std::size_t>(t[3 * f + 2])] - a).norm();
+        power += rate[f] * facet;
+        area += facet;
+      }
+      row.figures["wear_" + model + (in.members("/models/" + model).size() > 1 ? "_" + mesh : "") + "_W_m2"] = {power / area, NAN};
+    }
+}
+
 void run_figures(const fs::path& dir, const YAML::Node& info, VariantRow& row) {
   ReportOptions options;
   options.from = info["report_from_s"].as<double>(-1.0);
@@ -83,6 +103,7 @@ void run_figures(const fs::path& dir, const YAML::Node& info, VariantRow& row) {
     row.figures["toe_deg"] = {r.angles.toe_deg, NAN};
   }
   for (const std::string& note : r.notes) row.message += (row.message.empty() ? "" : "; ") + note;
+  if (fs::exists(dir / "wear.h5")) wear_figures(dir / "wear.h5", row);
 }
 
 /// A wear study's last liner: lowest point, worn volume and the last profile error it has.
@@ -125,6 +146,16 @@ VariantRow read_row(const fs::path& out, const YAML::Node& info, const YAML::Nod
 }
 
 /// A text field of the index, without the commas, quotes and line breaks a plain CSV reader splits on.
+std::vector<std::string> figure_names(const std::vector<VariantRow>& rows) {
+  std::vector<std::string> names = fixed_figure_names();
+  std::set<std::string> wear;
+  for (const VariantRow& r : rows)
+    for (const auto& [name, figure] : r.figures)
+      if (name.rfind("wear_", 0) == 0) wear.insert(name);
+  names.insert(names.end(), wear.begin(), wear.end());
+  return names;
+}
+
 std::string csv_field(const std::string& text) {
   std::string clean = text;
   for (char& c : clean) c = c == ',' ? ';' : c == '"' ? '\'' : c == '\n' ? ' ' : c;
@@ -142,12 +173,12 @@ void write_index_csv(const fs::path& file, const std::vector<std::string>& keys,
   std::ostringstream csv;
   csv << "name,status,exit_code,wall_s";
   for (const std::string& key : keys) csv << "," << csv_field(key);
-  for (const std::string& f : figure_names()) csv << "," << f << "," << f << "_err";
+  for (const std::string& f : figure_names(rows)) csv << "," << f << "," << f << "_err";
   csv << ",message\n";
   for (const VariantRow& r : rows) {
     csv << csv_field(r.name) << "," << r.status << "," << r.exit_code << "," << number_text(r.wall_s);
     for (const std::string& v : r.values) csv << "," << csv_field(v);
-    for (const std::string& f : figure_names()) {
+    for (const std::string& f : figure_names(rows)) {
       const auto it = r.figures.find(f);
       csv << "," << (it == r.figures.end() ? "" : number_text(it->second.mean)) << ","
           << (it == r.figures.end() ? "" : number_text(it->second.error));
@@ -188,7 +219,7 @@ void write_index_h5(const fs::path& file, const std::vector<std::string>& keys, 
       h5.write("/values/" + keys[k], numeric);  // NaN where the value is not a number
       h5.set_attribute("/values/" + keys[k], "text", text);
     }
-    for (const std::string& f : figure_names()) {
+    for (const std::string& f : figure_names(rows)) {
       std::vector<double> mean, error;
       for (const VariantRow& r : rows) {
         const auto it = r.figures.find(f);
