@@ -5,6 +5,7 @@
 
 #include <millsim/app/report.hpp>
 #include <millsim/app/sweep.hpp>
+#include <millsim/io/hdf5.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -187,7 +188,10 @@ TEST_CASE("a sweep continues a base run, resumes finished variants, reruns faile
     CHECK(index[2].at("status") == "failed");
     CHECK(index[2].at("exit_code") == "3");
     CHECK_THAT(read_text(out / "report.md"), Contains("| mu=0.6 | 0.6 |") && Contains("failed (exit 3)"));
-    CHECK(fs::exists(out / "sweep.h5"));
+    const millsim::H5File h5 = millsim::H5File::open(out / "sweep.h5");
+    CHECK(h5.read_ints("/exit_code") == std::vector<std::int32_t>{0, 0, 3});
+    CHECK(h5.read_doubles("/figures/drive_W")[1] == Approx(own.power.at("drive_avg_W").mean).epsilon(1e-12));
+    CHECK(h5.read_doubles("/values/contact.mu")[0] == 0.3);
   }
   SECTION("a rerun skips the finished variants and reruns the failed one") {
     const auto before = fs::last_write_time(out / "variants" / "mu=0.3" / "variant.json");
@@ -203,6 +207,17 @@ TEST_CASE("a sweep continues a base run, resumes finished variants, reruns faile
     const auto after_edit = run(command + " --set study.variants=[]");
     CHECK(after_edit.exit_code == 0);
     CHECK_THAT(after_edit.output, Contains("0 done before, 2 to run"));
+  }
+  SECTION("an edited continued scenario runs again first, and every variant after it") {
+    std::string text = read_text(dir / "base.yaml");
+    text.replace(text.find("end: 0.2"), 8, "end: 0.21");
+    write_text(dir / "base.yaml", text);
+    const auto after_edit = run(command + " --set study.variants=[]");
+    CHECK(after_edit.exit_code == 0);
+    CHECK_THAT(after_edit.output, Contains("which has changed since its run: running it again"));
+    CHECK_THAT(after_edit.output, Contains("0 done before, 2 to run"));
+    const auto again = run(command + " --set study.variants=[]");
+    CHECK_THAT(again.output, Contains("2 done before, 0 to run") && !Contains("running it again"));
   }
   SECTION("a variant runs alone in this process as a Slurm task does") {
     const auto alone = run("cd " + quoted(dir) + " && " + cli + " run sweep.yaml -o out --variant mu=0.3");

@@ -16,7 +16,11 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-bool slurm_up() { return run("timeout 10 sinfo -h -o %T").output.find("idle") != std::string::npos; }
+bool slurm_up() {
+  const std::string state = run("timeout 10 sinfo -h -o %T").output;
+  return state.find("idle") != std::string::npos || state.find("mixed") != std::string::npos ||
+         state.find("allocated") != std::string::npos;
+}
 
 std::string status_of(const fs::path& out, const std::string& variant) {
   const fs::path record = out / "variants" / variant / "variant.json";
@@ -56,7 +60,7 @@ TEST_CASE("a sweep submitted to Slurm runs as a job array and lands in the local
   CHECK(status_of(dir / "out", "mu=0.3") == "ok");
   CHECK(status_of(dir / "out", "mu=0.6") == "ok");
   CHECK(status_of(dir / "out", "blows-up") == "failed");
-  CHECK_THAT(read_text(dir / "out" / "report.md"), Contains("2 ok, 1 failed, 0 not run"));
+  CHECK_THAT(read_text(dir / "out" / "report.md"), Contains("2 ok, 1 failed, 0 not run or interrupted"));
 
   // the same file run locally afterwards finds the cluster's results and reruns only the failed one
   const auto local = run("cd " + quoted(dir) + " && " + cli + " run sweep.yaml -o out --threads 1");

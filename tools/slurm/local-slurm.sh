@@ -35,6 +35,11 @@ configure() {
   memory=$(( $(awk '/MemTotal/ {print $2}' /proc/meminfo) / 1024 * 9 / 10 ))
   host=$(hostname -s)
   $sudo mkdir -p /etc/slurm "$state"/{ctld,d} /var/log/slurm /run/munge /var/lib/munge /var/log/munge /etc/munge
+  # a slurm.conf that is not ours (a real installation) is kept aside, not overwritten
+  if [ -f "$conf" ] && ! grep -q '^ClusterName=millsim-local' "$conf"; then
+    $sudo mv "$conf" "$conf.before-millsim"
+    echo "local-slurm: moved the existing $conf to $conf.before-millsim"
+  fi
   # ClusterName, one node of this machine's CPUs, no cgroups (containers), root as SlurmUser so no
   # extra account is needed; the spool and logs live under $state.
   $sudo tee "$conf" >/dev/null <<EOF
@@ -98,10 +103,10 @@ start() {
   exit 1
 }
 
-stop() {
-  $sudo pkill -x slurmd || true
-  $sudo pkill -x slurmctld || true
-  $sudo pkill -x munged || true
+stop() {  # the daemons this script started: by the pid files its slurm.conf names, munged by its own
+  for pid_file in "$state/slurmd.pid" "$state/slurmctld.pid" /run/munge/munged.pid; do
+    if [ -s "$pid_file" ]; then $sudo kill "$(cat "$pid_file")" 2>/dev/null || true; fi
+  done
 }
 
 case "${1:-start}" in

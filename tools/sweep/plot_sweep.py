@@ -18,6 +18,12 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 LABELS = {
     "drive_W": "drive power (W)",
+    "dissipation_W": "dissipation (W)",
+    "normal_W": "normal damping (W)",
+    "tangential_W": "tangential damping (W)",
+    "sliding_W": "sliding (W)",
+    "clamp_W": "clamp loss (W)",
+    "clamp_share_pct": "clamp share (%)",
     "normal_share_pct": "normal damping share (%)",
     "tangential_share_pct": "tangential damping share (%)",
     "sliding_share_pct": "sliding share (%)",

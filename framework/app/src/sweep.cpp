@@ -69,14 +69,22 @@ struct RawVariant {
 void expand_grid(const BlockValidator& check, const YAML::Node& grid, const std::string& path, std::vector<RawVariant>& out) {
   if (!check.expect_map(grid, path)) return;
   std::vector<std::pair<std::string, YAML::Node>> axes;
+  bool ok = true;
   for (const auto& entry : grid) {
-    const std::string key = entry.first.as<std::string>();
+    if (!entry.first.IsScalar()) {
+      check.error(entry.first, path, "expected a key path (a.b.c) as the key");
+      ok = false;
+      continue;
+    }
+    const std::string key = entry.first.Scalar();
     if (!entry.second.IsSequence() || entry.second.size() == 0) {
       check.error(entry.second, path + "." + key, "expected a non-empty list of values");
-      return;
+      ok = false;
+      continue;
     }
     axes.emplace_back(key, entry.second);
   }
+  if (!ok) return;
   std::vector<std::size_t> at(axes.size(), 0);
   while (!axes.empty()) {  // the first key varies slowest
     RawVariant v;
@@ -95,7 +103,11 @@ void expand_list(const BlockValidator& check, const YAML::Node& list, std::vecto
     if (!check.expect_map(list[i], path)) continue;
     RawVariant v;
     for (const auto& entry : list[i]) {
-      const std::string key = entry.first.as<std::string>();
+      if (!entry.first.IsScalar()) {
+        check.error(entry.first, path, "expected a key path (a.b.c) as the key");
+        continue;
+      }
+      const std::string key = entry.first.Scalar();
       if (key == "name") {
         v.name = entry.second.as<std::string>("");
         v.name_node = entry.second;
@@ -131,8 +143,12 @@ std::vector<SweepVariant> name_variants(const BlockValidator& check, const std::
     for (const auto& [key, value] : r.values) v.name += (v.name.empty() ? "" : "_") + short_names.at(key) + "=" + value_label(value);
     if (!r.name.empty()) v.name = r.name;
     if (v.name.empty()) v.name = "base";
-    if (v.name.find('/') != std::string::npos || v.name == "." || v.name == "..")
-      check.error(r.name_node, "study.variants", "'" + v.name + "' cannot name a folder");
+    if (v.name.find('/') != std::string::npos || v.name == "." || v.name == ".." || v.name.front() == '-')
+      check.error(r.name_node, "study.variants", "'" + v.name + "' cannot name a folder (no '/', no leading '-')");
+    if (v.name.size() > 200)
+      check.error(r.name_node.IsDefined() ? r.name_node : r.values.front().second, "study.variants",
+                  "the variant's name '" + v.name.substr(0, 40) + "...' is " + std::to_string(v.name.size()) +
+                      " characters long (at most 200 make a folder name): give it a `name`");
     if (auto it = seen.find(v.name); it != seen.end())
       check.error(r.name_node.IsDefined() ? r.name_node : (r.values.empty() ? YAML::Node() : r.values.front().second),
                   "study", "two variants are both named '" + v.name + "' (variants " + std::to_string(it->second + 1) +
@@ -277,10 +293,6 @@ bool run_ok(const fs::path& dir) {
   }
 }
 
-fs::path continued_run_dir(const SweepContinuation& c, PluginRegistry& registry) {
-  return load_scenario(c.scenario, {}, registry).output_dir;
-}
-
 VariantInputs variant_inputs(const Sweep& sweep, const SweepVariant& variant, const fs::path& state) {
   VariantInputs in{sweep.set, sweep.set_sources};
   if (sweep.continuation && !state.empty()) {
@@ -288,7 +300,9 @@ VariantInputs variant_inputs(const Sweep& sweep, const SweepVariant& variant, co
     std::ostringstream end;
     end << std::setprecision(17) << start + sweep.continuation->settle_s + sweep.continuation->record_s;
     const std::string source = location(YamlContext{sweep.file.string(), {}}, sweep.resolved["study"]["continue"]) + " (study.continue)";
-    in.overrides.push_back("initial_state.file='" + fs::absolute(state).string() + "'");
+    YAML::Emitter file;
+    file << YAML::DoubleQuoted << fs::absolute(state).string();
+    in.overrides.push_back("initial_state.file=" + std::string(file.c_str()));
     in.overrides.push_back("time.end=" + end.str());
     in.sources.insert(in.sources.end(), 2, source);
     in.window_from_s = start + sweep.continuation->settle_s;

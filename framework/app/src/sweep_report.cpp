@@ -132,6 +132,7 @@ VariantRow read_row(const fs::path& out, const YAML::Node& info, const YAML::Nod
   if (!fs::exists(dir / "variant.json")) return row;
   const YAML::Node record = YAML::LoadFile((dir / "variant.json").string());
   row.status = record["status"].as<std::string>("failed");
+  if (row.status == "running") row.status = "interrupted";  // a record a variant starts with, never finished
   row.exit_code = record["exit_code"].as<int>(-1);
   row.message = record["message"].as<std::string>("");
   row.wall_s = record["wall_s"].IsNull() ? NAN : record["wall_s"].as<double>(NAN);
@@ -192,19 +193,26 @@ void write_index_csv(const fs::path& file, const std::vector<std::string>& keys,
   });
 }
 
+/// Text as an HDF5 byte dataset (attributes stop at 64 KiB; a large sweep's names would not fit).
+void write_text_dataset(H5File& h5, const std::string& name, const std::string& text) {
+  h5.write(name, std::vector<std::uint8_t>(text.begin(), text.end()));
+}
+
 void write_index_h5(const fs::path& file, const std::vector<std::string>& keys, const std::vector<VariantRow>& rows) {
   write_atomically(file, [&](const fs::path& temporary) {
     H5File h5 = H5File::create(temporary);
     h5.set_attribute("/", "format", std::string("millsim-sweep-index"));
-    std::string names;
-    for (const VariantRow& r : rows) names += r.name + "\n";
-    h5.set_attribute("/", "variants", names);  // one name per line, in the rows' order
+    std::string names, statuses;
     std::vector<std::int32_t> codes;
     std::vector<double> walls;
     for (const VariantRow& r : rows) {
+      names += r.name + "\n";
+      statuses += r.status + "\n";
       codes.push_back(r.exit_code);
       walls.push_back(r.wall_s);
     }
+    write_text_dataset(h5, "/names", names);  // UTF-8, one per line, in the rows' order
+    write_text_dataset(h5, "/status", statuses);
     h5.write("/exit_code", codes);
     h5.write("/wall_s", walls);
     for (std::size_t k = 0; k < keys.size(); ++k) {
@@ -217,7 +225,7 @@ void write_index_h5(const fs::path& file, const std::vector<std::string>& keys, 
         text += r.values[k] + "\n";
       }
       h5.write("/values/" + keys[k], numeric);  // NaN where the value is not a number
-      h5.set_attribute("/values/" + keys[k], "text", text);
+      write_text_dataset(h5, "/values_text/" + keys[k], text);
     }
     for (const std::string& f : figure_names(rows)) {
       std::vector<double> mean, error;
@@ -228,10 +236,6 @@ void write_index_h5(const fs::path& file, const std::vector<std::string>& keys, 
       }
       h5.write("/figures/" + f, mean);
       h5.write("/figures/" + f + "_err", error);
-    }
-    for (const VariantRow& r : rows) {
-      h5.set_attribute("/exit_code", "status_" + r.name, r.status);
-      if (!r.message.empty()) h5.set_attribute("/exit_code", "message_" + r.name, r.message);
     }
   });
 }
@@ -299,7 +303,7 @@ std::vector<std::string> report_sweep(const fs::path& out) {
   std::ostringstream md;
   const double from = info["report_from_s"].as<double>(-1.0), to = info["report_to_s"].as<double>(-1.0);
   md << "# Sweep " << info["name"].as<std::string>() << "\n\nBase: `" << info["base"].as<std::string>() << "`. " << rows.size()
-     << " variants: " << ok << " ok, " << failed << " failed, " << not_run << " not run; " << number_text(wall / 3600.0, 3)
+     << " variants: " << ok << " ok, " << failed << " failed, " << not_run << " not run or interrupted; " << number_text(wall / 3600.0, 3)
      << " h of wall time in all (each variant's own, variant.json).";
   if (!study)
     md << " Averages over " << (from >= 0.0 ? number_text(from, 6) + " s" : std::string("the detected steady state")) << " to "
@@ -315,7 +319,7 @@ std::vector<std::string> report_sweep(const fs::path& out) {
     if (!file) throw std::runtime_error("cannot write " + temporary.string());
   });
   return {"sweep report: " + (out / "report.md").string() + " (" + std::to_string(ok) + " ok, " + std::to_string(failed) +
-              " failed, " + std::to_string(not_run) + " not run); index: sweep.csv, sweep.h5"};
+              " failed, " + std::to_string(not_run) + " not run or interrupted); index: sweep.csv, sweep.h5"};
 }
 
 }  // namespace millsim

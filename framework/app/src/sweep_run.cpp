@@ -12,11 +12,15 @@
 #include "sweep_internal.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -105,16 +109,63 @@ void load_variant(const Sweep& sweep, const VariantInputs& in, PluginRegistry& r
   tree(scenario.root, scenario.dir);
 }
 
+void add_tree(Fingerprint& f, const YAML::Node& root, const fs::path& dir) {
+  f.add(emitted(root));
+  std::vector<fs::path> files;
+  named_files(root, dir, files);
+  for (const fs::path& file : files) f.add_file(file);
+}
+
 std::string fingerprint_of(const Sweep& sweep, const VariantInputs& in, PluginRegistry& registry) {
   Fingerprint f;
   f.add(MILLSIM_VERSION);
-  load_variant(sweep, in, registry, [&](const YAML::Node& root, const fs::path& dir) {
-    f.add(emitted(root));
-    std::vector<fs::path> files;
-    named_files(root, dir, files);
-    for (const fs::path& file : files) f.add_file(file);
-  });
+  load_variant(sweep, in, registry, [&](const YAML::Node& root, const fs::path& dir) { add_tree(f, root, dir); });
   return f.hex();
+}
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void write_text(const fs::path& file, const std::string& text) {
+  write_atomically(file, [&](const fs::path& temporary) {
+    std::ofstream out(temporary);
+    out << text;
+    if (!out) throw std::runtime_error("cannot write " + temporary.string());
+  });
+}
+
+enum class BaseRun { missing, changed, current };
+
+struct ContinuedRun {
+  fs::path dir;             ///< the continued scenario's output folder
+  std::string fingerprint;  ///< of the scenario as it reads now
+  BaseRun status = BaseRun::missing;
+};
+
+/// The continued scenario's run against the scenario as it reads now: the fingerprint its folder
+/// records (inputs.fingerprint, written when a sweep ran it or first took it over) or, for a run
+/// made outside a sweep, its scenario.resolved.yaml against the scenario's resolution now.
+ContinuedRun continued_run(const SweepContinuation& c, PluginRegistry& registry) {
+  const Scenario scenario = load_scenario(c.scenario, {}, registry);
+  Fingerprint f;
+  f.add(MILLSIM_VERSION);
+  add_tree(f, scenario.root, scenario.dir);
+  ContinuedRun run{scenario.output_dir, f.hex()};
+  if (!run_ok(run.dir) || !fs::exists(run.dir / "final_state.h5")) return run;
+  const fs::path record = run.dir / "inputs.fingerprint";
+  if (fs::exists(record)) {
+    run.status = read_text(record) == run.fingerprint + "\n" ? BaseRun::current : BaseRun::changed;
+    return run;
+  }
+  const bool same = fs::exists(run.dir / "scenario.resolved.yaml") &&
+                    emitted(YAML::LoadFile((run.dir / "scenario.resolved.yaml").string())) == emitted(YAML::Load(emitted(scenario.root)));
+  run.status = same ? BaseRun::current : BaseRun::changed;
+  if (same) write_text(record, run.fingerprint + "\n");
+  return run;
 }
 
 /// A variant that finished with this fingerprint before.
@@ -135,10 +186,12 @@ struct Outcome {
   std::string message;
 };
 
+/// exit_code 0: ok; < 0: running (the record a variant starts with); else failed.
 void write_variant_record(const fs::path& dir, const SweepVariant& v, const std::string& fingerprint, const Outcome& o,
                           double wall_s, int threads) {
   std::ostringstream json;
-  json << "{\n  \"name\": " << json_string(v.name) << ",\n  \"status\": " << json_string(o.exit_code == 0 ? "ok" : "failed")
+  const char* status = o.exit_code == 0 ? "ok" : o.exit_code < 0 ? "running" : "failed";
+  json << "{\n  \"name\": " << json_string(v.name) << ",\n  \"status\": " << json_string(status)
        << ",\n  \"exit_code\": " << o.exit_code << ",\n  \"message\": " << json_string(o.message)
        << ",\n  \"fingerprint\": " << json_string(fingerprint) << ",\n  \"wall_s\": " << json_number(wall_s)
        << ",\n  \"threads\": " << threads << ",\n  \"millsim_version\": " << json_string(MILLSIM_VERSION) << ",\n  \"values\": {";
@@ -229,34 +282,67 @@ void validate_variants(const Sweep& sweep, PluginRegistry& registry, std::vector
 }
 
 fs::path run_sweep_prerequisites(const Sweep& sweep, PluginRegistry& registry, const SweepOptions& options) {
-  if (!sweep.continuation) return {};
-  const fs::path state = finished_state(sweep, registry);
-  if (!state.empty()) return state;
-  Scenario scenario = load_scenario(sweep.continuation->scenario, {}, registry);
-  sink(options) << "sweep " << sweep.name << ": the variants continue " << sweep.continuation->scenario.string()
-                << ", which has not run: running it first in " << scenario.output_dir.string() << "\n";
-  RunOptions run;
-  run.threads = options.threads * std::max(1, options.jobs);
-  run.progress_lines = options.log != nullptr;
-  run.log = options.log;
-  const RunSummary summary = run_scenario(scenario, registry, run);
-  if (summary.exit_code != 0)
-    throw NumericalError("the continued scenario " + sweep.continuation->scenario.string() + " failed: " + summary.message);
-  return fs::absolute(scenario.output_dir / "final_state.h5");
+  const fs::path out = sweep_output_dir(sweep, options);
+  fs::create_directories(out);
+  if (sweep.base_is_study) {  // a K taken from another study: its calibration, once, before the variants
+    StudyOptions study;
+    study.threads = options.threads * std::max(1, options.jobs);
+    study.log = options.log;
+    for (const SweepVariant& v : sweep.variants)
+      calibrate_constant_source(read_wear_study(sweep.base, variant_inputs(sweep, v, {}).overrides, registry), registry, study);
+  }
+  if (!sweep.continuation) {
+    write_sweep_info(sweep, out, {});
+    return {};
+  }
+  const ContinuedRun base = continued_run(*sweep.continuation, registry);
+  if (base.status != BaseRun::current) {
+    Scenario scenario = load_scenario(sweep.continuation->scenario, {}, registry);
+    sink(options) << "sweep " << sweep.name << ": the variants continue " << sweep.continuation->scenario.string()
+                  << (base.status == BaseRun::missing ? ", which has not run: running it first in "
+                                                      : ", which has changed since its run: running it again in ")
+                  << base.dir.string() << "\n";
+    RunOptions run;
+    run.threads = options.threads * std::max(1, options.jobs);
+    run.progress_lines = options.log != nullptr;
+    run.log = options.log;
+    fs::remove(base.dir / "inputs.fingerprint");
+    const RunSummary summary = run_scenario(scenario, registry, run);
+    if (summary.exit_code != 0)
+      throw NumericalError("the continued scenario " + sweep.continuation->scenario.string() + " failed: " + summary.message);
+    write_text(base.dir / "inputs.fingerprint", base.fingerprint + "\n");
+  }
+  const fs::path state = fs::absolute(base.dir / "final_state.h5");
+  write_sweep_info(sweep, out, state);
+  return state;
 }
+
+namespace {
+
+/// The record a variant's folder holds, or the one the pool set aside before starting it again.
+YAML::Node previous_record(const fs::path& dir) {
+  for (const char* name : {"variant.json", "variant.previous.json"})
+    if (fs::exists(dir / name)) try {
+        return YAML::LoadFile((dir / name).string());
+      } catch (const YAML::Exception&) {
+      }
+  return {};
+}
+
+}  // namespace
 
 int run_sweep_variant(const Sweep& sweep, const std::string& name, PluginRegistry& registry, const SweepOptions& options) {
   const SweepVariant& variant = find_variant(sweep, name);
-  const fs::path state = finished_state(sweep, registry);
-  if (sweep.continuation && state.empty())
-    throw InputError(sweep.file.string() + ": the continued scenario has not run: `millsim run " + sweep.file.string() +
-                     " --prerequisites-only` first");
   const fs::path dir = variant_dir(sweep_output_dir(sweep, options), name);
-  const VariantInputs in = variant_inputs(sweep, variant, state);
   const auto start = std::chrono::steady_clock::now();
+  const fs::path state = finished_state(sweep, registry);
+  const VariantInputs in = variant_inputs(sweep, variant, state);
   std::string fingerprint;
   Outcome outcome;
   try {
+    if (sweep.continuation && state.empty())
+      throw InputError(sweep.file.string() + ": the continued scenario has not run (or has changed since): `millsim run " +
+                       sweep.file.string() + " --prerequisites-only` first");
     fingerprint = fingerprint_of(sweep, in, registry);
   } catch (const InputError& e) {
     outcome = {2, e.what()};
@@ -265,9 +351,17 @@ int run_sweep_variant(const Sweep& sweep, const std::string& name, PluginRegistr
     sink(options) << "sweep " << sweep.name << ": variant " << name << ": done before (" << dir.string() << ")\n";
     return 0;
   }
-  fs::remove_all(dir);
+  // a wear study interrupted with the same inputs goes on from its finished steps; anything else starts afresh
+  const YAML::Node previous = previous_record(dir);
+  const bool resume = sweep.base_is_study && outcome.exit_code == 0 && previous.IsMap() &&
+                      previous["fingerprint"].as<std::string>("") == fingerprint;
+  if (!resume) fs::remove_all(dir);
   fs::create_directories(dir);
-  if (outcome.exit_code == 0) outcome = run_variant_here(sweep, in, registry, dir, options);
+  fs::remove(dir / "variant.previous.json");
+  if (outcome.exit_code == 0) {
+    write_variant_record(dir, variant, fingerprint, {-1, "running"}, NAN, options.threads);
+    outcome = run_variant_here(sweep, in, registry, dir, options);
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   write_variant_record(dir, variant, fingerprint, outcome, wall, options.threads);
   return outcome.exit_code;
@@ -284,7 +378,7 @@ struct Child {
 };
 
 pid_t spawn_variant(const Sweep& sweep, const SweepVariant& v, const SweepOptions& options, const fs::path& out) {
-  std::vector<std::string> args{options.executable.string(), "run", sweep.file.string(), "--variant", v.name,
+  std::vector<std::string> args{options.executable.string(), "run", sweep.file.string(), "--variant=" + v.name,
                                 "-o", out.string(), "--threads", std::to_string(options.threads)};
   for (const std::string& o : options.sweep_overrides) args.insert(args.end(), {"--set", o});
   for (const fs::path& folder : options.plugin_folders) args.insert(args.end(), {"--plugin-path", folder.string()});
@@ -311,19 +405,67 @@ std::string duration_text(double seconds) {
   return out.str();
 }
 
-/// The status a child left in its variant.json (or the signal that ended it, recorded as failed).
+/// Whether a child's variant.json says ok; a child that ended without a final record (a signal,
+/// a crash, an early exit) gets a failed one.
 bool child_succeeded(const SweepVariant& v, const fs::path& out, int status, const SweepOptions& options) {
   const fs::path dir = variant_dir(out, v.name);
-  if (WIFSIGNALED(status) || !fs::exists(dir / "variant.json")) {
-    std::ostringstream why;
-    if (WIFSIGNALED(status)) why << "the variant's process ended by signal " << WTERMSIG(status);
-    else why << "the variant's process exited with code " << WEXITSTATUS(status) << " without a result";
-    why << " (log: " << (out / "logs" / (v.name + ".log")).string() << ")";
-    write_variant_record(dir, v, "", {WIFSIGNALED(status) ? 1 : WEXITSTATUS(status), why.str()}, NAN, options.threads);
-    return false;
-  }
-  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  const YAML::Node record = fs::exists(dir / "variant.json") ? previous_record(dir) : YAML::Node();
+  const std::string recorded = record.IsMap() ? record["status"].as<std::string>("") : "";
+  if (recorded == "ok" || recorded == "failed") return recorded == "ok" && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  std::ostringstream why;
+  if (WIFSIGNALED(status)) why << "the variant's process ended by signal " << WTERMSIG(status);
+  else why << "the variant's process exited with code " << WEXITSTATUS(status) << " without a result";
+  why << " (log: " << (out / "logs" / (v.name + ".log")).string() << ")";
+  const std::string fingerprint = record.IsMap() ? record["fingerprint"].as<std::string>("") : "";
+  write_variant_record(dir, v, fingerprint, {WIFSIGNALED(status) ? 1 : std::max(1, WEXITSTATUS(status)), why.str()}, NAN,
+                       options.threads);
+  return false;
 }
+
+volatile std::sig_atomic_t stop_signal = 0;
+extern "C" void on_stop_signal(int signal) { stop_signal = signal; }
+
+/// While a pool runs: SIGINT and SIGTERM (Ctrl-C, a scheduler's time limit) are noted and the
+/// children stopped; children still running when the pool leaves (a signal, an error) are
+/// terminated and reaped, never left to write on.
+struct PoolGuard {
+  std::vector<Child>& running;
+  struct sigaction old_int {}, old_term {}, old_child {};
+  explicit PoolGuard(std::vector<Child>& r) : running(r) {
+    stop_signal = 0;
+    struct sigaction stop {};
+    stop.sa_handler = on_stop_signal;
+    sigemptyset(&stop.sa_mask);
+    sigaction(SIGINT, &stop, &old_int);
+    sigaction(SIGTERM, &stop, &old_term);
+    struct sigaction child {};
+    child.sa_handler = SIG_DFL;  // an inherited SIG_IGN would let the kernel reap the children before waitpid
+    sigemptyset(&child.sa_mask);
+    sigaction(SIGCHLD, &child, &old_child);
+  }
+  ~PoolGuard() {
+    for (const Child& c : running) kill(c.pid, SIGTERM);
+    for (const Child& c : running) waitpid(c.pid, nullptr, 0);
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+    sigaction(SIGCHLD, &old_child, nullptr);
+  }
+};
+
+/// One pool per sweep folder at a time: a second would remove folders the first writes.
+struct FolderLock {
+  int fd = -1;
+  explicit FolderLock(const fs::path& out) {
+    const fs::path file = out / ".sweep.lock";
+    fd = open(file.c_str(), O_RDWR | O_CREAT, 0644);
+    if (fd < 0) throw std::runtime_error("cannot open " + file.string() + ": " + std::strerror(errno));
+    if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      close(fd);
+      throw InputError(out.string() + ": another millsim is running this sweep folder (" + file.string() + " is locked)");
+    }
+  }
+  ~FolderLock() { close(fd); }  // closing releases the lock
+};
 
 }  // namespace
 
@@ -331,10 +473,10 @@ int run_sweep(const Sweep& sweep, PluginRegistry& registry, const SweepOptions& 
   std::vector<std::string> notes;
   validate_variants(sweep, registry, &notes);
   for (const std::string& note : notes) sink(options) << "sweep " << sweep.name << ": note: " << note << "\n";
-  const fs::path state = run_sweep_prerequisites(sweep, registry, options);
   const fs::path out = sweep_output_dir(sweep, options);
   fs::create_directories(out / "logs");
-  write_sweep_info(sweep, out, state);
+  const FolderLock lock(out);
+  const fs::path state = run_sweep_prerequisites(sweep, registry, options);
   std::vector<std::size_t> waiting;
   std::size_t done = 0, failed = 0;
   for (std::size_t i = 0; i < sweep.variants.size(); ++i) {
@@ -346,6 +488,7 @@ int run_sweep(const Sweep& sweep, PluginRegistry& registry, const SweepOptions& 
                 << waiting.size() << " to run, " << options.jobs << " at a time with " << options.threads << " thread"
                 << (options.threads == 1 ? "" : "s") << " each; logs in " << (out / "logs").string() << "\n";
   std::vector<Child> running;
+  const PoolGuard guard(running);
   std::vector<double> walls;
   auto last_line = std::chrono::steady_clock::now();
   auto progress = [&] {
@@ -363,19 +506,27 @@ int run_sweep(const Sweep& sweep, PluginRegistry& registry, const SweepOptions& 
   };
   std::reverse(waiting.begin(), waiting.end());  // pop_back takes them in the file's order
   while (!waiting.empty() || !running.empty()) {
+    if (stop_signal != 0)
+      throw std::runtime_error("sweep " + sweep.name + " interrupted by signal " + std::to_string(stop_signal) + " with " +
+                               std::to_string(running.size()) + " variant(s) running (stopped); a rerun goes on");
     bool changed = false;
     while (!waiting.empty() && static_cast<int>(running.size()) < std::max(1, options.jobs)) {
       const std::size_t i = waiting.back();
       waiting.pop_back();
+      const fs::path dir = variant_dir(out, sweep.variants[i].name);
+      // its old record is set aside: a child that ends before writing a new one cannot leave an old "ok"
+      if (fs::exists(dir / "variant.json")) fs::rename(dir / "variant.json", dir / "variant.previous.json");
       running.push_back({spawn_variant(sweep, sweep.variants[i], options, out), i, std::chrono::steady_clock::now()});
       changed = true;
     }
     for (auto it = running.begin(); it != running.end();) {
       int status = 0;
-      if (waitpid(it->pid, &status, WNOHANG) != it->pid) {
+      const pid_t ended = waitpid(it->pid, &status, WNOHANG);
+      if (ended == 0) {
         ++it;
         continue;
       }
+      if (ended < 0) status = W_EXITCODE(1, 0);  // lost (ECHILD): recorded as failed without a result
       const SweepVariant& v = sweep.variants[it->variant];
       walls.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - it->start).count());
       const bool ok = child_succeeded(v, out, status, options);
@@ -399,8 +550,8 @@ namespace sweep_detail {
 
 fs::path finished_state(const Sweep& sweep, PluginRegistry& registry) {
   if (!sweep.continuation) return {};
-  const fs::path dir = continued_run_dir(*sweep.continuation, registry);
-  return run_ok(dir) && fs::exists(dir / "final_state.h5") ? fs::absolute(dir / "final_state.h5") : fs::path();
+  const ContinuedRun base = continued_run(*sweep.continuation, registry);
+  return base.status == BaseRun::current ? fs::absolute(base.dir / "final_state.h5") : fs::path();
 }
 
 bool variant_finished(const Sweep& sweep, const fs::path& out, const SweepVariant& variant, const fs::path& state,

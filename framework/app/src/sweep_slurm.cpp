@@ -75,6 +75,10 @@ std::vector<std::string> submit_sweep_to_slurm(const Sweep& sweep, PluginRegistr
   std::vector<std::string> notes;
   validate_variants(sweep, registry, &notes);
   const fs::path out = fs::absolute(sweep_output_dir(sweep, options)), dir = out / "slurm", logs = dir / "logs";
+  for (const fs::path& p : {out, fs::current_path(), fs::absolute(options.executable), sweep.file})
+    if (p.string().find_first_of(" \t\n'\"") != std::string::npos)
+      throw InputError(p.string() + ": the Slurm scripts' #SBATCH lines cannot hold a path with spaces or quotes: use "
+                       "another folder (-o) or submit from one without");
   fs::create_directories(logs);
   fs::create_directories(out / "logs");
   const fs::path state = finished_state(sweep, registry);
@@ -94,7 +98,7 @@ std::vector<std::string> submit_sweep_to_slurm(const Sweep& sweep, PluginRegistr
         << "variants=(";
   for (const std::string& n : names) array << " " << shell_word(n);
   array << " )\nvariant=\"${variants[$SLURM_ARRAY_TASK_ID]}\"\nexec " << millsim
-        << " --variant \"$variant\" --threads \"${SLURM_CPUS_PER_TASK:-1}\" > " << shell_word((out / "logs").string())
+        << " --variant=\"$variant\" --threads \"${SLURM_CPUS_PER_TASK:-1}\" > " << shell_word((out / "logs").string())
         << "/\"$variant\".log 2>&1\n";
   write_script(dir / "array.sbatch", array.str());
   write_script(dir / "report.sbatch", header("report", sweep, slurm, logs, 1) + shell_word(fs::absolute(options.executable).string()) +
@@ -105,7 +109,8 @@ std::vector<std::string> submit_sweep_to_slurm(const Sweep& sweep, PluginRegistr
          << "set -euo pipefail\ncd " << shell_word(dir.string()) << "\n";
   if (prerequisite) submit << "base=$(sbatch --parsable prerequisite.sbatch)\necho \"prerequisite job $base\"\n";
   if (!names.empty())
-    submit << "array=$(sbatch --parsable " << (prerequisite ? "--dependency=afterok:$base " : "") << "array.sbatch)\n"
+    submit << "array=$(sbatch --parsable " << (prerequisite ? "--dependency=afterok:$base --kill-on-invalid-dep=yes " : "")
+           << "array.sbatch)\n"
            << "echo \"variant array job $array\"\nreport=$(sbatch --parsable --dependency=afterany:$array report.sbatch)\n";
   else
     submit << "report=$(sbatch --parsable report.sbatch)\n";

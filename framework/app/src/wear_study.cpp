@@ -556,6 +556,21 @@ WearStudy read_wear_study(const fs::path& file, const std::vector<std::string>& 
   return study;
 }
 
+fs::path calibrate_constant_source(const WearStudy& study, PluginRegistry& registry, const StudyOptions& options) {
+  if (study.constant_from.empty()) return {};
+  const WearStudy source = read_wear_study(study.constant_from, {}, registry);
+  const fs::path source_out = fs::path("runs") / source.name;
+  if (fs::exists(source_out / "calibration.csv")) return source_out;
+  if (options.log)
+    *options.log << "study " << study.name << ": K comes from " << study.constant_from.string() << ", which has not been calibrated: "
+                 << "running it as far as its calibration in " << source_out.string() << "\n";
+  StudyOptions first = options;
+  first.output_dir = source_out;
+  first.stop_after_steps = 1;
+  run_wear_study(source, registry, first);
+  return source_out;
+}
+
 fs::path run_wear_study(const WearStudy& study, PluginRegistry& registry, const StudyOptions& options) {
   const fs::path out = options.output_dir.empty() ? fs::path("runs") / study.name : options.output_dir;
   fs::create_directories(out);
@@ -580,16 +595,7 @@ fs::path run_wear_study(const WearStudy& study, PluginRegistry& registry, const 
   }
   double k = study.wear_constant;
   if (!study.constant_from.empty()) {
-    const WearStudy source = read_wear_study(study.constant_from, {}, registry);
-    const fs::path source_out = fs::path("runs") / source.name;
-    if (!fs::exists(source_out / "calibration.csv")) {
-      s.log() << "study " << study.name << ": K comes from " << study.constant_from.string() << ", which has not been calibrated: "
-              << "running it as far as its calibration in " << source_out.string() << "\n";
-      StudyOptions first = options;
-      first.output_dir = source_out;
-      first.stop_after_steps = 1;
-      run_wear_study(source, registry, first);
-    }
+    const fs::path source_out = calibrate_constant_source(study, registry, options);
     k = study.constant_scale * calibrated_constant(source_out, study.model, study.constant_interval);
     s.log() << "study " << study.name << ": K = " << k << " m^2/N (" << study.constant_scale << " x " << study.model << "'s K, "
             << study.constant_interval << ", of " << source_out.string() << ")\n";

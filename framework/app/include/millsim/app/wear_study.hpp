@@ -70,6 +70,11 @@ struct MILLSIM_API StudyOptions {
   int stop_after_steps = -1;         ///< tests: stop after this many finished steps (-1: run to the end)
 };
 
+/// For `wear_constant: {from_study}`: runs the source study as far as its calibration unless it
+/// has one (runs/<source name>). Returns that folder (empty when K does not come from a study).
+MILLSIM_API std::filesystem::path calibrate_constant_source(const WearStudy& study, PluginRegistry& registry,
+                                                            const StudyOptions& options);
+
 /// Runs the study (skipping what a previous invocation finished) and writes its report.
 /// Returns the output folder.
 MILLSIM_API std::filesystem::path run_wear_study(const WearStudy& study, PluginRegistry& registry,
