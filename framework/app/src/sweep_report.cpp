@@ -186,11 +186,7 @@ void write_index_csv(const fs::path& file, const std::vector<std::string>& keys,
     }
     csv << "," << csv_field(r.message) << "\n";
   }
-  write_atomically(file, [&](const fs::path& temporary) {
-    std::ofstream out(temporary);
-    out << csv.str();
-    if (!out) throw std::runtime_error("cannot write " + temporary.string());
-  });
+  write_text_atomically(file, csv.str());
 }
 
 /// Text as an HDF5 byte dataset (attributes stop at 64 KiB; a large sweep's names would not fit).
@@ -313,11 +309,7 @@ std::vector<std::string> report_sweep(const fs::path& out) {
   for (const VariantRow& r : rows)
     if (r.status == "failed" || !r.message.empty()) md << "- " << r.name << ": " << r.message << "\n";
   md << "\n![figures](sweep.png)\n" << (study ? "" : "\n![density-limit contours](contours.png)\n");
-  write_atomically(out / "report.md", [&](const fs::path& temporary) {
-    std::ofstream file(temporary);
-    file << md.str();
-    if (!file) throw std::runtime_error("cannot write " + temporary.string());
-  });
+  write_text_atomically(out / "report.md", md.str());
   return {"sweep report: " + (out / "report.md").string() + " (" + std::to_string(ok) + " ok, " + std::to_string(failed) +
               " failed, " + std::to_string(not_run) + " not run or interrupted); index: sweep.csv, sweep.h5"};
 }

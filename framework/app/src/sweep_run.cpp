@@ -123,21 +123,6 @@ std::string fingerprint_of(const Sweep& sweep, const VariantInputs& in, PluginRe
   return f.hex();
 }
 
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void write_text(const fs::path& file, const std::string& text) {
-  write_atomically(file, [&](const fs::path& temporary) {
-    std::ofstream out(temporary);
-    out << text;
-    if (!out) throw std::runtime_error("cannot write " + temporary.string());
-  });
-}
-
 enum class BaseRun { missing, changed, current };
 
 struct ContinuedRun {
@@ -158,13 +143,13 @@ ContinuedRun continued_run(const SweepContinuation& c, PluginRegistry& registry)
   if (!run_ok(run.dir) || !fs::exists(run.dir / "final_state.h5")) return run;
   const fs::path record = run.dir / "inputs.fingerprint";
   if (fs::exists(record)) {
-    run.status = read_text(record) == run.fingerprint + "\n" ? BaseRun::current : BaseRun::changed;
+    run.status = read_text_file(record) == run.fingerprint + "\n" ? BaseRun::current : BaseRun::changed;
     return run;
   }
   const bool same = fs::exists(run.dir / "scenario.resolved.yaml") &&
                     emitted(YAML::LoadFile((run.dir / "scenario.resolved.yaml").string())) == emitted(YAML::Load(emitted(scenario.root)));
   run.status = same ? BaseRun::current : BaseRun::changed;
-  if (same) write_text(record, run.fingerprint + "\n");
+  if (same) write_text_atomically(record, run.fingerprint + "\n");
   return run;
 }
 
@@ -202,11 +187,7 @@ void write_variant_record(const fs::path& dir, const SweepVariant& v, const std:
   }
   json << "}\n}\n";
   fs::create_directories(dir);
-  write_atomically(dir / "variant.json", [&](const fs::path& temporary) {
-    std::ofstream out(temporary);
-    out << json.str();
-    if (!out) throw std::runtime_error("cannot write " + temporary.string());
-  });
+  write_text_atomically(dir / "variant.json", json.str());
 }
 
 Outcome run_variant_here(const Sweep& sweep, const VariantInputs& in, PluginRegistry& registry, const fs::path& dir,
@@ -310,7 +291,7 @@ fs::path run_sweep_prerequisites(const Sweep& sweep, PluginRegistry& registry, c
     const RunSummary summary = run_scenario(scenario, registry, run);
     if (summary.exit_code != 0)
       throw NumericalError("the continued scenario " + sweep.continuation->scenario.string() + " failed: " + summary.message);
-    write_text(base.dir / "inputs.fingerprint", base.fingerprint + "\n");
+    write_text_atomically(base.dir / "inputs.fingerprint", base.fingerprint + "\n");
   }
   const fs::path state = fs::absolute(base.dir / "final_state.h5");
   write_sweep_info(sweep, out, state);
@@ -578,11 +559,8 @@ void write_sweep_info(const Sweep& sweep, const fs::path& out, const fs::path& s
     info << YAML::EndMap << YAML::EndMap;
   }
   info << YAML::EndSeq << YAML::EndMap;
-  write_atomically(out / "sweep_info.yaml", [&](const fs::path& temporary) {
-    std::ofstream file(temporary);
-    file << "# written by millsim " << MILLSIM_VERSION << " from " << sweep.file.string() << "\n" << info.c_str() << "\n";
-    if (!file) throw std::runtime_error("cannot write " + temporary.string());
-  });
+  write_text_atomically(out / "sweep_info.yaml", "# written by millsim " + std::string(MILLSIM_VERSION) + " from " +
+                                                   sweep.file.string() + "\n" + info.c_str() + "\n");
   std::ofstream resolved(out / "sweep.resolved.yaml");
   resolved << sweep.resolved << "\n";
 }

@@ -171,21 +171,6 @@ RunWear read_run_wear(const fs::path& run_dir, const StudyRun& s) {
   return w;
 }
 
-std::string read_text_file(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void write_text_file(const fs::path& file, const std::string& text) {
-  write_atomically(file, [&](const fs::path& temporary) {
-    std::ofstream out(temporary);
-    out << text;
-    if (!out) throw std::runtime_error("cannot write " + temporary.string());
-  });
-}
-
 // ---- calibration (SPEC 4 stage 5) ----
 
 /// Linear interpolation of (angle, value) pairs (angles rising), clamped at the ends.
@@ -300,8 +285,8 @@ double calibrate(const StudyRun& s, const fs::path& first_run, double first_end_
     for (double relative : relative_of[model]) table << relative << " | ";
     table << score[model] << " |\n";
   }
-  write_text_file(s.out / "calibration.csv", csv.str());
-  write_text_file(s.out / "calibration.md",
+  write_text_atomically(s.out / "calibration.csv", csv.str());
+  write_text_atomically(s.out / "calibration.md",
                   "# Calibration of " + study.name + "\n\nK = sum(a b) / sum(a^2) over the master facets per interval (a: the DEM "
                   "rate in W/m^2 on the liner measured at the interval's start, b: the real height-loss rate in m/s from the "
                   "measured profiles), averaged weighted by the intervals' hours; error: mean squared error with the "
@@ -354,7 +339,7 @@ void write_liner(const StudyRun& s, const PlateSurface& plate, double hours, con
       << " mm shell (as data/duolift_5p8m_profiles.csv), the mean over the slice's length\nx_mm,z_mm\n"
       << std::setprecision(10);
   for (std::size_t k = 0; k < z.size(); ++k) csv << s.stations_mm[k] << ',' << z[k] << '\n';
-  write_text_file(s.out / "profiles" / ("profile_" + hours_text(hours) + ".csv"), csv.str());
+  write_text_atomically(s.out / "profiles" / ("profile_" + hours_text(hours) + ".csv"), csv.str());
 }
 
 std::vector<double> default_stations() {
@@ -585,13 +570,13 @@ fs::path run_wear_study(const WearStudy& study, PluginRegistry& registry, const 
          << YAML::Key << "life_limit_mm" << YAML::Value << study.life_limit_mm << YAML::Key << "density_kg_m3"
          << YAML::Value << s.mill.density << YAML::Key << "wear_model" << YAML::Value << study.model << YAML::Key
          << "calibrate" << YAML::Value << study.calibrate << YAML::EndMap;
-    write_text_file(out / "study_info.yaml", std::string(info.c_str()) + "\n");
+    write_text_atomically(out / "study_info.yaml", std::string(info.c_str()) + "\n");
   }
   {
     std::ostringstream resolved;
     resolved << "# resolved by millsim " << MILLSIM_VERSION << " from " << study.file.string() << " (after --set)\n"
              << study.resolved << "\n";
-    write_text_file(out / "study.resolved.yaml", resolved.str());
+    write_text_atomically(out / "study.resolved.yaml", resolved.str());
   }
   double k = study.wear_constant;
   if (!study.constant_from.empty()) {
@@ -621,7 +606,7 @@ fs::path run_wear_study(const WearStudy& study, PluginRegistry& registry, const 
     }
     if (i == 0 && study.calibrate && !fs::exists(k_file)) {
       k = calibrate(s, run_dir, end_s);
-      write_text_file(k_file, exact(k) + "\n");
+      write_text_atomically(k_file, exact(k) + "\n");
     }
     previous_run = run_dir;
     if (fs::exists(step_dir / "step.json")) {
@@ -654,7 +639,7 @@ fs::path run_wear_study(const WearStudy& study, PluginRegistry& registry, const 
               << " mm above the shell\n";
     }
     json << "\n  ]\n}\n";
-    write_text_file(step_dir / "step.json", json.str());
+    write_text_atomically(step_dir / "step.json", json.str());
     ++finished;
     if (options.stop_after_steps >= 0 && finished >= options.stop_after_steps) return out;
   }
@@ -794,8 +779,8 @@ std::vector<std::string> report_wear_study(const fs::path& out, bool) {
   lines.push_back(timing.str());
   std::string calibration;
   if (fs::exists(out / "calibration.md")) calibration = "\n## Calibration\n\n" + read_text_file(out / "calibration.md").substr(read_text_file(out / "calibration.md").find("\n\n") + 2);
-  write_text_file(out / "study.csv", csv.str());
-  write_text_file(out / "report.md", "# Wear study " + info["name"].as<std::string>() + "\n\nWear model " +
+  write_text_atomically(out / "study.csv", csv.str());
+  write_text_atomically(out / "report.md", "# Wear study " + info["name"].as<std::string>() + "\n\nWear model " +
                                          info["wear_model"].as<std::string>() + "; profiles in profiles/, liners in liners/ "
                                          "(ParaView), plates in plates/. Errors against the measured average profile at "
                                          "its 20 mm stations; a uniform loss: the first measured profile lowered by the "
