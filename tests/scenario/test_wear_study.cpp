@@ -8,6 +8,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <iomanip>
 #include <sstream>
 
 using namespace test_support;
@@ -176,4 +177,25 @@ TEST_CASE("a mill liner from a plate file: clear errors for a missing file or tw
   auto missing = run(base + " --set 'bodies.0.liner={plate_mesh: nowhere.h5, plates: 20}'");
   CHECK(missing.exit_code == 2);
   CHECK_THAT(missing.output, Contains("nowhere.h5: no such plate file"));
+}
+
+TEST_CASE("a sweep over a wear study's smoother runs each study and indexes its last liner", "[study][sweep]") {
+  const fs::path dir = small_study("sweep_base");
+  write_text(dir / "sweep.yaml", "study:\n  type: sweep\n  name: smoothers\n  base: study.yaml\n"
+                                 "  set: [\"study.steps=[0, 100]\", \"study.outputs=[100]\"]\n"
+                                 "  grid: {study.smoother: [{type: none}, {type: relaxation, passes: 3}]}\n");
+  const auto result = run("cd " + quoted(dir) + " && " + cli + " run sweep.yaml -o out -j 2 --threads 1");
+  INFO(result.output);
+  REQUIRE(result.exit_code == 0);
+  for (const char* name : {"smoother=none", "smoother=relaxation"}) {
+    CHECK(fs::exists(dir / "out" / "variants" / name / "study.csv"));
+    CHECK(fs::exists(dir / "out" / "variants" / name / "plates" / "plate_100h.h5"));
+  }
+  const std::string index = read_text(dir / "out" / "sweep.csv");
+  CHECK_THAT(index, Contains("min_height_mm") && Contains("smoother=relaxation,ok,0"));
+  const millsim::CsvColumns none = millsim::read_csv_columns(dir / "out" / "variants" / "smoother=none" / "study.csv");
+  REQUIRE(none["hours"].back() == 100.0);
+  std::ostringstream lowest;
+  lowest << std::fixed << std::setprecision(2) << none["min_height_mm"].back();
+  CHECK_THAT(read_text(dir / "out" / "report.md"), Contains("| smoother=none | {type: none} | " + lowest.str() + " |"));
 }

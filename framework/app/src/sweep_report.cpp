@@ -236,19 +236,19 @@ void write_index_h5(const fs::path& file, const std::vector<std::string>& keys, 
   });
 }
 
-std::string cell(const VariantRow& r, const std::string& figure, int digits) {
+std::string cell(const VariantRow& r, const std::string& figure, int digits, double scale = 1.0) {
   const auto it = r.figures.find(figure);
   if (it == r.figures.end() || !std::isfinite(it->second.mean)) return "-";
   std::ostringstream out;
-  out << std::fixed << std::setprecision(digits) << it->second.mean;
-  if (std::isfinite(it->second.error)) out << " +- " << it->second.error;
+  out << std::fixed << std::setprecision(digits) << scale * it->second.mean;
+  if (std::isfinite(it->second.error)) out << " +- " << scale * it->second.error;
   return out.str();
 }
 
 std::string markdown_table(const std::vector<std::string>& keys, const std::vector<VariantRow>& rows, bool study) {
   const std::vector<std::pair<std::string, std::string>> columns =
       study ? std::vector<std::pair<std::string, std::string>>{{"min_height_mm", "lowest point (mm)"},
-                                                               {"worn_volume_m3", "worn volume per plate (m^3)"},
+                                                               {"worn_volume_m3", "worn volume per plate (cm^3)"},
                                                                {"profile_rms_mm", "last profile RMS error (mm)"}}
             : std::vector<std::pair<std::string, std::string>>{{"drive_W", "drive power (W)"},
                                                                {"normal_share_pct", "normal %"},
@@ -267,7 +267,8 @@ std::string markdown_table(const std::vector<std::string>& keys, const std::vect
   for (const VariantRow& r : rows) {
     t << "| " << r.name << " |";
     for (const std::string& v : r.values) t << " " << v << " |";
-    for (const auto& c : columns) t << " " << cell(r, c.first, c.first == "worn_volume_m3" ? 6 : (c.first == "drive_W" ? 1 : 2)) << " |";
+    for (const auto& c : columns)
+      t << " " << (c.first == "worn_volume_m3" ? cell(r, c.first, 1, 1e6) : cell(r, c.first, c.first == "drive_W" ? 1 : 2)) << " |";
     t << " " << r.status << (r.status == "failed" ? " (exit " + std::to_string(r.exit_code) + ")" : "") << " | "
       << (std::isfinite(r.wall_s) ? number_text(r.wall_s / 60.0, 3) : "-") << " |\n";
   }
