@@ -33,5 +33,5 @@ for repeat in $(seq "${REPEATS:-2}"); do
 done
 for setting in "2 1" "1 2"; do
   read -r jobs threads <<<"$setting"
-  echo "-j $jobs --threads $threads: median $(python3 -c "import statistics; print(statistics.median([${rates[$setting]// /,}0][:-1]))") variants/h"
+  echo "-j $jobs --threads $threads: median $(python3 -c "import statistics; print(round(statistics.median([${rates[$setting]// /,}0][:-1]), 1))") variants/h"
 done
