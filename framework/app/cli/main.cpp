@@ -2,6 +2,7 @@
 #include <millsim/io/meshes.hpp>
 #include <millsim/registry.hpp>
 #include <millsim/app/liner.hpp>
+#include <millsim/app/liner_update.hpp>
 #include <millsim/app/real_wear.hpp>
 #include <millsim/app/report.hpp>
 #include <millsim/app/run.hpp>
@@ -427,6 +428,9 @@ int main(int argc, char** argv) {
     std::cerr << "millsim: error:\n" << e.what() << "\n";
     return exit_input;
   } catch (const NumericalError& e) {
+    std::cerr << "millsim: numerical failure: " << e.what() << "\n";
+    return exit_numerical;
+  } catch (const GeometryError& e) {  // a wear study's liner update: the steps' numbers, not the input, broke it
     std::cerr << "millsim: numerical failure: " << e.what() << "\n";
     return exit_numerical;
   } catch (const std::exception& e) {

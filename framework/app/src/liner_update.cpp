@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <iomanip>
 #include <map>
 #include <numbers>
 #include <sstream>
@@ -156,22 +157,37 @@ double volume_between(const PlateSurface& before, const PlateSurface& after) {
   return volume;
 }
 
+namespace {
+
+/// The first facet whose orientation over the (angle, y) plane flipped or vanished, or npos.
+std::size_t folded_facet(const PlateSurface& before, const PlateSurface& after) {
+  for (std::size_t f = 0; f < after.facets(); ++f) {
+    const double was = parametric_orientation(before, f), now = parametric_orientation(after, f);
+    if (!(now * was > 0.0) || std::abs(now) < 1e-9 * std::abs(was)) return f;
+  }
+  return std::string::npos;
+}
+
+}  // namespace
+
 std::string surface_problem(const PlateSurface& before, const PlateSurface& after) {
   for (std::size_t v = 0; v < after.size(); ++v)
     if (!after.vertices[v].allFinite()) return "vertex " + std::to_string(v) + " is not finite";
-  for (std::size_t f = 0; f < after.facets(); ++f) {
-    const double was = parametric_orientation(before, f), now = parametric_orientation(after, f);
-    if (!(now * was > 0.0) || std::abs(now) < 1e-9 * std::abs(was)) {
-      std::ostringstream out;
-      out << "facet " << f << " (segment " << after.segment[f] << ", row " << after.row[f]
-          << ") inverted or folded: the surface no longer lies as one sheet over the plate";
-      return out.str();
-    }
-  }
-  return "";
+  const std::size_t f = folded_facet(before, after);
+  if (f == std::string::npos) return "";
+  std::ostringstream out;
+  out << "facet " << f << " (segment " << after.segment[f] << ", row " << after.row[f]
+      << ") inverted or folded: the surface no longer lies as one sheet over the plate";
+  return out.str();
 }
 
 namespace {
+
+/// A fold found inside the update, with its facet (apply_wear adds the losses round it).
+struct FoldError : GeometryError {
+  FoldError(const std::string& message, std::size_t f) : GeometryError(message), facet(f) {}
+  std::size_t facet;
+};
 
 double shortest_edge(const PlateSurface& plate, std::size_t f) {
   double shortest = INFINITY;
@@ -206,7 +222,28 @@ void move_vertices(PlateSurface& plate, const std::vector<double>& loss, WearUpd
   }
   for (std::size_t f = 0; f < plate.facets(); ++f) update.predicted_m3 += loss[f] * before.facet_area(f);
   if (const std::string problem = surface_problem(before, plate); !problem.empty())
-    throw GeometryError("the wear update broke the plate: " + problem + " (steps too long for this loss?)");
+    throw FoldError("the wear update broke the plate: " + problem, folded_facet(before, plate));
+}
+
+/// Why a facet folded, in the losses' terms: its own, those round its vertices, the plate's.
+std::string loss_context(const PlateSurface& plate, const std::vector<double>& loss, std::size_t folded) {
+  if (folded >= plate.facets()) return "";
+  double low = INFINITY, high = 0.0;
+  for (int k = 0; k < 3; ++k)
+    for (const auto& around : plate.facets_around[static_cast<std::size_t>(plate.triangles[folded][k])]) {
+      low = std::min(low, loss[static_cast<std::size_t>(around.vertex)]);
+      high = std::max(high, loss[static_cast<std::size_t>(around.vertex)]);
+    }
+  double mean = 0.0;
+  for (double l : loss) mean += l / static_cast<double>(loss.size());
+  const auto largest = static_cast<std::size_t>(std::max_element(loss.begin(), loss.end()) - loss.begin());
+  std::ostringstream out;
+  out << std::setprecision(3) << ". Over this update facet " << folded << " loses " << 1e3 * loss[folded]
+      << " mm, the facets round its vertices " << 1e3 * low << " to " << 1e3 * high << " mm; over the plate the losses "
+      << "average " << 1e3 * mean << " mm, the largest " << 1e3 * loss[largest] << " mm (facet " << largest
+      << "): neighbouring facets wear too differently for one update (shorter steps, more recorded rotations or "
+         "larger facets)";
+  return out.str();
 }
 
 }  // namespace
@@ -240,7 +277,11 @@ WearUpdate apply_wear(PlateSurface& plate, const std::vector<double>& facet_loss
   std::vector<double> part(facet_loss);
   for (double& l : part) l /= update.increments;
   const PlateSurface before = plate;
-  for (int i = 0; i < update.increments; ++i) move_vertices(plate, part, update);
+  try {
+    for (int i = 0; i < update.increments; ++i) move_vertices(plate, part, update);
+  } catch (const FoldError& e) {
+    throw GeometryError(e.what() + loss_context(before, facet_loss, e.facet));
+  }
   update.max_move_m = *std::max_element(update.vertex_move.begin(), update.vertex_move.end());
   update.removed_m3 = volume_between(before, plate);
   if (const std::string problem = volume_problem(update.removed_m3, update.predicted_m3, volume_tolerance); !problem.empty())

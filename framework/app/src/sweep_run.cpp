@@ -1,6 +1,7 @@
 // Running a sweep: validation of every variant, the continued base run, one variant in this
 // process (with its fingerprint), and the local pool of child processes.
 #include <millsim/app/atomic_file.hpp>
+#include <millsim/app/liner_update.hpp>
 #include <millsim/app/run.hpp>
 #include <millsim/app/scenario_file.hpp>
 #include <millsim/app/sweep.hpp>
@@ -213,6 +214,8 @@ Outcome run_variant_here(const Sweep& sweep, const VariantInputs& in, PluginRegi
   } catch (const InputError& e) {
     return {2, e.what()};
   } catch (const NumericalError& e) {
+    return {3, e.what()};
+  } catch (const GeometryError& e) {  // a wear study's liner update broke: a numerical failure of that variant
     return {3, e.what()};
   } catch (const std::exception& e) {
     return {1, e.what()};
