@@ -160,7 +160,7 @@ TEST_CASE("a bad study file is refused with file:line before anything runs", "[s
 }
 
 TEST_CASE("every shipped wear study is valid", "[study]") {
-  for (const char* name : {"study-1d-4-steps", "study-1d-8-steps", "study-2d-4-steps", "study-new-liner", "study-1d-2k",
+  for (const char* name : {"study-1d-4-steps", "study-1d-8-steps", "study-2d-4-steps", "study-2d-8-steps", "study-new-liner", "study-1d-2k",
                            "study-1d-k-first-interval"}) {
     const auto checked = run(cli + " check " + quoted(source_dir / "scenarios/industrial-wear" / (std::string(name) + ".yaml")));
     INFO(name << ": " << checked.output);
