@@ -480,10 +480,13 @@ int run_sweep(const Sweep& sweep, PluginRegistry& registry, const SweepOptions& 
     line << "sweep " << sweep.name << ": " << done << "/" << sweep.variants.size() << " done, " << failed << " failed, "
          << running.size() << " running, " << waiting.size() << " waiting";
     if (!walls.empty() && (running.size() + waiting.size()) > 0) {
+      // each waiting variant takes the mean so far; each running one what is left of the mean
       double mean = 0.0;
       for (double w : walls) mean += w / static_cast<double>(walls.size());
-      line << "; ETA " << duration_text(mean * (static_cast<double>(waiting.size()) + 0.5 * static_cast<double>(running.size())) /
-                                        std::max(1, options.jobs));
+      double left = mean * static_cast<double>(waiting.size());
+      const auto now = std::chrono::steady_clock::now();
+      for (const Child& c : running) left += std::max(0.0, mean - std::chrono::duration<double>(now - c.start).count());
+      line << "; ETA " << duration_text(left / std::max(1, options.jobs));
     }
     sink(options) << line.str() << std::endl;
     last_line = std::chrono::steady_clock::now();
