@@ -11,8 +11,9 @@ for dir in "$@"; do
   build/bin/millsim report "$dir" > /dev/null
   sed -e "s|](sweep.png)|](${name}_sweep.png)|" -e "s|](contours.png)|](${name}_contours.png)|" "$dir/report.md" > "docs/sweeps/$name.md"
   cp "$dir/sweep.csv" "docs/sweeps/$name.csv"
-  for p in sweep contours; do
-    if [ -f "$dir/$p.png" ]; then cp "$dir/$p.png" "docs/sweeps/${name}_$p.png"; fi
+  for p in sweep contours; do  # a plot the sweep could not draw (no numeric swept value, no density) loses its link
+    if [ -f "$dir/$p.png" ]; then cp "$dir/$p.png" "docs/sweeps/${name}_$p.png"
+    else sed -i "/](${name}_$p.png)/d" "docs/sweeps/$name.md"; fi
   done
   echo "collected $dir into docs/sweeps/"
 done
