@@ -32,6 +32,7 @@ ProfileCurve plate_profile(int plates, int points, double (*radius)(double fract
 }
 
 double unit_circle(double) { return 1.0; }
+double steep(double f) { return 1.0 - 0.3 * (1.0 - std::abs(2.0 * f - 1.0)); }  // a tent: two steep flanks
 double bumpy(double f) { return 1.0 - 0.02 * std::sin(std::numbers::pi * f) * std::sin(std::numbers::pi * f); }
 
 PlateSurface plate_of(const ProfileCurve& profile, int plates, int rows, bool periodic) {
@@ -117,6 +118,13 @@ TEST_CASE("the update's checks stop a wrong update with a clear message", "[line
   }
   SECTION("a loss larger than the plate's height above the shell: worn through") {
     CHECK_THROWS_WITH(apply_wear(plate, std::vector<double>(plate.facets(), 0.6)), Contains("worn through"));
+  }
+  SECTION("neighbouring facets wearing very differently fold the surface: the message gives the losses") {
+    PlateSurface ramp = plate_of(plate_profile(12, 11, steep), 12, 2, true);
+    std::vector<double> loss(ramp.facets(), 1e-4);
+    for (std::size_t f = 0; f < loss.size(); f += 2) loss[f] = 0.3;
+    CHECK_THROWS_WITH(apply_wear(ramp, loss), Contains("inverted or folded") && Contains("the largest 300 mm") &&
+                                                  Contains("neighbouring facets wear too differently"));
   }
   SECTION("a loss of the order of the radius still adds up: the update goes in increments") {
     const WearUpdate update = apply_wear(plate, std::vector<double>(plate.facets(), 0.2));
