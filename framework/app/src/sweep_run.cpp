@@ -224,10 +224,6 @@ Outcome run_variant_here(const Sweep& sweep, const VariantInputs& in, PluginRegi
 
 }  // namespace
 
-std::string variant_fingerprint(const Sweep& sweep, const SweepVariant& variant, PluginRegistry& registry) {
-  return fingerprint_of(sweep, variant_inputs(sweep, variant, finished_state(sweep, registry)), registry);
-}
-
 void validate_variants(const Sweep& sweep, PluginRegistry& registry, std::vector<std::string>* notes) {
   std::vector<Diagnostic> problems;
   // every message names its variant: where the location (a sweep file line) does not already
@@ -246,8 +242,7 @@ void validate_variants(const Sweep& sweep, PluginRegistry& registry, std::vector
   fs::path state;
   if (sweep.continuation) {
     try {
-      load_scenario(sweep.continuation->scenario, {}, registry);
-      state = finished_state(sweep, registry);
+      state = finished_state(sweep, registry);  // loads the continued scenario: its errors show here
       if (state.empty() && notes)
         notes->push_back("the continued scenario " + sweep.continuation->scenario.string() +
                          " has not run yet: the variants are checked without its final state");

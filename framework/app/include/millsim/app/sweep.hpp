@@ -87,10 +87,6 @@ MILLSIM_API int run_sweep_variant(const Sweep& sweep, const std::string& variant
 /// Returns the number of failed variants.
 MILLSIM_API int run_sweep(const Sweep& sweep, PluginRegistry& registry, const SweepOptions& options);
 
-/// The fingerprint of what a variant reads: its resolved scenario (or study) text and the contents
-/// of every file it names (profiles, meshes, states, ...), as 16 hex digits.
-MILLSIM_API std::string variant_fingerprint(const Sweep& sweep, const SweepVariant& variant, PluginRegistry& registry);
-
 struct MILLSIM_API SlurmOptions {
   bool emit_only = false;                  ///< write the scripts, do not submit
   std::vector<std::string> sbatch_options;  ///< from the command line, after the file's
