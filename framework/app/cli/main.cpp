@@ -7,6 +7,7 @@
 #include <millsim/app/report.hpp>
 #include <millsim/app/run.hpp>
 #include <millsim/app/scenario_file.hpp>
+#include <millsim/app/shell.hpp>
 #include <millsim/app/sweep.hpp>
 #include <millsim/scenario.hpp>
 #include <millsim/simulation.hpp>
@@ -70,12 +71,6 @@ struct Options {
   bool slurm = false, emit_only = false;
   std::vector<std::string> sbatch_options;
 };
-
-std::string shell_quote(const std::string& text) {
-  std::string quoted = "'";
-  for (char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
 
 /// Runs tools/<folder>/<script> (installed or in the source tree) with Debian's python3, where
 /// python3-matplotlib installs (tools/install-deps.sh --docs), before any other on PATH.

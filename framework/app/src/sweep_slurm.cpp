@@ -1,6 +1,7 @@
 // A sweep on Slurm: a prerequisite job (the continued base, when it has not run), a job array of
 // the unfinished variants, and a report job after the array; written to OUT/slurm/ and chained by
 // OUT/slurm/submit.sh.
+#include <millsim/app/shell.hpp>
 #include <millsim/app/sweep.hpp>
 #include <millsim/error.hpp>
 
@@ -18,18 +19,12 @@ using namespace sweep_detail;
 
 namespace {
 
-std::string shell_word(const std::string& text) {
-  std::string quoted = "'";
-  for (char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
-
 /// `millsim run SWEEP -o OUT` with the sweep's --set and --plugin-path options, as shell words.
 std::string millsim_command(const Sweep& sweep, const SweepOptions& options, const fs::path& out) {
-  std::string command = shell_word(fs::absolute(options.executable).string()) + " run " + shell_word(sweep.file.string()) +
-                        " -o " + shell_word(fs::absolute(out).string());
-  for (const std::string& o : options.sweep_overrides) command += " --set " + shell_word(o);
-  for (const fs::path& folder : options.plugin_folders) command += " --plugin-path " + shell_word(fs::absolute(folder).string());
+  std::string command = shell_quote(fs::absolute(options.executable).string()) + " run " + shell_quote(sweep.file.string()) +
+                        " -o " + shell_quote(fs::absolute(out).string());
+  for (const std::string& o : options.sweep_overrides) command += " --set " + shell_quote(o);
+  for (const fs::path& folder : options.plugin_folders) command += " --plugin-path " + shell_quote(fs::absolute(folder).string());
   return command;
 }
 
@@ -96,17 +91,17 @@ std::vector<std::string> submit_sweep_to_slurm(const Sweep& sweep, PluginRegistr
   std::ostringstream array;
   array << header("array", sweep, slurm, logs, options.threads, "0-" + std::to_string(names.empty() ? 0 : names.size() - 1))
         << "variants=(";
-  for (const std::string& n : names) array << " " << shell_word(n);
+  for (const std::string& n : names) array << " " << shell_quote(n);
   array << " )\nvariant=\"${variants[$SLURM_ARRAY_TASK_ID]}\"\nexec " << millsim
-        << " --variant=\"$variant\" --threads \"${SLURM_CPUS_PER_TASK:-1}\" > " << shell_word((out / "logs").string())
+        << " --variant=\"$variant\" --threads \"${SLURM_CPUS_PER_TASK:-1}\" > " << shell_quote((out / "logs").string())
         << "/\"$variant\".log 2>&1\n";
   write_script(dir / "array.sbatch", array.str());
-  write_script(dir / "report.sbatch", header("report", sweep, slurm, logs, 1) + shell_word(fs::absolute(options.executable).string()) +
-                                          " report " + shell_word(out.string()) + "\n");
+  write_script(dir / "report.sbatch", header("report", sweep, slurm, logs, 1) + shell_quote(fs::absolute(options.executable).string()) +
+                                          " report " + shell_quote(out.string()) + "\n");
   std::ostringstream submit;
   submit << "#!/bin/bash\n# Submits the sweep " << sweep.name << ": " << (prerequisite ? "the continued base, then " : "")
          << "the job array of " << names.size() << " variant(s), then the report (after the array, whatever its tasks' ends).\n"
-         << "set -euo pipefail\ncd " << shell_word(dir.string()) << "\n";
+         << "set -euo pipefail\ncd " << shell_quote(dir.string()) << "\n";
   if (prerequisite) submit << "base=$(sbatch --parsable prerequisite.sbatch)\necho \"prerequisite job $base\"\n";
   if (!names.empty())
     submit << "array=$(sbatch --parsable " << (prerequisite ? "--dependency=afterok:$base --kill-on-invalid-dep=yes " : "")
@@ -124,7 +119,7 @@ std::vector<std::string> submit_sweep_to_slurm(const Sweep& sweep, PluginRegistr
     lines.push_back("not submitted (--emit-only): bash " + (dir / "submit.sh").string());
     return lines;
   }
-  std::istringstream submitted(run_command("bash " + shell_word((dir / "submit.sh").string())));
+  std::istringstream submitted(run_command("bash " + shell_quote((dir / "submit.sh").string())));
   for (std::string line; std::getline(submitted, line);) lines.push_back("submitted: " + line);
   lines.push_back("the report job writes " + (out / "report.md").string() + "; or later: millsim report " + out.string());
   return lines;
