@@ -119,12 +119,28 @@ TEST_CASE("the update's checks stop a wrong update with a clear message", "[line
   SECTION("a loss larger than the plate's height above the shell: worn through") {
     CHECK_THROWS_WITH(apply_wear(plate, std::vector<double>(plate.facets(), 0.6)), Contains("worn through"));
   }
-  SECTION("neighbouring facets wearing very differently fold the surface: the message gives the losses") {
+  SECTION("neighbouring facets wearing very differently fold the surface: counted, and the message gives the losses") {
+    PlateSurface ramp = plate_of(plate_profile(12, 11, steep), 12, 2, true);
+    std::vector<double> loss(ramp.facets(), 1e-4);
+    for (std::size_t f = 0; f < loss.size(); f += 2) loss[f] = 0.1;
+    const PlateSurface start = ramp;
+    const WearUpdate update = apply_wear(ramp, loss);  // counted, not refused: a smoother may unfold it (D55)
+    CHECK(update.folded_facets > 0);
+    CHECK_THAT(worn_surface_problem(start, ramp, loss), Contains("inverted or folded") && Contains("the largest 100 mm") &&
+                                                            Contains("neighbouring facets wear too differently"));
+  }
+  SECTION("a fold that turns normals out of the liner stops the update, with the losses round the fold") {
     PlateSurface ramp = plate_of(plate_profile(12, 11, steep), 12, 2, true);
     std::vector<double> loss(ramp.facets(), 1e-4);
     for (std::size_t f = 0; f < loss.size(); f += 2) loss[f] = 0.3;
-    CHECK_THROWS_WITH(apply_wear(ramp, loss), Contains("inverted or folded") && Contains("the largest 300 mm") &&
-                                                  Contains("neighbouring facets wear too differently"));
+    CHECK_THROWS_WITH(apply_wear(ramp, loss), Contains("towards the mill axis") && Contains("after the update folded facet") &&
+                                                  Contains("the largest 300 mm"));
+  }
+  SECTION("an update that folds nothing counts no folds and passes the worn-surface check") {
+    const PlateSurface start = plate;
+    const WearUpdate update = apply_wear(plate, std::vector<double>(plate.facets(), 2e-3));
+    CHECK(update.folded_facets == 0);
+    CHECK(worn_surface_problem(start, plate, std::vector<double>(plate.facets(), 2e-3)).empty());
   }
   SECTION("a loss of the order of the radius still adds up: the update goes in increments") {
     const WearUpdate update = apply_wear(plate, std::vector<double>(plate.facets(), 0.2));

@@ -159,12 +159,16 @@ double volume_between(const PlateSurface& before, const PlateSurface& after) {
 
 namespace {
 
-/// The first facet whose orientation over the (angle, y) plane flipped or vanished, or npos.
+/// Whether the facet's orientation over the (angle, y) plane flipped or vanished.
+bool facet_folded(const PlateSurface& before, const PlateSurface& after, std::size_t f) {
+  const double was = parametric_orientation(before, f), now = parametric_orientation(after, f);
+  return !(now * was > 0.0) || std::abs(now) < 1e-9 * std::abs(was);
+}
+
+/// The first folded facet, or npos.
 std::size_t folded_facet(const PlateSurface& before, const PlateSurface& after) {
-  for (std::size_t f = 0; f < after.facets(); ++f) {
-    const double was = parametric_orientation(before, f), now = parametric_orientation(after, f);
-    if (!(now * was > 0.0) || std::abs(now) < 1e-9 * std::abs(was)) return f;
-  }
+  for (std::size_t f = 0; f < after.facets(); ++f)
+    if (facet_folded(before, after, f)) return f;
   return std::string::npos;
 }
 
@@ -182,12 +186,6 @@ std::string surface_problem(const PlateSurface& before, const PlateSurface& afte
 }
 
 namespace {
-
-/// A fold found inside the update, with its facet (apply_wear adds the losses round it).
-struct FoldError : GeometryError {
-  FoldError(const std::string& message, std::size_t f) : GeometryError(message), facet(f) {}
-  std::size_t facet;
-};
 
 double shortest_edge(const PlateSurface& plate, std::size_t f) {
   double shortest = INFINITY;
@@ -221,13 +219,14 @@ void move_vertices(PlateSurface& plate, const std::vector<double>& loss, WearUpd
                           " towards the mill axis: its normal points out of the liner material");
   }
   for (std::size_t f = 0; f < plate.facets(); ++f) update.predicted_m3 += loss[f] * before.facet_area(f);
-  if (const std::string problem = surface_problem(before, plate); !problem.empty())
-    throw FoldError("the wear update broke the plate: " + problem, folded_facet(before, plate));
+  for (std::size_t v = 0; v < plate.size(); ++v)
+    if (!plate.vertices[v].allFinite())
+      throw GeometryError("the wear update moved vertex " + std::to_string(v) + " to a non-finite position");
 }
 
 /// Why a facet folded, in the losses' terms: its own, those round its vertices, the plate's.
 std::string loss_context(const PlateSurface& plate, const std::vector<double>& loss, std::size_t folded) {
-  if (folded >= plate.facets()) return "";
+  if (folded >= plate.facets() || loss.size() != plate.facets()) return "";
   double low = INFINITY, high = 0.0;
   for (int k = 0; k < 3; ++k)
     for (const auto& around : plate.facets_around[static_cast<std::size_t>(plate.triangles[folded][k])]) {
@@ -241,12 +240,18 @@ std::string loss_context(const PlateSurface& plate, const std::vector<double>& l
   out << std::setprecision(3) << ". Over this update facet " << folded << " loses " << 1e3 * loss[folded]
       << " mm, the facets round its vertices " << 1e3 * low << " to " << 1e3 * high << " mm; over the plate the losses "
       << "average " << 1e3 * mean << " mm, the largest " << 1e3 * loss[largest] << " mm (facet " << largest
-      << "): neighbouring facets wear too differently for one update (shorter steps, more recorded rotations or "
-         "larger facets)";
+      << "): neighbouring facets wear too differently for one update (shorter steps, more smoothing or larger "
+         "facets)";
   return out.str();
 }
 
 }  // namespace
+
+std::string worn_surface_problem(const PlateSurface& start, const PlateSurface& worn, const std::vector<double>& loss) {
+  const std::string problem = surface_problem(start, worn);
+  if (problem.empty()) return "";
+  return problem + loss_context(start, loss, folded_facet(start, worn));
+}
 
 WearUpdate apply_wear(PlateSurface& plate, const std::vector<double>& facet_loss, double volume_tolerance) {
   if (facet_loss.size() != plate.facets())
@@ -279,9 +284,14 @@ WearUpdate apply_wear(PlateSurface& plate, const std::vector<double>& facet_loss
   const PlateSurface before = plate;
   try {
     for (int i = 0; i < update.increments; ++i) move_vertices(plate, part, update);
-  } catch (const FoldError& e) {
-    throw GeometryError(e.what() + loss_context(before, facet_loss, e.facet));
+  } catch (const GeometryError& e) {
+    const std::size_t folded = folded_facet(before, plate);
+    if (folded == std::string::npos) throw;
+    throw GeometryError(std::string(e.what()) + ", after the update folded facet " + std::to_string(folded) +
+                        loss_context(before, facet_loss, folded));
   }
+  for (std::size_t f = 0; f < plate.facets(); ++f)
+    if (facet_folded(before, plate, f)) ++update.folded_facets;
   update.max_move_m = *std::max_element(update.vertex_move.begin(), update.vertex_move.end());
   update.removed_m3 = volume_between(before, plate);
   if (const std::string problem = volume_problem(update.removed_m3, update.predicted_m3, volume_tolerance); !problem.empty())

@@ -313,8 +313,10 @@ Advanced advance(const StudyRun& s, const PlateSurface& start, const std::vector
   a.update = apply_wear(a.plate, loss);
   s.smoother->smooth(a.plate);
   regularise(a.plate);
-  if (const std::string problem = surface_problem(start, a.plate); !problem.empty())
-    throw GeometryError("smoother " + s.study.smoother["type"].as<std::string>() + " broke the plate: " + problem);
+  if (const std::string problem = worn_surface_problem(start, a.plate, loss); !problem.empty())
+    throw GeometryError("the liner after " + hours_text(hours) + " of wear, smoothed by " +
+                        s.study.smoother["type"].as<std::string>() + " (the update folded " +
+                        std::to_string(a.update.folded_facets) + " facets before smoothing): " + problem);
   a.smoothed_m3 = volume_between(start, a.plate);
   return a;
 }
@@ -632,11 +634,14 @@ fs::path run_wear_study(const WearStudy& study, PluginRegistry& registry, const 
       json << (j ? "," : "") << "\n    {\"hours\": " << hours[j] << ", \"predicted_m3\": " << json_number(a.update.predicted_m3)
            << ", \"removed_m3\": " << json_number(a.update.removed_m3) << ", \"smoothed_m3\": " << json_number(a.smoothed_m3)
            << ", \"max_move_mm\": " << json_number(1e3 * a.update.max_move_m) << ", \"min_height_mm\": "
-           << json_number(min_height_mm(a.plate)) << "}";
+           << json_number(min_height_mm(a.plate)) << ", \"folded_before_smoothing\": " << a.update.folded_facets << "}";
       s.log() << "study " << study.name << ": liner at " << hours_text(hours[j]) << ": removed "
               << a.update.removed_m3 * 1e6 << " cm^3 per plate (losses: " << a.update.predicted_m3 * 1e6
               << "), after smoothing " << a.smoothed_m3 * 1e6 << " cm^3; lowest point " << min_height_mm(a.plate)
-              << " mm above the shell\n";
+              << " mm above the shell";
+      if (a.update.folded_facets > 0)
+        s.log() << "; " << a.update.folded_facets << " facets folded before smoothing, none after";
+      s.log() << "\n";
     }
     json << "\n  ]\n}\n";
     write_text_atomically(step_dir / "step.json", json.str());

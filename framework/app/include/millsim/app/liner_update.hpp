@@ -52,6 +52,7 @@ struct MILLSIM_API WearUpdate {
   double removed_m3 = 0.0;    ///< volume_between(before, after)
   double max_move_m = 0.0;    ///< largest vertex displacement
   std::vector<double> vertex_move;  ///< m, per vertex, along its normal
+  std::size_t folded_facets = 0;    ///< facets folded over the plate after the update, before smoothing (D55)
 };
 
 /// SPEC 4 stage 6: each vertex moves along its outward normal so that the facets round it
@@ -59,8 +60,10 @@ struct MILLSIM_API WearUpdate {
 /// least-squares sense: a vertex at a bend moves a little farther than the loss), in equal
 /// increments of at most a quarter of a facet's shortest edge, normals and areas taken anew for
 /// each (D52). `facet_loss` (m, >= 0) per facet of the plate.
-/// Throws GeometryError when a vertex moved towards the axis, a facet inverted, or the removed
-/// volume differs from the predicted by more than `volume_tolerance` (relative).
+/// Throws GeometryError when a vertex moved towards the axis or off to infinity, or the removed
+/// volume differs from the predicted by more than `volume_tolerance` (relative). Facets folded
+/// by the update are counted, not refused: the smoother may unfold them, and the surface the
+/// DEM gets is checked with worn_surface_problem (D55).
 MILLSIM_API WearUpdate apply_wear(PlateSurface& plate, const std::vector<double>& facet_loss,
                                   double volume_tolerance = 0.01);
 
@@ -77,6 +80,11 @@ MILLSIM_API void regularise(PlateSurface& plate);
 /// (its triangle in (angle, y) changed orientation or collapsed: the surface is no longer a
 /// single sheet over the plate, so it may intersect itself), or a non-finite vertex.
 MILLSIM_API std::string surface_problem(const PlateSurface& before, const PlateSurface& after);
+
+/// surface_problem of a worn (updated, smoothed, regularised) plate against its start, with the
+/// losses round the first folded facet and over the plate when one folded: why it folded.
+MILLSIM_API std::string worn_surface_problem(const PlateSurface& start, const PlateSurface& worn,
+                                             const std::vector<double>& loss);
 
 /// The plate's average profile at measured stations x_mm (from -250 to +250 mm over the sector,
 /// D49): at each station's angle the mean distance from the axis over the slice's length, as the
