@@ -218,6 +218,27 @@ TEST_CASE("the 2383 h profile round-trips through a plate mesh to the measured s
   }
 }
 
+TEST_CASE("a groove cut along the slice shows as the depth of the station's section, where the window holds it", "[liner_update]") {
+  const fs::path dir = source_dir / "scenarios" / "industrial-wear";
+  const ProfileCurve profile = read_profile_csv(dir / "liners" / "duolift_5p8m_2383h.csv");
+  const std::vector<double> x_mm = read_csv_columns(dir / "data" / "duolift_5p8m_profiles.csv")["x_mm"];
+  PlateSurface plate = master_plate_surface(build_liner_mesh(profile, {36, 0.0, 0.25, 4}), 36, true, 2.9);
+  for (const auto& [low, high] : profile_z_range_mm(plate, x_mm, 0.0, 0.25)) CHECK(high - low < 1e-9);  // no grooves yet
+  for (Vec3& v : plate.vertices)
+    if (std::abs(v.y() - 0.125) < 1e-9) {
+      const double r = std::hypot(v.x(), v.z());
+      v.x() *= (r + 0.003) / r;
+      v.z() *= (r + 0.003) / r;
+    }
+  // the middle row sits 3 mm farther from the axis: 3 mm deep (a little more where the section is steep in z)
+  for (const auto& [low, high] : profile_z_range_mm(plate, x_mm, 0.0, 0.25)) CHECK(high - low == Approx(3.0).epsilon(0.01));
+  for (const auto& [low, high] : profile_z_range_mm(plate, x_mm, 0.0625, 0.1875)) CHECK(high - low == Approx(3.0).epsilon(0.01));
+  for (const auto& [low, high] : profile_z_range_mm(plate, x_mm, 0.0, 0.05)) CHECK(high - low < 1e-9);  // beside the groove
+  // the section is linear between the rows: 1.8 mm of the 3 at 37.5 of the 62.5 mm towards the groove
+  for (const auto& [low, high] : profile_z_range_mm(plate, x_mm, 0.0, 0.1)) CHECK(high - low == Approx(1.8).epsilon(0.01));
+  CHECK_THROWS_WITH(profile_z_range_mm(plate, x_mm, 0.3, 0.4), Contains("no section between"));
+}
+
 TEST_CASE("a liner ring's mean radius encloses its volume", "[liner_update]") {
   const Mesh cylinder = build_liner_mesh(plate_profile(12, 11, unit_circle), {12, 0.0, 0.3, 2});
   const double n = 120.0;  // chords round the ring

@@ -331,37 +331,79 @@ void regularise(PlateSurface& plate) {
 
 double station_angle(double x_mm, double sector) { return sector * (x_mm + 250.0) / 500.0; }
 
+namespace {
+
+/// One piece of a station's section: the plate surface cut by the plane at the station's angle,
+/// from (y0, r0) to (y1, r1), r the distance from the axis.
+struct SectionPiece {
+  double y0, r0, y1, r1;
+};
+
+std::vector<SectionPiece> section_at(const PlateSurface& plate, double x_mm) {
+  const double a = station_angle(x_mm, plate.sector);
+  const Vec3 along(std::cos(a), 0.0, std::sin(a)), across(-std::sin(a), 0.0, std::cos(a));
+  std::vector<SectionPiece> pieces;
+  double covered = 0.0;
+  for (std::size_t f = 0; f < plate.facets(); ++f) {
+    std::array<double, 3> d;
+    bool forward = false;
+    for (int k = 0; k < 3; ++k)
+      d[k] = across.dot(vertex_of(plate, f, k)), forward = forward || along.dot(vertex_of(plate, f, k)) > 0.0;
+    if (!forward) continue;
+    std::vector<Vec3> crossing;
+    for (int k = 0; k < 3; ++k) {
+      const int j = (k + 1) % 3;
+      if ((d[k] >= 0.0) == (d[j] >= 0.0)) continue;
+      crossing.push_back(vertex_of(plate, f, k) + (vertex_of(plate, f, j) - vertex_of(plate, f, k)) * (d[k] / (d[k] - d[j])));
+    }
+    if (crossing.size() != 2) continue;
+    pieces.push_back({crossing[0].y(), along.dot(crossing[0]), crossing[1].y(), along.dot(crossing[1])});
+    covered += std::abs(crossing[1].y() - crossing[0].y());
+  }
+  if (std::abs(covered - plate.length()) > 1e-6 * plate.length())
+    throw InputError("station x = " + std::to_string(x_mm) + " mm: the plate covers " + std::to_string(covered) +
+                     " m of the slice's " + std::to_string(plate.length()) + " m there (not a single sheet)");
+  return pieces;
+}
+
+double height_mm(const PlateSurface& plate, double x_mm, double r_mm) {
+  return 1e3 * plate.shell_radius - std::sqrt(r_mm * r_mm - x_mm * x_mm);
+}
+
+}  // namespace
+
 std::vector<double> profile_z_mm(const PlateSurface& plate, const std::vector<double>& x_mm) {
   std::vector<double> z(x_mm.size());
-  const double shell_mm = 1e3 * plate.shell_radius;
   for (std::size_t s = 0; s < x_mm.size(); ++s) {
-    const double a = station_angle(x_mm[s], plate.sector);
-    const Vec3 along(std::cos(a), 0.0, std::sin(a)), across(-std::sin(a), 0.0, std::cos(a));
     double integral = 0.0, covered = 0.0;
-    for (std::size_t f = 0; f < plate.facets(); ++f) {
-      std::array<double, 3> d;
-      bool forward = false;
-      for (int k = 0; k < 3; ++k)
-        d[k] = across.dot(vertex_of(plate, f, k)), forward = forward || along.dot(vertex_of(plate, f, k)) > 0.0;
-      if (!forward) continue;
-      std::vector<Vec3> crossing;
-      for (int k = 0; k < 3; ++k) {
-        const int j = (k + 1) % 3;
-        if ((d[k] >= 0.0) == (d[j] >= 0.0)) continue;
-        crossing.push_back(vertex_of(plate, f, k) + (vertex_of(plate, f, j) - vertex_of(plate, f, k)) * (d[k] / (d[k] - d[j])));
-      }
-      if (crossing.size() != 2) continue;
-      const double dy = std::abs(crossing[1].y() - crossing[0].y());
-      integral += dy * 0.5 * (along.dot(crossing[0]) + along.dot(crossing[1]));
+    for (const SectionPiece& p : section_at(plate, x_mm[s])) {
+      const double dy = std::abs(p.y1 - p.y0);
+      integral += dy * 0.5 * (p.r0 + p.r1);
       covered += dy;
     }
-    if (std::abs(covered - plate.length()) > 1e-6 * plate.length())
-      throw InputError("station x = " + std::to_string(x_mm[s]) + " mm: the plate covers " + std::to_string(covered) +
-                       " m of the slice's " + std::to_string(plate.length()) + " m there (not a single sheet)");
-    const double r_mm = 1e3 * integral / covered;
-    z[s] = shell_mm - std::sqrt(r_mm * r_mm - x_mm[s] * x_mm[s]);
+    z[s] = height_mm(plate, x_mm[s], 1e3 * integral / covered);
   }
   return z;
+}
+
+std::vector<std::pair<double, double>> profile_z_range_mm(const PlateSurface& plate, const std::vector<double>& x_mm,
+                                                          double y_from, double y_to) {
+  std::vector<std::pair<double, double>> range(x_mm.size());
+  for (std::size_t s = 0; s < x_mm.size(); ++s) {
+    double r_low = INFINITY, r_high = -INFINITY;
+    for (SectionPiece p : section_at(plate, x_mm[s])) {
+      if (p.y1 < p.y0) std::swap(p.y0, p.y1), std::swap(p.r0, p.r1);
+      const double a = std::max(p.y0, y_from), b = std::min(p.y1, y_to);
+      if (a > b) continue;
+      auto r_at = [&](double y) { return p.y1 > p.y0 ? p.r0 + (p.r1 - p.r0) * (y - p.y0) / (p.y1 - p.y0) : p.r0; };
+      for (double r : {r_at(a), r_at(b)}) r_low = std::min(r_low, r), r_high = std::max(r_high, r);
+    }
+    if (!(r_low <= r_high))
+      throw InputError("station x = " + std::to_string(x_mm[s]) + " mm: the plate has no section between y = " +
+                       std::to_string(y_from) + " and " + std::to_string(y_to) + " m");
+    range[s] = {height_mm(plate, x_mm[s], 1e3 * r_high), height_mm(plate, x_mm[s], 1e3 * r_low)};  // farther from the axis: lower
+  }
+  return range;
 }
 
 void write_plate_file(const fs::path& file, const PlateSurface& plate, const std::string& provenance) {

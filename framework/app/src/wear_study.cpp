@@ -20,6 +20,7 @@
 #include <iomanip>
 #include <numbers>
 #include <numeric>
+#include <tuple>
 #include <sstream>
 
 namespace millsim {
@@ -678,6 +679,39 @@ ProfileError profile_error(const std::vector<double>& predicted, const std::vect
   return e;
 }
 
+/// Axial grooves of a 2D plate: the mean and the largest depth (highest minus lowest height of
+/// the section) over the stations, over the slice's length and over its middle half (away from
+/// the lanes that frictionless end walls wear next to them).
+struct Grooves {
+  double mean_mm = NAN, max_mm = NAN, middle_mean_mm = NAN, middle_max_mm = NAN;
+};
+
+std::pair<double, double> mean_and_max_depth(const std::vector<std::pair<double, double>>& range) {
+  double mean = 0.0, max = -INFINITY;
+  for (const auto& [low, high] : range) mean += (high - low) / static_cast<double>(range.size()), max = std::max(max, high - low);
+  return {mean, max};
+}
+
+Grooves grooves_of(const PlateSurface& plate, const std::vector<double>& x_mm) {
+  const double quarter = 0.25 * (plate.y_high - plate.y_low);
+  Grooves g;
+  std::tie(g.mean_mm, g.max_mm) = mean_and_max_depth(profile_z_range_mm(plate, x_mm, plate.y_low, plate.y_high));
+  std::tie(g.middle_mean_mm, g.middle_max_mm) =
+      mean_and_max_depth(profile_z_range_mm(plate, x_mm, plate.y_low + quarter, plate.y_high - quarter));
+  return g;
+}
+
+/// The measured grooves at `hours` (max minus min per station), empty when the file has none then.
+std::vector<double> measured_grooves_at(const CsvColumns& measured, double hours) {
+  const std::string h = hours_text(hours);
+  if (!measured.has(h + "_max") || !measured.has(h + "_min")) return {};
+  std::vector<double> depth;
+  for (std::size_t k = 0; k < measured[h + "_max"].size(); ++k) depth.push_back(measured[h + "_max"][k] - measured[h + "_min"][k]);
+  return depth;
+}
+
+bool is_2d_plate(const PlateSurface& plate) { return !plate.segment.empty() && plate.segment.front() < 0; }
+
 }  // namespace
 
 std::vector<std::string> report_wear_study(const fs::path& out, bool) {
@@ -698,18 +732,26 @@ std::vector<std::string> report_wear_study(const fs::path& out, bool) {
   const std::vector<double> start_measured = measured.names.empty() ? std::vector<double>{} : measured_at(measured, steps.front());
 
   std::ostringstream csv, table;
-  csv << "hours,min_height_mm,worn_volume_m3,worn_mass_kg,rms_mm,max_mm,uniform_rms_mm\n" << std::setprecision(8);
+  csv << "hours,min_height_mm,worn_volume_m3,worn_mass_kg,rms_mm,max_mm,uniform_rms_mm,groove_mean_mm,groove_max_mm,"
+         "groove_middle_mean_mm,groove_middle_max_mm\n"
+      << std::setprecision(8);
   table << "| hours | lowest point above the shell (mm) | worn volume per plate (cm^3) | worn mass per plate (kg) | "
            "RMS error (mm) | max error (mm) | RMS of a uniform loss (mm) |\n|---|---|---|---|---|---|---|\n";
   std::vector<std::pair<double, double>> heights;
   std::vector<std::string> lines;
+  const bool two_d = is_2d_plate(start);
+  std::ostringstream grooves;
+  grooves << "| hours | mean groove depth (mm) | largest (mm) | mean, middle half of the slice (mm) | largest, middle "
+             "half (mm) | measured mean (mm) | measured largest (mm) |\n|---|---|---|---|---|---|---|\n";
   for (double h : hours) {
     const fs::path plate_file = out / "plates" / ("plate_" + hours_text(h) + ".h5");
     if (!fs::exists(plate_file)) continue;
     const PlateSurface plate = read_plate_file(plate_file);
     const double volume = volume_between(start, plate), low = min_height_mm(plate);
     heights.emplace_back(h, low);
-    const std::vector<double> z = read_csv_columns(out / "profiles" / ("profile_" + hours_text(h) + ".csv"))["z_mm"];
+    const CsvColumns profile = read_csv_columns(out / "profiles" / ("profile_" + hours_text(h) + ".csv"));
+    const std::vector<double> z = profile["z_mm"];
+    const Grooves g = two_d ? grooves_of(plate, profile["x_mm"]) : Grooves{};
     const std::vector<double> m = measured.names.empty() ? std::vector<double>{} : measured_at(measured, h);
     ProfileError e, uniform;
     if (!m.empty() && m.size() == z.size()) {
@@ -722,13 +764,25 @@ std::vector<std::string> report_wear_study(const fs::path& out, bool) {
         uniform = profile_error(shifted, m);
       }
     }
-    csv << h << ',' << low << ',' << volume << ',' << volume * density << ',' << e.rms << ',' << e.max << ',' << uniform.rms << '\n';
+    csv << h << ',' << low << ',' << volume << ',' << volume * density << ',' << e.rms << ',' << e.max << ',' << uniform.rms << ','
+        << g.mean_mm << ',' << g.max_mm << ',' << g.middle_mean_mm << ',' << g.middle_max_mm << '\n';
     auto cell = [](double v, int digits) {
       std::ostringstream c;
       if (std::isfinite(v)) c << std::fixed << std::setprecision(digits) << (std::abs(v) < 0.5 * std::pow(10.0, -digits) ? 0.0 : v);
       else c << "-";
       return c.str();
     };
+    if (two_d) {
+      const std::vector<double> depth = measured.names.empty() ? std::vector<double>{} : measured_grooves_at(measured, h);
+      double depth_mean = NAN, depth_max = NAN;
+      if (!depth.empty()) depth_mean = std::accumulate(depth.begin(), depth.end(), 0.0) / static_cast<double>(depth.size()),
+                          depth_max = *std::max_element(depth.begin(), depth.end());
+      grooves << "| " << h << " | " << cell(g.mean_mm, 2) << " | " << cell(g.max_mm, 2) << " | " << cell(g.middle_mean_mm, 2)
+              << " | " << cell(g.middle_max_mm, 2) << " | " << cell(depth_mean, 2) << " | " << cell(depth_max, 2) << " |\n";
+      lines.push_back("grooves at " + hours_text(h) + ": mean depth " + cell(g.mean_mm, 2) + " mm (largest " + cell(g.max_mm, 2) +
+                      "), middle half of the slice " + cell(g.middle_mean_mm, 2) + " mm (largest " + cell(g.middle_max_mm, 2) + ")" +
+                      (depth.empty() ? std::string() : "; measured " + cell(depth_mean, 2) + " mm (largest " + cell(depth_max, 2) + ")"));
+    }
     table << "| " << h << " | " << cell(low, 1) << " | " << cell(volume * 1e6, 0) << " | " << cell(volume * density, 2)
           << " | " << cell(e.rms, 2) << " | " << cell(e.max, 2) << " | " << cell(uniform.rms, 2) << " |\n";
     if (std::isfinite(e.rms))
@@ -791,6 +845,12 @@ std::vector<std::string> report_wear_study(const fs::path& out, bool) {
                                          "its 20 mm stations; a uniform loss: the first measured profile lowered by the "
                                          "measured mean loss.\n\n" + table.str() + "\n" + life + ".\n\n" + (powers.empty() ? std::string() : power_text.str() + "\n\n") +
                                          timing.str() + ".\n\n![profiles](profiles.png)\n" +
+                                         (two_d ? "\n## Axial grooves\n\nDepth at a station: the highest minus the lowest "
+                                                  "height of the plate's section along the slice (over its whole length, and "
+                                                  "over its middle half, away from the lanes frictionless end walls wear next "
+                                                  "to them); the mean and the largest over the stations. Measured: max minus "
+                                                  "min of the measurement file.\n\n" + grooves.str()
+                                                : std::string()) +
                                          calibration);
   lines.insert(lines.begin(), "study report: " + (out / "report.md").string());
   return lines;

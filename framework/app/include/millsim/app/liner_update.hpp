@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace millsim {
@@ -91,6 +92,11 @@ MILLSIM_API std::string worn_surface_problem(const PlateSurface& start, const Pl
 /// height z of the measurement file, z = R - sqrt(r^2 - x^2) in mm (R the shell radius): the
 /// inverse of tools/liners/make_industrial_liners.py's r = hypot(x, R - z).
 MILLSIM_API std::vector<double> profile_z_mm(const PlateSurface& plate, const std::vector<double>& x_mm);
+/// The lowest and highest height z (mm, as profile_z_mm) of the plate's section at each station
+/// x_mm between y = y_from and y_to (m): their difference is the depth of the axial grooves there.
+MILLSIM_API std::vector<std::pair<double, double>> profile_z_range_mm(const PlateSurface& plate,
+                                                                      const std::vector<double>& x_mm, double y_from,
+                                                                      double y_to);
 /// The angle from the plate's start of station x_mm, and back.
 MILLSIM_API double station_angle(double x_mm, double sector);
 
