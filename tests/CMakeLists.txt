@@ -85,4 +85,5 @@ target_link_libraries(millsim_allocation_tests PRIVATE OpenMP::OpenMP_CXX)
 add_millsim_tests(millsim_slow_tests slow
   slow/test_out_of_tree.cpp
   slow/test_column.cpp
-  slow/test_mesh_resolution.cpp)
+  slow/test_mesh_resolution.cpp
+  slow/test_kill_resume.cpp)

@@ -200,3 +200,46 @@ TEST_CASE("a plugin that accumulates continues from the saved state as if the ru
   CHECK(plain_run.ignored_plugin_states() == std::vector<std::string>{"wear.0.test_wear"});
   CHECK(continued.ignored_plugin_states().empty());
 }
+
+TEST_CASE("SIGTERM ends a run with a checkpoint and exit code 4, and --resume goes on to the uninterrupted run's files", "[state]") {
+  const fs::path dir = scratch_dir("state_sigterm"), whole = dir / "whole", stopped = dir / "stopped";
+  const std::string run_drum = cli + " run '" + drum.string() + "' --threads 2 --set time.end=0.1 " +
+                               "--set 'recorders=[{type: energy_csv, interval: 0.005}]' ";
+  REQUIRE(run(run_drum + "-o '" + whole.string() + "'").exit_code == 0);
+  const auto r = run("MILLSIM_TEST_TERM_AT_STEP=3000 " + run_drum + "-o '" + stopped.string() + "'");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 4);
+  CHECK_THAT(r.output, Catch::Contains("interrupted by SIGTERM") && Catch::Contains("--resume"));
+  CHECK_THAT(read_text(stopped / "summary.json"), Catch::Contains("\"status\": \"interrupted\"") &&
+                                                      Catch::Contains("\"exit_code\": 4"));
+  CHECK(fs::exists(stopped / "checkpoints" / "checkpoint_000000003000.h5"));
+  CHECK_FALSE(fs::exists(stopped / "final_state.h5"));
+  const auto resumed = run(cli + " run --resume '" + stopped.string() + "'");
+  INFO(resumed.output);
+  REQUIRE(resumed.exit_code == 0);
+  CHECK_THAT(resumed.output, Catch::Contains("checkpoint_000000003000.h5"));
+  CHECK(read_text(whole / "final_state.h5") == read_text(stopped / "final_state.h5"));
+  CHECK(read_text(whole / "energy.csv") == read_text(stopped / "energy.csv"));
+  CHECK_THAT(read_text(stopped / "summary.json"), Catch::Contains("\"status\": \"ok\""));
+}
+
+TEST_CASE("resuming refuses a folder without checkpoints and a scenario that reads differently now", "[state]") {
+  const fs::path dir = scratch_dir("state_resume_errors"), out = dir / "run";
+  const fs::path scenario = dir / "drum.yaml";
+  fs::copy_file(drum, scenario);
+  REQUIRE(run(cli + " run '" + scenario.string() + "' -q --set time.end=0.02 -o '" + out.string() + "'").exit_code == 0);
+  auto r = run(cli + " run --resume '" + out.string() + "'");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Catch::Contains("no checkpoint to resume from"));
+  r = run("MILLSIM_TEST_TERM_AT_STEP=500 " + cli + " run '" + scenario.string() + "' -q --set time.end=0.02 -o '" + out.string() + "'");
+  REQUIRE(r.exit_code == 4);
+  std::string edited = read_text(scenario);
+  edited.replace(edited.find("seed: 7"), 7, "seed: 8");
+  write_text(scenario, edited);
+  r = run(cli + " run --resume '" + out.string() + "'");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Catch::Contains("reads differently now"));
+  r = run(cli + " run --resume '" + dir.string() + "'");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Catch::Contains("run.yaml") && Catch::Contains("not found"));
+}

@@ -38,7 +38,7 @@ wear: )" + wear + "\n";
 }
 
 fs::path write_scenario(const std::string& name, const std::string& yaml) {
-  const fs::path file = scratch_dir("wear_scenarios") / (name + ".yaml");
+  const fs::path file = scratch_dir("wear_scenarios/" + name) / (name + ".yaml");  // tests run side by side
   write_text(file, yaml);
   return file;
 }

@@ -17,6 +17,7 @@
 #include <millsim/version.hpp>
 
 #include <CLI/CLI.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include <unistd.h>
 
@@ -32,11 +33,13 @@
 namespace {
 
 using namespace millsim;
+namespace fs = std::filesystem;
 
 constexpr int exit_ok = 0;
 constexpr int exit_other = 1;
 constexpr int exit_input = 2;
 constexpr int exit_numerical = 3;
+constexpr int exit_interrupted = 4;
 
 void load_default_plugins(PluginRegistry& registry, const std::vector<std::string>& extra_folders) {
   for (const auto& folder : PluginRegistry::default_search_path()) registry.load_folder(folder);
@@ -57,6 +60,7 @@ struct Options {
   std::string mesh_name;
   std::string output_file;  // mesh, real-wear: the file to write
   std::string run_dir;
+  std::string resume_dir;
   ReportOptions report;
   std::string report_output;
   std::string measured_profiles;
@@ -168,16 +172,47 @@ int command_run_sweep(const Options& o, PluginRegistry& registry) {
   return failed == 0 ? exit_ok : exit_numerical;
 }
 
+/// `--resume RUN`: the scenario and overrides of RUN/run.yaml, loaded from the working folder
+/// the run started in, continued from RUN's newest checkpoint.
+Scenario scenario_to_resume(const std::string& run_dir, PluginRegistry& registry, std::string& output_dir) {
+  const fs::path dir = fs::absolute(run_dir), record = dir / "run.yaml";
+  if (!fs::exists(record))
+    throw InputError(record.string() + ": not found: --resume takes a run's output folder (a run writes run.yaml there)");
+  YAML::Node run;
+  try {
+    run = YAML::LoadFile(record.string());
+  } catch (const YAML::Exception& e) {
+    throw InputError(record.string() + ": " + e.what());
+  }
+  const fs::path working = run["working_dir"].as<std::string>("");
+  if (!working.empty() && fs::current_path() != working) {
+    if (!fs::is_directory(working))
+      throw InputError(record.string() + ": the run started in " + working.string() + ", which is gone");
+    fs::current_path(working);
+  }
+  Scenario scenario = load_scenario(run["scenario"].as<std::string>(""), run["set"].as<std::vector<std::string>>(), registry);
+  const fs::path checkpoint = resume_from_checkpoint(scenario, dir);
+  std::cout << "resuming " << dir.string() << " from " << checkpoint.filename().string() << " (t = " << scenario.scene.time
+            << " s)" << std::endl;  // in a log even if the run is killed
+  output_dir = dir.string();
+  return scenario;
+}
+
 int command_run(const Options& o) {
   PluginRegistry registry;
   const bool terminal = isatty(STDOUT_FILENO) != 0;
   if (!o.quiet) registry.set_log(&std::cout);
   load_default_plugins(registry, o.plugin_folders);
-  if (is_sweep_file(o.scenario)) return command_run_sweep(o, registry);
-  if (is_study_file(o.scenario)) return command_run_study(o, registry);
-  Scenario scenario = load_scenario(o.scenario, o.overrides, registry);
+  std::string output_dir = o.output_dir;
+  if (o.resume_dir.empty()) {
+    if (o.scenario.empty()) throw InputError("run: a scenario file, or --resume RUN_DIR, is required");
+    if (is_sweep_file(o.scenario)) return command_run_sweep(o, registry);
+    if (is_study_file(o.scenario)) return command_run_study(o, registry);
+  }
+  Scenario scenario = o.resume_dir.empty() ? load_scenario(o.scenario, o.overrides, registry)
+                                           : scenario_to_resume(o.resume_dir, registry, output_dir);
   RunOptions options;
-  options.output_dir = o.output_dir;
+  options.output_dir = output_dir;
   options.threads = o.threads;
   options.progress = terminal && !o.quiet;
   options.progress_lines = !terminal && !o.quiet;  // a log file gets a line per 5 %
@@ -187,10 +222,14 @@ int command_run(const Options& o) {
               << scenario.scene.facet_count() << " facets, " << scenario.time.steps(scenario.scene.time) << " steps\n";
   if (!o.quiet) print_derived(scenario.scene);
   RunSummary summary = run_scenario(scenario, registry, options);
-  const std::string out = (o.output_dir.empty() ? scenario.output_dir.string() : o.output_dir);
+  const std::string out = (output_dir.empty() ? scenario.output_dir.string() : output_dir);
   if (summary.exit_code == exit_numerical) {
     std::cerr << "millsim: numerical failure: " << summary.message << "\n";
     return exit_numerical;
+  }
+  if (summary.exit_code == exit_interrupted) {
+    std::cerr << "millsim: " << summary.message << "\n";
+    return exit_interrupted;
   }
   if (!o.quiet)
     std::cout << "done: " << summary.steps << " steps in " << summary.wall_s << " s ("
@@ -325,7 +364,11 @@ int main(int argc, char** argv) {
   Options o;
 
   auto* run = app.add_subcommand("run", "run a scenario or a study (a file with a `study:` block) and write its outputs");
-  run->add_option("scenario", o.scenario, "scenario YAML file")->required()->check(CLI::ExistingFile);
+  auto* scenario_file = run->add_option("scenario", o.scenario, "scenario YAML file")->check(CLI::ExistingFile);
+  run->add_option("--resume", o.resume_dir, "go on with the run in this output folder from its newest checkpoint (the "
+                                            "scenario and overrides it was started with, from its run.yaml)")
+      ->excludes(scenario_file)
+      ->check(CLI::ExistingDirectory);
   run->add_option("-o,--output", o.output_dir, "output folder (default: the scenario's output.dir)");
   run->add_option("--set", o.overrides, "override a scenario key: a.b.c=value (repeatable)");
   run->add_option("--threads", o.threads, "number of threads (default: OMP_NUM_THREADS or all cores)")
@@ -428,6 +471,9 @@ int main(int argc, char** argv) {
   } catch (const GeometryError& e) {  // a wear study's liner update: the steps' numbers, not the input, broke it
     std::cerr << "millsim: numerical failure: " << e.what() << "\n";
     return exit_numerical;
+  } catch (const InterruptedError& e) {
+    std::cerr << "millsim: " << e.what() << "\n";
+    return exit_interrupted;
   } catch (const std::exception& e) {
     std::cerr << "millsim: " << e.what() << "\n";
     return exit_other;

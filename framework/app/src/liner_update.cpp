@@ -1,4 +1,4 @@
-#include <millsim/app/atomic_file.hpp>
+#include <millsim/atomic_file.hpp>
 #include <millsim/app/liner_update.hpp>
 #include <millsim/error.hpp>
 #include <millsim/io/hdf5.hpp>

@@ -5,11 +5,19 @@
 
 #include "json.hpp"
 
+#include <millsim/atomic_file.hpp>
+
+#include <yaml-cpp/yaml.h>
+
 #include <omp.h>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -30,9 +38,141 @@ std::string format_duration(double seconds) {
   return out.str();
 }
 
+volatile std::sig_atomic_t stop_signal = 0;
+
+extern "C" void note_stop_signal(int signal) { stop_signal = signal; }
+
+/// While a run goes on, SIGTERM (a scheduler's time limit) and SIGINT (Ctrl-C) are noted, and
+/// the run stops after the step in progress with a checkpoint; the previous handlers come back
+/// after it.
+class StopSignals {
+ public:
+  StopSignals() {
+    stop_signal = 0;
+    struct sigaction stop {};
+    stop.sa_handler = note_stop_signal;
+    sigemptyset(&stop.sa_mask);
+    sigaction(SIGTERM, &stop, &old_term_);
+    sigaction(SIGINT, &stop, &old_int_);
+  }
+  ~StopSignals() {
+    sigaction(SIGTERM, &old_term_, nullptr);
+    sigaction(SIGINT, &old_int_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction old_term_ {}, old_int_ {};
+};
+
+struct Interrupted {
+  int signal;
+};
+
+const char* signal_name(int signal) { return signal == SIGTERM ? "SIGTERM" : signal == SIGINT ? "SIGINT" : "a signal"; }
+
+/// Periodic checkpoints (docs/reliability.md): every `every_steps` steps of the run's clock and
+/// every `every_wall` wall seconds, to checkpoints/checkpoint_<step>.h5, the last two kept.
+class Checkpoints {
+ public:
+  Checkpoints(const Scenario& scenario, const fs::path& output_dir)
+      : dir_(output_dir / "checkpoints"), every_wall_(scenario.checkpoint_every_wall) {
+    if (scenario.checkpoint_every > 0.0)
+      every_steps_ = std::max<std::int64_t>(1, std::llround(scenario.checkpoint_every / scenario.time.dt));
+    if (fs::is_directory(dir_))  // a checkpoint being written when the run was killed
+      for (const auto& entry : fs::directory_iterator(dir_))
+        if (entry.path().extension() == ".part") fs::remove(entry.path());
+  }
+  bool due(std::int64_t step, double wall) const {
+    return (every_steps_ > 0 && step % every_steps_ == 0) || (every_wall_ > 0.0 && wall - last_wall_ >= every_wall_);
+  }
+  void write(const Simulation& simulation, const WearOutput& wear, double wall) {
+    SavedState state = simulation.saved_state(true);
+    if (wear.active()) state.app["wear_output"] = wear.save_state();
+    fs::create_directories(dir_);
+    char name[48];
+    std::snprintf(name, sizeof name, "checkpoint_%012lld.h5", static_cast<long long>(simulation.scene().step));
+    write_atomically(dir_ / name, [&](const fs::path& temporary) { write_state(temporary, simulation.scene(), state); });
+    std::vector<fs::path> kept = checkpoint_files(dir_.parent_path());
+    for (std::size_t k = 2; k < kept.size(); ++k) fs::remove(kept[k]);
+    last_wall_ = wall;
+  }
+
+ private:
+  fs::path dir_;
+  std::int64_t every_steps_ = 0;
+  double every_wall_ = 0.0, last_wall_ = 0.0;
+};
+
+/// The test-only hooks of docs/reliability.md: MILLSIM_TEST_KILL_AT_STEP=N (SIGKILL) and
+/// MILLSIM_TEST_TERM_AT_STEP=N (SIGTERM) signal the process itself when the run's clock reaches
+/// step N, so that tests stop runs at reproducible points.
+std::int64_t test_signal_step(const char* variable) {
+  const char* text = std::getenv(variable);
+  return text == nullptr ? -1 : std::atoll(text);
+}
+
+std::string resolved_text(const Scenario& scenario) {
+  std::ostringstream text;
+  text << "# resolved by millsim " << MILLSIM_VERSION << " from " << scenario.context.file << "\n";
+  for (const auto& [path, source] : scenario.context.overrides) text << "# " << source << "\n";
+  text << scenario.root << "\n";
+  return text.str();
+}
+
+/// run.yaml: what `millsim run --resume` loads the scenario from again.
+void write_run_record(const fs::path& output_dir, const Scenario& scenario) {
+  YAML::Emitter out;
+  out << YAML::BeginMap << YAML::Key << "scenario" << YAML::Value << fs::absolute(scenario.file).string() << YAML::Key
+      << "working_dir" << YAML::Value << fs::current_path().string() << YAML::Key << "set" << YAML::Value << YAML::Flow
+      << scenario.overrides << YAML::EndMap;
+  write_text_atomically(output_dir / "run.yaml", "# how this run was loaded: `millsim run --resume <this folder>` reads it\n" +
+                                                     std::string(out.c_str()) + "\n");
+}
+
 }  // namespace
 
+std::vector<fs::path> checkpoint_files(const fs::path& run_dir) {
+  std::vector<fs::path> files;
+  if (!fs::is_directory(run_dir / "checkpoints")) return files;
+  for (const auto& entry : fs::directory_iterator(run_dir / "checkpoints")) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("checkpoint_", 0) == 0 && entry.path().extension() == ".h5") files.push_back(entry.path());
+  }
+  std::sort(files.rbegin(), files.rend());  // the step in the name has a fixed width
+  return files;
+}
+
+fs::path resume_from_checkpoint(Scenario& scenario, const fs::path& run_dir) {
+  const fs::path resolved = run_dir / "scenario.resolved.yaml";
+  if (!fs::exists(resolved)) throw InputError(run_dir.string() + ": not a run folder (no scenario.resolved.yaml)");
+  if (read_text_file(resolved) != resolved_text(scenario))
+    throw InputError(run_dir.string() + ": the scenario reads differently now than when the run started (its resolved "
+                     "form differs from " + resolved.string() + "): resuming would mix two scenarios; start a new run");
+  const std::vector<fs::path> files = checkpoint_files(run_dir);
+  if (files.empty()) throw InputError(run_dir.string() + ": the run has no checkpoint to resume from (checkpoints/)");
+  std::string problems;
+  for (const fs::path& file : files) {
+    try {
+      SavedState state = read_state(file, scenario.scene);
+      state.resume = true;
+      scenario.initial_state = std::move(state);
+      return file;
+    } catch (const std::exception& e) {
+      problems += "\n  " + file.string() + ": " + e.what();
+    }
+  }
+  throw InputError(run_dir.string() + ": none of its checkpoints can be read:" + problems);
+}
+
+static void write_summary_now(const fs::path& file, const RunSummary& s);
+
 void write_summary_json(const fs::path& file, const RunSummary& s) {
+  write_atomically(file, [&](const fs::path& temporary) { write_summary_now(temporary, s); });
+}
+
+static void write_summary_now(const fs::path& file, const RunSummary& s) {
   std::ofstream out(file);
   out << "{\n"
       << "  \"millsim_version\": " << json_string(MILLSIM_VERSION) << ",\n"
@@ -67,6 +207,7 @@ void write_summary_json(const fs::path& file, const RunSummary& s) {
     out << (i ? ", " : "") << "{\"step\": " << s.timing[i].step << ", \"time_s\": " << json_number(s.timing[i].time_s)
         << ", \"wall_s\": " << json_number(s.timing[i].wall_s) << "}";
   out << "]\n}\n";
+  out.flush();
   if (!out) throw std::runtime_error("cannot write " + file.string());
 }
 
@@ -87,11 +228,11 @@ void write_sphere_state_csv(const fs::path& file, const Scene& scene) {
 RunSummary run_scenario(Scenario& scenario, const PluginRegistry& registry, const RunOptions& options) {
   const fs::path output_dir = options.output_dir.empty() ? scenario.output_dir : options.output_dir;
   fs::create_directories(output_dir);
-  {
-    std::ofstream resolved(output_dir / "scenario.resolved.yaml");
-    resolved << "# resolved by millsim " << MILLSIM_VERSION << " from " << scenario.context.file << "\n";
-    for (const auto& [path, text] : scenario.context.overrides) resolved << "# " << text << "\n";
-    resolved << scenario.root << "\n";
+  const bool resuming = scenario.initial_state && scenario.initial_state->resume;
+  if (!resuming) {
+    fs::remove_all(output_dir / "checkpoints");  // a new run in this folder: older checkpoints are another run's
+    write_text_atomically(output_dir / "scenario.resolved.yaml", resolved_text(scenario));
+    write_run_record(output_dir, scenario);
   }
   if (options.threads > 0) omp_set_num_threads(options.threads);
 
@@ -137,9 +278,23 @@ RunSummary run_scenario(Scenario& scenario, const PluginRegistry& registry, cons
         *options.log << "note: " << summary.initial_state << " holds the saved state of plugin " << key
                      << ", which this scenario does not have (same block, position and name): ignored\n";
     WearOutput wear(simulation, output_dir);
+    if (resuming && wear.active()) {
+      const auto saved = scenario.initial_state->app.find("wear_output");
+      if (saved == scenario.initial_state->app.end())
+        throw InputError(summary.initial_state + ": the checkpoint has no wear outputs' state, but the run has wear models");
+      wear.restore_state(saved->second);
+    }
+    Checkpoints checkpoints(scenario, output_dir);
+    const StopSignals signals;
+    const std::int64_t kill_at = test_signal_step("MILLSIM_TEST_KILL_AT_STEP");
+    const std::int64_t term_at = test_signal_step("MILLSIM_TEST_TERM_AT_STEP");
     auto step_done = [&](std::int64_t done) {
       wear.after_step(simulation);
       progress(done);
+      if (scenario.scene.step == kill_at) std::raise(SIGKILL);
+      if (scenario.scene.step == term_at) std::raise(SIGTERM);
+      if (stop_signal != 0) throw Interrupted{stop_signal};
+      if (done < steps && checkpoints.due(scenario.scene.step, elapsed())) checkpoints.write(simulation, wear, elapsed());
     };
     try {
       simulation.run(steps, step_done);
@@ -148,6 +303,15 @@ RunSummary run_scenario(Scenario& scenario, const PluginRegistry& registry, cons
       summary.message = std::string(e.what()) + " The state at the failure is in failure_state.csv.";
       summary.exit_code = 3;
       write_sphere_state_csv(output_dir / "failure_state.csv", scenario.scene);
+    } catch (const Interrupted& stop) {
+      checkpoints.write(simulation, wear, elapsed());
+      summary.status = "interrupted";
+      summary.exit_code = 4;
+      std::ostringstream message;
+      message << "interrupted by " << signal_name(stop.signal) << " at t = " << scenario.scene.time << " s (step "
+              << scenario.scene.step << "); a checkpoint is in " << (output_dir / "checkpoints").string()
+              << ": `millsim run --resume " << output_dir.string() << "` goes on from it";
+      summary.message = message.str();
     }
     simulation.finish();
     wear.write(simulation);  // also after a failure: what was accumulated up to it

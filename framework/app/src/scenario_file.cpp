@@ -358,10 +358,19 @@ Scenario read_scenario(YAML::Node root, Scenario scenario, PluginRegistry& regis
       ParamSpec::string("dir", "output folder, relative to the working directory (default runs/<scenario>)")
           .with_default("null"),
       ParamSpec::boolean("final_state", "write final_state.h5 at the end, to continue the run with initial_state")
-          .with_default("true")};
+          .with_default("true"),
+      ParamSpec::number("checkpoint_every", "s", "simulated time between checkpoints (checkpoints/, the last two kept; "
+                                                 "`millsim run --resume RUN` goes on from the newest; 0: none)")
+          .at_least(0.0)
+          .with_default("0"),
+      ParamSpec::number("checkpoint_every_wall", "s", "wall time between checkpoints, besides checkpoint_every (0: none)")
+          .at_least(0.0)
+          .with_default("600")};
   Params output = check.validate(child_map(root, "output"), "output", output_specs);
   scenario.output_dir = output.has("dir") ? fs::path(output.string("dir")) : fs::path("runs") / scenario.name;
   scenario.write_final_state = output.boolean("final_state");
+  scenario.checkpoint_every = output.number("checkpoint_every");
+  scenario.checkpoint_every_wall = output.number("checkpoint_every_wall");
 
   diagnostics.throw_if_any();
   scenario.root = root;
@@ -378,6 +387,7 @@ Scenario load_scenario(const fs::path& file, const std::vector<std::string>& ove
   scenario.dir = file.parent_path().empty() ? fs::path(".") : file.parent_path();
   scenario.name = file.stem().string();
   scenario.context.file = file.string();
+  scenario.overrides = overrides;
   apply_overrides(root, overrides, scenario.context, override_sources);
   scenario = read_scenario(root, std::move(scenario), registry);
   resolve_auto_timestep(scenario, registry);

@@ -42,18 +42,19 @@ void write_contacts(H5File& h5, const ContactList& c) {
   h5.set_attribute("/contacts", "facet_identity_per_mesh", std::int64_t{c.facet_identity_per_mesh});
 }
 
-/// Plugin states under /plugins/<key>/<array> (format 3; none before).
-void write_plugin_states(H5File& h5, const std::map<std::string, PluginState>& plugins) {
+/// Plugin states under /plugins/<key>/<array> (format 3; none before), a checkpoint's states of
+/// the application's outputs under /app/<key>/<array>.
+void write_plugin_states(H5File& h5, const std::map<std::string, PluginState>& plugins, const std::string& group = "/plugins") {
   for (const auto& [key, arrays] : plugins)
-    for (const auto& [name, values] : arrays) h5.write("/plugins/" + key + "/" + name, values);
+    for (const auto& [name, values] : arrays) h5.write(group + "/" + key + "/" + name, values);
 }
 
-std::map<std::string, PluginState> read_plugin_states(const H5File& h5) {
+std::map<std::string, PluginState> read_plugin_states(const H5File& h5, const std::string& group = "/plugins") {
   std::map<std::string, PluginState> plugins;
-  if (!h5.has("/plugins")) return plugins;
-  for (const std::string& key : h5.members("/plugins"))
-    for (const std::string& name : h5.members("/plugins/" + key))
-      plugins[key][name] = h5.read_doubles("/plugins/" + key + "/" + name);
+  if (!h5.has(group)) return plugins;
+  for (const std::string& key : h5.members(group))
+    for (const std::string& name : h5.members(group + "/" + key))
+      plugins[key][name] = h5.read_doubles(group + "/" + key + "/" + name);
   return plugins;
 }
 
@@ -160,6 +161,8 @@ void write_state(const fs::path& file, const Scene& scene, const SavedState& sta
   h5.set_attribute("/spheres", "materials", material_list(scene));
   write_contacts(h5, state.contacts);
   write_plugin_states(h5, state.plugins);
+  if (!state.energy_work.empty()) h5.write("/energy_work", state.energy_work);
+  write_plugin_states(h5, state.app, "/app");
 }
 
 SavedState read_state(const fs::path& file, Scene& scene) {
@@ -182,6 +185,8 @@ SavedState read_state(const fs::path& file, Scene& scene) {
   read_spheres(h5, scene);
   read_contacts(h5, scene, state.contacts);
   state.plugins = read_plugin_states(h5);
+  if (h5.has("/energy_work")) state.energy_work = h5.read_doubles("/energy_work");
+  state.app = read_plugin_states(h5, "/app");
   scene.time = state.header.time;
   scene.step = state.header.step;
   return state;

@@ -1,4 +1,4 @@
-#include <millsim/app/atomic_file.hpp>
+#include <millsim/atomic_file.hpp>
 #include <millsim/app/run.hpp>
 #include <millsim/app/scenario_file.hpp>
 #include <millsim/app/sweep.hpp>

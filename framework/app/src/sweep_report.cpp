@@ -1,6 +1,6 @@
 // The sweep's index and comparison report: sweep.csv, sweep.h5 and report.md from the variants'
 // own files (variant.json, each run's `millsim report` over the sweep's window, a study's study.csv).
-#include <millsim/app/atomic_file.hpp>
+#include <millsim/atomic_file.hpp>
 #include <millsim/app/report.hpp>
 #include <millsim/app/sweep.hpp>
 #include <millsim/error.hpp>

@@ -1,6 +1,6 @@
 // Running a sweep: validation of every variant, the continued base run, one variant in this
 // process (with its fingerprint), and the local pool of child processes.
-#include <millsim/app/atomic_file.hpp>
+#include <millsim/atomic_file.hpp>
 #include <millsim/app/liner_update.hpp>
 #include <millsim/app/run.hpp>
 #include <millsim/app/scenario_file.hpp>
@@ -110,8 +110,17 @@ void load_variant(const Sweep& sweep, const VariantInputs& in, PluginRegistry& r
   tree(scenario.root, scenario.dir);
 }
 
+/// The tree without the keys that cannot change a run's results (when checkpoints are written).
+YAML::Node result_relevant(const YAML::Node& root) {
+  YAML::Node copy = YAML::Clone(root);
+  const YAML::Node& read = copy;
+  if (read.IsMap() && read["output"] && read["output"].IsMap())
+    for (const char* key : {"checkpoint_every", "checkpoint_every_wall"}) copy["output"].remove(key);
+  return copy;
+}
+
 void add_tree(Fingerprint& f, const YAML::Node& root, const fs::path& dir) {
-  f.add(emitted(root));
+  f.add(emitted(result_relevant(root)));
   std::vector<fs::path> files;
   named_files(root, dir, files);
   for (const fs::path& file : files) f.add_file(file);
@@ -176,7 +185,7 @@ struct Outcome {
 void write_variant_record(const fs::path& dir, const SweepVariant& v, const std::string& fingerprint, const Outcome& o,
                           double wall_s, int threads) {
   std::ostringstream json;
-  const char* status = o.exit_code == 0 ? "ok" : o.exit_code < 0 ? "running" : "failed";
+  const char* status = o.exit_code == 0 ? "ok" : o.exit_code < 0 ? "running" : o.exit_code == 4 ? "interrupted" : "failed";
   json << "{\n  \"name\": " << json_string(v.name) << ",\n  \"status\": " << json_string(status)
        << ",\n  \"exit_code\": " << o.exit_code << ",\n  \"message\": " << json_string(o.message)
        << ",\n  \"fingerprint\": " << json_string(fingerprint) << ",\n  \"wall_s\": " << json_number(wall_s)
@@ -204,6 +213,10 @@ Outcome run_variant_here(const Sweep& sweep, const VariantInputs& in, PluginRegi
       return {};
     }
     Scenario scenario = load_scenario(sweep.base, in.overrides, registry, in.sources);
+    if (!checkpoint_files(dir).empty()) {  // the pool kept the folder: the same inputs, interrupted or killed
+      const fs::path checkpoint = resume_from_checkpoint(scenario, dir);
+      sink(options) << "sweep " << sweep.name << ": resuming " << dir.string() << " from " << checkpoint.string() << "\n";
+    }
     RunOptions run;
     run.output_dir = dir;
     run.threads = options.threads;
@@ -217,6 +230,8 @@ Outcome run_variant_here(const Sweep& sweep, const VariantInputs& in, PluginRegi
     return {3, e.what()};
   } catch (const GeometryError& e) {  // a wear study's liner update broke: a numerical failure of that variant
     return {3, e.what()};
+  } catch (const InterruptedError& e) {
+    return {4, e.what()};
   } catch (const std::exception& e) {
     return {1, e.what()};
   }
@@ -286,7 +301,15 @@ fs::path run_sweep_prerequisites(const Sweep& sweep, PluginRegistry& registry, c
     run.progress_lines = options.log != nullptr;
     run.log = options.log;
     fs::remove(base.dir / "inputs.fingerprint");
+    if (!checkpoint_files(base.dir).empty()) try {  // interrupted or killed before: go on where it stopped
+        const fs::path checkpoint = resume_from_checkpoint(scenario, base.dir);
+        sink(options) << "sweep " << sweep.name << ": resuming it from " << checkpoint.string() << "\n";
+      } catch (const InputError& e) {
+        sink(options) << "sweep " << sweep.name << ": starting it afresh (" << e.what() << ")\n";
+        scenario = load_scenario(sweep.continuation->scenario, {}, registry);
+      }
     const RunSummary summary = run_scenario(scenario, registry, run);
+    if (summary.exit_code == 4) throw InterruptedError("the continued scenario " + sweep.continuation->scenario.string() + " " + summary.message);
     if (summary.exit_code != 0)
       throw NumericalError("the continued scenario " + sweep.continuation->scenario.string() + " failed: " + summary.message);
     write_text_atomically(base.dir / "inputs.fingerprint", base.fingerprint + "\n");
@@ -330,10 +353,11 @@ int run_sweep_variant(const Sweep& sweep, const std::string& name, PluginRegistr
     sink(options) << "sweep " << sweep.name << ": variant " << name << ": done before (" << dir.string() << ")\n";
     return 0;
   }
-  // a wear study interrupted with the same inputs goes on from its finished steps; anything else starts afresh
+  // a variant interrupted or killed with the same inputs goes on (a study from its finished
+  // steps, a run from its newest checkpoint); anything else starts afresh
   const YAML::Node previous = previous_record(dir);
-  const bool resume = sweep.base_is_study && outcome.exit_code == 0 && previous.IsMap() &&
-                      previous["fingerprint"].as<std::string>("") == fingerprint;
+  const bool resume = (sweep.base_is_study || !checkpoint_files(dir).empty()) && outcome.exit_code == 0 &&
+                      previous.IsMap() && previous["fingerprint"].as<std::string>("") == fingerprint;
   if (!resume) fs::remove_all(dir);
   fs::create_directories(dir);
   fs::remove(dir / "variant.previous.json");
@@ -390,7 +414,8 @@ bool child_succeeded(const SweepVariant& v, const fs::path& out, int status, con
   const fs::path dir = variant_dir(out, v.name);
   const YAML::Node record = fs::exists(dir / "variant.json") ? previous_record(dir) : YAML::Node();
   const std::string recorded = record.IsMap() ? record["status"].as<std::string>("") : "";
-  if (recorded == "ok" || recorded == "failed") return recorded == "ok" && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  if (recorded == "ok" || recorded == "failed" || recorded == "interrupted")
+    return recorded == "ok" && WIFEXITED(status) && WEXITSTATUS(status) == 0;
   std::ostringstream why;
   if (WIFSIGNALED(status)) why << "the variant's process ended by signal " << WTERMSIG(status);
   else why << "the variant's process exited with code " << WEXITSTATUS(status) << " without a result";
@@ -489,8 +514,8 @@ int run_sweep(const Sweep& sweep, PluginRegistry& registry, const SweepOptions& 
   std::reverse(waiting.begin(), waiting.end());  // pop_back takes them in the file's order
   while (!waiting.empty() || !running.empty()) {
     if (stop_signal != 0)
-      throw std::runtime_error("sweep " + sweep.name + " interrupted by signal " + std::to_string(stop_signal) + " with " +
-                               std::to_string(running.size()) + " variant(s) running (stopped); a rerun goes on");
+      throw InterruptedError("sweep " + sweep.name + " interrupted by signal " + std::to_string(stop_signal) + " with " +
+                             std::to_string(running.size()) + " variant(s) running (stopped with a checkpoint); a rerun goes on");
     bool changed = false;
     while (!waiting.empty() && static_cast<int>(running.size()) < std::max(1, options.jobs)) {
       const std::size_t i = waiting.back();

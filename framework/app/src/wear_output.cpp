@@ -1,4 +1,4 @@
-#include <millsim/app/atomic_file.hpp>
+#include <millsim/atomic_file.hpp>
 #include <millsim/app/wear_output.hpp>
 #include <millsim/error.hpp>
 #include <millsim/io/hdf5.hpp>
@@ -134,6 +134,43 @@ void WearOutput::after_step(const Simulation& simulation) {
     taken = true;
   }
   if (taken) write(simulation);
+}
+
+PluginState WearOutput::save_state() const {
+  PluginState state;
+  for (const Model& model : models_) {
+    std::vector<double>&index = state[model.name + ":rotation"], &end = state[model.name + ":end_s"],
+    &recorded = state[model.name + ":recorded_s"], &value = state[model.name + ":value"];
+    for (const Snapshot& s : model.rotations) {
+      index.push_back(s.rotation);
+      end.push_back(s.time);
+      recorded.push_back(s.recorded);
+      for (const std::vector<double>& mesh : s.value) value.insert(value.end(), mesh.begin(), mesh.end());
+    }
+  }
+  return state;
+}
+
+void WearOutput::restore_state(const PluginState& state) {
+  for (Model& model : models_) {
+    const std::vector<double>& index = saved_values(state, model.name + ":rotation");
+    const std::vector<double>& end = saved_values(state, model.name + ":end_s", index.size());
+    const std::vector<double>& recorded = saved_values(state, model.name + ":recorded_s", index.size());
+    const std::vector<std::vector<double>> shape = model.plugin->facet_wear().value;
+    std::size_t per_snapshot = 0;
+    for (const auto& mesh : shape) per_snapshot += mesh.size();
+    const std::vector<double>& value = saved_values(state, model.name + ":value", index.size() * per_snapshot);
+    model.rotations.clear();
+    auto from = value.begin();
+    for (std::size_t k = 0; k < index.size(); ++k) {
+      Snapshot s{static_cast<int>(index[k]), end[k], recorded[k], shape};
+      for (std::vector<double>& mesh : s.value) {
+        std::copy_n(from, mesh.size(), mesh.begin());
+        from += static_cast<std::ptrdiff_t>(mesh.size());
+      }
+      model.rotations.push_back(std::move(s));
+    }
+  }
 }
 
 void WearOutput::write(const Simulation& simulation) const {

@@ -1,4 +1,4 @@
-#include <millsim/app/atomic_file.hpp>
+#include <millsim/atomic_file.hpp>
 #include <millsim/app/liner.hpp>
 #include <millsim/app/liner_update.hpp>
 #include <millsim/app/real_wear.hpp>
@@ -93,9 +93,12 @@ struct StudyRun {
       log() << "study " << study.name << ": " << what << ": done before (" << run_dir.string() << ")\n";
       return;
     }
-    fs::remove_all(run_dir);
     overrides.insert(overrides.begin(), study.scenario_overrides.begin(), study.scenario_overrides.end());
     Scenario scenario = load_scenario(study.scenario, overrides, registry);
+    if (!resumed(scenario, run_dir, what)) {
+      fs::remove_all(run_dir);
+      scenario = load_scenario(study.scenario, overrides, registry);
+    }
     log() << "study " << study.name << ": " << what << ": " << scenario.time.steps(scenario.scene.time) << " steps to "
           << scenario.time.end << " s in " << run_dir.string() << "\n";
     RunOptions run;
@@ -104,8 +107,23 @@ struct StudyRun {
     run.progress_lines = options.progress_lines;
     run.log = options.log;
     const RunSummary summary = run_scenario(scenario, registry, run);
+    if (summary.exit_code == 4) throw InterruptedError("study " + study.name + ": " + what + " " + summary.message);
     if (summary.exit_code != 0)
       throw NumericalError(what + " failed (" + run_dir.string() + "): " + summary.message);
+  }
+
+  /// Whether the run in `run_dir` goes on from a checkpoint (an interrupted or killed run of
+  /// the same scenario); otherwise it starts afresh.
+  bool resumed(Scenario& scenario, const fs::path& run_dir, const std::string& what) const {
+    if (checkpoint_files(run_dir).empty()) return false;
+    try {
+      const fs::path checkpoint = resume_from_checkpoint(scenario, run_dir);
+      log() << "study " << study.name << ": " << what << ": resuming from " << checkpoint.string() << "\n";
+      return true;
+    } catch (const InputError& e) {
+      log() << "study " << study.name << ": " << what << ": starting afresh (" << e.what() << ")\n";
+      return false;
+    }
   }
 
   /// Overrides for a run that continues `state` on another liner, recording after `settle` rotations.

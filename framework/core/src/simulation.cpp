@@ -19,12 +19,31 @@ namespace {
 template <class T>
 PluginPtr<T> create_plugin(const PluginRegistry& registry, const PluginSelection& selection, const Scenario& scenario,
                          const fs::path& output_dir) {
-  PluginArgs args{selection.params, scenario.scene, scenario.dir, output_dir};
+  PluginArgs args{selection.params, scenario.scene, scenario.dir, output_dir,
+                  scenario.initial_state.has_value() && scenario.initial_state->resume};
   return registry.create<T>(selection.kind, selection.name, args);
 }
 
 /// A plugin's key in SavedState::plugins: its block path and name, e.g. "wear.0.impact_counter".
 std::string plugin_key(const PluginSelection& selection) { return selection.path + "." + selection.name; }
+
+/// A recorder's state describes its output files: only a resume in the same folder takes it.
+bool is_recorder_key(const std::string& key) { return key.rfind("recorders.", 0) == 0; }
+
+std::vector<double> work_values(const EnergyLedger& e) {
+  std::vector<double> values;
+  for (const PowerTerms* w : {&e.work, &e.mesh_work}) values.insert(values.end(), {w->drive, w->normal, w->tangential, w->sliding, w->clamp});
+  return values;
+}
+
+void set_work(EnergyLedger& e, const std::vector<double>& values, const fs::path& file) {
+  if (values.size() != 10) throw InputError(file.string() + ": /energy_work holds " + std::to_string(values.size()) + " values, not 10");
+  std::size_t k = 0;
+  for (PowerTerms* w : {&e.work, &e.mesh_work}) {
+    w->drive = values[k++], w->normal = values[k++], w->tangential = values[k++];
+    w->sliding = values[k++], w->clamp = values[k++];
+  }
+}
 
 double smallest_radius(const Spheres& s) { return s.r.empty() ? 0.0 : *std::min_element(s.r.begin(), s.r.end()); }
 
@@ -93,8 +112,11 @@ void Simulation::adopt_state(const SavedState& state) {
   scene.time_origin = same_dt ? state.header.time_origin : state.header.time;
   scene.step_origin = same_dt ? state.header.step_origin : state.header.step;
   ignored_plugin_states_.clear();
+  resuming_ = state.resume;
+  if (state.resume) set_work(ledger_, state.energy_work, state.file);
   for (const auto& [key, saved] : state.plugins) {
     if (!state.keep_plugin_states) break;
+    if (is_recorder_key(key) && !state.resume) continue;
     const auto taker = std::find_if(keyed_plugins_.begin(), keyed_plugins_.end(), [&](const auto& p) { return p.first == key; });
     if (taker == keyed_plugins_.end()) ignored_plugin_states_.push_back(key);
     else taker->second->restore_state(saved);
@@ -120,13 +142,15 @@ void Simulation::adopt_state(const SavedState& state) {
   }
 }
 
-SavedState Simulation::saved_state() const {
+SavedState Simulation::saved_state(bool checkpoint) const {
   const Scene& scene = scenario_.scene;
   SavedState state;
   state.header = {scenario_.name, scene.time, scene.step, context_.dt, staggered_, scene.time_origin, scene.step_origin};
   state.contacts = contacts_;
   for (const auto& [key, plugin] : keyed_plugins_)
-    if (PluginState saved = plugin->save_state(); !saved.empty()) state.plugins.emplace(key, std::move(saved));
+    if (checkpoint || !is_recorder_key(key))
+      if (PluginState saved = plugin->save_state(); !saved.empty()) state.plugins.emplace(key, std::move(saved));
+  if (checkpoint) state.energy_work = work_values(ledger_);
   return state;
 }
 
@@ -523,7 +547,8 @@ void Simulation::run(std::int64_t steps, const std::function<void(std::int64_t)>
     started_ = true;
     context_.time = scenario_.scene.time;
     context_.step = scenario_.scene.step;
-    for (auto& recorder : recorders_) recorder->record(scenario_.scene, contacts_, context_);
+    if (!resuming_)  // a resumed run's recorders took this record before its checkpoint
+      for (auto& recorder : recorders_) recorder->record(scenario_.scene, contacts_, context_);
   }
   for (std::int64_t k = 0; k < steps; ++k) {
     step();

@@ -10,16 +10,29 @@ class CentreOfGravityCsv final : public Recorder {
  public:
   explicit CentreOfGravityCsv(const PluginArgs& args)
       : schedule_(args.params.number("interval")), table_(args, "centre_of_gravity_csv") {
-    table_.out() << "time_s,x_m,y_m,z_m,mass_kg\n";
+    table_.row() << "time_s,x_m,y_m,z_m,mass_kg\n";
+    table_.commit();
   }
 
   void record(const Scene& scene, const ContactList&, const StepContext& step) override {
     if (!schedule_.due(step)) return;
     const auto [centre, mass] = centre_of_gravity(scene.spheres);
-    table_.out() << step.time << ',' << centre.x() << ',' << centre.y() << ',' << centre.z() << ',' << mass << '\n';
+    table_.row() << step.time << ',' << centre.x() << ',' << centre.y() << ',' << centre.z() << ',' << mass << '\n';
+    table_.commit();
   }
 
   void finish() override { table_.close(); }
+
+  PluginState save_state() const override {
+    PluginState state;
+    schedule_.save(state);
+    table_.save(state);
+    return state;
+  }
+  void restore_state(const PluginState& state) override {
+    schedule_.restore(state);
+    table_.restore(state);
+  }
 
  private:
   RecordSchedule schedule_;

@@ -23,12 +23,26 @@ class EnergyCsv final : public Recorder {
 
   void finish() override { table_.close(); }
 
+  PluginState save_state() const override {
+    PluginState state;
+    schedule_.save(state);
+    table_.save(state);
+    columns_.save(state);
+    return state;
+  }
+  void restore_state(const PluginState& state) override {
+    schedule_.restore(state);
+    table_.restore(state);
+    columns_.restore(state);
+  }
+
  private:
   template <class Row>
   void write_row(const Row& row) {
-    std::ofstream& out = table_.out();
+    std::ostream& out = table_.row();
     for (std::size_t k = 0; k < row.size(); ++k) out << (k ? "," : "") << row[k];
     out << '\n';
+    table_.commit();
   }
 
   RecordSchedule schedule_;

@@ -5,6 +5,7 @@
 // start at multiples of `block` seconds of the simulated time (restarts line up); the file
 // (HDF5, no timestamps) is written at the end: /blocks/NNNN/{xz,xy} counts summed over the
 // block's samples, with the block's start_s, end_s and samples as attributes.
+#include <millsim/atomic_file.hpp>
 #include <millsim/io/hdf5.hpp>
 #include <millsim/plugin.hpp>
 #include <millsim/recording.hpp>
@@ -91,7 +92,42 @@ class PositionDensity final : public Recorder {
   }
 
   void finish() override {
-    H5File h5 = H5File::create(file_);
+    write_atomically(file_, [&](const std::filesystem::path& temporary) { write(temporary); });
+  }
+
+  // the blocks so far are the state: the file is written at the end
+  PluginState save_state() const override {
+    PluginState state;
+    schedule_.save(state);
+    std::vector<double>&index = state["block_index"], &samples = state["block_samples"], &xz = state["xz"], &xy = state["xy"];
+    for (const Block& block : blocks_) {
+      index.push_back(static_cast<double>(block.index));
+      samples.push_back(block.samples);
+      xz.insert(xz.end(), block.xz.begin(), block.xz.end());
+      xy.insert(xy.end(), block.xy.begin(), block.xy.end());
+    }
+    return state;
+  }
+  void restore_state(const PluginState& state) override {
+    schedule_.restore(state);
+    const std::vector<double>& index = saved_values(state, "block_index");
+    const std::vector<double>& samples = saved_values(state, "block_samples", index.size());
+    const std::size_t xz_size = static_cast<std::size_t>(extent_.cells) * extent_.cells;
+    const std::size_t xy_size = static_cast<std::size_t>(extent_.y_cells) * extent_.cells;
+    const std::vector<double>& xz = saved_values(state, "xz", index.size() * xz_size);
+    const std::vector<double>& xy = saved_values(state, "xy", index.size() * xy_size);
+    blocks_.clear();
+    for (std::size_t b = 0; b < index.size(); ++b) {
+      start_block(static_cast<long>(index[b]));
+      blocks_.back().samples = static_cast<int>(samples[b]);
+      std::copy_n(xz.begin() + static_cast<std::ptrdiff_t>(b * xz_size), xz_size, blocks_.back().xz.begin());
+      std::copy_n(xy.begin() + static_cast<std::ptrdiff_t>(b * xy_size), xy_size, blocks_.back().xy.begin());
+    }
+  }
+
+ private:
+  void write(const std::filesystem::path& file) const {
+    H5File h5 = H5File::create(file);
     const Extent& e = extent_;
     h5.set_attribute("/", "format", std::string("millsim-position-density"));
     h5.set_attribute("/", "x_min_m", e.x_centre - e.half_width);
@@ -114,7 +150,6 @@ class PositionDensity final : public Recorder {
     }
   }
 
- private:
   void start_block(long index) {
     Block block;
     block.index = index;

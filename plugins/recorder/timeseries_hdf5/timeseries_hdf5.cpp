@@ -3,6 +3,7 @@
 // values energy_csv and centre_of_gravity_csv write, in one file for analysis tools (h5py,
 // MATLAB, ParaView). Rows are kept in memory and written at the end (a 5 s run sampled every
 // 0.01 s is 500 rows), with no object timestamps: the same run gives the same bytes.
+#include <millsim/atomic_file.hpp>
 #include <millsim/io/hdf5.hpp>
 #include <millsim/plugin.hpp>
 #include <millsim/recording.hpp>
@@ -30,9 +31,27 @@ class TimeseriesHdf5 final : public Recorder {
   }
 
   void finish() override {
-    H5File h5 = H5File::create(file_);
-    h5.set_attribute("/", "format", std::string("millsim-timeseries"));
-    for (const auto& [name, values] : columns_) h5.write("/" + name, values);
+    write_atomically(file_, [&](const std::filesystem::path& temporary) {
+      H5File h5 = H5File::create(temporary);
+      h5.set_attribute("/", "format", std::string("millsim-timeseries"));
+      for (const auto& [name, values] : columns_) h5.write("/" + name, values);
+    });
+  }
+
+  // the rows so far are the state: the file is written at the end
+  PluginState save_state() const override {
+    PluginState state;
+    schedule_.save(state);
+    energy_.save(state);
+    for (const auto& [name, values] : columns_) state["column:" + name] = values;
+    return state;
+  }
+  void restore_state(const PluginState& state) override {
+    schedule_.restore(state);
+    energy_.restore(state);
+    columns_.clear();
+    for (const auto& [name, values] : state)
+      if (name.rfind("column:", 0) == 0) columns_[name.substr(7)] = values;
   }
 
  private:

@@ -4,6 +4,7 @@
 // through millsim::write_vtp) -
 // and a .pvd collection per series so that ParaView opens the whole run as one time series.
 // Snapshots are in the lab frame or in a mesh's frame (the liner stands still, the charge moves).
+#include <millsim/atomic_file.hpp>
 #include <millsim/error.hpp>
 #include <millsim/io/meshes.hpp>
 #include <millsim/plugin.hpp>
@@ -49,17 +50,28 @@ vtkNew<Array> scalar_array(const char* name, vtkIdType count) {
 class Collection {
  public:
   void add(double time, const std::string& file) { entries_.emplace_back(time, file); }
+  void clear() { entries_.clear(); }
+  std::vector<double> times() const {
+    std::vector<double> t;
+    for (const auto& entry : entries_) t.push_back(entry.first);
+    return t;
+  }
   void write(const fs::path& file) const {
+    write_atomically(file, [&](const fs::path& temporary) { write_now(temporary); });
+  }
+
+ private:
+  void write_now(const fs::path& file) const {
     std::ofstream out(file);
     out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n"
         << std::setprecision(12);
     for (const auto& [time, name] : entries_)
       out << "    <DataSet timestep=\"" << time << "\" group=\"\" part=\"0\" file=\"" << name << "\"/>\n";
     out << "  </Collection>\n</VTKFile>\n";
+    out.flush();
     if (!out) throw std::runtime_error("vtk_snapshots: cannot write " + file.string());
   }
 
- private:
   std::vector<std::pair<double, std::string>> entries_;
 };
 
@@ -95,8 +107,8 @@ class VtkSnapshots final : public Recorder {
     const Eigen::Isometry3d to_frame =
         frame_mesh_ < 0 ? Eigen::Isometry3d::Identity() : scene.meshes[frame_mesh_].motion.pose(scene.time).inverse();
     const std::string number = std::to_string(count_++);
-    const std::string spheres = prefix_ + "_spheres_" + number + ".vtu";
-    write_spheres(scene, to_frame, dir_ / spheres);
+    const std::string spheres = sphere_file(number);
+    write_atomically(dir_ / spheres, [&](const fs::path& temporary) { write_spheres(scene, to_frame, temporary); });
     sphere_series_.add(step.time, spheres);
     if (!with_meshes_) return;
     facet_contacts_.clear();
@@ -107,8 +119,8 @@ class VtkSnapshots final : public Recorder {
     for (std::size_t m = 0; m < scene.meshes.size(); ++m) {
       const Mesh& mesh = scene.meshes[m];
       const Eigen::Isometry3d placement = to_frame * mesh.motion.pose(scene.time);
-      const std::string file = prefix_ + "_" + mesh.name + "_" + number + ".vtp";
-      write_mesh(mesh, static_cast<int>(m), placement, dir_ / file);
+      const std::string file = mesh_file(m, number);
+      write_atomically(dir_ / file, [&](const fs::path& temporary) { write_mesh(mesh, static_cast<int>(m), placement, temporary); });
       mesh_series_[m].add(step.time, file);
     }
   }
@@ -120,7 +132,33 @@ class VtkSnapshots final : public Recorder {
       mesh_series_[m].write(dir_ / (prefix_ + "_" + mesh_names_[m] + ".pvd"));
   }
 
+  // snapshot files are written as they are taken; the state is their count and times
+  PluginState save_state() const override {
+    PluginState state;
+    schedule_.save(state);
+    state["snapshot_times"] = sphere_series_.times();
+    return state;
+  }
+  void restore_state(const PluginState& state) override {
+    schedule_.restore(state);
+    const std::vector<double>& times = saved_values(state, "snapshot_times");
+    count_ = static_cast<int>(times.size());
+    sphere_series_.clear();
+    for (auto& series : mesh_series_) series.clear();
+    for (int n = 0; n < count_; ++n) {
+      sphere_series_.add(times[static_cast<std::size_t>(n)], sphere_file(std::to_string(n)));
+      if (with_meshes_)
+        for (std::size_t m = 0; m < mesh_series_.size(); ++m)
+          mesh_series_[m].add(times[static_cast<std::size_t>(n)], mesh_file(m, std::to_string(n)));
+    }
+  }
+
  private:
+  std::string sphere_file(const std::string& number) const { return prefix_ + "_spheres_" + number + ".vtu"; }
+  std::string mesh_file(std::size_t m, const std::string& number) const {
+    return prefix_ + "_" + mesh_names_[m] + "_" + number + ".vtp";
+  }
+
   static void write_spheres(const Scene& scene, const Eigen::Isometry3d& to_frame, const fs::path& file) {
     const Spheres& s = scene.spheres;
     const auto n = static_cast<vtkIdType>(s.size());

@@ -1,6 +1,6 @@
 #pragma once
 /// Typed errors of the kernel. Library code throws these; the CLI maps them to exit codes
-/// (InputError: 2, NumericalError: 3, anything else: 1).
+/// (InputError: 2, NumericalError: 3, InterruptedError: 4, anything else: 1).
 #include <millsim/export.hpp>
 
 #include <stdexcept>
@@ -58,6 +58,12 @@ class MILLSIM_API PluginError : public InputError {
 
 /// The simulation became numerically invalid (NaN, runaway overlap or energy). Exit code 3.
 class MILLSIM_API NumericalError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A run stopped by SIGTERM or SIGINT after writing a checkpoint to resume from. Exit code 4.
+class MILLSIM_API InterruptedError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };

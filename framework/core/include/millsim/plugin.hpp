@@ -23,7 +23,7 @@ namespace millsim {
 
 /// Bumped whenever an interface or PluginInfo changes; plugins built against another value are
 /// refused at load time.
-inline constexpr int plugin_api_version = 8;  // 8: Smoother::smooth(PlateSurface&); 7: WearModel::facet_wear instead of write, FacetWear; 6: PluginInfo without stub, kinds contact and wear, Needs::facet_shares and contact_kinematics, ContactList kinematics columns, TimestepData, ContactLaw::provides_kinematics, Plugin::save_state/restore_state; 5: PluginInfo::eigen_alignment, VerletDetector layout; 4: ContactList and VerletDetector layouts, TangentialSpring::bind; 3: sphere ids and reordering; 2: saved state, time origin, facet segments, VerletDetector
+inline constexpr int plugin_api_version = 9;  // 9: PluginArgs::resuming, recorders' states only in checkpoints; 8: Smoother::smooth(PlateSurface&); 7: WearModel::facet_wear instead of write, FacetWear; 6: PluginInfo without stub, kinds contact and wear, Needs::facet_shares and contact_kinematics, ContactList kinematics columns, TimestepData, ContactLaw::provides_kinematics, Plugin::save_state/restore_state; 5: PluginInfo::eigen_alignment, VerletDetector layout; 4: ContactList and VerletDetector layouts, TangentialSpring::bind; 3: sphere ids and reordering; 2: saved state, time origin, facet segments, VerletDetector
 
 /// The kinds of plugin; each kind's name is also its scenario key (`detector`, `contact`, `wear`,
 /// `recorders`' items) and its folder under plugins/.
@@ -40,6 +40,10 @@ struct MILLSIM_API PluginArgs {
   const Scene& scene;                ///< the scene as built from the scenario
   std::filesystem::path scenario_dir;  ///< relative file names resolve against this
   std::filesystem::path output_dir;    ///< where it may write (recorders)
+  /// The run resumes in its own output folder from one of its checkpoints (`millsim run
+  /// --resume`): a recorder opens its files without truncating them; restore_state() then gets
+  /// the state it saved in that checkpoint and cuts its files back to what they held then.
+  bool resuming = false;
 };
 
 /// What a step needs beyond forces; the kernel computes the extras only when some plugin asks.
@@ -84,6 +88,16 @@ struct MILLSIM_API StepContext {
 
 /// Named arrays a plugin keeps across a restart (its accumulators: sums per facet, counts, ...).
 using PluginState = std::map<std::string, std::vector<double>>;
+
+/// The saved array `name` of a plugin state, checked to hold `size` values (any size when
+/// `size` is 0); throws InputError naming it otherwise (a state from another scene or version).
+inline const std::vector<double>& saved_values(const PluginState& state, const std::string& name, std::size_t size = 0) {
+  const auto it = state.find(name);
+  if (it == state.end() || (size > 0 && it->second.size() != size))
+    throw InputError("the saved state has no '" + name + "'" + (size > 0 ? " of " + std::to_string(size) + " values" : "") +
+                     ": it was saved by another scene or millsim version");
+  return it->second;
+}
 
 class MILLSIM_API Plugin {
  public:

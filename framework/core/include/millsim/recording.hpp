@@ -1,11 +1,15 @@
 #pragma once
-/// Helpers for recorder plugins that write tables at a record interval.
+/// Helpers for recorder plugins that write tables at a record interval, and keep what they
+/// need to resume a run from a checkpoint (docs/reliability.md): each has save(state, prefix)
+/// and restore(state, prefix) for its part of the recorder's PluginState.
 #include <millsim/error.hpp>
 #include <millsim/plugin.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -21,6 +25,10 @@ class RecordSchedule {
     if (step.time + 0.5 * step.dt < next_time_) return false;
     next_time_ = (std::floor(step.time / interval_ + 0.5) + 1.0) * interval_;
     return true;
+  }
+  void save(PluginState& state, const std::string& prefix = "") const { state[prefix + "next_record_s"] = {next_time_}; }
+  void restore(const PluginState& state, const std::string& prefix = "") {
+    next_time_ = saved_values(state, prefix + "next_record_s", 1).front();
   }
 
  private:
@@ -47,6 +55,16 @@ class IntervalAverages {
     last_time_ = time;
     started_ = true;
     return a;
+  }
+  void save(PluginState& state, const std::string& prefix = "") const {
+    state[prefix + "interval_start"] = {last_.drive, last_.normal, last_.tangential, last_.sliding, last_.clamp, last_time_,
+                                        started_ ? 1.0 : 0.0};
+  }
+  void restore(const PluginState& state, const std::string& prefix = "") {
+    const std::vector<double>& v = saved_values(state, prefix + "interval_start", 7);
+    last_ = {v[0], v[1], v[2], v[3], v[4]};
+    last_time_ = v[5];
+    started_ = v[6] != 0.0;
   }
 
  private:
@@ -75,6 +93,8 @@ class EnergyColumns {
       for (const char* name : {"mesh_normal_J", "mesh_tangential_J", "mesh_sliding_J", "mesh_clamp_J"}) names_.push_back(name);
   }
   const std::vector<std::string>& names() const { return names_; }
+  void save(PluginState& state, const std::string& prefix = "") const { averages_.save(state, prefix); }
+  void restore(const PluginState& state, const std::string& prefix = "") { averages_.restore(state, prefix); }
 
   /// This record's values; the averages cover the time since the previous call.
   const std::vector<double>& values(const EnergyLedger& e, double time) {
@@ -121,12 +141,32 @@ inline ParamSpecs table_recorder_params(const std::string& default_file, int def
 }
 
 /// A CSV file in the output folder, opened from a table recorder's `file` and `precision`.
+/// Rows go to row() and reach the file whole with commit(), so that a run killed at any moment
+/// leaves the table readable up to its last committed row. When the run resumes from a
+/// checkpoint (PluginArgs::resuming) the file is opened as it is and restore() cuts it back to
+/// the length save() noted then.
 class CsvTable {
  public:
   CsvTable(const PluginArgs& args, const std::string& recorder)
-      : recorder_(recorder), path_(args.output_dir / args.params.string("file")), out_(path_) {
+      : recorder_(recorder), path_(args.output_dir / args.params.string("file")) {
+    if (args.resuming && !std::filesystem::exists(path_))
+      throw InputError(recorder_ + ": cannot resume: " + path_.string() + " is missing (the run folder was changed)");
+    out_.open(path_, args.resuming ? std::ios::in | std::ios::out : std::ios::out | std::ios::trunc);
     if (!out_) throw InputError(recorder_ + ": cannot write " + path_.string());
-    out_ << std::setprecision(static_cast<int>(args.params.integer("precision")));
+    const int precision = static_cast<int>(args.params.integer("precision"));
+    out_ << std::setprecision(precision);
+    row_ << std::setprecision(precision);
+  }
+  /// The next row (or rows) to write, empty.
+  std::ostream& row() {
+    row_.str("");
+    return row_;
+  }
+  /// Writes what row() was given to the file in one piece.
+  void commit() {
+    out_ << row_.str();
+    out_.flush();
+    if (!out_) throw std::runtime_error(recorder_ + ": error while writing " + path_.string());
   }
   std::ofstream& out() { return out_; }
   /// Flushes and closes; throws if anything failed to be written.
@@ -135,11 +175,28 @@ class CsvTable {
     if (!out_) throw std::runtime_error(recorder_ + ": error while writing " + path_.string());
     out_.close();
   }
+  /// The file's length now (everything committed).
+  void save(PluginState& state, const std::string& prefix = "") const {
+    out_.flush();
+    state[prefix + "file_bytes"] = {static_cast<double>(out_.tellp())};
+  }
+  /// Cuts the file back to the length save() noted and goes on writing at its end.
+  void restore(const PluginState& state, const std::string& prefix = "") {
+    const auto bytes = static_cast<std::uintmax_t>(saved_values(state, prefix + "file_bytes", 1).front());
+    out_.close();
+    if (std::filesystem::file_size(path_) < bytes)
+      throw InputError(recorder_ + ": cannot resume: " + path_.string() + " is shorter than at the checkpoint");
+    std::filesystem::resize_file(path_, bytes);
+    out_.open(path_, std::ios::out | std::ios::app);
+    out_ << std::setprecision(static_cast<int>(row_.precision()));
+    if (!out_) throw InputError(recorder_ + ": cannot write " + path_.string());
+  }
 
  private:
   std::string recorder_;
   std::filesystem::path path_;
-  std::ofstream out_;
+  mutable std::ofstream out_;  // save() flushes it
+  std::ostringstream row_;
 };
 
 }  // namespace millsim

@@ -58,6 +58,9 @@ struct MILLSIM_API Scenario {
   std::vector<PluginSelection> wear_models;
   std::filesystem::path output_dir;  ///< as the scenario gives it (relative to the working dir)
   bool write_final_state = true;     ///< output.final_state
+  double checkpoint_every = 0.0;       ///< output.checkpoint_every: simulated s between checkpoints, 0: none
+  double checkpoint_every_wall = 0.0;  ///< output.checkpoint_every_wall: wall s between checkpoints, 0: none
+  std::vector<std::string> overrides;  ///< the `key=value` overrides it was loaded with, in order
   std::optional<SavedState> initial_state;  ///< initial_state: the spheres are already in `scene`
 };
 

@@ -49,8 +49,9 @@ class MILLSIM_API Simulation {
   /// Turns on the energy bookkeeping even if no plugin asks for it (tests, tools).
   void enable_energy();
   /// The state that continues this run exactly (docs/state.md): header and contacts; the
-  /// spheres are the scene's.
-  SavedState saved_state() const;
+  /// spheres are the scene's. A checkpoint (docs/reliability.md) adds what resuming this run in
+  /// its own folder needs: the recorders' states and the energy integrals.
+  SavedState saved_state(bool checkpoint = false) const;
   /// Goes back (or forward) to a state saved from this scene, whose spheres have already replaced
   /// the scene's (the state file reader does that); `ids_before` are the sphere ids in memory order
   /// before, so that the detector follows a state saved in another order.
@@ -95,6 +96,7 @@ class MILLSIM_API Simulation {
   std::filesystem::path output_dir_;
   bool finished_ = false;
   bool started_ = false;
+  bool resuming_ = false;  ///< adopted a checkpoint of this run: the start's record was taken before
   double contact_sum_ = 0.0;
   std::int64_t steps_taken_ = 0;
   bool staggered_ = false;  ///< velocities are at half steps (false until the first kick)

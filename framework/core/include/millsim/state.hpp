@@ -14,7 +14,7 @@
 
 namespace millsim {
 
-inline constexpr std::int64_t state_format_version = 3;  // 3: /plugins; 2: /spheres/id (rows in the run's memory order)
+inline constexpr std::int64_t state_format_version = 3;  // 3: /plugins (and /energy_work in checkpoints); 2: /spheres/id (rows in the run's memory order)
 
 struct MILLSIM_API StateHeader {
   std::string scenario;
@@ -37,6 +37,15 @@ struct MILLSIM_API SavedState {
   std::filesystem::path file;
   bool keep_contact_history = true;
   bool keep_plugin_states = true;  ///< false: plugins start afresh (a wear study's next step)
+  /// A checkpoint's extras (Simulation::saved_state(true)): the energy integrals (EnergyLedger
+  /// work then mesh_work, 5 values each); the recorders' states are among `plugins`.
+  std::vector<double> energy_work;
+  /// A checkpoint's states of the application's own outputs (e.g. "wear_output": the wear
+  /// file's rotation snapshots), by key, as plugin states are.
+  std::map<std::string, PluginState> app;
+  /// The run resumes in the folder that wrote this checkpoint: recorders take their states and
+  /// continue their files, the energy integrals go on. Otherwise recorders start afresh.
+  bool resume = false;
 };
 
 }  // namespace millsim

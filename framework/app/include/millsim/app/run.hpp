@@ -19,7 +19,7 @@ namespace millsim {
 /// What a run reports in summary.json.
 struct MILLSIM_API RunSummary {
   std::string scenario;
-  std::string status = "ok";  ///< ok, numerical_failure, bad_input, error
+  std::string status = "ok";  ///< ok, numerical_failure, interrupted (exit code 4: a checkpoint to resume from), bad_input, error
   std::string message;
   std::size_t balls = 0;
   std::size_t facets = 0;
@@ -54,10 +54,22 @@ struct MILLSIM_API RunOptions {
   std::int64_t timing_every = 10000; ///< steps between the wall-time marks of summary.json
 };
 
-/// Runs a loaded scenario end to end, writing scenario.resolved.yaml, summary.json and what the
-/// recorders write. NumericalError is caught and reported in the summary (exit_code 3).
+/// Runs a loaded scenario end to end, writing scenario.resolved.yaml, run.yaml, summary.json,
+/// checkpoints (output.checkpoint_every, output.checkpoint_every_wall) and what the recorders
+/// write. NumericalError is caught and reported in the summary (exit_code 3); SIGTERM and
+/// SIGINT stop the run after the step in progress with a checkpoint (status interrupted,
+/// exit_code 4). A scenario made ready by resume_from_checkpoint continues its run folder.
 MILLSIM_API RunSummary run_scenario(Scenario& scenario, const PluginRegistry& registry,
                                     const RunOptions& options);
+
+/// A run folder's checkpoints (checkpoints/checkpoint_<step>.h5), the newest first.
+MILLSIM_API std::vector<std::filesystem::path> checkpoint_files(const std::filesystem::path& run_dir);
+
+/// Makes `scenario` (loaded as the run in `run_dir` was: same file, same overrides) resume that
+/// run from its newest readable checkpoint: spheres, contacts, the plugins' and recorders'
+/// states, the energy integrals and the wear outputs. Returns the checkpoint. Throws InputError
+/// when the folder has none, none can be read, or the scenario reads differently now.
+MILLSIM_API std::filesystem::path resume_from_checkpoint(Scenario& scenario, const std::filesystem::path& run_dir);
 
 MILLSIM_API void write_summary_json(const std::filesystem::path& file, const RunSummary& summary);
 

@@ -3,6 +3,7 @@
 /// and as cell data on each mesh in wear_<mesh>.vtp, written after every full rotation of a
 /// model's recording window (a snapshot the convergence report reads) and at the end of the run.
 #include <millsim/export.hpp>
+#include <millsim/plugin.hpp>
 #include <millsim/simulation.hpp>
 
 #include <filesystem>
@@ -24,6 +25,10 @@ class MILLSIM_API WearOutput {
   void after_step(const Simulation& simulation);
   /// Writes wear.h5 and the .vtp files with the models' sums now.
   void write(const Simulation& simulation) const;
+  /// The rotation snapshots this run has taken, for a checkpoint (SavedState::app "wear_output").
+  PluginState save_state() const;
+  /// Takes them back when the run resumes from a checkpoint; InputError if they do not fit.
+  void restore_state(const PluginState& state);
 
  private:
   struct Snapshot {
