@@ -230,6 +230,10 @@ TEST_CASE("resuming refuses a folder without checkpoints and a scenario that rea
   REQUIRE(run(cli + " run '" + scenario.string() + "' -q --set time.end=0.02 -o '" + out.string() + "'").exit_code == 0);
   auto r = run(cli + " run --resume '" + out.string() + "'");
   CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Catch::Contains("has finished") && Catch::Contains("nothing to resume"));
+  fs::remove(out / "summary.json");  // as if it had been killed before its first checkpoint
+  r = run(cli + " run --resume '" + out.string() + "'");
+  CHECK(r.exit_code == 2);
   CHECK_THAT(r.output, Catch::Contains("no checkpoint to resume from"));
   r = run("MILLSIM_TEST_TERM_AT_STEP=500 " + cli + " run '" + scenario.string() + "' -q --set time.end=0.02 -o '" + out.string() + "'");
   REQUIRE(r.exit_code == 4);

@@ -73,6 +73,7 @@ int check_kills(const KillPlan& plan, const std::string& name) {
     last_kill = at;
     ++kills;
   }
+  bool finished = false;
   std::mt19937 random(12345);
   std::uniform_real_distribution<double> delay(0.3, 2.0);
   for (int k = 0; k < plan.random_kills; ++k) {
@@ -81,12 +82,17 @@ int check_kills(const KillPlan& plan, const std::string& name) {
     const auto r = run(command);
     INFO("random kill " << k << ": " << r.output);
     REQUIRE((r.exit_code == 137 || r.exit_code == 0));  // it may have finished first
-    if (r.exit_code == 0) break;
+    if ((finished = r.exit_code == 0)) break;
     ++kills;
   }
-  const auto last = run(cli + " run --resume " + quoted(killed));
-  INFO(last.output);
-  REQUIRE(last.exit_code == 0);
+  if (!finished) {
+    const auto last = run(cli + " run --resume " + quoted(killed));
+    INFO(last.output);
+    REQUIRE(last.exit_code == 0);
+  }
+  const auto again = run(cli + " run --resume " + quoted(killed));
+  CHECK(again.exit_code == 2);
+  CHECK_THAT(again.output, Catch::Contains("has finished"));
   const auto expected = outputs(whole), got = outputs(killed);
   REQUIRE(expected.size() > 2);
   for (const auto& [file, bytes] : expected) {

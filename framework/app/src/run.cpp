@@ -151,7 +151,10 @@ fs::path resume_from_checkpoint(Scenario& scenario, const fs::path& run_dir) {
     throw InputError(run_dir.string() + ": the scenario reads differently now than when the run started (its resolved "
                      "form differs from " + resolved.string() + "): resuming would mix two scenarios; start a new run");
   const std::vector<fs::path> files = checkpoint_files(run_dir);
-  if (files.empty()) throw InputError(run_dir.string() + ": the run has no checkpoint to resume from (checkpoints/)");
+  if (files.empty())
+    throw InputError(run_dir.string() + (read_text_file(run_dir / "summary.json").find("\"status\": \"ok\"") != std::string::npos
+                                             ? ": the run has finished (summary.json): nothing to resume"
+                                             : ": the run has no checkpoint to resume from (checkpoints/)"));
   std::string problems;
   for (const fs::path& file : files) {
     try {
@@ -320,6 +323,7 @@ RunSummary run_scenario(Scenario& scenario, const PluginRegistry& registry, cons
     for (std::size_t p = 0; p < Simulation::phase_names().size(); ++p)
       summary.phase_wall_s.emplace_back(Simulation::phase_names()[p], simulation.phase_seconds()[p]);
     if (summary.exit_code == 0 && scenario.write_final_state) write_state_file(output_dir / "final_state.h5", simulation);
+    if (summary.exit_code == 0) fs::remove_all(output_dir / "checkpoints");  // finished: nothing to resume
   }
   if (options.progress && options.log) *options.log << "\n";
   summary.wall_s = elapsed();

@@ -19,8 +19,10 @@ namespace {
 template <class T>
 PluginPtr<T> create_plugin(const PluginRegistry& registry, const PluginSelection& selection, const Scenario& scenario,
                          const fs::path& output_dir) {
-  PluginArgs args{selection.params, scenario.scene, scenario.dir, output_dir,
-                  scenario.initial_state.has_value() && scenario.initial_state->resume};
+  // a plugin resumes its outputs only from a state it saved (one without a state starts afresh)
+  const bool resuming = scenario.initial_state.has_value() && scenario.initial_state->resume &&
+                        scenario.initial_state->plugins.count(selection.path + "." + selection.name) > 0;
+  PluginArgs args{selection.params, scenario.scene, scenario.dir, output_dir, resuming};
   return registry.create<T>(selection.kind, selection.name, args);
 }
 
