@@ -75,7 +75,8 @@ add_millsim_tests(millsim_scenario_tests scenario
   scenario/test_mill.cpp
   scenario/test_wear_run.cpp
   scenario/test_wear_study.cpp
-  scenario/test_sweep.cpp)
+  scenario/test_sweep.cpp
+  scenario/test_bad_input.cpp)
 target_link_libraries(millsim_scenario_tests PRIVATE VTK::IOXML VTK::CommonDataModel VTK::CommonCore)
 add_millsim_tests(millsim_slurm_tests slurm
   scenario/test_sweep_slurm.cpp)

@@ -52,6 +52,7 @@ bodies:
      motion: {axis: [0, 1, 0], rpm: -30}}
   - {type: plane, material: steel, point: [0, 0, -0.09], normal: [0, 0, 1]}
 contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.5, mu: 0.5}
+checks: {spheres_inside_turning_meshes: false}   # spheres on both sides of the cylinder's facets
 )";
   if (periodic) yaml += "periodic: {axis: y, low: -0.05, high: 0.05}\n";
   Scenario s = load_scenario_text(yaml, "cloud.yaml", {}, registry, source_dir);

@@ -3,7 +3,10 @@
 #include <millsim/app/liner.hpp>
 #include <millsim/app/liner_update.hpp>
 #include <millsim/app/mill.hpp>
+#include <millsim/geometry.hpp>
 #include <millsim/io/meshes.hpp>
+
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cctype>
@@ -162,6 +165,12 @@ void read_lattice(const BlockValidator& check, YAML::Node block, const std::stri
         scene.spheres.add(p, r, scene.materials[material].density, material, params.vec3("velocity"));
         ++added;
       }
+  if (limit > added)  // fewer spheres than asked for would be a silently different scene
+    check.error(block["count"], join_path(path, "count"),
+                std::to_string(limit) + " spheres requested, but the box" +
+                    (params.has("cylinder_radius") ? std::string(" (inside cylinder_radius)") : std::string()) +
+                    " holds only " + std::to_string(added) + " lattice sites " + std::to_string(spacing) +
+                    " m apart: enlarge the box, or lower the count or the spacing");
 }
 
 /// One sphere per line, "x y z r [vx vy vz]" (spaces or commas, '#' comments).
@@ -239,11 +248,13 @@ void read_sphere_file(const BlockValidator& check, YAML::Node block, const std::
   int material = find_material(check, params, block, path, scene);
   if (!params.has("file") || material < 0) return;
   const fs::path file = dir / params.string("file");
-  std::ifstream in(file);
-  if (!in) {
-    check.error(block["file"], join_path(path, "file"), "cannot open sphere file " + file.string());
+  try {
+    require_readable_file(file, "sphere file");
+  } catch (const InputError& e) {
+    check.error(block["file"], join_path(path, "file"), e.what());
     return;
   }
+  std::ifstream in(file);
   if (params.string("format") == "liggghts_data") read_liggghts_data(check, in, file, path, material, scene);
   else read_xyzr_lines(check, in, file, path, material, scene);
 }
@@ -611,6 +622,49 @@ void read_mill(const BlockValidator& check, YAML::Node block, const std::string&
 }
 
 }  // namespace
+
+namespace {
+
+/// Whether `c` lies on the side of the mesh its facets face, judged at its closest facets
+/// (every facet whose closest point is as near: an edge or a vertex shares it).
+bool facing_side(const Mesh& mesh, const std::vector<Eigen::AlignedBox3d>& boxes, const Vec3& c) {
+  double best = INFINITY;
+  Vec3 normal_sum = Vec3::Zero(), nearest = Vec3::Zero();
+  for (std::size_t f = 0; f < mesh.facets(); ++f) {
+    if (boxes[f].squaredExteriorDistance(c) > best * (1.0 + 1e-9)) continue;
+    const Eigen::Vector3i& t = mesh.triangles[f];
+    const Vec3 p = closest_point_on_triangle(c, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]).point;
+    const double d2 = (c - p).squaredNorm();
+    if (d2 < best * (1.0 - 1e-9)) best = d2, normal_sum = mesh.normal[f], nearest = p;
+    else if (d2 <= best * (1.0 + 1e-9)) normal_sum += mesh.normal[f];
+  }
+  return (c - nearest).dot(normal_sum) > 0.0;
+}
+
+}  // namespace
+
+void check_enclosure(const BlockValidator& check, const YAML::Node& list, const Scene& scene) {
+  for (const Mesh& mesh : scene.meshes) {
+    if (mesh.motion.omega == 0.0 || mesh.facets() == 0) continue;
+    std::vector<Eigen::AlignedBox3d> boxes(mesh.facets());
+    for (std::size_t f = 0; f < mesh.facets(); ++f)
+      for (int k = 0; k < 3; ++k) boxes[f].extend(mesh.vertices[static_cast<std::size_t>(mesh.triangles[f][k])]);
+    const Eigen::Isometry3d to_mesh = mesh.motion.pose(scene.time).inverse();
+    const Spheres& s = scene.spheres;
+    std::vector<char> outside(s.size(), 0);
+#pragma omp parallel for schedule(dynamic, 64)
+    for (std::size_t i = 0; i < s.size(); ++i) outside[i] = facing_side(mesh, boxes, to_mesh * s.x[i]) ? 0 : 1;
+    const auto count = std::count(outside.begin(), outside.end(), 1);
+    if (count == 0) continue;
+    const auto first = static_cast<std::size_t>(std::find(outside.begin(), outside.end(), 1) - outside.begin());
+    std::ostringstream message;
+    message << count << " of " << s.size() << " spheres start outside the turning mesh '" << mesh.name
+            << "' (behind its facets), the first sphere " << s.id[first] << " at (" << s.x[first].x() << ", "
+            << s.x[first].y() << ", " << s.x[first].z() << ") m: the mesh must enclose the spheres (check the "
+            << "spheres' box, the mesh's size and position, and that its facets face the inside)";
+    check.error(list, "bodies", message.str());
+  }
+}
 
 void read_bodies(const BlockValidator& check, YAML::Node list, const fs::path& dir, Scene& scene) {
   if (!list.IsDefined() || list.IsNull()) {

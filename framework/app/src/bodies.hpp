@@ -9,4 +9,8 @@ namespace millsim {
 
 void read_bodies(const BlockValidator& check, YAML::Node list, const std::filesystem::path& dir, Scene& scene);
 
+/// A turning mesh (a mill's liner, a drum's shell) must enclose the spheres: none may start on
+/// the back of its facets (`checks.spheres_inside_turning_meshes`).
+void check_enclosure(const BlockValidator& check, const YAML::Node& list, const Scene& scene);
+
 }  // namespace millsim

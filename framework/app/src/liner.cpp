@@ -48,6 +48,7 @@ double ProfileCurve::length() const {
 }
 
 ProfileCurve read_profile_csv(const fs::path& file) {
+  require_readable_file(file, "profile file");
   std::ifstream in(file);
   if (!in) throw InputError(file.string() + ": cannot read the profile file");
   ProfileCurve profile;

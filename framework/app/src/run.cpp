@@ -131,6 +131,20 @@ void write_run_record(const fs::path& output_dir, const Scenario& scenario) {
                                                      std::string(out.c_str()) + "\n");
 }
 
+/// The output folder, created, and writable: bad input (exit code 2), not a failure mid-run.
+void prepare_output_folder(const fs::path& dir) {
+  std::error_code error;
+  fs::create_directories(dir, error);
+  if (error || !fs::is_directory(dir))
+    throw InputError("output folder " + dir.string() + ": cannot be created (" +
+                     (error ? error.message() : std::string("a file of that name exists")) +
+                     "): choose another with -o or output.dir");
+  const fs::path probe = dir / ".millsim-write-test";
+  const bool writable = static_cast<bool>(std::ofstream(probe));
+  fs::remove(probe, error);
+  if (!writable) throw InputError("output folder " + dir.string() + ": cannot be written (permissions?): choose another with -o or output.dir");
+}
+
 }  // namespace
 
 std::vector<fs::path> checkpoint_files(const fs::path& run_dir) {
@@ -230,7 +244,7 @@ void write_sphere_state_csv(const fs::path& file, const Scene& scene) {
 
 RunSummary run_scenario(Scenario& scenario, const PluginRegistry& registry, const RunOptions& options) {
   const fs::path output_dir = options.output_dir.empty() ? scenario.output_dir : options.output_dir;
-  fs::create_directories(output_dir);
+  prepare_output_folder(output_dir);
   const bool resuming = scenario.initial_state && scenario.initial_state->resume;
   if (!resuming) {
     fs::remove_all(output_dir / "checkpoints");  // a new run in this folder: older checkpoints are another run's

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 namespace millsim {
@@ -14,7 +15,7 @@ namespace millsim {
 namespace fs = std::filesystem;
 
 YAML::Node load_yaml_file(const fs::path& file) {
-  if (!fs::exists(file)) throw InputError(file.string() + ": file not found");
+  require_readable_file(file);
   try {
     return YAML::LoadFile(file.string());
   } catch (const YAML::ParserException& e) {
@@ -160,10 +161,19 @@ std::optional<PluginSelection> read_plugin_block(const BlockValidator& check, YA
   selection.name = name;
   selection.path = path;
   const PluginInfo& info = registry.info(kind, name);
+  const std::size_t before = check.diagnostics().size();
   selection.params = check.validate(block, path, info.params, {"type"});
-  // Runs also after schema errors, so that all problems show at once; values that failed the
-  // schema are simply absent from the params.
-  if (info.check != nullptr) info.check(selection.params, scene, check.diagnostics());
+  // Runs also after schema errors, so that all problems show at once; but a value that failed
+  // the schema is absent from the params, so what the plugin says about that key is dropped
+  // (it would call a wrong value missing).
+  if (info.check != nullptr) {
+    std::set<std::string> failed;
+    for (std::size_t k = before; k < check.diagnostics().size(); ++k) failed.insert(check.diagnostics().items()[k].key);
+    Diagnostics own;
+    info.check(selection.params, scene, own);
+    for (const Diagnostic& d : own.items())
+      if (!failed.count(d.key)) check.diagnostics().add(d.where, d.key, d.message);
+  }
   return selection;
 }
 
@@ -276,8 +286,13 @@ void read_checks(const BlockValidator& check, YAML::Node block, FailureChecks& c
       ParamSpec::number("max_speed", "m/s",
                         "stop when a sphere is faster (energy growing without bound); default: ten times the "
                         "fastest plausible speed (initial speeds, boundary speeds, free fall across the scene)")
-          .with_default("null").positive()};
+          .with_default("null").positive(),
+      ParamSpec::boolean("spheres_inside_turning_meshes",
+                         "refuse a scene whose spheres start behind the facets of a turning mesh (outside a mill's "
+                         "liner or a drum's shell); false for deliberate scenes such as detector tests")
+          .with_default("true")};
   Params params = check.validate(block, "checks", specs);
+  checks.spheres_inside_turning_meshes = params.boolean("spheres_inside_turning_meshes");
   if (params.has("max_speed")) checks.max_speed = params.number("max_speed");
   if (params.has("max_overlap")) checks.max_overlap = params.number("max_overlap");
   if (params.has("max_step_travel")) checks.max_step_travel = params.number("max_step_travel");
@@ -342,6 +357,8 @@ Scenario read_scenario(YAML::Node root, Scenario scenario, PluginRegistry& regis
   read_time(check, root["time"], scenario.time);
   read_checks(check, child_map(root, "checks"), scenario.checks);
   read_bodies(check, root["bodies"], scenario.dir, scenario.scene);
+  if (check.diagnostics().empty() && scenario.checks.spheres_inside_turning_meshes)
+    check_enclosure(check, root["bodies"], scenario.scene);
   if (check.diagnostics().empty()) read_initial_state(check, root, scenario);
 
   const Scene& scene = scenario.scene;

@@ -110,12 +110,15 @@ void load_variant(const Sweep& sweep, const VariantInputs& in, PluginRegistry& r
   tree(scenario.root, scenario.dir);
 }
 
-/// The tree without the keys that cannot change a run's results (when checkpoints are written).
+/// The tree without the keys that cannot change a run's results (when checkpoints are written,
+/// whether a scene is refused), so that adding them keeps finished variants valid.
 YAML::Node result_relevant(const YAML::Node& root) {
   YAML::Node copy = YAML::Clone(root);
   const YAML::Node& read = copy;
-  if (read.IsMap() && read["output"] && read["output"].IsMap())
+  if (!read.IsMap()) return copy;
+  if (read["output"] && read["output"].IsMap())
     for (const char* key : {"checkpoint_every", "checkpoint_every_wall"}) copy["output"].remove(key);
+  if (read["checks"] && read["checks"].IsMap()) copy["checks"].remove("spheres_inside_turning_meshes");
   return copy;
 }
 

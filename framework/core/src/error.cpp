@@ -1,5 +1,7 @@
 #include <millsim/error.hpp>
 
+#include <fstream>
+
 #include <sstream>
 
 namespace millsim {
@@ -40,5 +42,14 @@ InputError::InputError(const std::string& message) : std::runtime_error(message)
 
 InputError::InputError(std::vector<Diagnostic> diagnostics)
     : std::runtime_error(join_diagnostics(diagnostics)), diagnostics_(std::move(diagnostics)) {}
+
+void require_readable_file(const std::filesystem::path& file, const std::string& what) {
+  std::error_code error;
+  const auto status = std::filesystem::status(file, error);
+  if (!std::filesystem::exists(status)) throw InputError(file.string() + ": " + what + " not found");
+  if (std::filesystem::is_directory(status)) throw InputError(file.string() + ": a folder, not a " + what);
+  if (!std::filesystem::is_regular_file(status)) throw InputError(file.string() + ": not a regular file (a " + what + " expected)");
+  if (!std::ifstream(file)) throw InputError(file.string() + ": " + what + " cannot be read (permissions?)");
+}
 
 }  // namespace millsim

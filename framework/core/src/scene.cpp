@@ -139,6 +139,12 @@ void Mesh::update_topology() {
       const auto key = std::minmax(v0, v1);
       auto [it, inserted] = first_owner.emplace(key, std::make_pair(static_cast<int>(f), e));
       if (inserted) continue;
+      const auto [other, other_edge] = it->second;
+      if (triangles[other][other_edge] == v0)  // neighbours run along a shared edge in opposite directions
+        throw InputError("mesh '" + name + "': facets " + std::to_string(other) + " and " + std::to_string(f) +
+                         " run along their shared edge (vertices " + std::to_string(v0) + " and " + std::to_string(v1) +
+                         ") in the same direction: the facets are not consistently oriented (all must face the "
+                         "spheres' side)");
       edge_neighbour[f][e] = it->second.first;
       edge_neighbour[it->second.first][it->second.second] = static_cast<int>(f);
     }

@@ -46,7 +46,7 @@ H5File H5File::create(const fs::path& file) {
 
 H5File H5File::open(const fs::path& file) {
   silence_hdf5();
-  if (!fs::exists(file)) throw InputError(file.string() + ": file not found");
+  require_readable_file(file);
   const hid_t id = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (id < 0) throw InputError(file.string() + ": not an HDF5 file, or it cannot be read");
   return H5File(file, id);

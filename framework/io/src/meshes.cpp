@@ -20,7 +20,7 @@
 namespace millsim {
 
 Mesh read_stl(const std::filesystem::path& file, double scale) {
-  if (!std::filesystem::is_regular_file(file)) throw InputError(file.string() + ": STL file not found");
+  require_readable_file(file, "STL file");
   vtkNew<vtkSTLReader> reader;
   reader->SetFileName(file.c_str());
   reader->MergingOn();

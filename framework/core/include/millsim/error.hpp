@@ -3,6 +3,7 @@
 /// (InputError: 2, NumericalError: 3, InterruptedError: 4, anything else: 1).
 #include <millsim/export.hpp>
 
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -67,5 +68,9 @@ class MILLSIM_API InterruptedError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+/// Throws InputError unless `file` is a regular file this process can read: "<file>: <what>
+/// not found", "... is a folder, not a file", "... cannot be read (permissions?)".
+MILLSIM_API void require_readable_file(const std::filesystem::path& file, const std::string& what = "file");
 
 }  // namespace millsim

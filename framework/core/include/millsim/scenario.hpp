@@ -41,6 +41,7 @@ struct MILLSIM_API FailureChecks {
   double max_overlap = 0.5;      ///< largest overlap, as a fraction of the sphere radius
   double max_step_travel = 0.5;  ///< largest distance moved in one step, as a fraction of the radius
   double max_speed = 0.0;        ///< m/s; 0: ten times the fastest plausible speed of the scene
+  bool spheres_inside_turning_meshes = true;  ///< refuse spheres that start behind a turning mesh
 };
 
 struct MILLSIM_API Scenario {
