@@ -23,18 +23,8 @@ class EnergyCsv final : public Recorder {
 
   void finish() override { table_.close(); }
 
-  PluginState save_state() const override {
-    PluginState state;
-    schedule_.save(state);
-    table_.save(state);
-    columns_.save(state);
-    return state;
-  }
-  void restore_state(const PluginState& state) override {
-    schedule_.restore(state);
-    table_.restore(state);
-    columns_.restore(state);
-  }
+  PluginState save_state() const override { return saved_parts(schedule_, table_, columns_); }
+  void restore_state(const PluginState& state) override { restore_parts(state, schedule_, table_, columns_); }
 
  private:
   template <class Row>

@@ -25,16 +25,8 @@ class SphereCsv final : public Recorder {
 
   void finish() override { table_.close(); }
 
-  PluginState save_state() const override {
-    PluginState state;
-    schedule_.save(state);
-    table_.save(state);
-    return state;
-  }
-  void restore_state(const PluginState& state) override {
-    schedule_.restore(state);
-    table_.restore(state);
-  }
+  PluginState save_state() const override { return saved_parts(schedule_, table_); }
+  void restore_state(const PluginState& state) override { restore_parts(state, schedule_, table_); }
 
  private:
   RecordSchedule schedule_;

@@ -199,4 +199,16 @@ class CsvTable {
   std::ostringstream row_;
 };
 
+/// A recorder's state from its parts' save(state) (RecordSchedule, CsvTable, ...), and back.
+template <class... Parts>
+PluginState saved_parts(const Parts&... parts) {
+  PluginState state;
+  (parts.save(state), ...);
+  return state;
+}
+template <class... Parts>
+void restore_parts(const PluginState& state, Parts&... parts) {
+  (parts.restore(state), ...);
+}
+
 }  // namespace millsim
