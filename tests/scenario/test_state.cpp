@@ -203,10 +203,12 @@ TEST_CASE("a plugin that accumulates continues from the saved state as if the ru
 
 TEST_CASE("SIGTERM ends a run with a checkpoint and exit code 4, and --resume goes on to the uninterrupted run's files", "[state]") {
   const fs::path dir = scratch_dir("state_sigterm"), whole = dir / "whole", stopped = dir / "stopped";
-  const std::string run_drum = cli + " run '" + drum.string() + "' --threads 2 --set time.end=0.1 " +
+  fs::copy_file(drum, dir / "drum.yaml");  // started with a relative path from its folder, resumed from anywhere
+  const std::string in_dir = "cd '" + dir.string() + "' && ";
+  const std::string run_drum = cli + " run drum.yaml --threads 2 --set time.end=0.1 " +
                                "--set 'recorders=[{type: energy_csv, interval: 0.005}]' ";
-  REQUIRE(run(run_drum + "-o '" + whole.string() + "'").exit_code == 0);
-  const auto r = run("MILLSIM_TEST_TERM_AT_STEP=3000 " + run_drum + "-o '" + stopped.string() + "'");
+  REQUIRE(run(in_dir + run_drum + "-o '" + whole.string() + "'").exit_code == 0);
+  const auto r = run(in_dir + "MILLSIM_TEST_TERM_AT_STEP=3000 " + run_drum + "-o '" + stopped.string() + "'");
   INFO(r.output);
   REQUIRE(r.exit_code == 4);
   CHECK_THAT(r.output, Catch::Contains("interrupted by SIGTERM") && Catch::Contains("--resume"));
@@ -214,6 +216,7 @@ TEST_CASE("SIGTERM ends a run with a checkpoint and exit code 4, and --resume go
                                                       Catch::Contains("\"exit_code\": 4"));
   CHECK(fs::exists(stopped / "checkpoints" / "checkpoint_000000003000.h5"));
   CHECK_FALSE(fs::exists(stopped / "final_state.h5"));
+  CHECK(run(cli + " run --resume '" + stopped.string() + "' --set time.end=0.2").exit_code == 2);  // the run's own overrides only
   const auto resumed = run(cli + " run --resume '" + stopped.string() + "'");
   INFO(resumed.output);
   REQUIRE(resumed.exit_code == 0);

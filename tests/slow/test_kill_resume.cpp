@@ -113,7 +113,8 @@ TEST_CASE("runs killed at any moment and resumed end byte for byte as the run th
   const int drum = check_kills({source_dir / "scenarios/examples/drum.yaml",
                                 {"recorders=[{type: energy_csv, interval: 0.01}, {type: centre_of_gravity_csv, interval: 0.005}, "
                                  "{type: sphere_csv, interval: 0.05}, {type: timeseries_hdf5, interval: 0.01}, "
-                                 "{type: vtk_snapshots, interval: 0.1}]"},
+                                 "{type: vtk_snapshots, interval: 0.1}]",
+                                 "wear=[{type: archard, record_from: 0.1}, {type: tangential_damping_energy}]"},
                                 0.02, 12, 3},
                                "drum");
   const int lab = check_kills({source_dir / "scenarios/lab-mill/case1-smoke.yaml", {"time.end=0.02"}, 0.002, 8, 0}, "lab");

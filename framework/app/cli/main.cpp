@@ -365,12 +365,13 @@ int main(int argc, char** argv) {
 
   auto* run = app.add_subcommand("run", "run a scenario or a study (a file with a `study:` block) and write its outputs");
   auto* scenario_file = run->add_option("scenario", o.scenario, "scenario YAML file")->check(CLI::ExistingFile);
-  run->add_option("--resume", o.resume_dir, "go on with the run in this output folder from its newest checkpoint (the "
-                                            "scenario and overrides it was started with, from its run.yaml)")
-      ->excludes(scenario_file)
-      ->check(CLI::ExistingDirectory);
-  run->add_option("-o,--output", o.output_dir, "output folder (default: the scenario's output.dir)");
-  run->add_option("--set", o.overrides, "override a scenario key: a.b.c=value (repeatable)");
+  auto* resume = run->add_option("--resume", o.resume_dir, "go on with the run in this output folder from its newest "
+                                                          "checkpoint (the scenario and overrides it was started "
+                                                          "with, from its run.yaml)")
+                     ->excludes(scenario_file)
+                     ->check(CLI::ExistingDirectory);
+  run->add_option("-o,--output", o.output_dir, "output folder (default: the scenario's output.dir)")->excludes(resume);
+  run->add_option("--set", o.overrides, "override a scenario key: a.b.c=value (repeatable)")->excludes(resume);
   run->add_option("--threads", o.threads, "number of threads (default: OMP_NUM_THREADS or all cores)")
       ->check(CLI::PositiveNumber);
   run->add_option("--plugin-path", o.plugin_folders, "extra plugin folder (repeatable)");

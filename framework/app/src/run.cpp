@@ -51,6 +51,7 @@ class StopSignals {
     stop_signal = 0;
     struct sigaction stop {};
     stop.sa_handler = note_stop_signal;
+    stop.sa_flags = SA_RESTART;  // writes to a terminal or a pipe go on after the signal
     sigemptyset(&stop.sa_mask);
     sigaction(SIGTERM, &stop, &old_term_);
     sigaction(SIGINT, &stop, &old_int_);
@@ -124,7 +125,7 @@ std::string resolved_text(const Scenario& scenario) {
 /// run.yaml: what `millsim run --resume` loads the scenario from again.
 void write_run_record(const fs::path& output_dir, const Scenario& scenario) {
   YAML::Emitter out;
-  out << YAML::BeginMap << YAML::Key << "scenario" << YAML::Value << fs::absolute(scenario.file).string() << YAML::Key
+  out << YAML::BeginMap << YAML::Key << "scenario" << YAML::Value << scenario.file.string() << YAML::Key
       << "working_dir" << YAML::Value << fs::current_path().string() << YAML::Key << "set" << YAML::Value << YAML::Flow
       << scenario.overrides << YAML::EndMap;
   write_text_atomically(output_dir / "run.yaml", "# how this run was loaded: `millsim run --resume <this folder>` reads it\n" +
@@ -158,10 +159,19 @@ std::vector<fs::path> checkpoint_files(const fs::path& run_dir) {
   return files;
 }
 
+/// A resolved scenario's text without its comment lines (how it was named, where overrides came from).
+static std::string without_comments(const std::string& text) {
+  std::istringstream in(text);
+  std::string line, kept;
+  while (std::getline(in, line))
+    if (line.rfind('#', 0) != 0) kept += line + "\n";
+  return kept;
+}
+
 fs::path resume_from_checkpoint(Scenario& scenario, const fs::path& run_dir) {
   const fs::path resolved = run_dir / "scenario.resolved.yaml";
   if (!fs::exists(resolved)) throw InputError(run_dir.string() + ": not a run folder (no scenario.resolved.yaml)");
-  if (read_text_file(resolved) != resolved_text(scenario))
+  if (without_comments(read_text_file(resolved)) != without_comments(resolved_text(scenario)))
     throw InputError(run_dir.string() + ": the scenario reads differently now than when the run started (its resolved "
                      "form differs from " + resolved.string() + "): resuming would mix two scenarios; start a new run");
   const std::vector<fs::path> files = checkpoint_files(run_dir);
@@ -311,7 +321,11 @@ RunSummary run_scenario(Scenario& scenario, const PluginRegistry& registry, cons
       if (scenario.scene.step == kill_at) std::raise(SIGKILL);
       if (scenario.scene.step == term_at) std::raise(SIGTERM);
       if (stop_signal != 0) throw Interrupted{stop_signal};
-      if (done < steps && checkpoints.due(scenario.scene.step, elapsed())) checkpoints.write(simulation, wear, elapsed());
+      if (done < steps && checkpoints.due(scenario.scene.step, elapsed())) try {
+          checkpoints.write(simulation, wear, elapsed());
+        } catch (const std::exception& e) {  // a full disk must not end the run: the next one may succeed
+          if (options.log) *options.log << "\nwarning: checkpoint at step " << scenario.scene.step << " not written: " << e.what() << "\n";
+        }
     };
     try {
       simulation.run(steps, step_done);

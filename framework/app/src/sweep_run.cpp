@@ -215,16 +215,22 @@ Outcome run_variant_here(const Sweep& sweep, const VariantInputs& in, PluginRegi
       run_wear_study(study, registry, run);
       return {};
     }
-    Scenario scenario = load_scenario(sweep.base, in.overrides, registry, in.sources);
-    if (!checkpoint_files(dir).empty()) {  // the pool kept the folder: the same inputs, interrupted or killed
-      const fs::path checkpoint = resume_from_checkpoint(scenario, dir);
-      sink(options) << "sweep " << sweep.name << ": resuming " << dir.string() << " from " << checkpoint.string() << "\n";
-    }
     RunOptions run;
     run.output_dir = dir;
     run.threads = options.threads;
     run.progress_lines = options.log != nullptr;
     run.log = options.log;
+    if (!checkpoint_files(dir).empty()) try {  // the pool kept the folder: the same inputs, interrupted or killed
+        Scenario scenario = load_scenario(sweep.base, in.overrides, registry, in.sources);
+        const fs::path checkpoint = resume_from_checkpoint(scenario, dir);
+        sink(options) << "sweep " << sweep.name << ": resuming " << dir.string() << " from " << checkpoint.string() << "\n";
+        const RunSummary summary = run_scenario(scenario, registry, run);
+        return {summary.exit_code, summary.message};
+      } catch (const InputError& e) {  // a checkpoint that cannot be taken up: the variant starts afresh
+        sink(options) << "sweep " << sweep.name << ": " << dir.string() << " starts afresh (" << e.what() << ")\n";
+        fs::remove_all(dir / "checkpoints");
+      }
+    Scenario scenario = load_scenario(sweep.base, in.overrides, registry, in.sources);
     const RunSummary summary = run_scenario(scenario, registry, run);
     return {summary.exit_code, summary.message};
   } catch (const InputError& e) {

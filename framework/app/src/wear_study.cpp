@@ -95,7 +95,8 @@ struct StudyRun {
     }
     overrides.insert(overrides.begin(), study.scenario_overrides.begin(), study.scenario_overrides.end());
     Scenario scenario = load_scenario(study.scenario, overrides, registry);
-    if (!resumed(scenario, run_dir, what)) {
+    const bool resuming = resumed(scenario, run_dir, what);
+    if (!resuming) {
       fs::remove_all(run_dir);
       scenario = load_scenario(study.scenario, overrides, registry);
     }
@@ -106,7 +107,17 @@ struct StudyRun {
     run.threads = options.threads;
     run.progress_lines = options.progress_lines;
     run.log = options.log;
-    const RunSummary summary = run_scenario(scenario, registry, run);
+    RunSummary summary;
+    try {
+      summary = run_scenario(scenario, registry, run);
+    } catch (const InputError& e) {
+      if (!resuming) throw;
+      log() << "study " << study.name << ": " << what << ": its checkpoint cannot be taken up (" << e.what()
+            << "): starting afresh\n";
+      fs::remove_all(run_dir);
+      scenario = load_scenario(study.scenario, overrides, registry);
+      summary = run_scenario(scenario, registry, run);
+    }
     if (summary.exit_code == 4) throw InterruptedError("study " + study.name + ": " + what + " " + summary.message);
     if (summary.exit_code != 0)
       throw NumericalError(what + " failed (" + run_dir.string() + "): " + summary.message);

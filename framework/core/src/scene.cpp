@@ -140,7 +140,9 @@ void Mesh::update_topology() {
       auto [it, inserted] = first_owner.emplace(key, std::make_pair(static_cast<int>(f), e));
       if (inserted) continue;
       const auto [other, other_edge] = it->second;
-      if (triangles[other][other_edge] == v0)  // neighbours run along a shared edge in opposite directions
+      // neighbours run along a shared edge in opposite directions (a third facet on it, a
+      // T-junction, is not compared)
+      if (edge_neighbour[other][other_edge] < 0 && triangles[other][other_edge] == v0)
         throw InputError("mesh '" + name + "': facets " + std::to_string(other) + " and " + std::to_string(f) +
                          " run along their shared edge (vertices " + std::to_string(v0) + " and " + std::to_string(v1) +
                          ") in the same direction: the facets are not consistently oriented (all must face the "

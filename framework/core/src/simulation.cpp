@@ -19,9 +19,7 @@ namespace {
 template <class T>
 PluginPtr<T> create_plugin(const PluginRegistry& registry, const PluginSelection& selection, const Scenario& scenario,
                          const fs::path& output_dir) {
-  // a plugin resumes its outputs only from a state it saved (one without a state starts afresh)
-  const bool resuming = scenario.initial_state.has_value() && scenario.initial_state->resume &&
-                        scenario.initial_state->plugins.count(selection.path + "." + selection.name) > 0;
+  const bool resuming = scenario.initial_state.has_value() && scenario.initial_state->resume;
   PluginArgs args{selection.params, scenario.scene, scenario.dir, output_dir, resuming};
   return registry.create<T>(selection.kind, selection.name, args);
 }
@@ -61,6 +59,12 @@ Simulation::Simulation(Scenario& scenario, const PluginRegistry& registry, const
     : scenario_(scenario), output_dir_(output_dir) {
   if (!(scenario.time.dt > 0.0))
     throw InputError("time.dt: the scenario's time step is not set (a `dt: auto` must be resolved before the run)");
+  if (scenario.initial_state && scenario.initial_state->resume)
+    for (const auto& selection : scenario.recorders)
+      if (!scenario.initial_state->plugins.count(plugin_key(selection)))
+        throw InputError(scenario.initial_state->file.string() + ": recorder " + plugin_key(selection) +
+                         " saved no state in the checkpoint (a recorder plugin without save_state), so it cannot "
+                         "continue its files: run the scenario again from the start");
   detector_ = create_plugin<Detector>(registry, scenario.detector, scenario, output_dir);
   law_ = create_plugin<ContactLaw>(registry, scenario.contact_law, scenario, output_dir);
   for (const auto& selection : scenario.recorders)
