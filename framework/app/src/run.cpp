@@ -4,6 +4,7 @@
 #include <millsim/version.hpp>
 
 #include "json.hpp"
+#include "stop_signals.hpp"
 
 #include <millsim/atomic_file.hpp>
 
@@ -37,35 +38,6 @@ std::string format_duration(double seconds) {
   else out << s << "s";
   return out.str();
 }
-
-volatile std::sig_atomic_t stop_signal = 0;
-
-extern "C" void note_stop_signal(int signal) { stop_signal = signal; }
-
-/// While a run goes on, SIGTERM (a scheduler's time limit) and SIGINT (Ctrl-C) are noted, and
-/// the run stops after the step in progress with a checkpoint; the previous handlers come back
-/// after it.
-class StopSignals {
- public:
-  StopSignals() {
-    stop_signal = 0;
-    struct sigaction stop {};
-    stop.sa_handler = note_stop_signal;
-    stop.sa_flags = SA_RESTART;  // writes to a terminal or a pipe go on after the signal
-    sigemptyset(&stop.sa_mask);
-    sigaction(SIGTERM, &stop, &old_term_);
-    sigaction(SIGINT, &stop, &old_int_);
-  }
-  ~StopSignals() {
-    sigaction(SIGTERM, &old_term_, nullptr);
-    sigaction(SIGINT, &old_int_, nullptr);
-  }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-
- private:
-  struct sigaction old_term_ {}, old_int_ {};
-};
 
 struct Interrupted {
   int signal;
@@ -159,26 +131,41 @@ std::vector<fs::path> checkpoint_files(const fs::path& run_dir) {
   return files;
 }
 
-/// A resolved scenario's text without its comment lines (how it was named, where overrides came from).
-static std::string without_comments(const std::string& text) {
-  std::istringstream in(text);
-  std::string line, kept;
-  while (std::getline(in, line))
-    if (line.rfind('#', 0) != 0) kept += line + "\n";
-  return kept;
+bool run_ok(const fs::path& run_dir) {
+  const fs::path summary = run_dir / "summary.json";
+  if (!fs::exists(summary)) return false;
+  try {
+    return YAML::LoadFile(summary.string())["status"].as<std::string>("") == "ok";
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+}
+
+bool resolves_as_before(const Scenario& scenario, const fs::path& run_dir) {
+  const fs::path resolved = run_dir / "scenario.resolved.yaml";
+  if (!fs::exists(resolved)) return false;
+  auto emitted = [](const YAML::Node& node) {
+    YAML::Emitter out;
+    out << node;
+    return std::string(out.c_str());
+  };
+  try {  // both through the parser: the same tree gives the same text whatever the comments
+    return emitted(YAML::LoadFile(resolved.string())) == emitted(YAML::Load(emitted(scenario.root)));
+  } catch (const YAML::Exception&) {
+    return false;
+  }
 }
 
 fs::path resume_from_checkpoint(Scenario& scenario, const fs::path& run_dir) {
   const fs::path resolved = run_dir / "scenario.resolved.yaml";
   if (!fs::exists(resolved)) throw InputError(run_dir.string() + ": not a run folder (no scenario.resolved.yaml)");
-  if (without_comments(read_text_file(resolved)) != without_comments(resolved_text(scenario)))
+  if (!resolves_as_before(scenario, run_dir))
     throw InputError(run_dir.string() + ": the scenario reads differently now than when the run started (its resolved "
                      "form differs from " + resolved.string() + "): resuming would mix two scenarios; start a new run");
   const std::vector<fs::path> files = checkpoint_files(run_dir);
   if (files.empty())
-    throw InputError(run_dir.string() + (read_text_file(run_dir / "summary.json").find("\"status\": \"ok\"") != std::string::npos
-                                             ? ": the run has finished (summary.json): nothing to resume"
-                                             : ": the run has no checkpoint to resume from (checkpoints/)"));
+    throw InputError(run_dir.string() + (run_ok(run_dir) ? ": the run has finished (summary.json): nothing to resume"
+                                                         : ": the run has no checkpoint to resume from (checkpoints/)"));
   std::string problems;
   for (const fs::path& file : files) {
     try {
@@ -320,7 +307,7 @@ RunSummary run_scenario(Scenario& scenario, const PluginRegistry& registry, cons
       progress(done);
       if (scenario.scene.step == kill_at) std::raise(SIGKILL);
       if (scenario.scene.step == term_at) std::raise(SIGTERM);
-      if (stop_signal != 0) throw Interrupted{stop_signal};
+      if (StopSignals::noted() != 0) throw Interrupted{StopSignals::noted()};
       if (done < steps && checkpoints.due(scenario.scene.step, elapsed())) try {
           checkpoints.write(simulation, wear, elapsed());
         } catch (const std::exception& e) {  // a full disk must not end the run: the next one may succeed

@@ -283,16 +283,6 @@ fs::path sweep_output_dir(const Sweep& sweep, const SweepOptions& options) {
 
 namespace sweep_detail {
 
-bool run_ok(const fs::path& dir) {
-  const fs::path summary = dir / "summary.json";
-  if (!fs::exists(summary)) return false;
-  try {
-    return YAML::LoadFile(summary.string())["status"].as<std::string>("") == "ok";
-  } catch (const YAML::Exception&) {
-    return false;
-  }
-}
-
 VariantInputs variant_inputs(const Sweep& sweep, const SweepVariant& variant, const fs::path& state) {
   VariantInputs in{sweep.set, sweep.set_sources};
   if (sweep.continuation && !state.empty()) {

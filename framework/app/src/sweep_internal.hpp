@@ -9,9 +9,6 @@
 
 namespace millsim::sweep_detail {
 
-/// A run folder whose summary.json says ok.
-bool run_ok(const std::filesystem::path& dir);
-
 /// The overrides a variant runs with: the sweep's `set:`, the continuation's state and end time
 /// (when `state` is given), then the variant's own values; with their sources.
 struct VariantInputs {

@@ -10,6 +10,7 @@
 #include <millsim/version.hpp>
 
 #include "json.hpp"
+#include "stop_signals.hpp"
 #include "sweep_internal.hpp"
 
 #include <fcntl.h>
@@ -159,8 +160,7 @@ ContinuedRun continued_run(const SweepContinuation& c, PluginRegistry& registry)
     run.status = read_text_file(record) == run.fingerprint + "\n" ? BaseRun::current : BaseRun::changed;
     return run;
   }
-  const bool same = fs::exists(run.dir / "scenario.resolved.yaml") &&
-                    emitted(YAML::LoadFile((run.dir / "scenario.resolved.yaml").string())) == emitted(YAML::Load(emitted(scenario.root)));
+  const bool same = resolves_as_before(scenario, run.dir);
   run.status = same ? BaseRun::current : BaseRun::changed;
   if (same) write_text_atomically(record, run.fingerprint + "\n");
   return run;
@@ -435,22 +435,14 @@ bool child_succeeded(const SweepVariant& v, const fs::path& out, int status, con
   return false;
 }
 
-volatile std::sig_atomic_t stop_signal = 0;
-extern "C" void on_stop_signal(int signal) { stop_signal = signal; }
-
 /// While a pool runs: SIGINT and SIGTERM (Ctrl-C, a scheduler's time limit) are noted and the
 /// children stopped; children still running when the pool leaves (a signal, an error) are
 /// terminated and reaped, never left to write on.
 struct PoolGuard {
   std::vector<Child>& running;
-  struct sigaction old_int {}, old_term {}, old_child {};
+  const StopSignals signals;
+  struct sigaction old_child {};
   explicit PoolGuard(std::vector<Child>& r) : running(r) {
-    stop_signal = 0;
-    struct sigaction stop {};
-    stop.sa_handler = on_stop_signal;
-    sigemptyset(&stop.sa_mask);
-    sigaction(SIGINT, &stop, &old_int);
-    sigaction(SIGTERM, &stop, &old_term);
     struct sigaction child {};
     child.sa_handler = SIG_DFL;  // an inherited SIG_IGN would let the kernel reap the children before waitpid
     sigemptyset(&child.sa_mask);
@@ -459,8 +451,6 @@ struct PoolGuard {
   ~PoolGuard() {
     for (const Child& c : running) kill(c.pid, SIGTERM);
     for (const Child& c : running) waitpid(c.pid, nullptr, 0);
-    sigaction(SIGINT, &old_int, nullptr);
-    sigaction(SIGTERM, &old_term, nullptr);
     sigaction(SIGCHLD, &old_child, nullptr);
   }
 };
@@ -522,8 +512,8 @@ int run_sweep(const Sweep& sweep, PluginRegistry& registry, const SweepOptions& 
   };
   std::reverse(waiting.begin(), waiting.end());  // pop_back takes them in the file's order
   while (!waiting.empty() || !running.empty()) {
-    if (stop_signal != 0)
-      throw InterruptedError("sweep " + sweep.name + " interrupted by signal " + std::to_string(stop_signal) + " with " +
+    if (StopSignals::noted() != 0)
+      throw InterruptedError("sweep " + sweep.name + " interrupted by signal " + std::to_string(StopSignals::noted()) + " with " +
                              std::to_string(running.size()) + " variant(s) running (stopped with a checkpoint); a rerun goes on");
     bool changed = false;
     while (!waiting.empty() && static_cast<int>(running.size()) < std::max(1, options.jobs)) {

@@ -63,13 +63,7 @@ StudyMill mill_facts(const Scenario& scenario) {
 }
 
 bool run_finished(const fs::path& run_dir) {
-  const fs::path summary = run_dir / "summary.json";
-  if (!fs::exists(summary) || !fs::exists(run_dir / "final_state.h5") || !fs::exists(run_dir / "wear.h5")) return false;
-  try {
-    return YAML::LoadFile(summary.string())["status"].as<std::string>("") == "ok";
-  } catch (const YAML::Exception&) {
-    return false;
-  }
+  return fs::exists(run_dir / "final_state.h5") && fs::exists(run_dir / "wear.h5") && run_ok(run_dir);
 }
 
 /// The study's context while it runs.

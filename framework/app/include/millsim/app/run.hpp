@@ -62,6 +62,13 @@ struct MILLSIM_API RunOptions {
 MILLSIM_API RunSummary run_scenario(Scenario& scenario, const PluginRegistry& registry,
                                     const RunOptions& options);
 
+/// Whether the run in `run_dir` finished: its summary.json says ok.
+MILLSIM_API bool run_ok(const std::filesystem::path& run_dir);
+
+/// Whether the run in `run_dir` was made from `scenario` as it resolves now: its
+/// scenario.resolved.yaml holds the same tree (comments, which name files and overrides, aside).
+MILLSIM_API bool resolves_as_before(const Scenario& scenario, const std::filesystem::path& run_dir);
+
 /// A run folder's checkpoints (checkpoints/checkpoint_<step>.h5), the newest first.
 MILLSIM_API std::vector<std::filesystem::path> checkpoint_files(const std::filesystem::path& run_dir);
 
