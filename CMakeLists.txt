@@ -26,6 +26,21 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}
 set(MILLSIM_PLUGIN_SUBDIR ${CMAKE_INSTALL_LIBDIR}/millsim/plugins)
 set(MILLSIM_PLUGIN_BUILD_DIR ${PROJECT_BINARY_DIR}/${MILLSIM_PLUGIN_SUBDIR})
 
+# Checking builds (docs/reliability.md): sanitizers on every target, plugins included, and the
+# libFuzzer targets in tests/fuzz. tools/check-build.sh configures them; a Release build has none.
+set(MILLSIM_SANITIZE "" CACHE STRING "-fsanitize= list for every target, e.g. address,undefined or thread; empty: none")
+option(MILLSIM_FUZZ "Build the libFuzzer targets (tests/fuzz, clang only) and instrument every target for them" OFF)
+if(MILLSIM_SANITIZE)
+  add_compile_options(-fsanitize=${MILLSIM_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${MILLSIM_SANITIZE})
+endif()
+if(MILLSIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "MILLSIM_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(yaml-cpp REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
@@ -46,6 +61,9 @@ add_subdirectory(plugins)
 if(MILLSIM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(MILLSIM_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 include(CMakePackageConfigHelpers)

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs millsim's build and test dependencies from Debian packages. Idempotent: packages
 # already present are left as they are, and nothing is fetched when all are there.
-# --docs also installs what the plotting and study tools need (python3-matplotlib, numpy, yaml).
+# --docs also installs what the plotting and study tools need (python3-matplotlib, numpy, yaml);
+# --checks what the checking build needs (tools/check-build.sh: clang, its sanitizer and libFuzzer
+# runtimes, LLVM's OpenMP).
 set -euo pipefail
 
 packages=(
@@ -9,7 +11,10 @@ packages=(
   libyaml-cpp-dev libeigen3-dev libboost-dev libcli11-dev
   libhdf5-dev libvtk9-dev libgmsh-dev catch2
 )
-if [ "${1:-}" = "--docs" ]; then packages+=(python3-matplotlib python3-numpy python3-yaml); fi
+case "${1:-}" in
+  --docs) packages+=(python3-matplotlib python3-numpy python3-yaml) ;;
+  --checks) packages+=(clang-14 libclang-rt-14-dev libomp-14-dev) ;;
+esac
 
 missing=()
 for p in "${packages[@]}"; do

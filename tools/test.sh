@@ -1,7 +1,12 @@
 #!/usr/bin/env bash
-# Installs dependencies, builds, and runs the whole test suite (the README's test command).
+# Installs dependencies, builds, and runs the whole test suite (the README's test command): the
+# Release build's tests, then the checking build's (tools/check-build.sh: the unit and physics
+# tests under AddressSanitizer and UndefinedBehaviorSanitizer, and every fuzz target for 60 s).
+# --no-checks leaves the checking build out; other arguments go to ctest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+checks=1
+if [ "${1:-}" = "--no-checks" ]; then checks=0; shift; fi
 tools/install-deps.sh
 tools/build.sh
 # The Slurm test (label slurm) needs a Slurm: a one-node one on this machine, started as root.
@@ -18,3 +23,5 @@ cd build
 # machine). Results do not depend on it.
 export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}"
 ctest --output-on-failure -j"$(nproc)" "$@"
+cd ..
+if [ $checks -eq 1 ]; then tools/check-build.sh; fi

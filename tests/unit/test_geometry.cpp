@@ -13,6 +13,7 @@
 
 using namespace millsim;
 using namespace test_support;
+using Catch::Matchers::Contains;
 
 TEST_CASE("closest point on a triangle in each Voronoi region", "[geometry]") {
   const Vec3 p0(0, 0, 0), p1(1, 0, 0), p2(0, 1, 0);
@@ -55,6 +56,26 @@ TEST_CASE("STL files round-trip through VTK", "[geometry]") {
   CHECK(back.vertices.size() == mesh.vertices.size());  // coincident points merged
   for (std::size_t f = 0; f < mesh.facets(); ++f) CHECK(back.area[f] == Approx(mesh.area[f] * 1e6).epsilon(1e-5));
   CHECK_THROWS_AS(read_stl(dir / "missing.stl"), InputError);
+}
+
+TEST_CASE("an STL file that is neither a sized binary nor ASCII text is refused before VTK reads it", "[geometry]") {
+  // found by tests/fuzz: VTK took bytes 80-83 of such a file as a triangle count and allocated for it
+  const fs::path dir = scratch_dir("stl_layout");
+  const Mesh mesh = make_cylinder(0.3, 0.1, 8, 1);
+  write_stl(mesh, dir / "good.stl");
+  std::string bytes = read_text(dir / "good.stl");
+  REQUIRE(bytes.size() == 84 + 50 * mesh.facets());
+  bytes.resize(bytes.size() - 10);  // a truncated copy
+  write_text(dir / "truncated.stl", bytes);
+  CHECK_THAT(input_error_of([&] { read_stl(dir / "truncated.stl"); }),
+             Contains("neither an ASCII STL") &&
+                 Contains("its header gives " + std::to_string(mesh.facets()) + " triangles, which take " +
+                          std::to_string(84 + 50 * mesh.facets()) + " bytes; the file has " + std::to_string(bytes.size())));
+  write_text(dir / "text.stl", "hello, no solid here\n");
+  CHECK_THAT(input_error_of([&] { read_stl(dir / "text.stl"); }), Contains("shorter than a binary STL's 84-byte header"));
+  write_text(dir / "ascii.stl", "solid t\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n"
+                                "   vertex 0 1 0\n  endloop\n endfacet\nendsolid t\n");
+  CHECK(read_stl(dir / "ascii.stl").facets() == 1);
 }
 
 TEST_CASE("kinematics: the velocity field is the time derivative of the pose", "[geometry]") {

@@ -47,4 +47,44 @@ TEST_CASE("malformed --set arguments are refused", "[overrides]") {
   CHECK_THAT(input_error_of([] { load_with({"bodies.7.radius=1"}); }), Contains("is not an index of the list"));
   CHECK_THAT(input_error_of([] { load_with({"time..dt=1"}); }), Contains("empty key"));
   CHECK_THAT(input_error_of([] { load_with({"scenario.x=1"}); }), Contains("inside a value, not a map"));
+  // found by tests/fuzz: an index past 64 bits threw std::out_of_range; a trailing dot was dropped
+  CHECK_THAT(input_error_of([] { load_with({"bodies.99999999999999999999999.radius=1"}); }),
+             Contains("is not an index of the list"));
+  CHECK_THAT(input_error_of([] { load_with({"time.=1"}); }), Contains("empty key"));
+}
+
+TEST_CASE("integers in any YAML number form are read as the validator accepted them", "[overrides]") {
+  // found by tests/fuzz: 099 and 1e3 passed the integer check, then YAML's own conversion threw
+  PluginRegistry registry;
+  load_plugins(registry);
+  const std::string lattice = R"(scenario: lattice
+materials: {steel: {density: 7640}}
+time: {dt: 1.0e-5, end: 1.0e-3}
+bodies:
+  - {type: lattice, material: steel, radius: 0.005, low: [0, 0, 0], high: [0.2, 0.2, 0.2], count: 8}
+contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.8, mu: 0.75}
+)";
+  CHECK(load_scenario_text(lattice, "l.yaml", {"bodies.0.count=099"}, registry).scene.spheres.size() == 99);
+  CHECK(load_scenario_text(lattice, "l.yaml", {"bodies.0.count=1e2"}, registry).scene.spheres.size() == 100);
+  CHECK_THAT(input_error_of([&] { load_scenario_text(lattice, "l.yaml", {"bodies.0.count=1e30"}, registry); }),
+             Contains("expected an integer of at most 2^53"));
+}
+
+TEST_CASE("YAML nested too deep or expanding past a million nodes is refused before it is walked", "[overrides]") {
+  PluginRegistry registry;
+  load_plugins(registry);
+  const std::string deep = std::string(200, '[') + std::string(200, ']');
+  CHECK_THAT(input_error_of([&] { load_scenario_text("description: " + deep + "\n", "d.yaml", {}, registry); }),
+             Contains("d.yaml: YAML nested more than 64 levels deep"));
+  // nine levels of nine aliases each: 9^9 nodes once expanded, a few hundred bytes of text
+  std::string laughs = "a0: &a0 [x, x, x, x, x, x, x, x, x]\n";
+  for (int level = 1; level < 9; ++level) {
+    const std::string previous = "*a" + std::to_string(level - 1);
+    laughs += "a" + std::to_string(level) + ": &a" + std::to_string(level) + " [";
+    for (int k = 0; k < 9; ++k) laughs += previous + (k < 8 ? ", " : "]\n");
+  }
+  CHECK_THAT(input_error_of([&] { load_scenario_text(laughs, "l.yaml", {}, registry); }),
+             Contains("more than 1000000 nodes once its aliases are expanded"));
+  CHECK_THAT(input_error_of([] { load_with({"contact.mu=" + std::string(100, '[') + std::string(100, ']')}); }),
+             Contains("--set contact.mu: YAML nested more than 64 levels deep"));
 }

@@ -7,6 +7,7 @@
 #include <millsim/io/meshes.hpp>
 
 #include <Eigen/Geometry>
+#include <unsupported/Eigen/BVH>
 
 #include <algorithm>
 #include <cctype>
@@ -625,20 +626,48 @@ void read_mill(const BlockValidator& check, YAML::Node block, const std::string&
 
 namespace {
 
-/// Whether `c` lies on the side of the mesh its facets face, judged at its closest facets
-/// (every facet whose closest point is as near: an edge or a vertex shares it).
-bool facing_side(const Mesh& mesh, const std::vector<Eigen::AlignedBox3d>& boxes, const Vec3& c) {
+using FacetTree = Eigen::KdBVH<double, 3, int>;
+
+/// The squared distance from `c` to its closest facet (Eigen's BVMinimize over the facet tree).
+struct ClosestFacet {
+  using Scalar = double;
+  const Mesh& mesh;
+  Vec3 c;
+  double minimumOnVolume(const Eigen::AlignedBox3d& box) const { return box.squaredExteriorDistance(c); }
+  double minimumOnObject(int f) const {
+    const Eigen::Vector3i& t = mesh.triangles[static_cast<std::size_t>(f)];
+    return (c - closest_point_on_triangle(c, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]).point)
+        .squaredNorm();
+  }
+};
+
+/// Sums the normals of every facet as close to `c` as the closest one (an edge or a vertex is
+/// shared by several), keeping the closest point (Eigen's BVIntersect over the facet tree).
+struct NearestFacets {
+  const Mesh& mesh;
+  Vec3 c;
+  double limit;  // squared distance, the closest one's with a relative margin
   double best = INFINITY;
   Vec3 normal_sum = Vec3::Zero(), nearest = Vec3::Zero();
-  for (std::size_t f = 0; f < mesh.facets(); ++f) {
-    if (boxes[f].squaredExteriorDistance(c) > best * (1.0 + 1e-9)) continue;
-    const Eigen::Vector3i& t = mesh.triangles[f];
+  bool intersectVolume(const Eigen::AlignedBox3d& box) const { return box.squaredExteriorDistance(c) <= limit; }
+  bool intersectObject(int f) {
+    const Eigen::Vector3i& t = mesh.triangles[static_cast<std::size_t>(f)];
     const Vec3 p = closest_point_on_triangle(c, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]).point;
     const double d2 = (c - p).squaredNorm();
-    if (d2 < best * (1.0 - 1e-9)) best = d2, normal_sum = mesh.normal[f], nearest = p;
-    else if (d2 <= best * (1.0 + 1e-9)) normal_sum += mesh.normal[f];
+    if (d2 > limit) return false;
+    normal_sum += mesh.normal[static_cast<std::size_t>(f)];
+    if (d2 < best) best = d2, nearest = p;
+    return false;  // visit every one
   }
-  return (c - nearest).dot(normal_sum) > 0.0;
+};
+
+/// Whether `c` lies on the side of the mesh its facets face, judged at its closest facets.
+bool facing_side(const Mesh& mesh, const FacetTree& tree, const Vec3& c) {
+  ClosestFacet closest{mesh, c};
+  const double d2 = Eigen::BVMinimize(tree, closest);
+  NearestFacets nearest{mesh, c, d2 * (1.0 + 1e-9)};
+  Eigen::BVIntersect(tree, nearest);
+  return (c - nearest.nearest).dot(nearest.normal_sum) > 0.0;
 }
 
 }  // namespace
@@ -647,13 +676,17 @@ void check_enclosure(const BlockValidator& check, const YAML::Node& list, const 
   for (const Mesh& mesh : scene.meshes) {
     if (mesh.motion.omega == 0.0 || mesh.facets() == 0) continue;
     std::vector<Eigen::AlignedBox3d> boxes(mesh.facets());
-    for (std::size_t f = 0; f < mesh.facets(); ++f)
+    std::vector<int> facets(mesh.facets());
+    for (std::size_t f = 0; f < mesh.facets(); ++f) {
+      facets[f] = static_cast<int>(f);
       for (int k = 0; k < 3; ++k) boxes[f].extend(mesh.vertices[static_cast<std::size_t>(mesh.triangles[f][k])]);
+    }
+    const FacetTree tree(facets.begin(), facets.end(), boxes.begin(), boxes.end());
     const Eigen::Isometry3d to_mesh = mesh.motion.pose(scene.time).inverse();
     const Spheres& s = scene.spheres;
     std::vector<char> outside(s.size(), 0);
 #pragma omp parallel for schedule(dynamic, 64)
-    for (std::size_t i = 0; i < s.size(); ++i) outside[i] = facing_side(mesh, boxes, to_mesh * s.x[i]) ? 0 : 1;
+    for (std::size_t i = 0; i < s.size(); ++i) outside[i] = facing_side(mesh, tree, to_mesh * s.x[i]) ? 0 : 1;
     const auto count = std::count(outside.begin(), outside.end(), 1);
     if (count == 0) continue;
     const auto first = static_cast<std::size_t>(std::find(outside.begin(), outside.end(), 1) - outside.begin());

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -14,10 +15,58 @@ namespace millsim {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// Scenarios nest a handful of levels and hold some thousands of nodes. Deeper nesting or an alias
+// tree that expands past the limit (the "billion laughs") is refused before anything walks it:
+// the validators and the emitter recurse and follow aliases.
+constexpr int yaml_depth_limit = 64;
+constexpr std::size_t yaml_node_limit = 1'000'000;
+
+struct YamlWalk {
+  std::size_t nodes = 0;
+  bool too_deep = false;
+  bool too_many = false;
+};
+
+void walk_yaml(const YAML::Node& node, int depth, YamlWalk& walk) {
+  if (walk.too_deep || walk.too_many) return;
+  if (++walk.nodes > yaml_node_limit) {
+    walk.too_many = true;
+    return;
+  }
+  if (depth > yaml_depth_limit) {
+    walk.too_deep = true;
+    return;
+  }
+  if (node.IsSequence()) {
+    for (const auto& item : node) walk_yaml(item, depth + 1, walk);
+  } else if (node.IsMap()) {
+    for (const auto& item : node) {
+      walk_yaml(item.first, depth + 1, walk);
+      walk_yaml(item.second, depth + 1, walk);
+    }
+  }
+}
+
+}  // namespace
+
+void check_yaml_limits(const YAML::Node& root, const std::string& where) {
+  YamlWalk walk;
+  walk_yaml(root, 0, walk);
+  if (walk.too_deep)
+    throw InputError(where + ": YAML nested more than " + std::to_string(yaml_depth_limit) + " levels deep");
+  if (walk.too_many)
+    throw InputError(where + ": YAML with more than " + std::to_string(yaml_node_limit) +
+                     " nodes once its aliases are expanded");
+}
+
 YAML::Node load_yaml_file(const fs::path& file) {
   require_readable_file(file);
   try {
-    return YAML::LoadFile(file.string());
+    YAML::Node root = YAML::LoadFile(file.string());
+    check_yaml_limits(root, file.string());
+    return root;
   } catch (const YAML::ParserException& e) {
     throw InputError(std::vector<Diagnostic>{
         {{file.string(), e.mark.line + 1, e.mark.column + 1}, "", "YAML syntax error: " + e.msg}});
@@ -28,8 +77,10 @@ YAML::Node load_yaml_file(const fs::path& file) {
 
 namespace {
 
-bool is_index(const std::string& part) {
-  return !part.empty() && part.find_first_not_of("0123456789") == std::string::npos;
+/// A sequence index of at most 9 digits (no list is longer), else none.
+std::optional<std::size_t> index_of(const std::string& part) {
+  if (part.empty() || part.size() > 9 || part.find_first_not_of("0123456789") != std::string::npos) return {};
+  return std::stoul(part);
 }
 
 /// Walks `path` from `node`, creating maps on the way; sequence items are addressed by index.
@@ -38,10 +89,11 @@ void set_path(YAML::Node node, const std::vector<std::string>& parts, const YAML
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     const std::string& part = parts[i];
     if (node.IsSequence()) {
-      if (!is_index(part) || std::stoul(part) >= node.size())
+      const auto index = index_of(part);
+      if (!index || *index >= node.size())
         throw InputError("--set " + text + ": '" + part + "' is not an index of the list (size " +
                          std::to_string(node.size()) + ")");
-      node.reset(node[std::stoul(part)]);
+      node.reset(node[*index]);
       continue;
     }
     if (node.IsScalar())
@@ -54,9 +106,10 @@ void set_path(YAML::Node node, const std::vector<std::string>& parts, const YAML
   if (node.IsScalar())
     throw InputError("--set " + text + ": '" + last + "' is inside a value, not a map");
   if (node.IsSequence()) {
-    if (!is_index(last) || std::stoul(last) >= node.size())
+    const auto index = index_of(last);
+    if (!index || *index >= node.size())
       throw InputError("--set " + text + ": '" + last + "' is not an index of the list");
-    node[std::stoul(last)] = value;
+    node[*index] = value;
   } else {
     node[last] = value;
   }
@@ -73,9 +126,11 @@ std::string apply_override(YAML::Node root, const std::string& text) {
     if (part.empty()) throw InputError("--set " + text + ": empty key in '" + path + "'");
     parts.push_back(part);
   }
+  if (path.back() == '.') throw InputError("--set " + text + ": empty key in '" + path + "'");
   YAML::Node value;
   try {
     value = YAML::Load(text.substr(equals + 1));
+    check_yaml_limits(value, "--set " + path);
   } catch (const YAML::Exception& e) {
     throw InputError("--set " + text + ": the value is not valid YAML: " + e.msg);
   }
@@ -417,6 +472,7 @@ Scenario load_scenario_text(const std::string& yaml, const std::string& name,
   YAML::Node root;
   try {
     root = YAML::Load(yaml);
+    check_yaml_limits(root, name);
   } catch (const YAML::ParserException& e) {
     throw InputError(
         std::vector<Diagnostic>{{{name, e.mark.line + 1, e.mark.column + 1}, "", "YAML syntax error: " + e.msg}});

@@ -3,7 +3,10 @@
 #include <millsim/io/hdf5.hpp>
 #include <millsim/version.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <sstream>
+#include <utility>
 
 namespace millsim {
 
@@ -95,11 +98,21 @@ void read_spheres(const H5File& h5, Scene& scene) {
   const auto m = h5.read_doubles("/spheres/mass");
   const auto v = h5.read_vec3("/spheres/v");
   const auto w = h5.read_vec3("/spheres/w");
+  const std::string file = h5.path().string();
+  for (const auto& [name, rows] : {std::pair{"material", material.size()}, {"radius", r.size()}, {"mass", m.size()},
+                                   {"v", v.size()}, {"w", w.size()}})
+    if (rows != s.size())
+      throw InputError(file + ": /spheres/" + name + " has " + std::to_string(rows) + " rows, /spheres/x " +
+                       std::to_string(s.size()) + ": the file is damaged");
   read_ids(h5, s);
   for (std::size_t i = 0; i < s.size(); ++i) {
+    const std::string sphere = file + ": sphere " + std::to_string(i) + ": ";
     if (material[i] < 0 || material[i] >= static_cast<int>(names.size()))
-      throw InputError(h5.path().string() + ": /spheres/material: sphere " + std::to_string(i) +
-                       " has no valid material index");
+      throw InputError(sphere + "/spheres/material is no valid material index");
+    if (!(r[i] > 0.0 && std::isfinite(r[i]) && m[i] > 0.0 && std::isfinite(m[i])))
+      throw InputError(sphere + "expected a finite radius and mass > 0");
+    if (!x[i].allFinite() || !v[i].allFinite() || !w[i].allFinite())
+      throw InputError(sphere + "expected a finite position, velocity and angular velocity");
     s.x[i] = x[i];
     s.v[i] = v[i];
     s.w[i] = w[i];
@@ -109,6 +122,20 @@ void read_spheres(const H5File& h5, Scene& scene) {
     s.material[i] = material_of_file[material[i]];
     s.f[i].setZero();
     s.torque[i].setZero();
+  }
+}
+
+/// Whether a saved contact names bodies the scene has: sphere a with sphere b, facet b of mesh
+/// `body`, or plane b.
+bool contact_refers_to_scene(const Scene& scene, int kind, int a, int b, int body) {
+  const auto within = [](int index, std::size_t size) { return index >= 0 && static_cast<std::size_t>(index) < size; };
+  if (!within(a, scene.spheres.size())) return false;
+  switch (kind) {
+    case static_cast<int>(ContactKind::sphere_sphere): return within(b, scene.spheres.size());
+    case static_cast<int>(ContactKind::sphere_facet):
+      return within(body, scene.meshes.size()) && within(b, scene.meshes[static_cast<std::size_t>(body)].facets());
+    case static_cast<int>(ContactKind::sphere_plane): return within(b, scene.planes.size());
+    default: return false;
   }
 }
 
@@ -123,14 +150,17 @@ void read_contacts(const H5File& h5, const Scene& scene, ContactList& c) {
     throw InputError(bad + "columns of different lengths");
   c.clear();
   for (std::size_t k = 0; k < a.size(); ++k) {
-    if (kind[k] < 0 || kind[k] > 2 || a[k] < 0 || a[k] >= static_cast<int>(scene.spheres.size()))
-      throw InputError(bad + "contact " + std::to_string(k) + " refers to no sphere or has an unknown kind");
+    if (!contact_refers_to_scene(scene, kind[k], a[k], b[k], body[k]) || !normal[k].allFinite())
+      throw InputError(bad + "contact " + std::to_string(k) +
+                       " refers to no sphere, facet or plane of the scene, has an unknown kind or a non-finite normal");
     c.add(static_cast<ContactKind>(kind[k]), a[k], b[k], body[k], normal[k], 0.0, Vec3::Zero());
   }
   c.facet_identity_per_mesh = h5.int_attribute("/contacts", "facet_identity_per_mesh") != 0;
   for (const std::string& name : h5.members("/contacts/history")) {
     const auto values = h5.read_doubles("/contacts/history/" + name);
     if (values.size() != a.size()) throw InputError(bad + "history column " + name + " has the wrong length");
+    if (!std::all_of(values.begin(), values.end(), [](double x) { return std::isfinite(x); }))
+      throw InputError(bad + "history column " + name + " holds a non-finite value");
     c.history(c.add_history_column(name)) = values;
   }
 }

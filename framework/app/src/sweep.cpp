@@ -210,8 +210,10 @@ void read_slurm(const BlockValidator& check, const YAML::Node& block, Sweep& swe
 
 bool is_sweep_file(const fs::path& file) {
   if (!is_study_file(file)) return false;
-  const YAML::Node type = load_yaml_file(file)["study"]["type"];
-  return type.IsScalar() && type.Scalar() == "sweep";
+  const YAML::Node study = load_yaml_file(file)["study"];
+  if (!study.IsMap()) return false;
+  const YAML::Node type = study["type"];  // a missing key gives an invalid node: IsDefined first
+  return type.IsDefined() && type.IsScalar() && type.Scalar() == "sweep";
 }
 
 Sweep read_sweep(const fs::path& file, const std::vector<std::string>& overrides, PluginRegistry&) {

@@ -408,14 +408,21 @@ double calibrated_constant(const fs::path& folder, const std::string& model, con
   if (!in) throw InputError(file.string() + ": no such file (run the calibrated study first)");
   std::string line;
   std::getline(in, line);
-  while (std::getline(in, line)) {
+  for (int line_number = 2; std::getline(in, line); ++line_number) {
     std::vector<std::string> cells;
     std::stringstream row(line);
     for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
     if (cells.size() < 4 || cells[0] != model) continue;
+    const auto number = [&](const std::string& cell) {
+      try {
+        return std::stod(cell);
+      } catch (const std::exception&) {
+        throw InputError(file.string() + ":" + std::to_string(line_number) + ": expected a number, got '" + cell + "'");
+      }
+    };
     const bool match = interval == "all" ? cells[1] == "all"
-                                         : cells[1] != "all" && std::abs(std::stod(cells[1]) - std::stod(interval)) < 1e-9;
-    if (match) return std::stod(cells[3]);
+                                         : cells[1] != "all" && std::abs(number(cells[1]) - number(interval)) < 1e-9;
+    if (match) return number(cells[3]);
   }
   throw InputError(file.string() + ": no K for model " + model + " and interval " + interval);
 }
@@ -480,6 +487,7 @@ WearStudy read_wear_study(const fs::path& file, const std::vector<std::string>& 
   WearStudy study;
   study.file = file;
   study.dir = fs::absolute(file).parent_path();
+  if (!check.expect_map(root, "")) diagnostics.throw_if_any();
   check.reject_unknown_keys(root, "", {"study"});
   static const ParamSpecs specs{
       ParamSpec::choice("type", {"wear", "sweep"}, "the kind of study: wear, the multi-step liner-wear study (sweep: docs/sweeps.md)"),

@@ -3,7 +3,6 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <ranges>
 #include <tuple>
 
 namespace millsim {
@@ -299,9 +298,16 @@ template <class CurAt, class OldAt>
 void ContactList::carry_packed(const ContactList& previous, CurAt cur_at, OldAt old_at) {
   const std::vector<std::uint64_t>& old_keys = previous.keys_;
   const std::size_t old_count = old_keys.size();
-  auto first_not_below = [&](std::uint64_t wanted) {  // binary search over positions in key order
-    const auto positions = std::views::iota(std::size_t{0}, old_count);
-    return *std::ranges::partition_point(positions, [&](std::size_t p) { return old_keys[old_at(p)] < wanted; });
+  // Binary search over positions in key order, written out: clang 14 with libstdc++ 12 (the
+  // checking build, docs/reliability.md) cannot use iota_view in the ranges algorithms.
+  auto first_not_below = [&](std::uint64_t wanted) {
+    std::size_t low = 0, high = old_count;
+    while (low < high) {
+      const std::size_t mid = low + (high - low) / 2;
+      if (old_keys[old_at(mid)] < wanted) low = mid + 1;
+      else high = mid;
+    }
+    return low;
   };
   const std::int64_t n = static_cast<std::int64_t>(size());
   constexpr std::int64_t chunk = 2048;

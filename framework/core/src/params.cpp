@@ -184,7 +184,11 @@ const YAML::Node& Params::value(const std::string& name) const {
 }
 
 double Params::number(const std::string& name) const { return value(name).as<double>(); }
-long long Params::integer(const std::string& name) const { return value(name).as<long long>(); }
+// Validated as a whole number within +-2^53 (check_value), so read through double: YAML's own
+// integer conversion refuses forms the validator accepts, such as 1e3 or 099.
+long long Params::integer(const std::string& name) const {
+  return static_cast<long long>(value(name).as<double>());
+}
 bool Params::boolean(const std::string& name) const { return value(name).as<bool>(); }
 std::string Params::string(const std::string& name) const { return value(name).as<std::string>(); }
 Eigen::Vector3d Params::vec3(const std::string& name) const {
@@ -220,6 +224,7 @@ bool BlockValidator::expect_sequence(const YAML::Node& node, const std::string& 
 
 void BlockValidator::reject_unknown_keys(const YAML::Node& block, const std::string& path,
                                          const std::vector<std::string>& allowed) const {
+  if (!block.IsMap()) return;  // not a map: expect_map's message, where the caller needs one
   std::set<std::string> seen;
   for (const auto& item : block) {
     const std::string key = item.first.Scalar();
@@ -263,6 +268,10 @@ bool BlockValidator::check_value(const YAML::Node& node, const std::string& path
       if (!finite_number(node, path, x)) return false;
       if (x != std::floor(x)) {
         error(node, path, "expected an integer, got " + describe(node));
+        return false;
+      }
+      if (std::abs(x) > 9007199254740992.0) {  // 2^53: every integer up to it is exact in a double
+        error(node, path, "expected an integer of at most 2^53 in magnitude, got " + describe(node));
         return false;
       }
       return range_ok(x);

@@ -123,7 +123,7 @@ void Simulation::adopt_state(const SavedState& state) {
   for (const auto& [key, saved] : state.plugins) {
     if (!state.keep_plugin_states) break;
     if (is_recorder_key(key) && !state.resume) continue;
-    const auto taker = std::find_if(keyed_plugins_.begin(), keyed_plugins_.end(), [&](const auto& p) { return p.first == key; });
+    const auto taker = std::find_if(keyed_plugins_.begin(), keyed_plugins_.end(), [&wanted = key](const auto& p) { return p.first == wanted; });
     if (taker == keyed_plugins_.end()) ignored_plugin_states_.push_back(key);
     else taker->second->restore_state(saved);
   }

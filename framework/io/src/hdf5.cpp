@@ -3,6 +3,7 @@
 
 #include <hdf5.h>
 
+#include <limits>
 #include <mutex>
 
 namespace millsim {
@@ -160,12 +161,30 @@ bool H5File::has(const std::string& name) const {
   }
 }
 
+namespace {
+
+/// millsim writes its datasets and attributes uncompressed: one that claims more bytes than the
+/// whole file holds is damaged, and is refused before anything is allocated for it.
+bool fits_in_file(hid_t file, hsize_t count, hsize_t element_size) {
+  hsize_t file_size = 0;
+  if (H5Fget_filesize(file, &file_size) < 0) return false;
+  return element_size > 0 && count <= file_size / element_size;
+}
+
+}  // namespace
+
 std::vector<std::size_t> H5File::shape(std::int64_t dataset, const std::string& name) const {
   Handle space{H5Dget_space(dataset), H5Sclose};
   const int rank = H5Sget_simple_extent_ndims(space.id);
   if (rank < 1 || rank > 2) fail(name, "expected a 1- or 2-dimensional dataset");
   hsize_t dims[2] = {0, 1};
-  H5Sget_simple_extent_dims(space.id, dims, nullptr);
+  if (H5Sget_simple_extent_dims(space.id, dims, nullptr) < 0) fail(name, "cannot read the dataset's shape");
+  Handle type{H5Dget_type(dataset), H5Tclose};
+  const hsize_t element_size = type.id < 0 ? 0 : H5Tget_size(type.id);
+  if (dims[1] == 0 || dims[0] > std::numeric_limits<hsize_t>::max() / dims[1] ||
+      !fits_in_file(id_, dims[0] * dims[1], element_size))
+    fail(name, "the dataset's shape (" + std::to_string(dims[0]) + " x " + std::to_string(dims[1]) +
+                   ") is larger than the file: the file is damaged");
   return {static_cast<std::size_t>(dims[0]), rank == 2 ? static_cast<std::size_t>(dims[1]) : 1};
 }
 
@@ -233,8 +252,11 @@ std::int64_t H5File::int_attribute(const std::string& object, const std::string&
 std::string H5File::string_attribute(const std::string& object, const std::string& key) const {
   Handle attribute = open_attribute(id_, path_, object, key);
   Handle type{H5Aget_type(attribute.id), H5Tclose};
-  if (H5Tget_class(type.id) != H5T_STRING) fail(object, "attribute '" + key + "' is not a string");
-  std::string value(H5Tget_size(type.id), '\0');
+  if (H5Tget_class(type.id) != H5T_STRING || H5Tis_variable_str(type.id) != 0)
+    fail(object, "attribute '" + key + "' is not a fixed-length string");
+  const std::size_t size = H5Tget_size(type.id);
+  if (size == 0 || !fits_in_file(id_, size, 1)) fail(object, "attribute '" + key + "' is damaged");
+  std::string value(size, '\0');
   Handle memory{H5Tcopy(H5T_C_S1), H5Tclose};
   H5Tset_size(memory.id, value.size());
   H5Tset_strpad(memory.id, H5T_STR_NULLPAD);
@@ -251,6 +273,7 @@ std::vector<std::string> H5File::members(const std::string& group) const {
   if (g.id < 0 || H5Gget_info(g.id, &info) < 0) fail(group, "not a group");
   for (hsize_t i = 0; i < info.nlinks; ++i) {
     const ssize_t size = H5Lget_name_by_idx(g.id, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+    if (size < 0 || !fits_in_file(id_, static_cast<hsize_t>(size), 1)) fail(group, "cannot read its members' names");
     std::string name(static_cast<std::size_t>(size) + 1, '\0');
     H5Lget_name_by_idx(g.id, ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), name.size(), H5P_DEFAULT);
     name.resize(static_cast<std::size_t>(size));

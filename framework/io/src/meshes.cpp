@@ -14,13 +14,50 @@
 #include <vtkSTLWriter.h>
 #include <vtkSmartPointer.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <iterator>
 #include <numbers>
 
 namespace millsim {
 
+namespace {
+
+/// Refuses a file that is neither a binary STL whose size matches its triangle count (84 + 50 n
+/// bytes) nor an ASCII one (text starting with "solid"): VTK's reader would take such a file's
+/// bytes 80-83 as a triangle count and allocate for it (tests/fuzz, docs/reliability.md).
+void check_stl_layout(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::uint32_t triangles = 0;  // little-endian, as the format
+  if (bytes.size() >= 84) std::memcpy(&triangles, bytes.data() + 80, sizeof triangles);
+  const std::uint64_t binary_size = 84 + 50 * static_cast<std::uint64_t>(triangles);
+  if (bytes.size() >= 84 && bytes.size() == binary_size) return;
+  const auto text = std::all_of(bytes.begin(), bytes.end(), [](char c) {
+    const auto u = static_cast<unsigned char>(c);
+    return (u >= 32 && u < 127) || std::isspace(u);
+  });
+  const auto start = bytes.find_first_not_of(" \t\r\n");
+  if (text && start != std::string::npos && bytes.compare(start, 5, "solid") == 0) return;
+  std::string message = file.string() + ": neither an ASCII STL (text starting with 'solid') nor a binary STL";
+  if (bytes.size() >= 84) {
+    message += " (its header gives " + std::to_string(triangles) + " triangles, which take " +
+               std::to_string(binary_size) + " bytes; the file has " + std::to_string(bytes.size()) + ")";
+  } else {
+    message += " (" + std::to_string(bytes.size()) + " bytes, shorter than a binary STL's 84-byte header)";
+  }
+  throw InputError(message);
+}
+
+}  // namespace
+
 Mesh read_stl(const std::filesystem::path& file, double scale) {
   require_readable_file(file, "STL file");
+  check_stl_layout(file);
   vtkNew<vtkSTLReader> reader;
   reader->SetFileName(file.c_str());
   reader->MergingOn();

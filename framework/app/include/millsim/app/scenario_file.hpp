@@ -15,8 +15,14 @@
 
 namespace millsim {
 
-/// Parses a YAML file; a syntax error becomes an InputError with file:line:col.
+/// Parses a YAML file; a syntax error becomes an InputError with file:line:col, and so does a
+/// tree beyond check_yaml_limits.
 MILLSIM_API YAML::Node load_yaml_file(const std::filesystem::path& file);
+
+/// Throws InputError (naming `where`) for YAML nested deeper than 64 levels or holding more than
+/// a million nodes once its aliases are expanded: limits no scenario comes near, checked before
+/// anything recursive walks the tree.
+MILLSIM_API void check_yaml_limits(const YAML::Node& root, const std::string& where);
 
 /// Applies "a.b.c=value" overrides (value parsed as YAML; numeric parts index sequences).
 /// Records each overridden path in `context` so messages can point at the command line, or at

@@ -1,0 +1,2 @@
+- study
+- type: wear
