@@ -2,7 +2,8 @@
 # The checking build (docs/reliability.md): clang with AddressSanitizer and
 # UndefinedBehaviorSanitizer on every target, plugins included, and the libFuzzer targets, in
 # ./build-check. Then, unless --build-only: the unit and physics tests under the sanitizers, and
-# every fuzz target for FUZZ_SECONDS (default 60) with a fixed seed, two at a time. CI runs it.
+# every fuzz target for FUZZ_SECONDS (default 60), as many at a time as there are cores, each
+# started from seed 1 (fork mode spreads its jobs over time, so runs differ). CI runs it.
 #   tools/check-build.sh [--build-only] [--fuzz-seconds N]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,5 +27,6 @@ export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1" UBSAN_OPTIONS="print_stack
 export OMP_WAIT_POLICY=passive
 (cd build-check && ctest --output-on-failure -j"$(nproc)" -L 'unit|physics')
 
-targets=$(sed -n 's/^\(fuzz_[a-z_]*\) .*/\1/p' tests/fuzz/seeds.txt | sort -u)
+targets=$(ls build-check/fuzz)
+[ -n "$targets" ] || { echo "check-build: no fuzz target was built" >&2; exit 1; }
 echo "$targets" | xargs -P "$(nproc)" -I{} tools/fuzz.sh {} "$fuzz_seconds" -seed=1

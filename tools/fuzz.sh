@@ -5,7 +5,8 @@
 # tools/check-build.sh. Exits non-zero on a crash, a hang (an input over 30 s), a memory blow-up
 # (over 2 GB), an exception other than millsim's input and numerical errors, or a sanitizer
 # report, in millsim's code; the input is kept in BUILD/fuzz-findings/TARGET/. Findings whose
-# report starts in a third-party library (tools/fuzz_origin.awk) are counted and kept apart.
+# report starts in a third-party library at a known fault (tests/fuzz/third-party.txt) are
+# counted and kept apart, in BUILD/fuzz-findings/TARGET/third-party/.
 # Extra arguments go to libFuzzer (e.g. -seed=1 for a repeatable run).
 #   tools/fuzz.sh fuzz_scenario 60
 set -euo pipefail
@@ -23,8 +24,10 @@ if [ ! -x "$binary" ]; then
   exit 2
 fi
 corpus=$build/fuzz-corpus/$target findings=$build/fuzz-findings/$target seeds=$build/fuzz-seeds/$target
-mkdir -p "$corpus" "$findings"
-rm -rf "$seeds" && mkdir -p "$seeds"
+replays=$build/fuzz-replays/$target
+rm -rf "$findings.previous" "$replays" "$seeds"
+[ -d "$findings" ] && mv "$findings" "$findings.previous"  # this run's findings only
+mkdir -p "$corpus" "$findings" "$replays" "$seeds"
 grep -v '^#' tests/fuzz/seeds.txt | while read -r name path; do
   if [ "$name" = "$target" ]; then
     if [ -d "$path" ]; then cp "$path"/* "$seeds"/; else cp "$path" "$seeds"/; fi
@@ -35,43 +38,75 @@ export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$PWD/tests/fuzz/lsan.supp:prin
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 export OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive
 # -detect_leaks=0: libFuzzer's own check after each input also counts what HDF5 and VTK keep in
-# their caches; LeakSanitizer still checks at the exit of every fuzzing process and test.
-options=(-timeout=30 -rss_limit_mb=2048 -max_len=65536 -detect_leaks=0 -artifact_prefix="$findings/" -print_final_stats=1)
+# their caches; LeakSanitizer still checks at the exit of every fuzzing process, and its reports
+# fail the run (below).
+limits=(-timeout=30 -rss_limit_mb=2048 -detect_leaks=0)
 regressions=tests/fuzz/regressions/$target
 if [ -d "$regressions" ] && [ -n "$(ls -A "$regressions")" ]; then
-  "$binary" "${options[@]}" "$regressions"/* > "$build/fuzz-$target-regressions.log" 2>&1 ||
-    { tail -40 "$build/fuzz-$target-regressions.log"; echo "fuzz $target: a regression input fails again" >&2; exit 1; }
+  "$binary" "${limits[@]}" "$regressions"/* > "$replays/regressions.log" 2>&1 ||
+    { tail -40 "$replays/regressions.log"; echo "fuzz $target: a regression input fails again" >&2; exit 1; }
 fi
+
+# The finding's origin: "millsim", or the third-party library and the reference of
+# tests/fuzz/third-party.txt that sets it apart.
+origin_of() {
+  local kind=$1 replay=$2 library
+  case $kind in timeout-*|oom-*|leak-*) echo millsim; return ;; esac
+  library=$(awk -v repo="$PWD" -f tools/fuzz_origin.awk "$replay")
+  [ "$library" = millsim ] && { echo millsim; return; }
+  # millsim's own buffers go to HDF5 through these: a fault under them may be millsim's
+  grep -qE "^    #[0-9]+ 0x[0-9a-f]+ in H5(A|D)read " "$replay" && { echo millsim; return; }
+  while read -r listed pattern reference; do
+    if [ "$listed" = "$library" ] && grep -qE "^    #[0-9]+ 0x[0-9a-f]+ in ($pattern) " "$replay"; then
+      echo "$library ($reference)"
+      return
+    fi
+  done < <(grep -v '^#' tests/fuzz/third-party.txt)
+  echo millsim
+}
+
 log=$build/fuzz-$target.log
 # Fork mode goes on after a finding, so that one crash inside a third-party parser does not end
-# the search; each finding is then replayed and placed by the first frame of its report.
-status=0
-"$binary" "${options[@]}" -fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1 -max_total_time="$seconds" "$@" \
-  "$corpus" "$seeds" > "$log" 2>&1 || status=$?
-runs=$(grep -o '^#[0-9]*:' "$log" | tail -1 | tr -d '#:')
+# the search; each finding is then replayed and placed (origin_of). libFuzzer's own exit code is
+# the last job's, so it is not used: the run is good when libFuzzer ended its search normally.
+"$binary" "${limits[@]}" -max_len=65536 -artifact_prefix="$findings/" -print_final_stats=1 -fork=1 \
+  -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1 -max_total_time="$seconds" "$@" "$corpus" "$seeds" > "$log" 2>&1 || true
+runs=$(grep -o '^#[0-9]*:' "$log" | tail -1 | tr -d '#:' || true)
 failed=0 third_party=()
-for finding in "$findings"/crash-* "$findings"/leak-* "$findings"/timeout-* "$findings"/oom-*; do
-  [ -e "$finding" ] || continue
-  replay=$finding.log
-  ("$binary" "${options[@]}" "$finding" > "$replay" 2>&1) 2>/dev/null || true
-  origin=$(awk -v repo="$PWD" -f tools/fuzz_origin.awk "$replay")
-  if [ "$origin" = millsim ]; then
-    failed=$((failed + 1))
-    echo "fuzz $target: finding in millsim's code: $finding (replay: $replay)" >&2
-    grep -E '^(==[0-9]+==ERROR|SUMMARY|millsim fuzz:)|^    #[0-9]+ .* in millsim' "$replay" | head -8 >&2 || true
+if ! grep -q '^INFO: exiting:' "$log"; then
+  tail -30 "$log"
+  echo "fuzz $target: libFuzzer did not end its search normally (log $log)" >&2
+  failed=1
+fi
+if grep -q 'ERROR: LeakSanitizer' "$log"; then
+  grep -A12 'ERROR: LeakSanitizer' "$log" | head -30 >&2
+  echo "fuzz $target: a fuzzing process leaked memory (log $log)" >&2
+  failed=$((failed + 1))
+fi
+for finding in "$findings"/*; do
+  [ -f "$finding" ] || continue
+  name=$(basename "$finding") replay=$replays/$(basename "$finding").log
+  if "$binary" "${limits[@]}" "$finding" > "$replay" 2>&1; then
+    origin="millsim (not reproduced on replay)"
   else
-    mkdir -p "$findings/third-party" && mv "$finding" "$replay" "$findings/third-party/"
-    third_party+=("$origin")
+    origin=$(origin_of "$name" "$replay")
+  fi
+  if [ "${origin%% *}" = millsim ]; then
+    failed=$((failed + 1))
+    echo "fuzz $target: finding in millsim's code: $finding, $origin (replay: $replay)" >&2
+    grep -E '^(==[0-9]+==ERROR|SUMMARY|millsim fuzz:)|^    #[0-9]+ .* in millsim|runtime error' "$replay" | head -8 >&2 || true
+  else
+    mkdir -p "$findings/third-party" && mv "$finding" "$findings/third-party/"
+    third_party+=("${origin%% *}")
   fi
 done
 summary="fuzz $target: ${runs:-?} executions in $seconds s"
 if [ ${#third_party[@]} -gt 0 ]; then
-  summary+=", ${#third_party[@]} inside third-party code ($(printf '%s\n' "${third_party[@]}" | sort | uniq -c | \
-    awk '{printf "%s%s x%s", (NR > 1 ? ", " : ""), $2, $1}'); $findings/third-party/, docs/reliability.md#fuzzing)"
+  summary+=", ${#third_party[@]} inside third-party code ($(printf '%s\n' "${third_party[@]}" | sort | uniq -c |
+    awk '{printf "%s%s x%s", (NR > 1 ? ", " : ""), $2, $1}'); tests/fuzz/third-party.txt)"
 fi
-if [ $failed -gt 0 ] || [ $status -ne 0 ]; then
-  [ $status -ne 0 ] && tail -30 "$log"
-  echo "$summary: FAILED, $failed in millsim's code (libFuzzer exit $status; log $log)" >&2
+if [ $failed -gt 0 ]; then
+  echo "$summary: FAILED, $failed in millsim's code (log $log)" >&2
   exit 1
 fi
 echo "$summary, none in millsim's code (corpus $(ls "$corpus" | wc -l) inputs)"

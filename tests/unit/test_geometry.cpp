@@ -58,7 +58,7 @@ TEST_CASE("STL files round-trip through VTK", "[geometry]") {
   CHECK_THROWS_AS(read_stl(dir / "missing.stl"), InputError);
 }
 
-TEST_CASE("an STL file that is neither a sized binary nor ASCII text is refused before VTK reads it", "[geometry]") {
+TEST_CASE("a binary STL shorter than its triangle count is refused before VTK reads it", "[geometry]") {
   // found by tests/fuzz: VTK took bytes 80-83 of such a file as a triangle count and allocated for it
   const fs::path dir = scratch_dir("stl_layout");
   const Mesh mesh = make_cylinder(0.3, 0.1, 8, 1);
@@ -68,11 +68,12 @@ TEST_CASE("an STL file that is neither a sized binary nor ASCII text is refused 
   bytes.resize(bytes.size() - 10);  // a truncated copy
   write_text(dir / "truncated.stl", bytes);
   CHECK_THAT(input_error_of([&] { read_stl(dir / "truncated.stl"); }),
-             Contains("neither an ASCII STL") &&
-                 Contains("its header gives " + std::to_string(mesh.facets()) + " triangles, which take " +
-                          std::to_string(84 + 50 * mesh.facets()) + " bytes; the file has " + std::to_string(bytes.size())));
-  write_text(dir / "text.stl", "hello, no solid here\n");
-  CHECK_THAT(input_error_of([&] { read_stl(dir / "text.stl"); }), Contains("shorter than a binary STL's 84-byte header"));
+             Contains("a binary STL whose header gives " + std::to_string(mesh.facets()) + " triangles, which take " +
+                      std::to_string(84 + 50 * mesh.facets()) + " bytes; the file has " + std::to_string(bytes.size())));
+  write_text(dir / "short.stl", std::string(20, '\x01'));
+  CHECK_THAT(input_error_of([&] { read_stl(dir / "short.stl"); }), Contains("shorter than a binary STL's 84-byte header"));
+  write_text(dir / "padded.stl", read_text(dir / "good.stl") + std::string(16, '\0'));  // longer than needed: read
+  CHECK(read_stl(dir / "padded.stl").facets() == mesh.facets());
   write_text(dir / "ascii.stl", "solid t\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n"
                                 "   vertex 0 1 0\n  endloop\n endfacet\nendsolid t\n");
   CHECK(read_stl(dir / "ascii.stl").facets() == 1);

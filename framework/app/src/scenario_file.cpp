@@ -127,6 +127,8 @@ std::string apply_override(YAML::Node root, const std::string& text) {
     parts.push_back(part);
   }
   if (path.back() == '.') throw InputError("--set " + text + ": empty key in '" + path + "'");
+  if (parts.size() > static_cast<std::size_t>(yaml_depth_limit))
+    throw InputError("--set " + text + ": a key path deeper than " + std::to_string(yaml_depth_limit) + " levels");
   YAML::Node value;
   try {
     value = YAML::Load(text.substr(equals + 1));
@@ -282,7 +284,7 @@ void read_time(const BlockValidator& check, YAML::Node block, TimeSettings& time
     check.error(block, "time", "missing required block {dt: <s>, end: <s>}");
     return;
   }
-  time.dt_auto = block.IsMap() && block["dt"].IsScalar() && block["dt"].Scalar() == "auto";
+  time.dt_auto = block.IsMap() && block["dt"].IsDefined() && block["dt"].IsScalar() && block["dt"].Scalar() == "auto";
   ParamSpecs active = specs;
   if (time.dt_auto) active[0] = ParamSpec::string("dt", "auto: chosen by the time-step advisor");
   Params params = check.validate(block, "time", active);

@@ -125,16 +125,17 @@ void read_spheres(const H5File& h5, Scene& scene) {
   }
 }
 
-/// Whether a saved contact names bodies the scene has: sphere a with sphere b, facet b of mesh
-/// `body`, or plane b.
-bool contact_refers_to_scene(const Scene& scene, int kind, int a, int b, int body) {
-  const auto within = [](int index, std::size_t size) { return index >= 0 && static_cast<std::size_t>(index) < size; };
-  if (!within(a, scene.spheres.size())) return false;
+/// Whether a saved contact can be taken up: sphere a (and sphere b of a pair) in the scene, a
+/// known kind, no negative index. A facet or plane the scene no longer has is not refused: the
+/// contact matches no new one and its history lapses, as when a state continues with other
+/// meshes or planes (docs/state.md).
+bool contact_is_readable(const Scene& scene, int kind, int a, int b, int body) {
+  const auto sphere = [&](int index) { return index >= 0 && static_cast<std::size_t>(index) < scene.spheres.size(); };
+  if (!sphere(a)) return false;
   switch (kind) {
-    case static_cast<int>(ContactKind::sphere_sphere): return within(b, scene.spheres.size());
-    case static_cast<int>(ContactKind::sphere_facet):
-      return within(body, scene.meshes.size()) && within(b, scene.meshes[static_cast<std::size_t>(body)].facets());
-    case static_cast<int>(ContactKind::sphere_plane): return within(b, scene.planes.size());
+    case static_cast<int>(ContactKind::sphere_sphere): return sphere(b);
+    case static_cast<int>(ContactKind::sphere_facet): return b >= 0 && body >= 0;
+    case static_cast<int>(ContactKind::sphere_plane): return b >= 0;
     default: return false;
   }
 }
@@ -150,9 +151,9 @@ void read_contacts(const H5File& h5, const Scene& scene, ContactList& c) {
     throw InputError(bad + "columns of different lengths");
   c.clear();
   for (std::size_t k = 0; k < a.size(); ++k) {
-    if (!contact_refers_to_scene(scene, kind[k], a[k], b[k], body[k]) || !normal[k].allFinite())
+    if (!contact_is_readable(scene, kind[k], a[k], b[k], body[k]) || !normal[k].allFinite())
       throw InputError(bad + "contact " + std::to_string(k) +
-                       " refers to no sphere, facet or plane of the scene, has an unknown kind or a non-finite normal");
+                       " refers to no sphere of the scene, has an unknown kind, a negative index or a non-finite normal");
     c.add(static_cast<ContactKind>(kind[k]), a[k], b[k], body[k], normal[k], 0.0, Vec3::Zero());
   }
   c.facet_identity_per_mesh = h5.int_attribute("/contacts", "facet_identity_per_mesh") != 0;

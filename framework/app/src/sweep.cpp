@@ -38,7 +38,7 @@ std::string location(const YamlContext& context, const YAML::Node& node) {
 std::string value_label(const YAML::Node& value) {
   std::string text;
   if (value.IsScalar()) text = value.Scalar();
-  else if (value.IsMap() && value["type"].IsScalar()) text = value["type"].Scalar();
+  else if (value.IsMap() && value["type"].IsDefined() && value["type"].IsScalar()) text = value["type"].Scalar();
   else {
     YAML::Emitter out;
     out << YAML::Flow << value;
@@ -222,6 +222,7 @@ Sweep read_sweep(const fs::path& file, const std::vector<std::string>& overrides
   apply_overrides(root, overrides, context);
   Diagnostics diagnostics;
   BlockValidator check(context, diagnostics);
+  if (!check.expect_map(root, "")) diagnostics.throw_if_any();
   Sweep sweep;
   sweep.file = fs::absolute(file);
   sweep.dir = sweep.file.parent_path();

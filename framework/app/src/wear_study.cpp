@@ -377,7 +377,7 @@ std::vector<double> default_stations() {
 /// The smoother block's parameters, validated against its plugin's (errors into `check`'s diagnostics).
 Params smoother_params(const BlockValidator& check, const YAML::Node& where, const YAML::Node& smoother,
                        const PluginRegistry& registry) {
-  if (!smoother.IsMap() || !smoother["type"].IsScalar()) {
+  if (!smoother.IsMap() || !smoother["type"].IsDefined() || !smoother["type"].IsScalar()) {
     check.error(where, "study.smoother", "expected a map with a `type` (none, relaxation, thin_plate_spline)");
     return {};
   }
@@ -540,7 +540,8 @@ WearStudy read_wear_study(const fs::path& file, const std::vector<std::string>& 
   smoother_params(check, block["smoother"], study.smoother, registry);
   const YAML::Node calibration = p.has("calibration") ? p.node("calibration") : YAML::Node();
   if (study.calibrate) {
-    if (!calibration.IsMap() || !calibration["profiles"].IsMap() || calibration["profiles"].size() < 2) {
+    if (!calibration.IsMap() || !calibration["profiles"].IsDefined() || !calibration["profiles"].IsMap() ||
+        calibration["profiles"].size() < 2) {
       check.error(block["calibration"], "study.calibration",
                   "wear_constant: calibrate needs calibration: {profiles: {hours: profile CSV, ...}} with two or more profiles");
     } else {

@@ -27,30 +27,35 @@ namespace millsim {
 
 namespace {
 
-/// Refuses a file that is neither a binary STL whose size matches its triangle count (84 + 50 n
-/// bytes) nor an ASCII one (text starting with "solid"): VTK's reader would take such a file's
-/// bytes 80-83 as a triangle count and allocate for it (tests/fuzz, docs/reliability.md).
+/// Whether VTK's reader takes the file for binary: vtksys's DetectFileType, which looks at the
+/// first 256 bytes and calls the file binary when 5 % of them or more are not text.
+bool read_as_binary(const std::string& bytes) {
+  const std::size_t n = std::min<std::size_t>(bytes.size(), 256);
+  if (n == 0) return true;
+  const auto binary = std::count_if(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(n), [](char c) {
+    const auto u = static_cast<unsigned char>(c);
+    return !(u == '\n' || u == '\r' || u == '\t' || (u >= 0x20 && u <= 0x7f));
+  });
+  return static_cast<double>(binary) / static_cast<double>(n) >= 0.05;
+}
+
+/// Refuses a file VTK would read as a binary STL although it is shorter than its triangle count
+/// needs (84 + 50 bytes a triangle): VTK takes bytes 80-83 as the count and allocates for it
+/// (tests/fuzz, docs/reliability.md#fuzzing). Whatever VTK reads as ASCII goes to it unchanged.
 void check_stl_layout(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!read_as_binary(bytes)) return;
+  if (bytes.size() < 84)
+    throw InputError(file.string() + ": not an STL file: binary (not text), and " + std::to_string(bytes.size()) +
+                     " bytes, shorter than a binary STL's 84-byte header");
   std::uint32_t triangles = 0;  // little-endian, as the format
-  if (bytes.size() >= 84) std::memcpy(&triangles, bytes.data() + 80, sizeof triangles);
-  const std::uint64_t binary_size = 84 + 50 * static_cast<std::uint64_t>(triangles);
-  if (bytes.size() >= 84 && bytes.size() == binary_size) return;
-  const auto text = std::all_of(bytes.begin(), bytes.end(), [](char c) {
-    const auto u = static_cast<unsigned char>(c);
-    return (u >= 32 && u < 127) || std::isspace(u);
-  });
-  const auto start = bytes.find_first_not_of(" \t\r\n");
-  if (text && start != std::string::npos && bytes.compare(start, 5, "solid") == 0) return;
-  std::string message = file.string() + ": neither an ASCII STL (text starting with 'solid') nor a binary STL";
-  if (bytes.size() >= 84) {
-    message += " (its header gives " + std::to_string(triangles) + " triangles, which take " +
-               std::to_string(binary_size) + " bytes; the file has " + std::to_string(bytes.size()) + ")";
-  } else {
-    message += " (" + std::to_string(bytes.size()) + " bytes, shorter than a binary STL's 84-byte header)";
-  }
-  throw InputError(message);
+  std::memcpy(&triangles, bytes.data() + 80, sizeof triangles);
+  const std::uint64_t needed = 84 + 50 * static_cast<std::uint64_t>(triangles);
+  if (bytes.size() < needed)
+    throw InputError(file.string() + ": a binary STL whose header gives " + std::to_string(triangles) +
+                     " triangles, which take " + std::to_string(needed) + " bytes; the file has " +
+                     std::to_string(bytes.size()) + " (truncated or not an STL file)");
 }
 
 }  // namespace
@@ -71,6 +76,8 @@ Mesh read_stl(const std::filesystem::path& file, double scale) {
     double p[3];
     data->GetPoint(i, p);
     mesh.vertices.emplace_back(scale * p[0], scale * p[1], scale * p[2]);
+    if (!mesh.vertices.back().allFinite())
+      throw InputError(file.string() + ": vertex " + std::to_string(i) + " has a non-finite coordinate");
   }
   vtkCellArray* polys = data->GetPolys();
   vtkNew<vtkIdList> ids;
