@@ -106,7 +106,8 @@ class MILLSIM_API BlockValidator {
   /// Reports an error unless `node` is a map; returns whether it is.
   bool expect_map(const YAML::Node& node, const std::string& path) const;
   bool expect_sequence(const YAML::Node& node, const std::string& path) const;
-  /// Reports keys of `block` not in `allowed`, with a "did you mean" suggestion.
+  /// Reports keys of `block` not in `allowed`, with a "did you mean" suggestion (nothing when
+  /// `block` is not a map: expect_map says so where a map is needed).
   void reject_unknown_keys(const YAML::Node& block, const std::string& path,
                            const std::vector<std::string>& allowed) const;
   void error(const YAML::Node& node, const std::string& path, const std::string& message) const;
