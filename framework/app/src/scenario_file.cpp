@@ -61,6 +61,13 @@ void check_yaml_limits(const YAML::Node& root, const std::string& where) {
                      " nodes once its aliases are expanded");
 }
 
+std::optional<std::string> scalar_at(const YAML::Node& map, const std::string& key) {
+  if (!map.IsMap()) return {};
+  const YAML::Node value = map[key];
+  if (!value.IsDefined() || !value.IsScalar()) return {};
+  return value.Scalar();
+}
+
 YAML::Node load_yaml_file(const fs::path& file) {
   require_readable_file(file);
   try {
@@ -284,7 +291,7 @@ void read_time(const BlockValidator& check, YAML::Node block, TimeSettings& time
     check.error(block, "time", "missing required block {dt: <s>, end: <s>}");
     return;
   }
-  time.dt_auto = block.IsMap() && block["dt"].IsDefined() && block["dt"].IsScalar() && block["dt"].Scalar() == "auto";
+  time.dt_auto = scalar_at(block, "dt") == "auto";
   ParamSpecs active = specs;
   if (time.dt_auto) active[0] = ParamSpec::string("dt", "auto: chosen by the time-step advisor");
   Params params = check.validate(block, "time", active);

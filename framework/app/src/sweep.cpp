@@ -38,7 +38,7 @@ std::string location(const YamlContext& context, const YAML::Node& node) {
 std::string value_label(const YAML::Node& value) {
   std::string text;
   if (value.IsScalar()) text = value.Scalar();
-  else if (value.IsMap() && value["type"].IsDefined() && value["type"].IsScalar()) text = value["type"].Scalar();
+  else if (const auto type = scalar_at(value, "type")) text = *type;
   else {
     YAML::Emitter out;
     out << YAML::Flow << value;
@@ -210,10 +210,7 @@ void read_slurm(const BlockValidator& check, const YAML::Node& block, Sweep& swe
 
 bool is_sweep_file(const fs::path& file) {
   if (!is_study_file(file)) return false;
-  const YAML::Node study = load_yaml_file(file)["study"];
-  if (!study.IsMap()) return false;
-  const YAML::Node type = study["type"];  // a missing key gives an invalid node: IsDefined first
-  return type.IsDefined() && type.IsScalar() && type.Scalar() == "sweep";
+  return scalar_at(load_yaml_file(file)["study"], "type") == "sweep";
 }
 
 Sweep read_sweep(const fs::path& file, const std::vector<std::string>& overrides, PluginRegistry&) {

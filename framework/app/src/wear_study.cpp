@@ -377,7 +377,7 @@ std::vector<double> default_stations() {
 /// The smoother block's parameters, validated against its plugin's (errors into `check`'s diagnostics).
 Params smoother_params(const BlockValidator& check, const YAML::Node& where, const YAML::Node& smoother,
                        const PluginRegistry& registry) {
-  if (!smoother.IsMap() || !smoother["type"].IsDefined() || !smoother["type"].IsScalar()) {
+  if (!scalar_at(smoother, "type")) {
     check.error(where, "study.smoother", "expected a map with a `type` (none, relaxation, thin_plate_spline)");
     return {};
   }

@@ -10,6 +10,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,11 @@ MILLSIM_API YAML::Node load_yaml_file(const std::filesystem::path& file);
 /// a million nodes once its aliases are expanded: limits no scenario comes near, checked before
 /// anything recursive walks the tree.
 MILLSIM_API void check_yaml_limits(const YAML::Node& root, const std::string& where);
+
+/// The scalar at `map[key]`, or none when `map` is not a map or the key is missing or not a
+/// scalar. A const lookup of a missing key gives yaml-cpp's invalid node, which throws when asked
+/// its type: this asks in the safe order.
+MILLSIM_API std::optional<std::string> scalar_at(const YAML::Node& map, const std::string& key);
 
 /// Applies "a.b.c=value" overrides (value parsed as YAML; numeric parts index sequences).
 /// Records each overridden path in `context` so messages can point at the command line, or at
