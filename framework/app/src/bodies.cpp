@@ -628,17 +628,18 @@ namespace {
 
 using FacetTree = Eigen::KdBVH<double, 3, int>;
 
+Vec3 closest_on_facet(const Mesh& mesh, int f, const Vec3& c) {
+  const Eigen::Vector3i& t = mesh.triangles[static_cast<std::size_t>(f)];
+  return closest_point_on_triangle(c, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]).point;
+}
+
 /// The squared distance from `c` to its closest facet (Eigen's BVMinimize over the facet tree).
 struct ClosestFacet {
   using Scalar = double;
   const Mesh& mesh;
   Vec3 c;
   double minimumOnVolume(const Eigen::AlignedBox3d& box) const { return box.squaredExteriorDistance(c); }
-  double minimumOnObject(int f) const {
-    const Eigen::Vector3i& t = mesh.triangles[static_cast<std::size_t>(f)];
-    return (c - closest_point_on_triangle(c, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]).point)
-        .squaredNorm();
-  }
+  double minimumOnObject(int f) const { return (c - closest_on_facet(mesh, f, c)).squaredNorm(); }
 };
 
 /// Sums the normals of every facet as close to `c` as the closest one (an edge or a vertex is
@@ -651,8 +652,7 @@ struct NearestFacets {
   Vec3 normal_sum = Vec3::Zero(), nearest = Vec3::Zero();
   bool intersectVolume(const Eigen::AlignedBox3d& box) const { return box.squaredExteriorDistance(c) <= limit; }
   bool intersectObject(int f) {
-    const Eigen::Vector3i& t = mesh.triangles[static_cast<std::size_t>(f)];
-    const Vec3 p = closest_point_on_triangle(c, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]).point;
+    const Vec3 p = closest_on_facet(mesh, f, c);
     const double d2 = (c - p).squaredNorm();
     if (d2 > limit) return false;
     normal_sum += mesh.normal[static_cast<std::size_t>(f)];

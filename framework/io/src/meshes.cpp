@@ -15,12 +15,10 @@
 #include <vtkSmartPointer.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
-#include <iterator>
 #include <numbers>
 
 namespace millsim {
@@ -29,10 +27,10 @@ namespace {
 
 /// Whether VTK's reader takes the file for binary: vtksys's DetectFileType, which looks at the
 /// first 256 bytes and calls the file binary when 5 % of them or more are not text.
-bool read_as_binary(const std::string& bytes) {
-  const std::size_t n = std::min<std::size_t>(bytes.size(), 256);
+bool read_as_binary(const std::string& head) {
+  const std::size_t n = head.size();
   if (n == 0) return true;
-  const auto binary = std::count_if(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(n), [](char c) {
+  const auto binary = std::count_if(head.begin(), head.end(), [](char c) {
     const auto u = static_cast<unsigned char>(c);
     return !(u == '\n' || u == '\r' || u == '\t' || (u >= 0x20 && u <= 0x7f));
   });
@@ -43,19 +41,20 @@ bool read_as_binary(const std::string& bytes) {
 /// needs (84 + 50 bytes a triangle): VTK takes bytes 80-83 as the count and allocates for it
 /// (tests/fuzz, docs/reliability.md#fuzzing). Whatever VTK reads as ASCII goes to it unchanged.
 void check_stl_layout(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (!read_as_binary(bytes)) return;
-  if (bytes.size() < 84)
-    throw InputError(file.string() + ": not an STL file: binary (not text), and " + std::to_string(bytes.size()) +
+  const std::uintmax_t size = std::filesystem::file_size(file);
+  std::string head(std::min<std::uintmax_t>(size, 256), '\0');  // all VTK and the header need
+  std::ifstream(file, std::ios::binary).read(head.data(), static_cast<std::streamsize>(head.size()));
+  if (!read_as_binary(head)) return;
+  if (size < 84)
+    throw InputError(file.string() + ": not an STL file: binary (not text), and " + std::to_string(size) +
                      " bytes, shorter than a binary STL's 84-byte header");
   std::uint32_t triangles = 0;  // little-endian, as the format
-  std::memcpy(&triangles, bytes.data() + 80, sizeof triangles);
+  std::memcpy(&triangles, head.data() + 80, sizeof triangles);
   const std::uint64_t needed = 84 + 50 * static_cast<std::uint64_t>(triangles);
-  if (bytes.size() < needed)
+  if (size < needed)
     throw InputError(file.string() + ": a binary STL whose header gives " + std::to_string(triangles) +
                      " triangles, which take " + std::to_string(needed) + " bytes; the file has " +
-                     std::to_string(bytes.size()) + " (truncated or not an STL file)");
+                     std::to_string(size) + " (truncated or not an STL file)");
 }
 
 }  // namespace
