@@ -57,6 +57,9 @@ include(MillsimPlugin)
 
 add_subdirectory(framework)
 add_subdirectory(plugins)
+# the CLI and every plugin it can load, without the tests: what a user runs (tools/tsan-check.sh)
+get_property(millsim_all_plugins GLOBAL PROPERTY MILLSIM_INSTALLED_PLUGINS)
+add_custom_target(millsim_runtime DEPENDS millsim_cli ${millsim_all_plugins})
 
 if(MILLSIM_BUILD_TESTS)
   enable_testing()
