@@ -67,7 +67,12 @@ contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.8, mu: 0.
   CHECK(load_scenario_text(lattice, "l.yaml", {"bodies.0.count=099"}, registry).scene.spheres.size() == 99);
   CHECK(load_scenario_text(lattice, "l.yaml", {"bodies.0.count=1e2"}, registry).scene.spheres.size() == 100);
   CHECK_THAT(input_error_of([&] { load_scenario_text(lattice, "l.yaml", {"bodies.0.count=1e30"}, registry); }),
-             Contains("expected an integer of at most 2^53"));
+             Contains("expected an integer between -2147483648 and 2147483647"));
+  // the edge of int's range, where every integer parameter is read (a cylinder's segments: 1e10 was
+  // cast to int after validation)
+  CHECK(load_scenario_text(lattice, "l.yaml", {"bodies.0.seed=2147483647"}, registry).scene.spheres.size() == 8);
+  CHECK_THAT(input_error_of([&] { load_scenario_text(lattice, "l.yaml", {"bodies.0.seed=2147483648"}, registry); }),
+             Contains("bodies.0.seed: expected an integer between -2147483648 and 2147483647, got '2147483648'"));
 }
 
 TEST_CASE("YAML nested too deep or expanding past a million nodes is refused before it is walked", "[overrides]") {

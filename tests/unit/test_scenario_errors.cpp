@@ -197,3 +197,27 @@ TEST_CASE("sphere files in LIGGGHTS data format are read, with clear errors", "[
   CHECK_THAT(message, Contains((dir / "balls.data").string() + ":6:1"));
   CHECK_THAT(message, Contains("the header declares 3 atoms, the Atoms section has 1"));
 }
+
+TEST_CASE("a value that fails validation is reported as itself, and the block's builder goes on",
+          "[scenario-errors]") {
+  // Before: a builder asking for such a value stopped the load with "parameter 'jitter' was not
+  // declared or has no value", and the value's own error was lost.
+  PluginRegistry registry;
+  load_plugins(registry);
+  const auto drum = source_dir / "scenarios" / "examples" / "drum.yaml";
+  const std::string message = input_error_of([&] {
+    load_scenario(drum, {"bodies.0.jitter=-1", "bodies.0.seed=-1", "bodies.1.cylinder.rows=0", "output.final_state=maybe"},
+                  registry);
+  });
+  CHECK_THAT(message, Contains("bodies.0.jitter: value -1 is out of range: expected >= 0"));
+  CHECK_THAT(message, Contains("bodies.0.seed: value -1 is out of range: expected >= 0"));
+  CHECK_THAT(message, Contains("bodies.1.cylinder.rows: value 0 is out of range: expected >= 1"));
+  CHECK_THAT(message, Contains("output.final_state: expected true or false, got 'maybe'"));
+  CHECK(std::count(message.begin(), message.end(), '\n') + 1 == 4);
+  // a required value without a default: the builder stops at it, and its own error is what is reported
+  const std::string plates = input_error_of(
+      [&] { load_scenario(source_dir / "scenarios" / "lab-mill" / "case1-smoke.yaml", {"bodies.0.liner.plates=0"}, registry); });
+  CHECK_THAT(plates, Contains("bodies.0.liner.plates: value 0 is out of range: expected >= 1"));
+  CHECK_THAT(plates, !Contains("not declared"));
+  CHECK_THAT(plates, !Contains("failed validation"));
+}

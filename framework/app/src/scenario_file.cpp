@@ -382,8 +382,7 @@ void check_recording_windows(const BlockValidator& check, const Scenario& scenar
   }
 }
 
-Scenario read_scenario(YAML::Node root, Scenario scenario, PluginRegistry& registry) {
-  Diagnostics diagnostics;
+Scenario read_scenario_blocks(YAML::Node root, Scenario scenario, PluginRegistry& registry, Diagnostics& diagnostics) {
   BlockValidator check(scenario.context, diagnostics);
   if (!root.IsMap()) {
     check.error(root, "", "a scenario must be a map of keys, got " + describe(root));
@@ -456,6 +455,16 @@ Scenario read_scenario(YAML::Node root, Scenario scenario, PluginRegistry& regis
   diagnostics.throw_if_any();
   scenario.root = root;
   return scenario;
+}
+
+Scenario read_scenario(YAML::Node root, Scenario scenario, PluginRegistry& registry) {
+  Diagnostics diagnostics;
+  try {
+    return read_scenario_blocks(std::move(root), std::move(scenario), registry, diagnostics);
+  } catch (const InvalidParameterError&) {
+    diagnostics.throw_if_any();  // the value's own error, and every one found before it
+    throw;
+  }
 }
 
 }  // namespace

@@ -179,12 +179,14 @@ bool Params::has(const std::string& name) const { return values_.count(name) > 0
 
 const YAML::Node& Params::value(const std::string& name) const {
   auto it = values_.find(name);
+  if (it == values_.end() && locations_.count(name))  // located but without a value: it failed validation
+    throw InvalidParameterError(join_path(path_, name) + ": its value failed validation (reported where it is)");
   if (it == values_.end()) throw InputError(path_ + ": parameter '" + name + "' was not declared or has no value");
   return it->second;
 }
 
 double Params::number(const std::string& name) const { return value(name).as<double>(); }
-// Validated as a whole number within +-2^53 (check_value), so read through double: YAML's own
+// Validated as a whole number in int's range (check_value), so read through double: YAML's own
 // integer conversion refuses forms the validator accepts, such as 1e3 or 099.
 long long Params::integer(const std::string& name) const {
   return static_cast<long long>(value(name).as<double>());
@@ -270,8 +272,10 @@ bool BlockValidator::check_value(const YAML::Node& node, const std::string& path
         error(node, path, "expected an integer, got " + describe(node));
         return false;
       }
-      if (std::abs(x) > 9007199254740992.0) {  // 2^53: every integer up to it is exact in a double
-        error(node, path, "expected an integer of at most 2^53 in magnitude, got " + describe(node));
+      // int's range: every integer parameter is a count, an index or a seed, read as an int
+      if (x < std::numeric_limits<int>::min() || x > std::numeric_limits<int>::max()) {
+        error(node, path, "expected an integer between " + std::to_string(std::numeric_limits<int>::min()) + " and " +
+                              std::to_string(std::numeric_limits<int>::max()) + ", got " + describe(node));
         return false;
       }
       return range_ok(x);
@@ -352,9 +356,13 @@ Params BlockValidator::validate(YAML::Node block, const std::string& path, const
       value = YAML::Load(*spec.default_value);
       block[spec.name] = value;
     }
+    params.locations_[spec.name] = context_.locate(value, key_path);
     if (check_value(value, key_path, spec)) {
       params.values_[spec.name] = value;
-      params.locations_[spec.name] = context_.locate(value, key_path);
+    } else if (spec.default_value && *spec.default_value != "null") {
+      // the error is reported; the default stands in so that the block's builder and its
+      // cross-checks go on (and report what else is wrong) instead of stopping at this key
+      params.values_[spec.name] = YAML::Load(*spec.default_value);
     }
   }
   return params;

@@ -57,6 +57,14 @@ class MILLSIM_API PluginError : public InputError {
   using InputError::InputError;
 };
 
+/// A builder asked for a parameter whose value failed validation (and has no default to stand
+/// in): the value's own error is already in the validator's Diagnostics, which the loader reports
+/// instead of this. Exit code 2.
+class MILLSIM_API InvalidParameterError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 /// The simulation became numerically invalid (NaN, runaway overlap or energy). Exit code 3.
 class MILLSIM_API NumericalError : public std::runtime_error {
  public:
