@@ -141,6 +141,37 @@ TEST_CASE("a resumed wear study skips finished steps and ends bitwise as the uni
     CHECK(read_text(full / "out" / file) == read_text(parts / "out" / file));
 }
 
+TEST_CASE("a study takes K from a calibrated study's calibration.csv, and a damaged one is refused with its line",
+          "[study]") {
+  const fs::path dir = small_study("k_from_study");
+  write_text(dir / "from.yaml", R"(study:
+  type: wear
+  name: from_small
+  scenario: mill.yaml
+  wear_model: archard
+  wear_constant: {from_study: study.yaml, interval: 0, scale: 2}
+  smoother: {type: none}
+  steps: [0, 100]
+  shell_radius: 0.39
+  first_rotations: 1
+  record_rotations: 1
+)");
+  // study.yaml's calibration, as if it had run (runs/<its name> from the working directory)
+  const std::string header = "model,from_h,to_h,K_m2_per_N,mse,relative_error\n";
+  fs::create_directories(dir / "runs" / "small");
+  write_text(dir / "runs/small/calibration.csv",
+             header + "archard,0,100,1.25e-13,0,0\narchard,all,100,9e-13,0,0\nnormal_damping_energy,0,100,5e-13,0,0\n");
+  const std::string in_dir = "cd " + quoted(dir) + " && ";
+  const auto ran = run(in_dir + cli + " run from.yaml --threads 1");
+  INFO(ran.output);
+  REQUIRE(ran.exit_code == 0);
+  CHECK_THAT(ran.output, Contains("K = 2.5e-13 m^2/N (2 x archard's K, 0, of runs/small)"));
+  write_text(dir / "runs/small/calibration.csv", header + "archard,0,100,1.25e-1x,0,0\n");
+  const auto damaged = run(in_dir + cli + " run from.yaml --threads 1 -o runs/again");
+  CHECK(damaged.exit_code == 2);
+  CHECK_THAT(damaged.output, Contains("runs/small/calibration.csv:2: column 'K_m2_per_N': expected a number, got '1.25e-1x'"));
+}
+
 TEST_CASE("a bad study file is refused with file:line before anything runs", "[study]") {
   const fs::path dir = small_study("bad", "  detail: 1\n");
   auto bad = run(cli + " check " + quoted(dir / "study.yaml"));

@@ -49,7 +49,9 @@ std::vector<std::string> split_commas(const std::string& line) {
   return cells;
 }
 
-double parse_cell(const std::string& cell, const fs::path& file, int line, const std::string& column) {
+}  // namespace
+
+double parse_csv_number(const std::string& cell, const fs::path& file, int line, const std::string& column) {
   std::size_t used = 0;
   double value = std::numeric_limits<double>::quiet_NaN();
   try {
@@ -62,8 +64,6 @@ double parse_cell(const std::string& cell, const fs::path& file, int line, const
                      cell + "'");
   return value;
 }
-
-}  // namespace
 
 CsvColumns read_csv_columns(const fs::path& file) {
   std::ifstream in(file);
@@ -86,7 +86,7 @@ CsvColumns read_csv_columns(const fs::path& file) {
     if (cells.size() != table.names.size())
       throw InputError(file.string() + ":" + std::to_string(number) + ": expected " + std::to_string(table.names.size()) +
                        " values, got " + std::to_string(cells.size()));
-    for (std::size_t c = 0; c < cells.size(); ++c) table.columns[c].push_back(parse_cell(cells[c], file, number, table.names[c]));
+    for (std::size_t c = 0; c < cells.size(); ++c) table.columns[c].push_back(parse_csv_number(cells[c], file, number, table.names[c]));
     table.lines.push_back(number);
   }
   if (table.names.empty()) throw InputError(file.string() + ": empty file (expected a header row)");

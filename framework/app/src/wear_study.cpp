@@ -413,16 +413,10 @@ double calibrated_constant(const fs::path& folder, const std::string& model, con
     std::stringstream row(line);
     for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
     if (cells.size() < 4 || cells[0] != model) continue;
-    const auto number = [&](const std::string& cell) {
-      try {
-        return std::stod(cell);
-      } catch (const std::exception&) {
-        throw InputError(file.string() + ":" + std::to_string(line_number) + ": expected a number, got '" + cell + "'");
-      }
-    };
     const bool match = interval == "all" ? cells[1] == "all"
-                                         : cells[1] != "all" && std::abs(number(cells[1]) - number(interval)) < 1e-9;
-    if (match) return number(cells[3]);
+                                         : cells[1] != "all" && std::abs(parse_csv_number(cells[1], file, line_number, "from_h") -
+                                                                         std::strtod(interval.c_str(), nullptr)) < 1e-9;
+    if (match) return parse_csv_number(cells[3], file, line_number, "K_m2_per_N");
   }
   throw InputError(file.string() + ": no K for model " + model + " and interval " + interval);
 }
@@ -621,7 +615,11 @@ fs::path run_wear_study(const WearStudy& study, PluginRegistry& registry, const 
             << study.constant_interval << ", of " << source_out.string() << ")\n";
   }
   const fs::path k_file = out / "wear_constant.txt";
-  if (study.calibrate && fs::exists(k_file)) k = std::stod(read_text_file(k_file));
+  if (study.calibrate && fs::exists(k_file)) {
+    std::string text = read_text_file(k_file);
+    while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
+    k = parse_csv_number(text, k_file, 1, "K");
+  }
   double end_s = (study.first_rotations + study.record_rotations) * s.mill.period_s;
   fs::path previous_run;
   int finished = 0;

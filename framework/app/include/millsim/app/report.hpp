@@ -28,6 +28,11 @@ struct MILLSIM_API CsvColumns {
 /// Reads a recorder's CSV; throws InputError with the file and line of a bad value.
 MILLSIM_API CsvColumns read_csv_columns(const std::filesystem::path& file);
 
+/// One CSV cell as a number, the whole cell; otherwise InputError "<file>:<line>: column
+/// '<column>': expected a number, got '<cell>'".
+MILLSIM_API double parse_csv_number(const std::string& cell, const std::filesystem::path& file, int line,
+                                    const std::string& column);
+
 struct MeanError {
   double mean = 0.0;
   double error = 0.0;  ///< standard error of the mean (NaN when there are too few samples)
