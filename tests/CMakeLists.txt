@@ -53,7 +53,9 @@ add_millsim_tests(millsim_unit_tests unit
   unit/test_wear_report.cpp
   unit/test_real_wear.cpp
   unit/test_liner_update.cpp
-  unit/test_smoothers.cpp)
+  unit/test_smoothers.cpp
+  unit/test_hdf5.cpp)
+target_link_libraries(millsim_unit_tests PRIVATE HDF5::HDF5)  # test_hdf5.cpp writes shapes millsim never writes
 add_millsim_tests(millsim_physics_tests physics
   physics/test_basic_physics.cpp
   physics/test_analytic.cpp

@@ -1,5 +1,6 @@
 #include <millsim/contacts.hpp>
 
+#include <boost/iterator/counting_iterator.hpp>
 #include <omp.h>
 
 #include <algorithm>
@@ -298,16 +299,11 @@ template <class CurAt, class OldAt>
 void ContactList::carry_packed(const ContactList& previous, CurAt cur_at, OldAt old_at) {
   const std::vector<std::uint64_t>& old_keys = previous.keys_;
   const std::size_t old_count = old_keys.size();
-  // Binary search over positions in key order, written out: clang 14 with libstdc++ 12 (the
-  // checking build, docs/reliability.md) cannot use iota_view in the ranges algorithms.
+  // over positions in key order (counting iterators: clang 14 with libstdc++ 12, the checking
+  // build's, cannot use iota_view in the ranges algorithms)
   auto first_not_below = [&](std::uint64_t wanted) {
-    std::size_t low = 0, high = old_count;
-    while (low < high) {
-      const std::size_t mid = low + (high - low) / 2;
-      if (old_keys[old_at(mid)] < wanted) low = mid + 1;
-      else high = mid;
-    }
-    return low;
+    return *std::partition_point(boost::counting_iterator<std::size_t>(0), boost::counting_iterator<std::size_t>(old_count),
+                                 [&](std::size_t p) { return old_keys[old_at(p)] < wanted; });
   };
   const std::int64_t n = static_cast<std::int64_t>(size());
   constexpr std::int64_t chunk = 2048;

@@ -181,8 +181,8 @@ std::vector<std::size_t> H5File::shape(std::int64_t dataset, const std::string& 
   if (H5Sget_simple_extent_dims(space.id, dims, nullptr) < 0) fail(name, "cannot read the dataset's shape");
   Handle type{H5Dget_type(dataset), H5Tclose};
   const hsize_t element_size = type.id < 0 ? 0 : H5Tget_size(type.id);
-  if (dims[1] == 0 || dims[0] > std::numeric_limits<hsize_t>::max() / dims[1] ||
-      !fits_in_file(id_, dims[0] * dims[1], element_size))
+  if (dims[1] == 0) fail(name, "the dataset has no columns (" + std::to_string(dims[0]) + " x 0)");
+  if (dims[0] > std::numeric_limits<hsize_t>::max() / dims[1] || !fits_in_file(id_, dims[0] * dims[1], element_size))
     fail(name, "the dataset's shape (" + std::to_string(dims[0]) + " x " + std::to_string(dims[1]) +
                    ") is larger than the file: the file is damaged");
   return {static_cast<std::size_t>(dims[0]), rank == 2 ? static_cast<std::size_t>(dims[1]) : 1};
