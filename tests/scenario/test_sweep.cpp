@@ -227,6 +227,18 @@ TEST_CASE("a sweep continues a base run, resumes finished variants, reruns faile
   }
 }
 
+TEST_CASE("a sweep's continuation with a bad or missing time is refused with that key's own error", "[sweep]") {
+  millsim::PluginRegistry registry;
+  load_plugins(registry);
+  const fs::path sweep = source_dir / "scenarios" / "sweeps" / "case1-e-mu.yaml";
+  const std::string bad = input_error_of([&] { millsim::read_sweep(sweep, {"study.continue.settle_s=-1"}, registry); });
+  CHECK_THAT(bad, Contains("study.continue.settle_s: value -1 is out of range: expected >= 0 s"));
+  CHECK_THAT(bad, !Contains("no valid value"));
+  const std::string missing =
+      input_error_of([&] { millsim::read_sweep(sweep, {"study.continue={from: ../lab-mill/case1.yaml, settle_s: 1}"}, registry); });
+  CHECK_THAT(missing, Contains("study.continue.record_s: missing required key"));
+}
+
 TEST_CASE("the shipped sweeps are valid, every variant", "[sweep]") {
   millsim::PluginRegistry registry;
   load_plugins(registry);

@@ -170,6 +170,17 @@ TEST_CASE("a study takes K from a calibrated study's calibration.csv, and a dama
   const auto damaged = run(in_dir + cli + " run from.yaml --threads 1 -o runs/again");
   CHECK(damaged.exit_code == 2);
   CHECK_THAT(damaged.output, Contains("runs/small/calibration.csv:2: column 'K_m2_per_N': expected a number, got '1.25e-1x'"));
+  // an interval no ball wore has K = nan (calibrate writes it so): refused, not a NaN wear rate
+  write_text(dir / "runs/small/calibration.csv", header + "archard,0,100,nan,0,0\n");
+  const auto no_k = run(in_dir + cli + " run from.yaml --threads 1 -o runs/again");
+  CHECK(no_k.exit_code == 2);
+  CHECK_THAT(no_k.output, Contains("calibration.csv:2: archard's K for interval 0 is nan, not a positive number"));
+  // a calibrating study's own K, kept for its resume, damaged
+  fs::create_directories(dir / "own");
+  write_text(dir / "own/wear_constant.txt", "2.1e-13 x\n");
+  const auto own = run(in_dir + cli + " run study.yaml --threads 1 -o own");
+  CHECK(own.exit_code == 2);
+  CHECK_THAT(own.output, Contains("own/wear_constant.txt:1: column 'K': expected a number, got '2.1e-13 x'"));
 }
 
 TEST_CASE("a bad study file is refused with file:line before anything runs", "[study]") {

@@ -73,6 +73,33 @@ TEST_CASE("wrong types, missing keys, ranges and non-finite numbers are all repo
   CHECK_THAT(not_number.text(), Contains("block.yaml:1:5: law.kn: expected a number, got 'stiff'"));
 }
 
+TEST_CASE("a failed value: its default stands in, or asking for it throws and the diagnostics are reported",
+          "[params]") {
+  auto r = check_block("mu: -1\ncount: 0\nflag: maybe\n", specs);  // kn missing: required, no default
+  CHECK(r.diagnostics.size() == 4);
+  CHECK(r.params.number("mu") == 0.5);  // the defaults, for the block's own cross-checks
+  CHECK(r.params.integer("count") == 3);
+  CHECK_FALSE(r.params.boolean("flag"));
+  CHECK_FALSE(r.params.has("kn"));
+  CHECK_THROWS_AS(r.params.number("kn"), InvalidParameterError);
+  auto bad_kn = check_block("kn: -5\n", specs);
+  CHECK_THROWS_AS(bad_kn.params.number("kn"), InvalidParameterError);
+  // what a loader shows: the value's own error, not the builder's request
+  const std::string shown = test_support::input_error_of(
+      [&] { reporting_diagnostics(bad_kn.diagnostics, [&] { return bad_kn.params.number("kn"); }); });
+  CHECK_THAT(shown, Contains("block.yaml:1:5: law.kn: value -5 is out of range: expected > 0 N/m"));
+  CHECK_THAT(shown, !Contains("no valid value"));
+  // an undeclared name is still the builder's own mistake
+  CHECK_THROWS_WITH(r.params.number("kt"), Contains("parameter 'kt' was not declared"));
+}
+
+TEST_CASE("an integer's own range is reported before int's", "[params]") {
+  auto r = check_block("kn: 1\ncount: -3.0e9\n", specs);
+  CHECK_THAT(r.text(), Contains("law.count: value -3e+09 is out of range: expected >= 1"));
+  auto big = check_block("kn: 1\ncount: 3.0e9\n", specs);
+  CHECK_THAT(big.text(), Contains("law.count: expected an integer between -2147483648 and 2147483647, got '3.0e9'"));
+}
+
 TEST_CASE("a block that is not a map is reported", "[params]") {
   auto r = check_block("[1, 2]", specs);
   CHECK_THAT(r.text(), Contains("law: expected a map of keys"));

@@ -228,13 +228,16 @@ std::optional<PluginSelection> read_plugin_block(const BlockValidator& check, YA
   const std::size_t before = check.diagnostics().size();
   selection.params = check.validate(block, path, info.params, {"type"});
   // Runs also after schema errors, so that all problems show at once; but a value that failed
-  // the schema is absent from the params, so what the plugin says about that key is dropped
-  // (it would call a wrong value missing).
+  // the schema is its default in the params, or absent (a check that asks for it stops there), so
+  // what the plugin says about that key is dropped (it would judge a value the user did not write).
   if (info.check != nullptr) {
     std::set<std::string> failed;
     for (std::size_t k = before; k < check.diagnostics().size(); ++k) failed.insert(check.diagnostics().items()[k].key);
     Diagnostics own;
-    info.check(selection.params, scene, own);
+    try {
+      info.check(selection.params, scene, own);
+    } catch (const InvalidParameterError&) {  // the failed value's own error is reported; the other blocks go on
+    }
     for (const Diagnostic& d : own.items())
       if (!failed.count(d.key)) check.diagnostics().add(d.where, d.key, d.message);
   }
@@ -459,12 +462,9 @@ Scenario read_scenario_blocks(YAML::Node root, Scenario scenario, PluginRegistry
 
 Scenario read_scenario(YAML::Node root, Scenario scenario, PluginRegistry& registry) {
   Diagnostics diagnostics;
-  try {
+  return reporting_diagnostics(diagnostics, [&] {
     return read_scenario_blocks(std::move(root), std::move(scenario), registry, diagnostics);
-  } catch (const InvalidParameterError&) {
-    diagnostics.throw_if_any();  // the value's own error, and every one found before it
-    throw;
-  }
+  });
 }
 
 }  // namespace

@@ -172,7 +172,7 @@ void read_continuation(const BlockValidator& check, const YAML::Node& block, Swe
       ParamSpec::number("record_s", "s", "the averaging window").positive()};
   if (!check.expect_map(block, "study.continue")) return;
   const Params p = check.validate(block, "study.continue", specs);
-  if (!p.has("from")) return;
+  if (!p.has("from") || !p.has("settle_s") || !p.has("record_s")) return;
   SweepContinuation c;
   c.scenario = (sweep.dir / p.string("from")).lexically_normal();
   c.settle_s = p.number("settle_s");
@@ -213,11 +213,12 @@ bool is_sweep_file(const fs::path& file) {
   return scalar_at(load_yaml_file(file)["study"], "type") == "sweep";
 }
 
-Sweep read_sweep(const fs::path& file, const std::vector<std::string>& overrides, PluginRegistry&) {
+namespace {
+
+Sweep read_sweep_file(const fs::path& file, const std::vector<std::string>& overrides, Diagnostics& diagnostics) {
   YAML::Node root = load_yaml_file(file);
   YamlContext context{file.string(), {}};
   apply_overrides(root, overrides, context);
-  Diagnostics diagnostics;
   BlockValidator check(context, diagnostics);
   if (!check.expect_map(root, "")) diagnostics.throw_if_any();
   Sweep sweep;
@@ -273,6 +274,13 @@ Sweep read_sweep(const fs::path& file, const std::vector<std::string>& overrides
   diagnostics.throw_if_any();
   sweep.resolved = root;
   return sweep;
+}
+
+}  // namespace
+
+Sweep read_sweep(const fs::path& file, const std::vector<std::string>& overrides, PluginRegistry&) {
+  Diagnostics diagnostics;
+  return reporting_diagnostics(diagnostics, [&] { return read_sweep_file(file, overrides, diagnostics); });
 }
 
 fs::path sweep_output_dir(const Sweep& sweep, const SweepOptions& options) {

@@ -15,6 +15,7 @@
 #include "json.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -416,7 +417,12 @@ double calibrated_constant(const fs::path& folder, const std::string& model, con
     const bool match = interval == "all" ? cells[1] == "all"
                                          : cells[1] != "all" && std::abs(parse_csv_number(cells[1], file, line_number, "from_h") -
                                                                          std::strtod(interval.c_str(), nullptr)) < 1e-9;
-    if (match) return parse_csv_number(cells[3], file, line_number, "K_m2_per_N");
+    if (!match) continue;
+    const double k = parse_csv_number(cells[3], file, line_number, "K_m2_per_N");
+    if (!(std::isfinite(k) && k > 0.0))  // calibrate() writes nan for an interval no ball wore
+      throw InputError(file.string() + ":" + std::to_string(line_number) + ": " + model + "'s K for interval " + interval +
+                       " is " + cells[3] + ", not a positive number: that interval calibrated no K");
+    return k;
   }
   throw InputError(file.string() + ": no K for model " + model + " and interval " + interval);
 }
@@ -471,12 +477,13 @@ bool is_study_file(const fs::path& file) {
   }
 }
 
-WearStudy read_wear_study(const fs::path& file, const std::vector<std::string>& overrides, PluginRegistry& registry,
-                          const std::vector<std::string>& override_sources) {
+namespace {
+
+WearStudy read_wear_study_file(const fs::path& file, const std::vector<std::string>& overrides, PluginRegistry& registry,
+                               const std::vector<std::string>& override_sources, Diagnostics& diagnostics) {
   YAML::Node root = load_yaml_file(file);
   YamlContext context{file.string(), {}};
   apply_overrides(root, overrides, context, override_sources);
-  Diagnostics diagnostics;
   BlockValidator check(context, diagnostics);
   WearStudy study;
   study.file = file;
@@ -570,6 +577,15 @@ WearStudy read_wear_study(const fs::path& file, const std::vector<std::string>& 
   return study;
 }
 
+}  // namespace
+
+WearStudy read_wear_study(const fs::path& file, const std::vector<std::string>& overrides, PluginRegistry& registry,
+                          const std::vector<std::string>& override_sources) {
+  Diagnostics diagnostics;
+  return reporting_diagnostics(diagnostics,
+                               [&] { return read_wear_study_file(file, overrides, registry, override_sources, diagnostics); });
+}
+
 fs::path calibrate_constant_source(const WearStudy& study, PluginRegistry& registry, const StudyOptions& options) {
   if (study.constant_from.empty()) return {};
   const WearStudy source = read_wear_study(study.constant_from, {}, registry);
@@ -619,6 +635,7 @@ fs::path run_wear_study(const WearStudy& study, PluginRegistry& registry, const 
     std::string text = read_text_file(k_file);
     while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
     k = parse_csv_number(text, k_file, 1, "K");
+    if (!(std::isfinite(k) && k > 0.0)) throw InputError(k_file.string() + ":1: K is " + text + ", not a positive number");
   }
   double end_s = (study.first_rotations + study.record_rotations) * s.mill.period_s;
   fs::path previous_run;

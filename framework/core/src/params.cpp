@@ -179,8 +179,8 @@ bool Params::has(const std::string& name) const { return values_.count(name) > 0
 
 const YAML::Node& Params::value(const std::string& name) const {
   auto it = values_.find(name);
-  if (it == values_.end() && locations_.count(name))  // located but without a value: it failed validation
-    throw InvalidParameterError(join_path(path_, name) + ": its value failed validation (reported where it is)");
+  if (it == values_.end() && locations_.count(name))  // located but without a value: missing or failed, and reported
+    throw InvalidParameterError(join_path(path_, name) + ": no valid value (its error is reported where the key is)");
   if (it == values_.end()) throw InputError(path_ + ": parameter '" + name + "' was not declared or has no value");
   return it->second;
 }
@@ -272,13 +272,15 @@ bool BlockValidator::check_value(const YAML::Node& node, const std::string& path
         error(node, path, "expected an integer, got " + describe(node));
         return false;
       }
-      // int's range: every integer parameter is a count, an index or a seed, read as an int
+      if (!range_ok(x)) return false;
+      // int's range: every integer parameter is a count, a resolution or a seed, and the
+      // builders read them as int
       if (x < std::numeric_limits<int>::min() || x > std::numeric_limits<int>::max()) {
         error(node, path, "expected an integer between " + std::to_string(std::numeric_limits<int>::min()) + " and " +
                               std::to_string(std::numeric_limits<int>::max()) + ", got " + describe(node));
         return false;
       }
-      return range_ok(x);
+      return true;
     }
     case ParamType::boolean: {
       bool flag = false;
@@ -350,6 +352,7 @@ Params BlockValidator::validate(YAML::Node block, const std::string& path, const
         std::string unit = spec.unit.empty() || spec.unit == "-" ? "" : " in " + spec.unit;
         error(block, key_path, "missing required key (" + std::string(to_string(spec.type)) + unit + ": " +
                                    spec.description + ")");
+        params.locations_[spec.name] = params.block_location_;  // reported: a builder's request throws
         continue;
       }
       if (*spec.default_value == "null") continue;

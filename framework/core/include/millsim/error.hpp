@@ -57,13 +57,26 @@ class MILLSIM_API PluginError : public InputError {
   using InputError::InputError;
 };
 
-/// A builder asked for a parameter whose value failed validation (and has no default to stand
-/// in): the value's own error is already in the validator's Diagnostics, which the loader reports
-/// instead of this. Exit code 2.
+/// A builder asked for a parameter that is missing or whose value failed validation (and has no
+/// default to stand in): its error is already in the validator's Diagnostics, which the loader
+/// reports instead of this (reporting_diagnostics). Exit code 2.
 class MILLSIM_API InvalidParameterError : public InputError {
  public:
   using InputError::InputError;
 };
+
+/// Runs `read`, which validates blocks into `diagnostics`. Where it asks for a parameter without a
+/// valid value (InvalidParameterError), the diagnostics collected so far are thrown instead: they
+/// hold that value's own error (file, line, key, what was expected).
+template <class Read>
+auto reporting_diagnostics(const Diagnostics& diagnostics, Read&& read) {
+  try {
+    return read();
+  } catch (const InvalidParameterError&) {
+    diagnostics.throw_if_any();
+    throw;
+  }
+}
 
 /// The simulation became numerically invalid (NaN, runaway overlap or energy). Exit code 3.
 class MILLSIM_API NumericalError : public std::runtime_error {
