@@ -219,5 +219,18 @@ TEST_CASE("a value that fails validation is reported as itself, and the block's 
       [&] { load_scenario(source_dir / "scenarios" / "lab-mill" / "case1-smoke.yaml", {"bodies.0.liner.plates=0"}, registry); });
   CHECK_THAT(plates, Contains("bodies.0.liner.plates: value 0 is out of range: expected >= 1"));
   CHECK_THAT(plates, !Contains("not declared"));
-  CHECK_THAT(plates, !Contains("failed validation"));
+  CHECK_THAT(plates, !Contains("no valid value"));
+  // checks across keys leave out a key that failed: no "give exactly one of rpm or critical_pct"
+  // for a negative rpm, nor "give either balls or filling_pct" for a negative filling
+  const fs::path smoke = source_dir / "scenarios" / "lab-mill" / "case1-smoke.yaml";
+  const std::string speed = input_error_of([&] {
+    load_scenario(smoke, {"bodies.0.speed={rpm: -5}", "contact={type: hertz_mindlin, equivalent_kn: -1, restitution: 0.8, mu: 0.75}"},
+                  registry);
+  });
+  CHECK_THAT(speed, Contains("bodies.0.speed.rpm: value -5 is out of range"));
+  CHECK_THAT(speed, Contains("contact.equivalent_kn: value -1 is out of range"));
+  CHECK_THAT(speed, !Contains("give exactly one"));
+  const std::string filling = input_error_of([&] { load_scenario(smoke, {"bodies.0.charge.filling_pct=-1"}, registry); });
+  CHECK_THAT(filling, Contains("bodies.0.charge.filling_pct: value -1 is out of range"));
+  CHECK_THAT(filling, !Contains("give either"));
 }

@@ -342,6 +342,7 @@ bool read_liner(const BlockValidator& check, YAML::Node block, const std::string
           .with_default("0").at_least(0),
       ParamSpec::number("size", "m", "unstructured: target triangle edge length").with_default("0.015").positive()};
   Params p = check.validate(block, path, specs);
+  if (p.failed("profile") || p.failed("plate_mesh")) return false;
   if (p.has("profile") == p.has("plate_mesh")) {
     check.error(block, path, "a liner needs exactly one of 'profile' (a plate profile CSV) or 'plate_mesh' (a plate file)");
     return false;
@@ -462,6 +463,7 @@ void read_plane(const BlockValidator& check, YAML::Node block, const std::string
 MillRadii read_mill_shell(const BlockValidator& check, const Params& params, const std::string& path,
                                           const fs::path& dir, Mesh& mesh) {
   const double length = params.number("length"), y = params.number("y_centre");
+  if (params.failed("liner") || params.failed("shell_diameter")) return {};
   if (params.has("liner") == params.has("shell_diameter")) {
     check.error(params.node("liner"), path, "a mill needs exactly one of 'liner' (a plate profile) or 'shell_diameter' "
                                             "(a smooth cylinder)");
@@ -526,6 +528,7 @@ void read_mill(const BlockValidator& check, YAML::Node block, const std::string&
       ParamSpec::number("rpm", "1/min", "rotation speed").with_default("null").positive(),
       ParamSpec::number("critical_pct", "%", "rotation speed as a percentage of the critical speed").with_default("null").positive()};
   Params speed = check.validate(params.node("speed"), join_path(path, "speed"), speed_specs);
+  if (speed.failed("rpm") || speed.failed("critical_pct")) return;
   if (speed.has("rpm") == speed.has("critical_pct")) {
     check.error(params.node("speed"), join_path(path, "speed"), "give exactly one of rpm or critical_pct");
     return;
@@ -554,6 +557,7 @@ void read_mill(const BlockValidator& check, YAML::Node block, const std::string&
   const double ball_radius = 0.5 * charge.number("ball_diameter");
   const double density = scene.materials[ball_material].density;
   long long balls = 0;
+  if (charge.failed("balls") || charge.failed("filling_pct") || charge.failed("bulk_density")) return;
   if (charge.has("balls") == (charge.has("filling_pct") || charge.has("bulk_density"))) {
     check.error(params.node("charge"), charge_path, "give either balls or filling_pct with bulk_density");
     return;

@@ -130,6 +130,7 @@ namespace {
 
 
 void check(const Params& p, const Scene&, Diagnostics& diagnostics) {
+  if (p.failed("youngs_modulus") || p.failed("equivalent_kn")) return;  // reported as itself
   if (p.has("youngs_modulus") == p.has("equivalent_kn"))
     diagnostics.add(p.location(p.has("youngs_modulus") ? "youngs_modulus" : "mu"),
                     join_path(p.path(), "youngs_modulus"),

@@ -68,6 +68,10 @@ class MILLSIM_API Params {
  public:
   Params() = default;
   bool has(const std::string& name) const;
+  /// Whether the key is missing though required, or was given a value that failed its schema
+  /// (without a default to stand in): its error is reported, so checks across keys that involve
+  /// it are better left out (they would judge a value the user did not write).
+  bool failed(const std::string& name) const { return locations_.count(name) > 0 && values_.count(name) == 0; }
   double number(const std::string& name) const;
   long long integer(const std::string& name) const;
   bool boolean(const std::string& name) const;
