@@ -239,6 +239,27 @@ TEST_CASE("a sweep's continuation with a bad or missing time is refused with tha
   CHECK_THAT(missing, Contains("study.continue.record_s: missing required key"));
 }
 
+TEST_CASE("a variant stopped on its own is interrupted, not failed, and its rerun adds up its wall time", "[sweep]") {
+  const fs::path dir = scratch_dir("sweep_variant_term");
+  const fs::path file = write_sweep(dir, "  name: term\n  base: " + drum.string() +
+                                             "\n  set: [time.end=0.1]\n  variants: [{name: a, contact.mu: 0.4}]\n");
+  const std::string sweep = cli + " run " + quoted(file) + " -o " + quoted(dir / "out") + " --threads 1";
+  const auto stopped = run("MILLSIM_TEST_TERM_AT_STEP=12000 " + sweep);  // the variant's process signals itself
+  INFO(stopped.output);
+  CHECK(stopped.exit_code == 4);
+  CHECK_THAT(stopped.output, Contains("variant a interrupted with a checkpoint") && !Contains("failed (see"));
+  const YAML::Node first = variant_record(dir / "out", "a");
+  CHECK(first["status"].as<std::string>() == "interrupted");
+  const double first_wall = first["wall_s"].as<double>();
+  const auto resumed = run(sweep);
+  INFO(resumed.output);
+  REQUIRE(resumed.exit_code == 0);
+  const YAML::Node second = variant_record(dir / "out", "a");
+  CHECK(second["status"].as<std::string>() == "ok");
+  const double run_wall = YAML::LoadFile((dir / "out/variants/a/summary.json").string())["wall_s"].as<double>();
+  CHECK(second["wall_s"].as<double>() > first_wall + run_wall);
+}
+
 TEST_CASE("the shipped sweeps are valid, every variant", "[sweep]") {
   millsim::PluginRegistry registry;
   load_plugins(registry);

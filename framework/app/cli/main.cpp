@@ -167,9 +167,9 @@ int command_run_sweep(const Options& o, PluginRegistry& registry) {
     for (const std::string& line : submit_sweep_to_slurm(sweep, registry, options, slurm)) std::cout << line << "\n";
     return exit_ok;
   }
-  const int failed = run_sweep(sweep, registry, options);
+  const int exit_code = run_sweep(sweep, registry, options);
   run_plot_script("plot_sweep.py", shell_quote(sweep_output_dir(sweep, options).string()), "sweep");
-  return failed == 0 ? exit_ok : exit_numerical;
+  return exit_code;
 }
 
 /// `--resume RUN`: the scenario and overrides of RUN/run.yaml, loaded from the working folder

@@ -368,14 +368,16 @@ int run_sweep_variant(const Sweep& sweep, const std::string& name, PluginRegistr
   const bool resume = (sweep.base_is_study || !checkpoint_files(dir).empty()) && outcome.exit_code == 0 &&
                       previous.IsMap() && previous["fingerprint"].as<std::string>("") == fingerprint;
   if (!resume) fs::remove_all(dir);
+  // the wall time of the earlier sittings it goes on from (one killed before its record: lost)
+  const double earlier_wall = resume && previous["wall_s"].IsScalar() ? previous["wall_s"].as<double>(0.0) : 0.0;
   fs::create_directories(dir);
   fs::remove(dir / "variant.previous.json");
   if (outcome.exit_code == 0) {
-    write_variant_record(dir, variant, fingerprint, {-1, "running"}, NAN, options.threads);
+    write_variant_record(dir, variant, fingerprint, {-1, "running"}, earlier_wall > 0.0 ? earlier_wall : NAN, options.threads);
     outcome = run_variant_here(sweep, in, registry, dir, options);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  write_variant_record(dir, variant, fingerprint, outcome, wall, options.threads);
+  write_variant_record(dir, variant, fingerprint, outcome, earlier_wall + wall, options.threads);
   return outcome.exit_code;
 }
 
@@ -481,7 +483,7 @@ int run_sweep(const Sweep& sweep, PluginRegistry& registry, const SweepOptions& 
   const FolderLock lock(out);
   const fs::path state = run_sweep_prerequisites(sweep, registry, options);
   std::vector<std::size_t> waiting;
-  std::size_t done = 0, failed = 0;
+  std::size_t done = 0, failed = 0, interrupted = 0;
   for (std::size_t i = 0; i < sweep.variants.size(); ++i) {
     const SweepVariant& v = sweep.variants[i];
     if (variant_finished(sweep, out, v, state, registry)) ++done;
@@ -497,7 +499,8 @@ int run_sweep(const Sweep& sweep, PluginRegistry& registry, const SweepOptions& 
   auto progress = [&] {
     std::ostringstream line;
     line << "sweep " << sweep.name << ": " << done << "/" << sweep.variants.size() << " done, " << failed << " failed, "
-         << running.size() << " running, " << waiting.size() << " waiting";
+         << (interrupted > 0 ? std::to_string(interrupted) + " interrupted, " : "") << running.size() << " running, "
+         << waiting.size() << " waiting";
     if (!walls.empty() && (running.size() + waiting.size()) > 0) {
       // each waiting variant takes the mean so far; each running one what is left of the mean
       double mean = 0.0;
@@ -537,7 +540,11 @@ int run_sweep(const Sweep& sweep, PluginRegistry& registry, const SweepOptions& 
       walls.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - it->start).count());
       const bool ok = child_succeeded(v, out, status, options);
       ++done;
-      if (!ok) {
+      if (!ok && WIFEXITED(status) && WEXITSTATUS(status) == 4) {  // a signal to the variant alone
+        ++interrupted;
+        sink(options) << "sweep " << sweep.name << ": variant " << v.name
+                      << " interrupted with a checkpoint (a rerun goes on from it)\n";
+      } else if (!ok) {
         ++failed;
         sink(options) << "sweep " << sweep.name << ": variant " << v.name << " failed (see "
                       << (variant_dir(out, v.name) / "variant.json").string() << ")\n";
@@ -549,7 +556,7 @@ int run_sweep(const Sweep& sweep, PluginRegistry& registry, const SweepOptions& 
     if (!running.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
   for (const std::string& line : report_sweep(out)) sink(options) << line << "\n";
-  return static_cast<int>(failed);
+  return failed > 0 ? 3 : interrupted > 0 ? 4 : 0;
 }
 
 namespace sweep_detail {

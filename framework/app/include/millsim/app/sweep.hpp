@@ -84,7 +84,8 @@ MILLSIM_API int run_sweep_variant(const Sweep& sweep, const std::string& variant
 
 /// Validates, runs the prerequisites, then every unfinished variant as a child process
 /// (`millsim run SWEEP --variant NAME`), `jobs` at a time, with a progress line; then the report.
-/// Returns the number of failed variants.
+/// Returns the sweep's exit code: 0 every variant ok, 3 one failed, 4 none failed but one was
+/// interrupted on its own (its process sent SIGTERM or SIGINT: a rerun goes on).
 MILLSIM_API int run_sweep(const Sweep& sweep, PluginRegistry& registry, const SweepOptions& options);
 
 struct MILLSIM_API SlurmOptions {
