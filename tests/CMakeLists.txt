@@ -90,3 +90,8 @@ add_millsim_tests(millsim_slow_tests slow
   slow/test_column.cpp
   slow/test_mesh_resolution.cpp
   slow/test_kill_resume.cpp)
+# tools/fuzz.sh's placement of findings, with a stub for the fuzz target (no sanitizer build needed)
+add_test(NAME "unit: tools/fuzz.sh places a finding that does not crash on replay by its fuzzing process's report"
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/fuzz/test_fuzz_placement.sh)
+set_tests_properties("unit: tools/fuzz.sh places a finding that does not crash on replay by its fuzzing process's report"
+  PROPERTIES LABELS unit)

@@ -41,6 +41,12 @@ export OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive
 # their caches; LeakSanitizer still checks at the exit of every fuzzing process, and its reports
 # fail the run (below).
 limits=(-timeout=30 -rss_limit_mb=2048 -detect_leaks=0)
+# The fuzzing processes' own reports: a sanitizer report in full in report.PID (libFuzzer's fork
+# mode keeps only its first line), and the folder each process wrote its inputs to
+# (tests/fuzz/fuzz_support.hpp), left behind with the input of a process that crashed.
+fork_reports=$build/fuzz-tmp/$target
+rm -rf "$fork_reports" && mkdir -p "$fork_reports/replays"
+export TMPDIR=$fork_reports/replays  # what replays that crash leave behind
 regressions=tests/fuzz/regressions/$target
 if [ -d "$regressions" ] && [ -n "$(ls -A "$regressions")" ]; then
   "$binary" "${limits[@]}" "$regressions"/* > "$replays/regressions.log" 2>&1 ||
@@ -65,21 +71,39 @@ origin_of() {
   echo millsim
 }
 
+
+# The report a fuzzing process wrote when it crashed on FINDING, or nothing: the process whose
+# folder holds FINDING's bytes.
+fork_report_of() {
+  local finding=$1 folder input pid
+  for folder in "$fork_reports"/millsim-fuzz-*; do
+    for input in "$folder"/*; do
+      [ -f "$input" ] && cmp -s "$input" "$finding" || continue
+      pid=${folder##*/millsim-fuzz-} pid=${pid%%-*}
+      if [ -f "$fork_reports/report.$pid" ]; then echo "$fork_reports/report.$pid"; fi
+      return 0
+    done
+  done
+  return 0
+}
+
 log=$build/fuzz-$target.log
 # Fork mode goes on after a finding, so that one crash inside a third-party parser does not end
 # the search; each finding is then replayed and placed (origin_of). libFuzzer's own exit code is
 # the last job's, so it is not used: the run is good when libFuzzer ended its search normally.
-"$binary" "${limits[@]}" -max_len=65536 -artifact_prefix="$findings/" -print_final_stats=1 -fork=1 \
+TMPDIR=$fork_reports ASAN_OPTIONS="$ASAN_OPTIONS:log_path=$fork_reports/report" \
+  UBSAN_OPTIONS="$UBSAN_OPTIONS:log_path=$fork_reports/report" \
+  "$binary" "${limits[@]}" -max_len=65536 -artifact_prefix="$findings/" -print_final_stats=1 -fork=1 \
   -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1 -max_total_time="$seconds" "$@" "$corpus" "$seeds" > "$log" 2>&1 || true
 runs=$(grep -o '^#[0-9]*:' "$log" | tail -1 | tr -d '#:' || true)
-failed=0 third_party=()
+failed=0 third_party=() placed_by_fork=0
 if ! grep -q '^INFO: exiting:' "$log"; then
   tail -30 "$log"
   echo "fuzz $target: libFuzzer did not end its search normally (log $log)" >&2
   failed=1
 fi
-if grep -q 'ERROR: LeakSanitizer' "$log"; then
-  grep -A12 'ERROR: LeakSanitizer' "$log" | head -30 >&2
+if grep -qs 'ERROR: LeakSanitizer' "$log" "$fork_reports"/report.*; then
+  grep -hs -A12 'ERROR: LeakSanitizer' "$log" "$fork_reports"/report.* | head -30 >&2
   echo "fuzz $target: a fuzzing process leaked memory (log $log)" >&2
   failed=$((failed + 1))
 fi
@@ -87,7 +111,16 @@ for finding in "$findings"/*; do
   [ -f "$finding" ] || continue
   name=$(basename "$finding") replay=$replays/$(basename "$finding").log
   if "$binary" "${limits[@]}" "$finding" > "$replay" 2>&1; then
-    origin="millsim (not reproduced on replay)"
+    # A fault whose report depends on the heap as earlier inputs left it (a read through a
+    # damaged offset lands in a redzone or in live memory) is placed by the report of the process
+    # it crashed.
+    fork_report=$(fork_report_of "$finding")
+    if [ -n "$fork_report" ]; then
+      cp "$fork_report" "$replay"
+      origin="$(origin_of "$name" "$replay") (by its fuzzing process's report; not reproduced on replay)"
+    else
+      origin="millsim (not reproduced on replay, no report of its fuzzing process)"
+    fi
   else
     origin=$(origin_of "$name" "$replay")
   fi
@@ -98,12 +131,15 @@ for finding in "$findings"/*; do
   else
     mkdir -p "$findings/third-party" && mv "$finding" "$findings/third-party/"
     third_party+=("${origin%% *}")
+    case $origin in *"not reproduced on replay"*) placed_by_fork=$((placed_by_fork + 1)) ;; esac
   fi
 done
 summary="fuzz $target: ${runs:-?} executions in $seconds s"
 if [ ${#third_party[@]} -gt 0 ]; then
   summary+=", ${#third_party[@]} inside third-party code ($(printf '%s\n' "${third_party[@]}" | sort | uniq -c |
-    awk '{printf "%s%s x%s", (NR > 1 ? ", " : ""), $2, $1}'); tests/fuzz/third-party.txt)"
+    awk '{printf "%s%s x%s", (NR > 1 ? ", " : ""), $2, $1}'); tests/fuzz/third-party.txt"
+  [ $placed_by_fork -gt 0 ] && summary+="; $placed_by_fork of them placed by their fuzzing process's report"
+  summary+=")"
 fi
 if [ $failed -gt 0 ]; then
   echo "$summary: FAILED, $failed in millsim's code (log $log)" >&2

@@ -11,4 +11,5 @@ foreach(target ${MILLSIM_FUZZ_TARGETS})
     BUILD_RPATH "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
   add_dependencies(${target} ${fuzz_plugins})
 endforeach()
+target_link_libraries(fuzz_state PRIVATE HDF5::HDF5)  # checks that an input leaves no HDF5 object open
 add_custom_target(fuzz_targets DEPENDS ${MILLSIM_FUZZ_TARGETS})

@@ -14,12 +14,17 @@
 #include <fstream>
 #include <string>
 
+#include <unistd.h>
+
 namespace millsim::fuzz {
 
-/// One folder per fuzzing process, removed at exit (libFuzzer runs inputs one after another).
+/// One folder per fuzzing process, removed at exit (libFuzzer runs inputs one after another). A
+/// process that crashes leaves it with the input it crashed on; the process id in its name leads
+/// tools/fuzz.sh to that process's sanitizer report.
 inline const std::filesystem::path& work_dir() {
   static const std::filesystem::path dir = [] {
-    std::string pattern = (std::filesystem::temp_directory_path() / "millsim-fuzz-XXXXXX").string();
+    std::string pattern =
+        (std::filesystem::temp_directory_path() / ("millsim-fuzz-" + std::to_string(getpid()) + "-XXXXXX")).string();
     if (mkdtemp(pattern.data()) == nullptr) std::abort();
     static struct Remover {
       std::filesystem::path dir;

@@ -181,6 +181,10 @@ TEST_CASE("a study takes K from a calibrated study's calibration.csv, and a dama
   const auto own = run(in_dir + cli + " run study.yaml --threads 1 -o own");
   CHECK(own.exit_code == 2);
   CHECK_THAT(own.output, Contains("own/wear_constant.txt:1: column 'K': expected a number, got '2.1e-13 x'"));
+  write_text(dir / "own/wear_constant.txt", "-2.1e-13\n");
+  const auto negative = run(in_dir + cli + " run study.yaml --threads 1 -o own");
+  CHECK(negative.exit_code == 2);
+  CHECK_THAT(negative.output, Contains("own/wear_constant.txt:1: K is -2.1e-13, not a positive number"));
 }
 
 TEST_CASE("a bad study file is refused with file:line before anything runs", "[study]") {

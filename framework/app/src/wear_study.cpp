@@ -402,6 +402,15 @@ PluginPtr<Smoother> make_smoother(const WearStudy& study, const PluginRegistry& 
                                    PluginArgs{params, no_scene, study.dir, out});
 }
 
+/// A wear constant written in FILE at LINE (COLUMN's cell): a whole number, finite and > 0, or an error naming SUBJECT.
+double positive_constant(const std::string& text, const fs::path& file, int line, const std::string& column,
+                         const std::string& subject, const std::string& hint = "") {
+  const double k = parse_csv_number(text, file, line, column);
+  if (!(std::isfinite(k) && k > 0.0))
+    throw InputError(file.string() + ":" + std::to_string(line) + ": " + subject + " is " + text + ", not a positive number" + hint);
+  return k;
+}
+
 /// K from a calibrated study's calibration.csv: the model's hour-weighted K ("all") or one interval's.
 double calibrated_constant(const fs::path& folder, const std::string& model, const std::string& interval) {
   const fs::path file = folder / "calibration.csv";
@@ -418,11 +427,9 @@ double calibrated_constant(const fs::path& folder, const std::string& model, con
                                          : cells[1] != "all" && std::abs(parse_csv_number(cells[1], file, line_number, "from_h") -
                                                                          std::strtod(interval.c_str(), nullptr)) < 1e-9;
     if (!match) continue;
-    const double k = parse_csv_number(cells[3], file, line_number, "K_m2_per_N");
-    if (!(std::isfinite(k) && k > 0.0))  // calibrate() writes nan for an interval no ball wore
-      throw InputError(file.string() + ":" + std::to_string(line_number) + ": " + model + "'s K for interval " + interval +
-                       " is " + cells[3] + ", not a positive number: that interval calibrated no K");
-    return k;
+    // calibrate() writes nan for an interval no ball wore
+    return positive_constant(cells[3], file, line_number, "K_m2_per_N", model + "'s K for interval " + interval,
+                             ": that interval calibrated no K");
   }
   throw InputError(file.string() + ": no K for model " + model + " and interval " + interval);
 }
@@ -634,8 +641,7 @@ fs::path run_wear_study(const WearStudy& study, PluginRegistry& registry, const 
   if (study.calibrate && fs::exists(k_file)) {
     std::string text = read_text_file(k_file);
     while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
-    k = parse_csv_number(text, k_file, 1, "K");
-    if (!(std::isfinite(k) && k > 0.0)) throw InputError(k_file.string() + ":1: K is " + text + ", not a positive number");
+    k = positive_constant(text, k_file, 1, "K", "K");
   }
   double end_s = (study.first_rotations + study.record_rotations) * s.mill.period_s;
   fs::path previous_run;
