@@ -71,20 +71,45 @@ origin_of() {
   echo millsim
 }
 
-
-# The report a fuzzing process wrote when it crashed on FINDING, or nothing: the process whose
-# folder holds FINDING's bytes.
-fork_report_of() {
-  local finding=$1 folder input pid
+# The fuzzing processes' folders that hold FINDING's bytes in one of their files.
+folders_holding() {
+  local folder
   for folder in "$fork_reports"/millsim-fuzz-*; do
-    for input in "$folder"/*; do
-      [ -f "$input" ] && cmp -s "$input" "$finding" || continue
-      pid=${folder##*/millsim-fuzz-} pid=${pid%%-*}
-      if [ -f "$fork_reports/report.$pid" ]; then echo "$fork_reports/report.$pid"; fi
-      return 0
-    done
+    [ -d "$folder" ] || continue
+    if [ -n "$(find "$folder" -type f -exec cmp -s {} "$1" \; -print -quit)" ]; then echo "$folder"; fi
   done
   return 0
+}
+
+# Where a finding that ran clean on replay started, by the reports of the fuzzing processes that
+# crashed on its bytes (every folder holding them: the start-up merge and a job may both have):
+# the third-party origin only when each such process left a report of its own (one folder per
+# process id: a reused id would mix two processes) and each report places it at a listed fault,
+# else "millsim (...)". Collects those reports in REPORTS.
+fork_origin_of() {
+  local name=$1 finding=$2 reports=$3 folder pid origin="" this
+  local -a same_pid
+  : > "$reports"
+  while IFS= read -r folder; do
+    pid=${folder##*/millsim-fuzz-} pid=${pid%%-*}
+    same_pid=("$fork_reports/millsim-fuzz-$pid-"*)
+    if [ ${#same_pid[@]} -ne 1 ] || [ ! -f "$fork_reports/report.$pid" ]; then
+      echo "millsim (not reproduced on replay; process $pid left no report of its own)"
+      return 0
+    fi
+    cat "$fork_reports/report.$pid" >> "$reports"
+    this=$(origin_of "$name" "$fork_reports/report.$pid")
+    if [ "${this%% *}" = millsim ]; then
+      echo "millsim (by its fuzzing process's report; not reproduced on replay)"
+      return 0
+    fi
+    origin=$this
+  done < <(folders_holding "$finding")
+  if [ -z "$origin" ]; then
+    echo "millsim (not reproduced on replay, no fuzzing process's folder holds it)"
+  else
+    echo "$origin (by its fuzzing process's report; not reproduced on replay)"
+  fi
 }
 
 log=$build/fuzz-$target.log
@@ -103,31 +128,27 @@ if ! grep -q '^INFO: exiting:' "$log"; then
   failed=1
 fi
 if grep -qs 'ERROR: LeakSanitizer' "$log" "$fork_reports"/report.*; then
-  grep -hs -A12 'ERROR: LeakSanitizer' "$log" "$fork_reports"/report.* | head -30 >&2
+  grep -hs -A12 'ERROR: LeakSanitizer' "$log" "$fork_reports"/report.* | head -30 >&2 || true
   echo "fuzz $target: a fuzzing process leaked memory (log $log)" >&2
   failed=$((failed + 1))
 fi
 for finding in "$findings"/*; do
   [ -f "$finding" ] || continue
   name=$(basename "$finding") replay=$replays/$(basename "$finding").log
+  report=$replay
   if "$binary" "${limits[@]}" "$finding" > "$replay" 2>&1; then
     # A fault whose report depends on the heap as earlier inputs left it (a read through a
     # damaged offset lands in a redzone or in live memory) is placed by the report of the process
     # it crashed.
-    fork_report=$(fork_report_of "$finding")
-    if [ -n "$fork_report" ]; then
-      cp "$fork_report" "$replay"
-      origin="$(origin_of "$name" "$replay") (by its fuzzing process's report; not reproduced on replay)"
-    else
-      origin="millsim (not reproduced on replay, no report of its fuzzing process)"
-    fi
+    report=$replays/$name.fuzzing-process.log
+    origin=$(fork_origin_of "$name" "$finding" "$report")
   else
     origin=$(origin_of "$name" "$replay")
   fi
   if [ "${origin%% *}" = millsim ]; then
     failed=$((failed + 1))
-    echo "fuzz $target: finding in millsim's code: $finding, $origin (replay: $replay)" >&2
-    grep -E '^(==[0-9]+==ERROR|SUMMARY|millsim fuzz:)|^    #[0-9]+ .* in millsim|runtime error' "$replay" | head -8 >&2 || true
+    echo "fuzz $target: finding in millsim's code: $finding, $origin (report: $report)" >&2
+    grep -E '^(==[0-9]+==ERROR|SUMMARY|millsim fuzz:)|^    #[0-9]+ .* in millsim|runtime error' "$report" | head -8 >&2 || true
   else
     mkdir -p "$findings/third-party" && mv "$finding" "$findings/third-party/"
     third_party+=("${origin%% *}")

@@ -402,7 +402,8 @@ PluginPtr<Smoother> make_smoother(const WearStudy& study, const PluginRegistry& 
                                    PluginArgs{params, no_scene, study.dir, out});
 }
 
-/// A wear constant written in FILE at LINE (COLUMN's cell): a whole number, finite and > 0, or an error naming SUBJECT.
+/// A wear constant written in FILE at LINE (COLUMN's cell): the whole cell one number, finite and > 0, else an
+/// error naming SUBJECT.
 double positive_constant(const std::string& text, const fs::path& file, int line, const std::string& column,
                          const std::string& subject, const std::string& hint = "") {
   const double k = parse_csv_number(text, file, line, column);
