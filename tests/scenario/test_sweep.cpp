@@ -260,6 +260,25 @@ TEST_CASE("a variant stopped on its own is interrupted, not failed, and its reru
   CHECK(second["wall_s"].as<double>() > first_wall + run_wall);
 }
 
+TEST_CASE("a swept map the base writes in block style takes one line of the report's table", "[sweep]") {
+  // what case1-laws showed: its `linear` variant keeps the base's block-style contact map
+  const fs::path out = scratch_dir("sweep_report_flow");
+  write_text(out / "sweep_info.yaml", "name: laws\nfile: laws.yaml\nbase: base.yaml\nbase_is_study: false\n"
+                                      "keys: [contact]\nreport_from_s: 6\nreport_to_s: -1\n"
+                                      "variants:\n  - name: linear\n    values: {}\n"
+                                      "  - name: hm\n    values:\n      contact: {type: hertz_mindlin, mu: 0.75}\n");
+  write_text(out / "variants" / "linear" / "scenario.resolved.yaml",
+             "contact:\n  type: linear\n  kn: 1.0e5\n  layers:\n    - 1\n    - 2\n");
+  millsim::report_sweep(out);
+  const std::string md = read_text(out / "report.md");
+  CHECK_THAT(md, Contains("| linear | {type: linear, kn: 1.0e5, layers: [1, 2]} |"));
+  CHECK_THAT(md, Contains("| hm | {type: hertz_mindlin, mu: 0.75} |"));
+  CHECK_THAT(md, Contains("Averages from t = 6 s to the run's end"));
+  const auto index = csv_rows(out / "sweep.csv");
+  REQUIRE(index.size() == 2);
+  CHECK(index[0].at("contact").find('\n') == std::string::npos);
+}
+
 TEST_CASE("the shipped sweeps are valid, every variant", "[sweep]") {
   millsim::PluginRegistry registry;
   load_plugins(registry);

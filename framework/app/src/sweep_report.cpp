@@ -44,6 +44,17 @@ struct VariantRow {
   std::map<std::string, Figure> figures;
 };
 
+/// NODE and everything under it set to flow style, whatever style its source had: one line of text.
+void set_flow_style(YAML::Node node) {
+  if (node.IsMap()) {
+    node.SetStyle(YAML::EmitterStyle::Flow);
+    for (auto entry : node) set_flow_style(entry.second);
+  } else if (node.IsSequence()) {
+    node.SetStyle(YAML::EmitterStyle::Flow);
+    for (auto element : node) set_flow_style(element);
+  }
+}
+
 /// The value at a dotted key path of a YAML tree (numeric parts index lists), as flow text.
 std::string value_at(const YAML::Node& tree, const std::string& key) {
   YAML::Node node;
@@ -62,8 +73,10 @@ std::string value_at(const YAML::Node& tree, const std::string& key) {
     }
   }
   if (node.IsScalar()) return node.Scalar();
+  const YAML::Node flow = YAML::Clone(node);  // a block map of the base scenario would span lines of a table cell
+  set_flow_style(flow);
   YAML::Emitter out;
-  out << YAML::Flow << node;
+  out << flow;
   return out.c_str();
 }
 
@@ -303,7 +316,7 @@ std::vector<std::string> report_sweep(const fs::path& out) {
      << " variants: " << ok << " ok, " << failed << " failed, " << not_run << " not run or interrupted; " << number_text(wall / 3600.0, 3)
      << " h of wall time in all (each variant's own, variant.json).";
   if (!study)
-    md << " Averages over " << (from >= 0.0 ? number_text(from, 6) + " s" : std::string("the detected steady state")) << " to "
+    md << " Averages from " << (from >= 0.0 ? "t = " + number_text(from, 6) + " s" : std::string("the detected steady state")) << " to "
        << (to >= 0.0 ? number_text(to, 6) + " s" : std::string("the run's end"))
        << " (`millsim report` of each variant, its standard error by batch means).";
   md << " Index: sweep.csv, sweep.h5.\n\n" << markdown_table(keys, rows, study) << "\n";
