@@ -279,6 +279,23 @@ TEST_CASE("a swept map the base writes in block style takes one line of the repo
   CHECK(index[0].at("contact").find('\n') == std::string::npos);
 }
 
+TEST_CASE("a running variant's ETA is read from its log's last progress line", "[sweep]") {
+  const fs::path dir = scratch_dir("sweep_logged_eta");
+  const fs::path log = dir / "linear.log";
+  CHECK(millsim::logged_eta_s(log) == -1.0);  // no log yet
+  write_text(log, "sweep variant linear\n");
+  CHECK(millsim::logged_eta_s(log) == -1.0);
+  const std::string line = "  t = 6.0500 / 8.0000 s  251 steps/s (4.79e+06 particle-steps/s)  ETA ";
+  write_text(log, std::string(10000, '#') + "\n" + line + "12m53s\n" + line + "11m59s\n");
+  CHECK(millsim::logged_eta_s(log) == 719.0);
+  write_text(log, line + "1h02m\n");
+  CHECK(millsim::logged_eta_s(log) == 3720.0);
+  write_text(log, line + "51s\n");
+  CHECK(millsim::logged_eta_s(log) == 51.0);
+  write_text(log, line + "?\n");
+  CHECK(millsim::logged_eta_s(log) == -1.0);
+}
+
 TEST_CASE("the shipped sweeps are valid, every variant", "[sweep]") {
   millsim::PluginRegistry registry;
   load_plugins(registry);

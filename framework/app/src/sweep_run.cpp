@@ -20,13 +20,16 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iomanip>
+#include <iterator>
 #include <map>
 #include <sstream>
 #include <thread>
@@ -474,6 +477,24 @@ struct FolderLock {
 
 }  // namespace
 
+double logged_eta_s(const fs::path& log) {
+  std::ifstream in(log, std::ios::binary);
+  if (!in) return -1.0;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(std::max<std::streamoff>(0, size - 4096));  // the last progress lines
+  const std::string tail((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t at = tail.rfind("ETA ");
+  if (at == std::string::npos) return -1.0;
+  const char* text = tail.c_str() + at + 4;
+  long a = 0, b = 0;
+  char unit = 0;
+  if (std::sscanf(text, "%ldh%ldm", &a, &b) == 2) return 3600.0 * a + 60.0 * b;  // run.cpp's format_duration
+  if (std::sscanf(text, "%ldm%lds", &a, &b) == 2) return 60.0 * a + b;
+  if (std::sscanf(text, "%ld%c", &a, &unit) == 2 && unit == 's') return a;
+  return -1.0;
+}
+
 int run_sweep(const Sweep& sweep, PluginRegistry& registry, const SweepOptions& options) {
   std::vector<std::string> notes;
   validate_variants(sweep, registry, &notes);
@@ -502,12 +523,16 @@ int run_sweep(const Sweep& sweep, PluginRegistry& registry, const SweepOptions& 
          << (interrupted > 0 ? std::to_string(interrupted) + " interrupted, " : "") << running.size() << " running, "
          << waiting.size() << " waiting";
     if (!walls.empty() && (running.size() + waiting.size()) > 0) {
-      // each waiting variant takes the mean so far; each running one what is left of the mean
+      // each waiting variant takes the mean so far; each running one what is left of the mean, or
+      // of its current run by its log if that is more
       double mean = 0.0;
       for (double w : walls) mean += w / static_cast<double>(walls.size());
       double left = mean * static_cast<double>(waiting.size());
       const auto now = std::chrono::steady_clock::now();
-      for (const Child& c : running) left += std::max(0.0, mean - std::chrono::duration<double>(now - c.start).count());
+      for (const Child& c : running) {  // a variant slower than the mean (a smaller dt) says what it has left
+        const double by_mean = mean - std::chrono::duration<double>(now - c.start).count();
+        left += std::max({0.0, by_mean, logged_eta_s(out / "logs" / (sweep.variants[c.variant].name + ".log"))});
+      }
       line << "; ETA " << duration_text(left / std::max(1, options.jobs));
     }
     sink(options) << line.str() << std::endl;

@@ -98,6 +98,11 @@ struct MILLSIM_API SlurmOptions {
 MILLSIM_API std::vector<std::string> submit_sweep_to_slurm(const Sweep& sweep, PluginRegistry& registry,
                                                            const SweepOptions& options, const SlurmOptions& slurm);
 
+/// What a variant's log says is left of the run it is in: its last progress line's ETA ("1h02m",
+/// "12m53s", "51s"), in seconds; -1 when the log has none. The sweep's ETA takes it for a running
+/// variant that is slower than the finished ones' mean.
+MILLSIM_API double logged_eta_s(const std::filesystem::path& log);
+
 /// Writes the index (sweep.csv, sweep.h5), report.md and the per-variant figures from a sweep
 /// folder's files. Returns the lines to print.
 MILLSIM_API std::vector<std::string> report_sweep(const std::filesystem::path& output_dir);
