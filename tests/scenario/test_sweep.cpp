@@ -276,7 +276,7 @@ TEST_CASE("a swept map the base writes in block style takes one line of the repo
   CHECK_THAT(md, Contains("Averages from t = 6 s to the run's end"));
   const auto index = csv_rows(out / "sweep.csv");
   REQUIRE(index.size() == 2);
-  CHECK(index[0].at("contact").find('\n') == std::string::npos);
+  CHECK(index[0].at("contact") == "{type: linear; kn: 1.0e5; layers: [1; 2]}");  // the index's commas become ;
 }
 
 TEST_CASE("a running variant's ETA is read from its log's last progress line", "[sweep]") {
@@ -287,13 +287,28 @@ TEST_CASE("a running variant's ETA is read from its log's last progress line", "
   CHECK(millsim::logged_eta_s(log) == -1.0);
   const std::string line = "  t = 6.0500 / 8.0000 s  251 steps/s (4.79e+06 particle-steps/s)  ETA ";
   write_text(log, std::string(10000, '#') + "\n" + line + "12m53s\n" + line + "11m59s\n");
-  CHECK(millsim::logged_eta_s(log) == 719.0);
+  CHECK(millsim::logged_eta_s(log) == Approx(719.0).margin(5.0));  // less the seconds since the write
   write_text(log, line + "1h02m\n");
-  CHECK(millsim::logged_eta_s(log) == 3720.0);
+  CHECK(millsim::logged_eta_s(log) == Approx(3720.0).margin(5.0));
   write_text(log, line + "51s\n");
-  CHECK(millsim::logged_eta_s(log) == 51.0);
+  CHECK(millsim::logged_eta_s(log) == Approx(51.0).margin(5.0));
+  // a line written 10 minutes ago has aged by as much
+  fs::last_write_time(log, fs::file_time_type::clock::now() - std::chrono::minutes(10));
+  CHECK(millsim::logged_eta_s(log) == 0.0);
+  write_text(log, line + "1h02m\n");
+  fs::last_write_time(log, fs::file_time_type::clock::now() - std::chrono::minutes(10));
+  CHECK(millsim::logged_eta_s(log) == Approx(3120.0).margin(5.0));
   write_text(log, line + "?\n");
   CHECK(millsim::logged_eta_s(log) == -1.0);
+  write_text(log, line + "99999999999999999999m00s\n");  // a damaged number is no ETA
+  CHECK(millsim::logged_eta_s(log) == -1.0);
+}
+
+TEST_CASE("a sweep's ETA spreads the work over the jobs but never under the longest running variant", "[sweep]") {
+  // case1-laws: one variant finished, the other runs alone with 12 minutes left
+  CHECK(millsim::sweep_time_left({720.0}, 0, 515.0, 2) == 720.0);
+  CHECK(millsim::sweep_time_left({100.0, 100.0}, 2, 500.0, 2) == 600.0);
+  CHECK(millsim::sweep_time_left({}, 3, 100.0, 1) == 300.0);
 }
 
 TEST_CASE("the shipped sweeps are valid, every variant", "[sweep]") {

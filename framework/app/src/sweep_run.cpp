@@ -487,12 +487,25 @@ double logged_eta_s(const fs::path& log) {
   const std::size_t at = tail.rfind("ETA ");
   if (at == std::string::npos) return -1.0;
   const char* text = tail.c_str() + at + 4;
-  long a = 0, b = 0;
+  int a = 0, b = 0;
   char unit = 0;
-  if (std::sscanf(text, "%ldh%ldm", &a, &b) == 2) return 3600.0 * a + 60.0 * b;  // run.cpp's format_duration
-  if (std::sscanf(text, "%ldm%lds", &a, &b) == 2) return 60.0 * a + b;
-  if (std::sscanf(text, "%ld%c", &a, &unit) == 2 && unit == 's') return a;
-  return -1.0;
+  double eta = -1.0;
+  if (std::sscanf(text, "%6dh%2dm", &a, &b) == 2) eta = 3600.0 * a + 60.0 * b;  // run.cpp's format_duration
+  else if (std::sscanf(text, "%6dm%2ds", &a, &b) == 2) eta = 60.0 * a + b;
+  else if (std::sscanf(text, "%6d%c", &a, &unit) == 2 && unit == 's') eta = a;
+  if (eta < 0.0) return -1.0;
+  // the line is as old as the log's last write (a line comes every 5 % of a run)
+  const double age_s = std::chrono::duration<double>(fs::file_time_type::clock::now() - fs::last_write_time(log)).count();
+  return std::max(0.0, eta - std::max(0.0, age_s));
+}
+
+double sweep_time_left(const std::vector<double>& running_left, std::size_t waiting, double mean_s, int jobs) {
+  double work = mean_s * static_cast<double>(waiting), longest = 0.0;
+  for (double left : running_left) {
+    work += left;
+    longest = std::max(longest, left);
+  }
+  return std::max(work / std::max(1, jobs), longest);
 }
 
 int run_sweep(const Sweep& sweep, PluginRegistry& registry, const SweepOptions& options) {
@@ -523,17 +536,15 @@ int run_sweep(const Sweep& sweep, PluginRegistry& registry, const SweepOptions& 
          << (interrupted > 0 ? std::to_string(interrupted) + " interrupted, " : "") << running.size() << " running, "
          << waiting.size() << " waiting";
     if (!walls.empty() && (running.size() + waiting.size()) > 0) {
-      // each waiting variant takes the mean so far; each running one what is left of the mean, or
-      // of its current run by its log if that is more
       double mean = 0.0;
       for (double w : walls) mean += w / static_cast<double>(walls.size());
-      double left = mean * static_cast<double>(waiting.size());
       const auto now = std::chrono::steady_clock::now();
+      std::vector<double> running_left;
       for (const Child& c : running) {  // a variant slower than the mean (a smaller dt) says what it has left
         const double by_mean = mean - std::chrono::duration<double>(now - c.start).count();
-        left += std::max({0.0, by_mean, logged_eta_s(out / "logs" / (sweep.variants[c.variant].name + ".log"))});
+        running_left.push_back(std::max({0.0, by_mean, logged_eta_s(out / "logs" / (sweep.variants[c.variant].name + ".log"))}));
       }
-      line << "; ETA " << duration_text(left / std::max(1, options.jobs));
+      line << "; ETA " << duration_text(sweep_time_left(running_left, waiting.size(), mean, options.jobs));
     }
     sink(options) << line.str() << std::endl;
     last_line = std::chrono::steady_clock::now();

@@ -99,9 +99,14 @@ MILLSIM_API std::vector<std::string> submit_sweep_to_slurm(const Sweep& sweep, P
                                                            const SweepOptions& options, const SlurmOptions& slurm);
 
 /// What a variant's log says is left of the run it is in: its last progress line's ETA ("1h02m",
-/// "12m53s", "51s"), in seconds; -1 when the log has none. The sweep's ETA takes it for a running
-/// variant that is slower than the finished ones' mean.
+/// "12m53s", "51s") less the time since the log was last written, in seconds (>= 0); -1 when the
+/// log has none. The sweep's ETA takes it for a running variant slower than the finished ones' mean.
 MILLSIM_API double logged_eta_s(const std::filesystem::path& log);
+
+/// The sweep's time left: the work left (what each running variant has left, and the finished
+/// variants' mean for each waiting one) spread over the jobs, but never less than the longest
+/// running variant's own time left (a job cannot share it).
+MILLSIM_API double sweep_time_left(const std::vector<double>& running_left, std::size_t waiting, double mean_s, int jobs);
 
 /// Writes the index (sweep.csv, sweep.h5), report.md and the per-variant figures from a sweep
 /// folder's files. Returns the lines to print.
