@@ -42,7 +42,7 @@ export OMP_NUM_THREADS=1 OMP_WAIT_POLICY=passive
 # fail the run (below).
 limits=(-timeout=30 -rss_limit_mb=2048 -detect_leaks=0)
 # The fuzzing processes' own reports: a sanitizer report in full in report.PID (libFuzzer's fork
-# mode keeps only its first line), and the folder each process wrote its inputs to
+# mode copies only a job log's ERROR: lines), and the folder each process wrote its inputs to
 # (tests/fuzz/fuzz_support.hpp), left behind with the input of a process that crashed.
 fork_reports=$build/fuzz-tmp/$target
 rm -rf "$fork_reports" && mkdir -p "$fork_reports/replays"
@@ -134,7 +134,8 @@ if grep -qs 'ERROR: LeakSanitizer' "$log" "$fork_reports"/report.*; then
 fi
 for finding in "$findings"/*; do
   [ -f "$finding" ] || continue
-  name=$(basename "$finding") replay=$replays/$(basename "$finding").log
+  name=$(basename "$finding")
+  replay=$replays/$name.log
   report=$replay
   if "$binary" "${limits[@]}" "$finding" > "$replay" 2>&1; then
     # A fault whose report depends on the heap as earlier inputs left it (a read through a

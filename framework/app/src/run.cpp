@@ -4,6 +4,7 @@
 #include <millsim/version.hpp>
 
 #include "json.hpp"
+#include "progress_duration.hpp"
 #include "stop_signals.hpp"
 
 #include <millsim/atomic_file.hpp>
@@ -28,16 +29,6 @@ namespace millsim {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string format_duration(double seconds) {
-  std::ostringstream out;
-  if (!std::isfinite(seconds) || seconds < 0) return "?";
-  const long long s = std::llround(seconds);
-  if (s >= 3600) out << s / 3600 << "h" << std::setw(2) << std::setfill('0') << (s % 3600) / 60 << "m";
-  else if (s >= 60) out << s / 60 << "m" << std::setw(2) << std::setfill('0') << s % 60 << "s";
-  else out << s << "s";
-  return out.str();
-}
 
 struct Interrupted {
   int signal;

@@ -10,6 +10,7 @@
 #include <millsim/version.hpp>
 
 #include "json.hpp"
+#include "progress_duration.hpp"
 #include "stop_signals.hpp"
 #include "sweep_internal.hpp"
 
@@ -25,7 +26,6 @@
 #include <chrono>
 #include <csignal>
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iomanip>
@@ -486,13 +486,7 @@ double logged_eta_s(const fs::path& log) {
   const std::string tail((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const std::size_t at = tail.rfind("ETA ");
   if (at == std::string::npos) return -1.0;
-  const char* text = tail.c_str() + at + 4;
-  int a = 0, b = 0;
-  char unit = 0;
-  double eta = -1.0;
-  if (std::sscanf(text, "%6dh%2dm", &a, &b) == 2) eta = 3600.0 * a + 60.0 * b;  // run.cpp's format_duration
-  else if (std::sscanf(text, "%6dm%2ds", &a, &b) == 2) eta = 60.0 * a + b;
-  else if (std::sscanf(text, "%6d%c", &a, &unit) == 2 && unit == 's') eta = a;
+  const double eta = parse_duration(tail.c_str() + at + 4);
   if (eta < 0.0) return -1.0;
   // the line is as old as the log's last write (a line comes every 5 % of a run)
   const double age_s = std::chrono::duration<double>(fs::file_time_type::clock::now() - fs::last_write_time(log)).count();
