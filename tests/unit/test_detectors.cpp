@@ -3,6 +3,7 @@
 #include <millsim/geometry.hpp>
 #include <millsim/registry.hpp>
 #include <millsim/simulation.hpp>
+#include <millsim/verlet_detector.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -160,4 +161,61 @@ TEST_CASE("grid and sweep and prune give bitwise the same run", "[detectors]") {
   }
   CHECK(contacts > 100000);
   CHECK(with_grid.scene.spheres.v == with_sap.scene.spheres.v);
+}
+
+TEST_CASE("a sphere's facets are listed again on its own, once it has moved a skin in the mesh's frame", "[detectors]") {
+  const std::string detector = GENERATE("grid", "sweep_and_prune");
+  PluginRegistry registry;
+  load_plugins(registry);
+  Scenario s = random_cloud(registry, false, 3u);
+  Params params = s.detector.params;
+  PluginArgs args{params, s.scene, source_dir, scratch_dir("facet_rows")};
+  auto plugin = registry.create<Detector>(PluginKind::detector, detector, args);
+  auto* verlet = dynamic_cast<VerletDetector*>(plugin.get());
+  REQUIRE(verlet != nullptr);
+  const double skin = verlet->skin();
+  Spheres& spheres = s.scene.spheres;
+  const int n = static_cast<int>(spheres.size());
+  auto detect_and_compare = [&] {
+    ContactList found;
+    plugin->detect(s.scene, found);
+    INFO(detector << " at t = " << s.scene.time);
+    CHECK(found.size() > 100);
+    auto keys = [](const ContactList& list) {
+      std::set<ContactKey> out;
+      for (std::size_t c = 0; c < list.size(); ++c)
+        out.emplace(static_cast<int>(list.kind[c]), list.a[c], list.body[c], list.b[c], std::llround(list.overlap[c] * 1e9));
+      return out;
+    };
+    CHECK(keys(found) == contacts_of("brute_force", s, registry));
+  };
+  detect_and_compare();
+  REQUIRE(verlet->facet_rows_listed() == n);  // every sphere at the start
+  const Mesh& liner = s.scene.meshes.at(0);
+  const Eigen::Isometry3d at_start = liner.motion.pose(s.scene.time).inverse();
+  std::vector<Vec3> q_listed(spheres.x.size());  // each sphere's centre in the liner's frame at its listing
+  for (int i = 0; i < n; ++i) q_listed[i] = at_start * spheres.x[i];
+  // one sphere moved one and a half skins, the others a tenth: only its row is listed again
+  // (the pairs are, all of them: it moved more than half the skin)
+  for (int i = 0; i < n; ++i) spheres.x[i].x() += (i == 7 ? 1.5 : 0.1) * skin;
+  detect_and_compare();
+  CHECK(verlet->facet_rows_listed() == n + 1);
+  q_listed[7] = at_start * spheres.x[7];
+  // the liner turns: a sphere is listed again once its centre has moved a skin in the liner's frame
+  std::int64_t expected = verlet->facet_rows_listed();
+  for (double turn_time : {0.0003, 0.0012, 0.004, 0.02}) {
+    s.scene.time += turn_time;
+    const Eigen::Isometry3d to_mesh = liner.motion.pose(s.scene.time).inverse();
+    int moved_far = 0;
+    for (int i = 0; i < n; ++i)
+      if ((to_mesh * spheres.x[i] - q_listed[i]).norm() > skin) {
+        ++moved_far;
+        q_listed[i] = to_mesh * spheres.x[i];
+      }
+    expected += moved_far;
+    detect_and_compare();
+    INFO("turned for " << turn_time << " s: " << moved_far << " spheres moved a skin");
+    CHECK(verlet->facet_rows_listed() == expected);
+    if (turn_time == 0.02) CHECK(moved_far > n / 4);
+  }
 }

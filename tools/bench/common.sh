@@ -74,3 +74,18 @@ slice_state() {
   start=$("$PY" -c "import json; print(json.load(open('runs/slice-1d-periodic/summary.json'))['simulated_s'])")
   SLICE_END=$("$PY" -c "print($start + $1)")
 }
+
+# Runs a slice scenario (default the 1D periodic one) from the 1D slice's final state (slice_state
+# first) for DURATION seconds, its recorders off, its wear models on:
+# run_slice_from_state OUT THREADS DURATION [SCENARIO [--set ...]]. Another mesh (the 2D slices)
+# starts its facet contacts afresh: the state's contact history is of the 1D mesh's facets (and so do
+# the 1D runs and the wear sums, so that both start alike).
+run_slice_from_state() {
+  local out="$1" threads="$2" duration="$3" scenario="${4:-$SLICE}"
+  shift $(( $# >= 4 ? 4 : 3 ))
+  local start end
+  start=$("$PY" -c "import json; print(json.load(open('runs/slice-1d-periodic/summary.json'))['simulated_s'])")
+  end=$("$PY" -c "print(round($start + $duration, 9))")
+  "${LAUNCH[@]}" "$MILLSIM" run "$scenario" -q -o "$out" --threads "$threads" --set "initial_state.file=$STATE" \
+    --set initial_state.contact_history=drop --set initial_state.plugin_state=drop --set "time.end=$end" --set recorders=[] --set output.final_state=false "$@"
+}

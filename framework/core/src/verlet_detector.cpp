@@ -38,6 +38,24 @@ void join_candidate_parts(int n, const std::vector<CandidatePart>& parts, int th
   }
 }
 
+void join_found_pairs(int n, const std::vector<std::vector<std::pair<int, int>>>& found, int threads,
+                      CandidateTable& table, std::vector<std::uint32_t>& fill) {
+  table.begin.assign(static_cast<std::size_t>(n) + 1, 0);
+  std::size_t total = 0;
+  for (int t = 0; t < threads; ++t) {
+    total += found[t].size();
+    for (const auto& p : found[t]) ++table.begin[p.first + 1];
+  }
+  for (int i = 0; i < n; ++i) table.begin[i + 1] += table.begin[i];
+  table.items.resize(total);
+  table.image.clear();
+  fill.assign(table.begin.begin(), table.begin.end() - 1);
+  for (int t = 0; t < threads; ++t)
+    for (const auto& p : found[t]) table.items[fill[p.first]++] = p.second;
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int i = 0; i < n; ++i) std::sort(table.items.begin() + table.begin[i], table.items.begin() + table.begin[i + 1]);
+}
+
 ParamSpecs VerletDetector::verlet_param_specs() {
   ParamSpecs specs = mesh_contact_param_specs();
   specs.push_back(ParamSpec::number("skin", "m",
@@ -77,9 +95,18 @@ void VerletDetector::detect(const Scene& scene, ContactList& contacts) {
     parts_.resize(threads);
     resolvers_.resize(threads, resolver_);
   }
-  const Relist relist = listed_ ? what_to_relist(scene) : Relist::all;
-  if (relist != Relist::none) list_candidates(scene, threads, relist == Relist::all);
-  if (work_begin_.size() != static_cast<std::size_t>(threads) + 1) balance_work(n, threads);
+  const bool list_all = !listed_;
+  if (list_all) list_all_facets(scene, threads);
+  const bool pairs_due = list_all || find_expired(scene, threads);
+  if (pairs_due) {
+    list_pairs(scene, threads, pairs_);
+    keep_headroom(pairs_.items);
+    x_listed_ = scene.spheres.x;
+  }
+  for (std::size_t m = 0; m < scene.meshes.size(); ++m)
+    if (!expired_all_[m].empty()) list_facet_rows(scene, static_cast<int>(m), expired_all_[m], threads);
+  listed_ = true;
+  if (pairs_due || work_begin_.size() != static_cast<std::size_t>(threads) + 1) balance_work(n, threads);
 #pragma omp parallel for schedule(static, 1) num_threads(threads)
   for (int t = 0; t < threads; ++t) {
     const double start = omp_get_wtime();
@@ -96,81 +123,208 @@ void VerletDetector::detect(const Scene& scene, ContactList& contacts) {
 void VerletDetector::update_frames(const Scene& scene) {
   mesh_poses_.clear();
   to_mesh_.clear();
+  periodic_axis_in_mesh_.clear();
   for (const Mesh& mesh : scene.meshes) {
     mesh_poses_.push_back(mesh.motion.pose(scene.time));
     to_mesh_.push_back(mesh_poses_.back().inverse());
+    periodic_axis_in_mesh_.push_back(to_mesh_.back().linear() * image_shift(scene.periodic, 1));
   }
   planes_.clear();
   for (const Plane& plane : scene.planes) planes_.push_back(world_plane(plane, scene.time));
 }
 
-/// Pairs: two spheres may close the skin once each has moved half of it. Facets do not move in
-/// their mesh's frame: a sphere closes the skin to an unlisted facet only after moving a whole
-/// skin in that frame - which a turning liner makes every sphere do, so facets alone are listed
-/// again far more often than pairs.
-VerletDetector::Relist VerletDetector::what_to_relist(const Scene& scene) const {
+/// Which candidates have expired, in one pass over the spheres. Pairs: two spheres may close the
+/// skin between them once each has moved half of it; all pairs are listed again then. Facets do
+/// not move in their mesh's frame: a sphere can reach a facet it was not listed with only after
+/// moving a whole skin in that frame, so each sphere's facets are listed again on their own, when
+/// that sphere (or its periodic image, which turns with the mesh as the axis does) has moved so
+/// far, or has moved a skin along the periodic axis (which decides its images; a wrap across the
+/// period counts as such a move). A turning liner moves the cascading balls through its frame
+/// quickly and leaves the rest of the charge nearly at rest there. Brings every sphere into each
+/// mesh's frame for this step's tests on the way, and returns whether the pairs have expired.
+bool VerletDetector::find_expired(const Scene& scene, int threads) {
   const Spheres& s = scene.spheres;
-  const double half2 = 0.25 * skin_ * skin_, whole2 = skin_ * skin_;
-  const std::int64_t n = static_cast<std::int64_t>(s.size());
-  int pairs = 0, facets = 0;
-#pragma omp parallel for reduction(max : pairs, facets) schedule(static) if (n > 4096)
-  for (std::int64_t i = 0; i < n; ++i) {
-    Vec3 d = s.x[i] - x_listed_[i];
-    d += minimum_image(scene.periodic, d);
-    if (d.squaredNorm() > half2) pairs = 1;
-    for (std::size_t m = 0; m < to_mesh_.size(); ++m)
-      if ((to_mesh_[m] * s.x[i] - q_listed_[m][i]).squaredNorm() > whole2) facets = 1;
+  const int n = static_cast<int>(s.size());
+  const std::size_t meshes = scene.meshes.size();
+  const int axis = scene.periodic.enabled() ? scene.periodic.axis : -1;
+  const double period = scene.periodic.enabled() ? scene.periodic.length() : 0.0;
+  const double half2 = 0.25 * skin_ * skin_, skin2 = skin_ * skin_;
+  expired_.resize(std::max<std::size_t>(expired_.size(), static_cast<std::size_t>(threads)));
+  int pairs = 0;
+#pragma omp parallel num_threads(threads) reduction(max : pairs)
+  {
+    const int t = omp_get_thread_num(), count = omp_get_num_threads();
+    std::vector<std::vector<int>>& mine = expired_[t];
+    mine.resize(meshes);
+    for (auto& list : mine) list.clear();
+    for (int i = equal_range_begin(n, t, count); i < equal_range_begin(n, t + 1, count); ++i) {
+      Vec3 d = s.x[i] - x_listed_[i];
+      d += minimum_image(scene.periodic, d);
+      if (d.squaredNorm() > half2) pairs = 1;
+      for (std::size_t m = 0; m < meshes; ++m) {
+        const FacetRows& rows = facets_[m];
+        const Vec3 q = to_mesh_[m] * s.x[i];
+        q_now_[m][i] = q;
+        const double moved2 = (q - rows.q_listed[i]).squaredNorm();
+        bool far = moved2 > skin2;
+        if (axis >= 0) {
+          const double turn2 = (periodic_axis_in_mesh_[m] - rows.axis_listed[i]).squaredNorm();
+          if (turn2 > 0.0) far = std::sqrt(moved2) + period * std::sqrt(turn2) > skin_;
+          far = far || std::abs(s.x[i][axis] - rows.periodic_listed[i]) > skin_;
+        }
+        if (far) mine[m].push_back(i);
+      }
+    }
+    for (auto& list : mine) keep_headroom(list);
   }
-  return pairs ? Relist::all : facets ? Relist::facets : Relist::none;
+  expired_all_.resize(meshes);
+  for (std::size_t m = 0; m < meshes; ++m) {  // in thread order: ascending
+    expired_all_[m].clear();
+    for (int t = 0; t < threads; ++t) expired_all_[m].insert(expired_all_[m].end(), expired_[t][m].begin(), expired_[t][m].end());
+    keep_headroom(expired_all_[m]);
+  }
+  return pairs != 0;
 }
 
-void VerletDetector::list_candidates(const Scene& scene, int threads, bool with_pairs) {
+/// Every sphere's facets anew (at the start and after the spheres were reordered): rows in
+/// sphere order, the slots packed.
+void VerletDetector::list_all_facets(const Scene& scene, int threads) {
   const Spheres& s = scene.spheres;
   const std::int64_t n = static_cast<std::int64_t>(s.size());
-  if (with_pairs) {
-    list_pairs(scene, threads, pairs_);
-    keep_headroom(pairs_.items);
-    x_listed_ = s.x;
-  }
   const std::size_t meshes = scene.meshes.size();
-  q_listed_.resize(meshes);
   facets_.resize(meshes);
-  facet_clearance_.resize(meshes);
+  q_now_.resize(meshes);
+  expired_all_.resize(meshes);
   for (std::size_t m = 0; m < meshes; ++m) {
-    std::vector<Vec3>& q = q_listed_[m];
+    FacetRows& rows = facets_[m];
+    for (auto* column : {&rows.begin, &rows.count, &rows.capacity}) column->assign(s.size(), 0);
+    rows.items.clear();
+    rows.image.clear();
+    rows.clearance.clear();
+    rows.dead = 0;
+    rows.q_listed.resize(s.size());
+    rows.axis_listed.resize(s.size());
+    rows.periodic_listed.resize(s.size());
+    std::vector<Vec3>& q = q_now_[m];
     q.resize(s.size());
     const Eigen::Isometry3d to = to_mesh_[m];
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (std::int64_t i = 0; i < n; ++i) q[i] = to * s.x[i];
-    list_facets(scene, static_cast<int>(m), q, threads, facets_[m]);
-    keep_headroom(facets_[m].items);
-    keep_headroom(facets_[m].image);
-    measure_facet_clearances(scene, static_cast<int>(m), threads);
+    expired_all_[m].resize(s.size());
+    for (int i = 0; i < static_cast<int>(n); ++i) expired_all_[m][i] = i;
   }
-  balance_work(static_cast<int>(n), threads);
-  listed_ = true;
 }
 
-/// Each listed facet's clearance (distance from the sphere's listed image, less its radius): a
-/// facet cannot touch the sphere before the sphere has moved that far in the mesh's frame, so the
-/// per-step test skips it until then. Most listed facets lie beside the one a sphere touches, in
-/// the skin, and are skipped for much of the time between listings.
-void VerletDetector::measure_facet_clearances(const Scene& scene, int m, int threads) {
-  const CandidateTable& table = facets_[m];
-  const Mesh& mesh = scene.meshes[m];
+/// Lists the facet rows of `spheres` (ascending) on mesh m: each thread lists an equal share
+/// into its part, with each entry's clearance (a facet cannot touch the sphere before the sphere
+/// has moved that far in the mesh's frame, so the per-step test skips it until then: most listed
+/// facets lie beside the one a sphere touches), then the rows are placed in sphere order.
+void VerletDetector::list_facet_rows(const Scene& scene, int m, const std::vector<int>& spheres, int threads) {
   const Spheres& s = scene.spheres;
-  std::vector<double>& clearance = facet_clearance_[m];
-  clearance.resize(table.items.size());
-  keep_headroom(clearance);
-  const std::int64_t n = static_cast<std::int64_t>(s.size());
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (std::int64_t i = 0; i < n; ++i)
-    for (std::uint32_t k = table.begin[i]; k < table.begin[i + 1]; ++k) {
-      const Vec3 q = image_in_mesh(scene, m, static_cast<int>(i), table.image[k], q_listed_[m][i]);
-      const auto& t = mesh.triangles[table.items[k]];
-      const ClosestPoint c = closest_point_on_triangle(q, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
-      clearance[k] = (c.point - q).norm() - s.r[i];
+  const Mesh& mesh = scene.meshes[m];
+  FacetRows& rows = facets_[m];
+  const std::vector<Vec3>& q_now = q_now_[m];
+  const int listed = static_cast<int>(spheres.size());
+  const int axis = scene.periodic.enabled() ? scene.periodic.axis : 0;
+  const int workers = listed >= 256 ? threads : 1;
+  if (static_cast<int>(facet_parts_.size()) < workers) {
+    facet_parts_.resize(workers);
+    part_gaps_.resize(workers);
+  }
+#pragma omp parallel for schedule(static, 1) num_threads(workers)
+  for (int t = 0; t < workers; ++t) {
+    CandidatePart& part = facet_parts_[t];
+    std::vector<double>& gaps = part_gaps_[t];
+    part.clear();
+    gaps.clear();
+    for (int k = equal_range_begin(listed, t, workers); k < equal_range_begin(listed, t + 1, workers); ++k) {
+      const int i = spheres[k];
+      const std::size_t first = part.items.size();
+      part.count.push_back(facets_near(scene, m, i, q_now[i], part));
+      for (std::size_t e = first; e < part.items.size(); ++e) {
+        const Vec3 q = image_in_mesh(scene, m, i, part.image[e], q_now[i]);
+        const auto& tri = mesh.triangles[part.items[e]];
+        const ClosestPoint c = closest_point_on_triangle(q, mesh.vertices[tri[0]], mesh.vertices[tri[1]], mesh.vertices[tri[2]]);
+        gaps.push_back((c.point - q).norm() - s.r[i]);
+      }
+      rows.q_listed[i] = q_now[i];
+      rows.axis_listed[i] = periodic_axis_in_mesh_[m];
+      rows.periodic_listed[i] = s.x[i][axis];
     }
+    keep_headroom(part.items);
+    keep_headroom(part.image);
+    keep_headroom(gaps);
+  }
+  for (int t = 0; t < workers; ++t) {
+    std::size_t from = 0;
+    const CandidatePart& part = facet_parts_[t];
+    int k = equal_range_begin(listed, t, workers);
+    for (const int count : part.count) {
+      place_facet_row(rows, spheres[k++], t, from, static_cast<std::uint32_t>(count));
+      from += static_cast<std::size_t>(count);
+    }
+  }
+  keep_headroom(rows.items);
+  keep_headroom(rows.image);
+  keep_headroom(rows.clearance);
+  if (rows.dead > rows.items.size() / 2) pack_facet_rows(rows);
+  facet_rows_listed_ += listed;
+}
+
+namespace {
+
+/// A row's slot: room to grow by a quarter, and by two facets (a sphere coming near the liner).
+std::uint32_t slot_for(std::uint32_t count) { return count + count / 4 + 2; }
+
+}  // namespace
+
+/// Sphere i's new row, entries [from, from + count) of thread t's part: in its slot if it fits,
+/// else in a new slot at the end.
+void VerletDetector::place_facet_row(FacetRows& rows, int i, int t, std::size_t from, std::uint32_t count) {
+  if (count > rows.capacity[i]) {
+    rows.dead += rows.capacity[i];
+    rows.begin[i] = static_cast<std::uint32_t>(rows.items.size());
+    rows.capacity[i] = slot_for(count);
+    const std::size_t size = rows.items.size() + rows.capacity[i];
+    rows.items.resize(size);
+    rows.image.resize(size);
+    rows.clearance.resize(size);
+  }
+  const CandidatePart& part = facet_parts_[t];
+  const auto at = static_cast<std::ptrdiff_t>(rows.begin[i]);
+  const auto first = static_cast<std::ptrdiff_t>(from), last = first + static_cast<std::ptrdiff_t>(count);
+  std::copy(part.items.begin() + first, part.items.begin() + last, rows.items.begin() + at);
+  std::copy(part.image.begin() + first, part.image.begin() + last, rows.image.begin() + at);
+  std::copy(part_gaps_[t].begin() + first, part_gaps_[t].begin() + last, rows.clearance.begin() + at);
+  rows.count[i] = count;
+}
+
+/// The rows again in sphere order, each in a fresh slot, without the dead slots (into buffers
+/// kept from the last packing: no allocation once the sizes settle).
+void VerletDetector::pack_facet_rows(FacetRows& rows) {
+  const std::size_t n = rows.count.size();
+  std::size_t size = 0;
+  for (std::size_t i = 0; i < n; ++i) size += slot_for(rows.count[i]);
+  pack_items_.resize(size);
+  pack_image_.resize(size);
+  pack_clearance_.resize(size);
+  std::uint32_t at = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t from = rows.begin[i], count = rows.count[i];
+    std::copy_n(rows.items.begin() + from, count, pack_items_.begin() + at);
+    std::copy_n(rows.image.begin() + from, count, pack_image_.begin() + at);
+    std::copy_n(rows.clearance.begin() + from, count, pack_clearance_.begin() + at);
+    rows.begin[i] = at;
+    rows.capacity[i] = slot_for(count);
+    at += rows.capacity[i];
+  }
+  rows.items.swap(pack_items_);
+  rows.image.swap(pack_image_);
+  rows.clearance.swap(pack_clearance_);
+  keep_headroom(rows.items);
+  keep_headroom(rows.image);
+  keep_headroom(rows.clearance);
+  rows.dead = 0;
 }
 
 /// Sphere ranges of equal work for the per-step tests: a charge lies in the lower part of a mill,
@@ -183,17 +337,20 @@ void VerletDetector::balance_work(int n, int threads) {
     test_seconds_.assign(static_cast<std::size_t>(threads), 0.0);
     timed_steps_ = 0;
   }
-  auto work_before = [&](int i) {  // candidates of spheres [0, i), plus one per sphere for planes
-    double w = static_cast<double>(pairs_.begin[i]) + i;
-    for (const CandidateTable& f : facets_) w += 4.0 * f.begin[i];  // a facet test costs more
-    return w;
-  };
-  const double total = work_before(n);
   work_begin_.assign(static_cast<std::size_t>(threads) + 1, n);
   work_begin_[0] = 0;
+  if (threads == 1) return;
+  // candidates of spheres [0, i), plus one per sphere for planes; a facet test costs more
+  work_before_.assign(static_cast<std::size_t>(n) + 1, 0.0);
+  for (int i = 0; i < n; ++i) {
+    double w = static_cast<double>(pairs_.begin[i + 1] - pairs_.begin[i]) + 1.0;
+    for (const FacetRows& f : facets_) w += 4.0 * f.count[i];
+    work_before_[i + 1] = work_before_[i] + w;
+  }
+  const double total = work_before_[n];
   int i = 0;
   for (int t = 1; t < threads; ++t) {
-    while (i < n && work_before(i) < total * (static_cast<double>(t) / threads + share_shift_[t])) ++i;
+    while (i < n && work_before_[i] < total * (static_cast<double>(t) / threads + share_shift_[t])) ++i;
     work_begin_[t] = i;
   }
 }
@@ -222,26 +379,28 @@ void VerletDetector::contacts_of(const Scene& scene, int i, MeshContactResolver&
 
 void VerletDetector::facet_contacts_of(const Scene& scene, int m, int i, MeshContactResolver& resolver,
                                        ContactList& contacts) const {
-  const CandidateTable& table = facets_[m];
-  const std::uint32_t begin = table.begin[i], end = table.begin[i + 1];
+  const FacetRows& rows = facets_[m];
+  const std::uint32_t begin = rows.begin[i], end = begin + rows.count[i];
   if (begin == end) return;
   const Mesh& mesh = scene.meshes[m];
   const Spheres& s = scene.spheres;
-  const std::vector<double>& clearance = facet_clearance_[m];
-  // How far the sphere has moved in the mesh's frame since the listing (its images alike: a
-  // periodic shift is fixed in the world frame, and so turns with the mesh only as it did at the
-  // listing if the mesh keeps its orientation - images are tested without this bound). The
-  // margin covers the rounding of the clearances.
-  const Vec3 q_own = to_mesh_[m] * s.x[i];  // the sphere comes into the mesh's frame
-  const double moved = (q_own - q_listed_[m][i]).norm() + 1e-9 * s.r[i];
+  // How far the sphere has moved in the mesh's frame since its listing; an image has moved as
+  // much plus the turn of its periodic shift in that frame (none when the mesh turns about the
+  // periodic axis, as a mill does). The margin covers the rounding of the clearances.
+  const Vec3 q_own = q_now_[m][i];
+  const Vec3 own_move = q_own - rows.q_listed[i];
+  const Vec3 shift_turn = scene.periodic.enabled() ? Vec3(scene.periodic.length() * (periodic_axis_in_mesh_[m] - rows.axis_listed[i]))
+                                                   : Vec3::Zero();
+  const double margin = 1e-9 * s.r[i];
   // entries come grouped by image: one resolver pass per image
   for (std::uint32_t k = begin; k < end;) {
-    const std::int8_t code = table.image[k];
+    const std::int8_t code = rows.image[k];
     const Vec3 shift = image_shift(scene.periodic, code);
     const Vec3 q = image_in_mesh(scene, m, i, code, q_own);
+    const double moved = (code == 0 ? own_move : Vec3(own_move + code * shift_turn)).norm() + margin;
     resolver.begin();
-    for (; k < end && table.image[k] == code; ++k)
-      if (code != 0 || clearance[k] < moved) offer_facet(mesh, table.items[k], q, s.r[i], resolver);
+    for (; k < end && rows.image[k] == code; ++k)
+      if (rows.clearance[k] < moved) offer_facet(mesh, rows.items[k], q, s.r[i], resolver);
     if (!resolver.empty()) resolver.emit(mesh, m, i, q, s.x[i], s.r[i], mesh_poses_[m], shift, contacts);
   }
 }

@@ -58,10 +58,20 @@ class Grid final : public VerletDetector {
   }
 
  protected:
+  /// Each pair of neighbouring cells is swept once (a sphere's own cell and the 13 cells after
+  /// it), which tests half the candidates that sweeping all 27 cells around every sphere would;
+  /// the pairs found then go to the rows of their smaller-id spheres. A periodic axis of fewer
+  /// than three cells wraps a cell onto its own neighbours: there every sphere sweeps all of them.
   void list_pairs(const Scene& scene, int threads, CandidateTable& pairs) override {
+    bin_spheres(scene);
+    const int axis = scene.periodic.enabled() ? scene.periodic.axis : -1;
+    if (axis >= 0 && spheres_.dims[axis] < 3) list_pairs_each_way(scene, threads, pairs);
+    else list_pairs_half_way(scene, threads, pairs);
+  }
+
+  void list_pairs_each_way(const Scene& scene, int threads, CandidateTable& pairs) {
     const Spheres& s = scene.spheres;
     const int n = static_cast<int>(s.size());
-    bin_spheres(scene);
     parts_.resize(std::max<std::size_t>(parts_.size(), threads));
 #pragma omp parallel for schedule(static, 1) num_threads(threads)
     for (int t = 0; t < threads; ++t) {
@@ -96,10 +106,43 @@ class Grid final : public VerletDetector {
     join_candidate_parts(n, parts_, threads, pairs);
   }
 
-  void list_facets(const Scene& scene, int m, const std::vector<Vec3>& q, int threads, CandidateTable& facets) override {
-    list_facets_per_sphere(q, threads, facets, [&](int i, const Vec3& qi, CandidatePart& part) {
-      return facets_near(scene, m, i, qi, part);
-    });
+
+  void list_pairs_half_way(const Scene& scene, int threads, CandidateTable& pairs) {
+    const Spheres& s = scene.spheres;
+    const int n = static_cast<int>(s.size());
+    found_.resize(std::max<std::size_t>(found_.size(), threads));
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+    for (int t = 0; t < threads; ++t) {
+      std::vector<std::pair<int, int>>& found = found_[t];  // (row, partner)
+      found.clear();
+      std::array<int, 13> cells{};
+      for (int i = equal_range_begin(n, t, threads); i < equal_range_begin(n, t + 1, threads); ++i) {
+        const int count = forward_cells(scene, spheres_.coordinates(s.x[i]), cells);
+        const int own = cell_of_[i];
+        std::size_t candidates = spheres_.start[own + 1] - spheres_.start[own];
+        for (int k = 0; k < count; ++k) candidates += spheres_.start[cells[k] + 1] - spheres_.start[cells[k]];
+        // every candidate is written and kept only if it qualifies (most fail the distance, at
+        // random: a branch per candidate would be mispredicted)
+        const std::size_t before = found.size();
+        found.resize(before + candidates);
+        std::pair<int, int>* const out = found.data() + before;
+        std::size_t kept = 0;
+        auto offer = [&](int j, bool wanted) {
+          Vec3 d = s.x[j] - s.x[i];
+          d += minimum_image(scene.periodic, d);
+          const double reach = s.r[i] + s.r[j] + skin();
+          const bool first = pair_first(s, i, j);
+          out[kept] = {first ? i : j, first ? j : i};
+          kept += static_cast<std::size_t>(wanted & (d.squaredNorm() < reach * reach));
+        };
+        for (std::uint32_t q = spheres_.start[own]; q < spheres_.start[own + 1]; ++q) offer(spheres_.items[q], spheres_.items[q] > i);
+        for (int k = 0; k < count; ++k)
+          for (std::uint32_t q = spheres_.start[cells[k]]; q < spheres_.start[cells[k] + 1]; ++q) offer(spheres_.items[q], true);
+        found.resize(before + kept);
+      }
+      keep_headroom(found);
+    }
+    join_found_pairs(n, found_, threads, pairs, fill_);
   }
 
  private:
@@ -165,28 +208,44 @@ class Grid final : public VerletDetector {
     for (std::size_t i = 0; i < s.size(); ++i) spheres_.items[fill_[cell_of_[i]]++] = static_cast<int>(i);
   }
 
+  /// The flat index of the cell at offset (dx, dy, dz) from cell c (wrapping along a periodic
+  /// axis), or -1 outside the grid.
+  int cell_at(const Scene& scene, const Eigen::Vector3i& c, int dx, int dy, int dz) const {
+    Eigen::Vector3i n = c + Eigen::Vector3i(dx, dy, dz);
+    for (int d = 0; d < 3; ++d) {
+      if (scene.periodic.axis == d) n[d] = (n[d] + spheres_.dims[d]) % spheres_.dims[d];
+      if (n[d] < 0 || n[d] >= spheres_.dims[d]) return -1;
+    }
+    return spheres_.flat(n.x(), n.y(), n.z());
+  }
+
   /// The distinct cells around cell c (wrapping along a periodic axis).
   int neighbour_cells(const Scene& scene, const Eigen::Vector3i& c, std::array<int, 27>& out) const {
     int count = 0;
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          Eigen::Vector3i n = c + Eigen::Vector3i(dx, dy, dz);
-          bool inside = true;
-          for (int d = 0; d < 3; ++d) {
-            if (scene.periodic.axis == d) n[d] = (n[d] + spheres_.dims[d]) % spheres_.dims[d];
-            inside = inside && n[d] >= 0 && n[d] < spheres_.dims[d];
-          }
-          if (inside) out[count++] = spheres_.flat(n.x(), n.y(), n.z());
-        }
+        for (int dx = -1; dx <= 1; ++dx)
+          if (const int cell = cell_at(scene, c, dx, dy, dz); cell >= 0) out[count++] = cell;
     // a periodic axis of one or two cells wraps onto cells already listed
     if (!scene.periodic.enabled() || spheres_.dims[scene.periodic.axis] >= 3) return count;
     std::sort(out.begin(), out.begin() + count);
     return static_cast<int>(std::unique(out.begin(), out.begin() + count) - out.begin());
   }
 
+  /// The 13 cells after cell c in the half of its neighbourhood that comes later in z, then y,
+  /// then x (wrapping along a periodic axis of at least three cells): with c itself, every pair
+  /// of neighbouring cells is one cell's and the other's forward neighbour exactly once.
+  int forward_cells(const Scene& scene, const Eigen::Vector3i& c, std::array<int, 13>& out) const {
+    int count = 0;
+    for (int dz = 0; dz <= 1; ++dz)
+      for (int dy = dz ? -1 : 0; dy <= 1; ++dy)
+        for (int dx = dz || dy ? -1 : 1; dx <= 1; ++dx)
+          if (const int cell = cell_at(scene, c, dx, dy, dz); cell >= 0) out[count++] = cell;
+    return count;
+  }
+
   /// Appends sphere i's candidate facets of mesh m (centre q in the mesh frame); returns how many.
-  int facets_near(const Scene& scene, int m, int i, const Vec3& q, CandidatePart& part) const {
+  int facets_near(const Scene& scene, int m, int i, const Vec3& q, CandidatePart& part) const override {
     const Mesh& mesh = scene.meshes[m];
     const CellGrid& grid = facet_grids_[m];
     const Spheres& s = scene.spheres;
@@ -220,6 +279,7 @@ class Grid final : public VerletDetector {
   }
 
   std::vector<CandidatePart> parts_;
+  std::vector<std::vector<std::pair<int, int>>> found_;  // per thread: pairs found, (row, partner)
   CellGrid spheres_;
   std::vector<int> cell_of_;
   std::vector<std::uint32_t> fill_;

@@ -85,7 +85,7 @@ class SweepAndPrune final : public VerletDetector {
     found_.resize(std::max<std::size_t>(found_.size(), threads));
 #pragma omp parallel for schedule(static, 1) num_threads(threads)
     for (int t = 0; t < threads; ++t) sweep(scene, equal_range_begin(n, t, threads), equal_range_begin(n, t + 1, threads), found_[t]);
-    to_table(n, threads, pairs);
+    join_found_pairs(n, found_, threads, pairs, fill_);
   }
 
   /// The sweep order follows the new indices: still sorted, so the next insertion sort stays O(n).
@@ -94,11 +94,6 @@ class SweepAndPrune final : public VerletDetector {
     for (int& i : order_) i = static_cast<int>(new_index[i]);
   }
 
-  void list_facets(const Scene& scene, int m, const std::vector<Vec3>& q, int threads, CandidateTable& facets) override {
-    list_facets_per_sphere(q, threads, facets, [&](int i, const Vec3& qi, CandidatePart& part) {
-      return facets_near(scene, m, i, qi, part);
-    });
-  }
 
  private:
   /// The sweep axis: the longest extent of the charge, never the periodic axis (a box sorted
@@ -155,26 +150,8 @@ class SweepAndPrune final : public VerletDetector {
     keep_headroom(found);
   }
 
-  /// Pairs found by the threads, as a table of ascending partners per sphere.
-  void to_table(int n, int threads, CandidateTable& pairs) {
-    pairs.begin.assign(static_cast<std::size_t>(n) + 1, 0);
-    std::size_t total = 0;
-    for (int t = 0; t < threads; ++t) {
-      total += found_[t].size();
-      for (const auto& p : found_[t]) ++pairs.begin[p.first + 1];
-    }
-    for (int i = 0; i < n; ++i) pairs.begin[i + 1] += pairs.begin[i];
-    pairs.items.resize(total);
-    fill_.assign(pairs.begin.begin(), pairs.begin.end() - 1);
-    for (int t = 0; t < threads; ++t)
-      for (const auto& p : found_[t]) pairs.items[fill_[p.first]++] = p.second;
-    for (int i = 0; i < n; ++i)
-      std::sort(pairs.items.begin() + pairs.begin[i], pairs.items.begin() + pairs.begin[i + 1]);
-    pairs.image.clear();
-  }
-
   /// Appends sphere i's candidate facets of mesh m (centre q in the mesh frame); returns how many.
-  int facets_near(const Scene& scene, int m, int i, const Vec3& q, CandidatePart& part) const {
+  int facets_near(const Scene& scene, int m, int i, const Vec3& q, CandidatePart& part) const override {
     const Mesh& mesh = scene.meshes[m];
     const SortedFacets& sorted = facets_[m];
     const Spheres& s = scene.spheres;

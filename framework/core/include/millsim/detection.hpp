@@ -28,9 +28,13 @@ void keep_headroom(Vector& v) {
 inline Vec3 minimum_image(const Periodicity& periodic, const Vec3& d) {
   Vec3 shift = Vec3::Zero();
   if (!periodic.enabled()) return shift;
-  // nearbyint, not round: it compiles to one instruction (round is a library call, which showed in
-  // a periodic slice's profile); they differ only at exactly half a period, where both images are as near
-  shift[periodic.axis] = -periodic.length() * std::nearbyint(d[periodic.axis] / periodic.length());
+  // most pairs are nearer than half a period along the axis: two comparisons, no division (a
+  // division per listed pair and step showed in a periodic slice's profile). nearbyint, not round:
+  // one instruction where round is a library call; they differ only at exactly half a period,
+  // where both images are as near
+  const double length = periodic.length(), along = d[periodic.axis];
+  if (std::abs(along) <= 0.5 * length) return shift;
+  shift[periodic.axis] = -length * std::nearbyint(along / length);
   return shift;
 }
 
