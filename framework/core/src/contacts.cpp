@@ -82,7 +82,7 @@ void ContactList::prepare_results() {
     clamped.resize(n);
   }
   const std::int64_t count = static_cast<std::int64_t>(n);
-#pragma omp parallel for schedule(static) if (count > 8192)
+#pragma omp parallel for schedule(static) if (count > parallel_contacts)
   for (std::int64_t k = 0; k < count; ++k) {
     force[k].setZero();
     torque_a[k].setZero();
@@ -116,7 +116,7 @@ void ContactList::append_parts(const ContactList* parts, int count) {
   share_begin.resize(n);
   share_facet.resize(shares);
   share_weight.resize(shares);
-#pragma omp parallel for schedule(static, 1) if (count > 1 && n > 8192)
+#pragma omp parallel for schedule(static, 1) if (count > 1 && static_cast<std::int64_t>(n) > parallel_contacts)
   for (int t = 0; t < count; ++t) {
     const ContactList& p = parts[t];
     const auto to = static_cast<std::ptrdiff_t>(at[t]);
@@ -182,7 +182,7 @@ bool ContactList::compute_keys() const {
   const std::int64_t n = static_cast<std::int64_t>(size());
   keys_.resize(size());
   int fits = 1, sorted = 1;
-#pragma omp parallel reduction(min : fits, sorted) if (n > 8192)
+#pragma omp parallel reduction(min : fits, sorted) if (n > parallel_contacts)
   {
     // each thread keys its own range and judges its order, the first row against the key before
     const int t = omp_get_thread_num(), threads = omp_get_num_threads();
@@ -306,7 +306,7 @@ void ContactList::carry_packed(const ContactList& previous, CurAt cur_at, OldAt 
                                  [&](std::size_t p) { return old_keys[old_at(p)] < wanted; });
   };
   const std::int64_t n = static_cast<std::int64_t>(size());
-  constexpr std::int64_t chunk = 2048;
+  constexpr std::int64_t chunk = 512;  // small enough to share a slice's 5,000 contacts evenly
   const std::int64_t chunks = (n + chunk - 1) / chunk;
   const bool per_mesh = facet_identity_per_mesh;
   match_.resize(size());
@@ -321,7 +321,7 @@ void ContactList::carry_packed(const ContactList& previous, CurAt cur_at, OldAt 
   double* const* const to = target_columns_.data();
   std::int64_t* const match_of = match_.data();
   const std::uint64_t* const key = keys_.data();
-#pragma omp parallel for schedule(static) if (n > 8192)
+#pragma omp parallel for schedule(static) if (n > parallel_contacts)
   for (std::int64_t c = 0; c < chunks; ++c) {
     std::int64_t begin = c * chunk, end = std::min(n, (c + 1) * chunk);
     while (begin > 0 && begin < end && key[cur_at(begin)] == key[cur_at(begin - 1)]) ++begin;

@@ -286,7 +286,7 @@ void Simulation::gather_forces() {
   // Each sphere adds its contacts' forces in contact order (-force as body a, +force as body b)
   // whichever thread owns it, so the sums are the same for any thread count, with no atomics and
   // no sort: every thread reads the whole (small) identity columns and adds into its own spheres.
-  const int threads = m > 4096 ? omp_get_max_threads() : 1;
+  const int threads = static_cast<std::int64_t>(m) > parallel_contacts ? omp_get_max_threads() : 1;
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num(), count = omp_get_num_threads();
@@ -374,7 +374,7 @@ void Simulation::account_energy() {
   const double force_time = context_.time;  // the forces' time: the integrator has moved the scene on
   chunk_power_.assign(2 * static_cast<std::size_t>(chunks), PowerTerms{});  // all contacts, then sphere-facet ones
   chunk_drive_.assign(static_cast<std::size_t>(chunks) * (meshes + planes), 0.0);
-#pragma omp parallel for schedule(static) if (m > 4096)
+#pragma omp parallel for schedule(static) if (m > parallel_contacts)
   for (std::int64_t chunk = 0; chunk < chunks; ++chunk) {
     PowerTerms& p = chunk_power_[2 * chunk];
     PowerTerms& on_meshes = chunk_power_[2 * chunk + 1];
@@ -511,7 +511,7 @@ void Simulation::check_overlaps() const {
     return c.kind[k] == ContactKind::sphere_sphere && !pair_first(s, c.a[k], c.b[k]);
   };
   std::int64_t first = m;
-#pragma omp parallel for reduction(min : first) schedule(static) if (m > 4096)
+#pragma omp parallel for reduction(min : first) schedule(static) if (m > parallel_contacts)
   for (std::int64_t k = 0; k < m; ++k)
     if (misordered(k) || c.overlap[k] > limit * s.r[c.a[k]]) first = std::min(first, k);
   for (std::int64_t k = first; k < m; ++k) {

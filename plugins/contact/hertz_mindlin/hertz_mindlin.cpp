@@ -71,7 +71,7 @@ class HertzMindlin final : public ContactLaw, public TimestepData {
     const std::int64_t n = static_cast<std::int64_t>(c.size());
     const TangentialSpring::Bound spring_columns = spring_.bind(c);
     // contacts are independent: each writes only its own row
-#pragma omp parallel for schedule(static) if (n > 4096)
+#pragma omp parallel for schedule(static) if (n > parallel_contacts)
     for (std::int64_t k = 0; k < n; ++k) {
       const PairKinematics p = pair_kinematics(scene, c, k, step.time);
       const double root = std::sqrt(p.r_eff * c.overlap[k]);

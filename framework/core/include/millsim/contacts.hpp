@@ -10,6 +10,11 @@
 namespace millsim {
 
 enum class ContactKind : std::uint8_t { sphere_sphere = 0, sphere_facet = 1, sphere_plane = 2 };
+
+/// A pass over more contacts than this runs on every thread, a smaller one on one (starting a
+/// parallel region and its barrier cost a few microseconds; 2,048 contacts take the law some
+/// hundred). An industrial slice has some 5,000 contacts: every pass of its step is threaded.
+inline constexpr std::int64_t parallel_contacts = 2048;
 MILLSIM_API const char* to_string(ContactKind kind);
 
 /// Contacts of one step. A detector fills identity and geometry; the kernel carries history over
