@@ -3,7 +3,7 @@
 # runs/bench/peers-settled.h5; delete it to make it again (after a physics change).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
-MILLSIM=build/bin/millsim
+MILLSIM=${MILLSIM:-build/bin/millsim}  # another build: MILLSIM=/path/to/build/bin/millsim
 LAUNCH=()  # a command the runners below put before millsim (instructions.sh: valgrind)
 PEERS=scenarios/examples/peers-drum.yaml
 SETTLED=runs/bench/peers-settled.h5

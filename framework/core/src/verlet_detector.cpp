@@ -3,6 +3,8 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
+#include <functional>
 
 namespace millsim {
 
@@ -96,7 +98,7 @@ void VerletDetector::detect(const Scene& scene, ContactList& contacts) {
     resolvers_.resize(threads, resolver_);
   }
   const bool list_all = !listed_;
-  if (list_all) list_all_facets(scene, threads);
+  if (list_all) list_all_facets(scene);
   const bool pairs_due = list_all || find_expired(scene, threads);
   if (pairs_due) {
     list_pairs(scene, threads, pairs_);
@@ -134,37 +136,42 @@ void VerletDetector::update_frames(const Scene& scene) {
 }
 
 /// Which candidates have expired, in one pass over the spheres. Pairs: two spheres may close the
-/// skin between them once each has moved half of it; all pairs are listed again then. Facets do
+/// skin between them once their displacements since the listing add up to it; all pairs are
+/// listed again when the two largest do. Facets do
 /// not move in their mesh's frame: a sphere can reach a facet it was not listed with only after
 /// moving a whole skin in that frame, so each sphere's facets are listed again on their own, when
 /// that sphere (or its periodic image, which turns with the mesh as the axis does) has moved so
 /// far, or has moved a skin along the periodic axis (which decides its images; a wrap across the
 /// period counts as such a move). A turning liner moves the cascading balls through its frame
-/// quickly and leaves the rest of the charge nearly at rest there. Brings every sphere into each
-/// mesh's frame for this step's tests on the way, and returns whether the pairs have expired.
+/// quickly and leaves the rest of the charge nearly at rest there. Returns whether the pairs have
+/// expired.
 bool VerletDetector::find_expired(const Scene& scene, int threads) {
   const Spheres& s = scene.spheres;
   const int n = static_cast<int>(s.size());
   const std::size_t meshes = scene.meshes.size();
   const int axis = scene.periodic.enabled() ? scene.periodic.axis : -1;
   const double period = scene.periodic.enabled() ? scene.periodic.length() : 0.0;
-  const double half2 = 0.25 * skin_ * skin_, skin2 = skin_ * skin_;
+  const double skin2 = skin_ * skin_;
   expired_.resize(std::max<std::size_t>(expired_.size(), static_cast<std::size_t>(threads)));
-  int pairs = 0;
-#pragma omp parallel num_threads(threads) reduction(max : pairs)
+  farthest_.assign(2 * static_cast<std::size_t>(threads), 0.0);
+#pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num(), count = omp_get_num_threads();
     std::vector<std::vector<int>>& mine = expired_[t];
     mine.resize(meshes);
     for (auto& list : mine) list.clear();
+    double first2 = 0.0, second2 = 0.0;  // the two largest squared displacements of this thread's spheres
     for (int i = equal_range_begin(n, t, count); i < equal_range_begin(n, t + 1, count); ++i) {
       Vec3 d = s.x[i] - x_listed_[i];
       d += minimum_image(scene.periodic, d);
-      if (d.squaredNorm() > half2) pairs = 1;
+      const double moved_pair2 = d.squaredNorm();
+      if (moved_pair2 > second2) {
+        second2 = std::min(first2, moved_pair2);
+        first2 = std::max(first2, moved_pair2);
+      }
       for (std::size_t m = 0; m < meshes; ++m) {
         const FacetRows& rows = facets_[m];
         const Vec3 q = to_mesh_[m] * s.x[i];
-        q_now_[m][i] = q;
         const double moved2 = (q - rows.q_listed[i]).squaredNorm();
         bool far = moved2 > skin2;
         if (axis >= 0) {
@@ -176,6 +183,8 @@ bool VerletDetector::find_expired(const Scene& scene, int threads) {
       }
     }
     for (auto& list : mine) keep_headroom(list);
+    farthest_[2 * t] = first2;
+    farthest_[2 * t + 1] = second2;
   }
   expired_all_.resize(meshes);
   for (std::size_t m = 0; m < meshes; ++m) {  // in thread order: ascending
@@ -183,17 +192,19 @@ bool VerletDetector::find_expired(const Scene& scene, int threads) {
     for (int t = 0; t < threads; ++t) expired_all_[m].insert(expired_all_[m].end(), expired_[t][m].begin(), expired_[t][m].end());
     keep_headroom(expired_all_[m]);
   }
-  return pairs != 0;
+  // a pair closes the skin between them only once the two spheres have moved a skin together:
+  // no pair can have before the two that moved farthest have
+  std::sort(farthest_.begin(), farthest_.end(), std::greater<>());
+  return std::sqrt(farthest_[0]) + std::sqrt(farthest_[1]) > skin_;
 }
 
 /// Every sphere's facets anew (at the start and after the spheres were reordered): rows in
 /// sphere order, the slots packed.
-void VerletDetector::list_all_facets(const Scene& scene, int threads) {
+void VerletDetector::list_all_facets(const Scene& scene) {
   const Spheres& s = scene.spheres;
-  const std::int64_t n = static_cast<std::int64_t>(s.size());
+  const int n = static_cast<int>(s.size());
   const std::size_t meshes = scene.meshes.size();
   facets_.resize(meshes);
-  q_now_.resize(meshes);
   expired_all_.resize(meshes);
   for (std::size_t m = 0; m < meshes; ++m) {
     FacetRows& rows = facets_[m];
@@ -205,13 +216,8 @@ void VerletDetector::list_all_facets(const Scene& scene, int threads) {
     rows.q_listed.resize(s.size());
     rows.axis_listed.resize(s.size());
     rows.periodic_listed.resize(s.size());
-    std::vector<Vec3>& q = q_now_[m];
-    q.resize(s.size());
-    const Eigen::Isometry3d to = to_mesh_[m];
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (std::int64_t i = 0; i < n; ++i) q[i] = to * s.x[i];
     expired_all_[m].resize(s.size());
-    for (int i = 0; i < static_cast<int>(n); ++i) expired_all_[m][i] = i;
+    for (int i = 0; i < n; ++i) expired_all_[m][i] = i;
   }
 }
 
@@ -223,7 +229,7 @@ void VerletDetector::list_facet_rows(const Scene& scene, int m, const std::vecto
   const Spheres& s = scene.spheres;
   const Mesh& mesh = scene.meshes[m];
   FacetRows& rows = facets_[m];
-  const std::vector<Vec3>& q_now = q_now_[m];
+  const Eigen::Isometry3d to = to_mesh_[m];
   const int listed = static_cast<int>(spheres.size());
   const int axis = scene.periodic.enabled() ? scene.periodic.axis : 0;
   const int workers = listed >= 256 ? threads : 1;
@@ -240,14 +246,15 @@ void VerletDetector::list_facet_rows(const Scene& scene, int m, const std::vecto
     for (int k = equal_range_begin(listed, t, workers); k < equal_range_begin(listed, t + 1, workers); ++k) {
       const int i = spheres[k];
       const std::size_t first = part.items.size();
-      part.count.push_back(facets_near(scene, m, i, q_now[i], part));
+      const Vec3 q_own = to * s.x[i];
+      part.count.push_back(facets_near(scene, m, i, q_own, part));
       for (std::size_t e = first; e < part.items.size(); ++e) {
-        const Vec3 q = image_in_mesh(scene, m, i, part.image[e], q_now[i]);
+        const Vec3 q = image_in_mesh(scene, m, i, part.image[e], q_own);
         const auto& tri = mesh.triangles[part.items[e]];
         const ClosestPoint c = closest_point_on_triangle(q, mesh.vertices[tri[0]], mesh.vertices[tri[1]], mesh.vertices[tri[2]]);
         gaps.push_back((c.point - q).norm() - s.r[i]);
       }
-      rows.q_listed[i] = q_now[i];
+      rows.q_listed[i] = q_own;
       rows.axis_listed[i] = periodic_axis_in_mesh_[m];
       rows.periodic_listed[i] = s.x[i][axis];
     }
@@ -387,7 +394,7 @@ void VerletDetector::facet_contacts_of(const Scene& scene, int m, int i, MeshCon
   // How far the sphere has moved in the mesh's frame since its listing; an image has moved as
   // much plus the turn of its periodic shift in that frame (none when the mesh turns about the
   // periodic axis, as a mill does). The margin covers the rounding of the clearances.
-  const Vec3 q_own = q_now_[m][i];
+  const Vec3 q_own = to_mesh_[m] * s.x[i];  // the sphere comes into the mesh's frame
   const Vec3 own_move = q_own - rows.q_listed[i];
   const Vec3 shift_turn = scene.periodic.enabled() ? Vec3(scene.periodic.length() * (periodic_axis_in_mesh_[m] - rows.axis_listed[i]))
                                                    : Vec3::Zero();

@@ -294,8 +294,9 @@ const PluginInfo& info() {
   static const PluginInfo plugin_info{
       .kind = PluginKind::detector,
       .name = "grid",
-      .summary = "cell grid with Verlet lists (pairs and facets within a skin, listed again when a sphere has moved half the "
-      "skin), and a static facet grid per mesh in the mesh's own frame; O(n), threads over sphere ranges",
+      .summary = "cell grid with Verlet lists (pairs within a skin, listed again when the two spheres that moved farthest "
+      "have moved a skin together; a sphere's facets within a skin, listed again when it has moved a skin in the mesh's "
+      "frame), and a static facet grid per mesh in the mesh's own frame; O(n), threads over sphere ranges",
       .params = VerletDetector::verlet_param_specs(),
       .create = &make_plugin<Grid>};
   return plugin_info;

@@ -1,8 +1,8 @@
 #pragma once
 /// The Verlet-list machinery collision detectors share: candidates (sphere pairs within a skin,
 /// and per mesh the facets within a skin in the mesh's own frame) are listed again only when
-/// spheres have moved far enough - all pairs when some sphere has moved half the skin, a
-/// sphere's facets when that sphere has moved a whole skin in the mesh's frame - and each step
+/// spheres have moved far enough - all pairs when the two spheres that moved farthest have moved
+/// a skin together, a sphere's facets when that sphere has moved a skin in the mesh's frame - and each step
 /// tests only the candidates, threads over sphere ranges of equal work, with a contact list that
 /// is the same for any thread count. A detector plugin derives from it and says how candidates
 /// are found.
@@ -111,7 +111,7 @@ class MILLSIM_API VerletDetector : public Detector {
  private:
   void update_frames(const Scene& scene);
   bool find_expired(const Scene& scene, int threads);
-  void list_all_facets(const Scene& scene, int threads);
+  void list_all_facets(const Scene& scene);
   void list_facet_rows(const Scene& scene, int m, const std::vector<int>& spheres, int threads);
   void place_facet_row(FacetRows& rows, int i, int t, std::size_t from, std::uint32_t count);
   void pack_facet_rows(FacetRows& rows);
@@ -138,9 +138,9 @@ class MILLSIM_API VerletDetector : public Detector {
   CandidateTable pairs_;
   std::vector<Vec3> x_listed_;       // positions at the last pair listing
   std::vector<FacetRows> facets_;    // per mesh
-  std::vector<std::vector<Vec3>> q_now_;  // per mesh, per sphere: centre in the mesh's frame this step
   std::vector<std::vector<std::vector<int>>> expired_;  // per thread, per mesh: spheres to list again
   std::vector<std::vector<int>> expired_all_;           // per mesh, ascending
+  std::vector<double> farthest_;                        // per thread: its two largest squared displacements
   std::vector<CandidatePart> facet_parts_;              // per thread: rows being listed
   std::vector<std::vector<double>> part_gaps_;           // per thread: the clearances of its part's entries
   std::vector<int> pack_items_;                          // pack_facet_rows' buffers, swapped with a mesh's
