@@ -4,6 +4,8 @@
 #include "../support.hpp"
 
 #include <millsim/io/hdf5.hpp>
+#include <millsim/registry.hpp>
+#include <millsim/simulation.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -93,6 +95,43 @@ TEST_CASE("a mill run writes wear.h5 with a snapshot per recorded rotation, the 
   const std::vector<double> master_rate = master.read_doubles("/liner/archard/rate_mean");
   REQUIRE(master_rate.size() == 10);
   CHECK(sum(master_rate) / 10.0 == Approx(sum(rate) / static_cast<double>(facets)).epsilon(1e-12));  // equal areas
+}
+
+TEST_CASE("before record_from a wear model asks for no kinematics or facet shares, and records the same wear", "[wear]") {
+  millsim::PluginRegistry registry;
+  load_plugins(registry);
+  // alone, archard from 0.2 s; then beside a model recording from the start, which keeps the
+  // kinematics and facet shares on throughout: archard's wear must not change
+  auto archard_wear = [&](const std::string& models, bool alone) {
+    millsim::Scenario scenario = millsim::load_scenario_text(small_mill(models, 0.3), "needs.yaml", {}, registry);
+    millsim::Simulation sim(scenario, registry, scratch_dir("needs_at"));
+    std::size_t shares_before = 0, shares_after = 0;
+    int kinematics_before = 0, kinematics_after = 0;
+    while (sim.scene().time < 0.3 - 1e-9) {
+      sim.step();
+      const bool before = sim.scene().time < 0.2 - 1e-6;  // the step just taken had its forces before 0.2 s
+      (before ? shares_before : shares_after) += sim.contacts().share_facet.size();
+      (before ? kinematics_before : kinematics_after) += sim.contacts().with_kinematics;
+    }
+    CHECK(shares_after > 0);
+    CHECK(kinematics_after > 0);
+    if (alone) {
+      CHECK(shares_before == 0);
+      CHECK(kinematics_before == 0);
+    } else {
+      CHECK(shares_before > 0);
+      CHECK(kinematics_before > 0);
+    }
+    for (const auto& [key, model] : sim.wear_models())
+      if (key == "wear.0.archard") return model->facet_wear().value;
+    FAIL("no archard model");
+    return std::vector<std::vector<double>>{};
+  };
+  const auto alone = archard_wear("[{type: archard, record_from: 0.2}]", true);
+  const auto beside = archard_wear("[{type: archard, record_from: 0.2}, {type: finnie, record_from: 0}]", false);
+  REQUIRE(alone.size() == 1);
+  CHECK(sum(alone[0]) > 0.0);
+  CHECK(alone == beside);
 }
 
 TEST_CASE("a continued run keeps accumulating wear where the first part stopped", "[wear]") {

@@ -43,6 +43,7 @@ Needs& Needs::operator|=(const Needs& other) {
 // dynamic_cast works across plugin libraries.
 Plugin::~Plugin() = default;
 Needs Plugin::needs() const { return {}; }
+Needs Plugin::needs_at(const StepContext& /*step*/) const { return needs(); }
 PluginState Plugin::save_state() const { return {}; }
 void Plugin::restore_state(const PluginState&) {}
 Detector::~Detector() = default;

@@ -84,6 +84,7 @@ Simulation::Simulation(Scenario& scenario, const PluginRegistry& registry, const
   context_.needs |= law_->needs();
   for (const auto& r : recorders_) context_.needs |= r->needs();
   for (const auto& w : wear_models_) context_.needs |= w->needs();
+  run_needs_ = context_.needs;
   if (context_.needs.energy) enable_energy();
   if (context_.needs.contact_kinematics && !law_->provides_kinematics())
     throw InputError("contact.type: the contact law '" + scenario.contact_law.name +
@@ -186,6 +187,7 @@ double Simulation::plausible_speed_limit() const {
 
 void Simulation::enable_energy() {
   context_.needs.energy = true;
+  run_needs_.energy = true;
   context_.energy = &ledger_;
   ledger_.mesh_drive.assign(scenario_.scene.meshes.size(), 0.0);
   ledger_.plane_drive.assign(scenario_.scene.planes.size(), 0.0);
@@ -232,6 +234,7 @@ void Simulation::compute_forces() {
   if (every > 0 && scene.step % every == 0) reorder_spheres();
   std::swap(previous_, contacts_);
   contacts_.clear();
+  update_step_needs();
   detector_->detect(scene, contacts_);
   contacts_.keep_headroom();
   phase_done(phase_detect);
@@ -246,6 +249,21 @@ void Simulation::compute_forces() {
   phase_done(phase_gather);
   for (auto& wear : wear_models_) wear->accumulate(scene, contacts_, context_);
   phase_done(phase_wear);
+}
+
+/// What this step needs: what the plugins ask for at this step's time, of what they asked for
+/// the run; energy throughout when asked for at all. The contact list follows (its kinematics
+/// columns and facet shares are filled only on steps that need them).
+void Simulation::update_step_needs() {
+  Needs now = detector_->needs_at(context_);
+  now |= law_->needs_at(context_);
+  for (const auto& r : recorders_) now |= r->needs_at(context_);
+  for (const auto& w : wear_models_) now |= w->needs_at(context_);
+  context_.needs.energy = run_needs_.energy;
+  context_.needs.facet_shares = now.facet_shares && run_needs_.facet_shares;
+  context_.needs.contact_kinematics = now.contact_kinematics && run_needs_.contact_kinematics;
+  contacts_.with_facet_shares = context_.needs.facet_shares;
+  contacts_.with_kinematics = context_.needs.contact_kinematics;
 }
 
 /// The spheres in Morton order of cells two radii wide, so that neighbours in space are

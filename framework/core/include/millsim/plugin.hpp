@@ -23,7 +23,7 @@ namespace millsim {
 
 /// Bumped whenever an interface or PluginInfo changes; plugins built against another value are
 /// refused at load time.
-inline constexpr int plugin_api_version = 10;  // 10: VerletDetector::facets_near per sphere instead of list_facets (facet rows listed again sphere by sphere), FacetRows; 9: PluginArgs::resuming, recorders' states only in checkpoints; 8: Smoother::smooth(PlateSurface&); 7: WearModel::facet_wear instead of write, FacetWear; 6: PluginInfo without stub, kinds contact and wear, Needs::facet_shares and contact_kinematics, ContactList kinematics columns, TimestepData, ContactLaw::provides_kinematics, Plugin::save_state/restore_state; 5: PluginInfo::eigen_alignment, VerletDetector layout; 4: ContactList and VerletDetector layouts, TangentialSpring::bind; 3: sphere ids and reordering; 2: saved state, time origin, facet segments, VerletDetector
+inline constexpr int plugin_api_version = 10;  // 10: VerletDetector::facets_near per sphere instead of list_facets (facet rows listed again sphere by sphere), FacetRows, Plugin::needs_at (needs per step); 9: PluginArgs::resuming, recorders' states only in checkpoints; 8: Smoother::smooth(PlateSurface&); 7: WearModel::facet_wear instead of write, FacetWear; 6: PluginInfo without stub, kinds contact and wear, Needs::facet_shares and contact_kinematics, ContactList kinematics columns, TimestepData, ContactLaw::provides_kinematics, Plugin::save_state/restore_state; 5: PluginInfo::eigen_alignment, VerletDetector layout; 4: ContactList and VerletDetector layouts, TangentialSpring::bind; 3: sphere ids and reordering; 2: saved state, time origin, facet segments, VerletDetector
 
 /// The kinds of plugin; each kind's name is also its scenario key (`detector`, `contact`, `wear`,
 /// `recorders`' items) and its folder under plugins/.
@@ -102,8 +102,13 @@ inline const std::vector<double>& saved_values(const PluginState& state, const s
 class MILLSIM_API Plugin {
  public:
   virtual ~Plugin();
-  /// What this plugin needs computed each step.
+  /// What this plugin needs computed at any step of the run.
   virtual Needs needs() const;
+  /// What it needs at one step (time and dt as its plugins will get them; default: needs()): a
+  /// plugin that reads the contact kinematics or facet shares only from some time on (a wear
+  /// model's record_from) spares the steps before. Only what needs() asks for is honoured, and
+  /// energy is kept from the start whenever needs() asks for it (the ledger integrates every step).
+  virtual Needs needs_at(const StepContext& step) const;
   /// What it must get back to continue exactly when the run is continued from its saved state
   /// (docs/state.md); empty (the default): nothing. Saved with every state the run writes.
   virtual PluginState save_state() const;

@@ -62,6 +62,7 @@ class MILLSIM_API Simulation {
  private:
   void adopt_state(const SavedState& state);
   void compute_forces();
+  void update_step_needs();
   void reorder_spheres();
   void gather_forces();
   void account_energy();
@@ -91,7 +92,8 @@ class MILLSIM_API Simulation {
   std::vector<PowerTerms> chunk_power_;
   std::vector<Vec3> x_before_;  ///< positions at the forces' time, while energy is booked
   std::vector<double> chunk_drive_, chunk_sphere_energy_;
-  StepContext context_;
+  StepContext context_;  ///< needs: this step's (update_step_needs)
+  Needs run_needs_;      ///< what the plugins may need at any step of the run
   EnergyLedger ledger_;
   std::filesystem::path output_dir_;
   bool finished_ = false;

@@ -243,10 +243,10 @@ class IncrementWearModel final : public WearModel {
         record_from_(recording_start(args.params, args.scene)),
         selected_(selected_meshes(args.params, args.scene, nullptr)) {}
   Needs needs() const override { return {.facet_shares = true, .contact_kinematics = true}; }
+  /// Nothing before record_from: the steps before it spare the kinematics and facet shares.
+  Needs needs_at(const StepContext& step) const override { return recording(step) ? needs() : Needs{}; }
   void accumulate(const Scene& scene, const ContactList& c, const StepContext& step) override {
-    // the step's velocities stand for [t - dt/2, t + dt/2]: it counts when its middle, the force
-    // time t, is not before record_from (to a rounding margin)
-    if (step.time < record_from_ - 1e-9 * step.dt) return;
+    if (!recording(step)) return;
     tally_.add_recorded_time(step.dt);
     for (std::size_t k = 0; k < c.size(); ++k)
       if (c.kind[k] == ContactKind::sphere_facet && selected_[static_cast<std::size_t>(c.body[k])])
@@ -257,6 +257,10 @@ class IncrementWearModel final : public WearModel {
   void restore_state(const PluginState& state) override { tally_.restore_state(state); }
 
  private:
+  /// The step's velocities stand for [t - dt/2, t + dt/2]: it counts when its middle, the force
+  /// time t, is not before record_from (to a rounding margin).
+  bool recording(const StepContext& step) const { return step.time >= record_from_ - 1e-9 * step.dt; }
+
   FacetTally tally_;
   double record_from_;
   std::vector<char> selected_;
