@@ -157,34 +157,46 @@ bool VerletDetector::find_expired(const Scene& scene, int threads) {
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num(), count = omp_get_num_threads();
-    std::vector<std::vector<int>>& mine = expired_[t];
-    mine.resize(meshes);
-    for (auto& list : mine) list.clear();
+    const int low = equal_range_begin(n, t, count), high = equal_range_begin(n, t + 1, count);
+    // the loops read through local pointers: a push_back below could otherwise, for all the
+    // compiler knows, have moved any member's array, which it would then reload every sphere
+    const Vec3* const x = s.x.data();
+    const Vec3* const x_listed = x_listed_.data();
     double first2 = 0.0, second2 = 0.0;  // the two largest squared displacements of this thread's spheres
-    for (int i = equal_range_begin(n, t, count); i < equal_range_begin(n, t + 1, count); ++i) {
-      Vec3 d = s.x[i] - x_listed_[i];
+    for (int i = low; i < high; ++i) {
+      Vec3 d = x[i] - x_listed[i];
       d += minimum_image(scene.periodic, d);
-      const double moved_pair2 = d.squaredNorm();
-      if (moved_pair2 > second2) {
-        second2 = std::min(first2, moved_pair2);
-        first2 = std::max(first2, moved_pair2);
-      }
-      for (std::size_t m = 0; m < meshes; ++m) {
-        const FacetRows& rows = facets_[m];
-        const Vec3 q = to_mesh_[m] * s.x[i];
-        const double moved2 = (q - rows.q_listed[i]).squaredNorm();
-        bool far = moved2 > skin2;
-        if (axis >= 0) {
-          const double turn2 = (periodic_axis_in_mesh_[m] - rows.axis_listed[i]).squaredNorm();
-          if (turn2 > 0.0) far = std::sqrt(moved2) + period * std::sqrt(turn2) > skin_;
-          far = far || std::abs(s.x[i][axis] - rows.periodic_listed[i]) > skin_;
-        }
-        if (far) mine[m].push_back(i);
+      const double moved2 = d.squaredNorm();
+      if (moved2 > second2) {
+        second2 = std::min(first2, moved2);
+        first2 = std::max(first2, moved2);
       }
     }
-    for (auto& list : mine) keep_headroom(list);
     farthest_[2 * t] = first2;
     farthest_[2 * t + 1] = second2;
+    std::vector<std::vector<int>>& mine = expired_[t];
+    mine.resize(meshes);
+    for (std::size_t m = 0; m < meshes; ++m) {
+      std::vector<int>& expired = mine[m];
+      expired.clear();
+      const FacetRows& rows = facets_[m];
+      const Vec3* const q_listed = rows.q_listed.data();
+      const Vec3* const axis_listed = rows.axis_listed.data();
+      const double* const periodic_listed = rows.periodic_listed.data();
+      const Eigen::Isometry3d to = to_mesh_[m];
+      const Vec3 axis_now = periodic_axis_in_mesh_[m];
+      for (int i = low; i < high; ++i) {
+        const double moved2 = (to * x[i] - q_listed[i]).squaredNorm();
+        bool far = moved2 > skin2;
+        if (axis >= 0) {
+          const double turn2 = (axis_now - axis_listed[i]).squaredNorm();
+          if (turn2 > 0.0) far = std::sqrt(moved2) + period * std::sqrt(turn2) > skin_;
+          far = far || std::abs(x[i][axis] - periodic_listed[i]) > skin_;
+        }
+        if (far) expired.push_back(i);
+      }
+      keep_headroom(expired);
+    }
   }
   expired_all_.resize(meshes);
   for (std::size_t m = 0; m < meshes; ++m) {  // in thread order: ascending
