@@ -3,8 +3,8 @@
 # -fsanitize=thread on every target, plugins included, in ./build-tsan, linked to LLVM's libomp;
 # its Archer tool (OMPT) tells ThreadSanitizer about OpenMP's barriers, reductions and task
 # ends, which it cannot see in an uninstrumented libomp. Then runs, with 2 threads, scenes big
-# enough to take every parallel loop (the thresholds are 4096 spheres or contacts, 8192 for the
-# contact list): each detector, each contact law, sphere-facet contacts, the energy ledger, wear
+# enough to take every parallel loop (the thresholds are 4096 spheres and 2048 contacts,
+# parallel_contacts in contacts.hpp; 256 spheres whose facets are listed again at once): each detector, each contact law, sphere-facet contacts, the energy ledger, wear
 # models, a liner mesh's enclosure check, periodic images. Any report ends the run that raised it
 # and fails the script, as does a run Archer did not start in; the logs of a failed check are kept.
 # Not in CI (another full build): run it after changing a parallel loop.
@@ -68,5 +68,14 @@ check drum-grid-hertz-mindlin "${big_drum[@]}" --set "$hertz_mindlin"
 check lab-smoke-liner scenarios/lab-mill/case1-smoke.yaml --set time.end=0.002
 # 5,187 balls in a slice periodic along its axis: detection through the periodic images
 check slice-1d-periodic scenarios/industrial-wear/slice-1d-periodic.yaml --set time.end=0.02 --set 'wear=[]'
+# the same slice tumbling, from the end of a full run where there is one (tools/bench/common.sh's
+# slice state): about 5,000 contacts, spheres' facets listed again a few at a time, wear models
+slice_state=runs/slice-1d-periodic/final_state.h5
+if [ -f $slice_state ]; then
+  check slice-1d-tumbling scenarios/industrial-wear/slice-1d-periodic.yaml --set initial_state.file=$slice_state \
+    --set time.end=22.266 --set 'recorders=[{type: energy_csv, interval: 0.001}]'
+else
+  echo "tsan-check: slice-1d-tumbling skipped: no $slice_state (tools/bench/slices.sh makes it)"
+fi
 [ $failed -eq 0 ] && rm -rf "$out"
 exit $failed
