@@ -196,7 +196,7 @@ TEST_CASE("a sphere's facets are listed again on its own, once it has moved a sk
   std::vector<Vec3> q_listed(spheres.x.size());  // each sphere's centre in the liner's frame at its listing
   for (int i = 0; i < n; ++i) q_listed[i] = at_start * spheres.x[i];
   // one sphere moved one and a half skins, the others a tenth: only its row is listed again
-  // (the pairs are, all of them: it moved more than half the skin)
+  // (the pairs are, all of them: the two largest moves add up to more than the skin)
   for (int i = 0; i < n; ++i) spheres.x[i].x() += (i == 7 ? 1.5 : 0.1) * skin;
   detect_and_compare();
   CHECK(verlet->facet_rows_listed() == n + 1);
@@ -219,3 +219,63 @@ TEST_CASE("a sphere's facets are listed again on its own, once it has moved a sk
     if (turn_time == 0.02) CHECK(moved_far > n / 4);
   }
 }
+
+TEST_CASE("a sphere's facets are listed again when its periodic shift has turned a skin in the mesh's frame", "[detectors]") {
+  // a mesh turning about another axis than the periodic one turns the spheres' periodic shifts
+  // in its frame: an image then moves there by the sphere's own move plus L |R^T e - R0^T e|
+  // (a mill turns about its periodic axis, where this is zero)
+  const std::string detector = GENERATE("grid", "sweep_and_prune");
+  PluginRegistry registry;
+  load_plugins(registry);
+  Scenario s = load_scenario_text(R"(
+materials: {steel: {density: 7640}}
+time: {dt: 1.0e-5, end: 1.0}
+bodies:
+  - {type: lattice, material: steel, radius: 0.008, low: [-0.06, -0.05, -0.06], high: [0.06, 0.05, 0.06], count: 200}
+  - {type: mesh, material: steel, cylinder: {radius: 0.1, length: 0.1, segments: 40, rows: 3},
+     motion: {axis: [0, 0, 1], rpm: 30}}
+contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.5, mu: 0.5}
+periodic: {axis: y, low: -0.05, high: 0.05}
+checks: {spheres_inside_turning_meshes: false}
+)", "turning.yaml", {}, registry, source_dir);
+  Params params = s.detector.params;
+  PluginArgs args{params, s.scene, source_dir, scratch_dir("turning_shift")};
+  auto plugin = registry.create<Detector>(PluginKind::detector, detector, args);
+  auto* verlet = dynamic_cast<VerletDetector*>(plugin.get());
+  REQUIRE(verlet != nullptr);
+  const double skin = verlet->skin(), period = 0.1;
+  const Spheres& spheres = s.scene.spheres;
+  const int n = static_cast<int>(spheres.size());
+  const Mesh& liner = s.scene.meshes.at(0);
+  auto to_mesh = [&] { return liner.motion.pose(s.scene.time).inverse(); };
+  ContactList contacts;
+  plugin->detect(s.scene, contacts);
+  REQUIRE(verlet->facet_rows_listed() == n);
+  std::vector<Vec3> q_listed(spheres.size()), axis_listed(spheres.size());
+  for (int i = 0; i < n; ++i) {
+    q_listed[i] = to_mesh() * spheres.x[i];
+    axis_listed[i] = to_mesh().linear() * Vec3::UnitY();
+  }
+  std::int64_t expected = n;
+  int decided_by_the_turn = 0;  // spheres the turn alone sends to a new listing
+  for (int k = 0; k < 12; ++k) {
+    s.scene.time += 0.0015;  // 0.0047 rad a time: L times it is a quarter of the skin
+    const Eigen::Isometry3d now = to_mesh();
+    const Vec3 axis_now = now.linear() * Vec3::UnitY();
+    for (int i = 0; i < n; ++i) {
+      const double own = (now * spheres.x[i] - q_listed[i]).norm();
+      const double turn = period * (axis_now - axis_listed[i]).norm();
+      if (own + turn <= skin) continue;
+      ++expected;
+      decided_by_the_turn += own <= skin;
+      q_listed[i] = now * spheres.x[i];
+      axis_listed[i] = axis_now;
+    }
+    contacts.clear();
+    plugin->detect(s.scene, contacts);
+    INFO(detector << ", turn " << k);
+    REQUIRE(verlet->facet_rows_listed() == expected);
+  }
+  CHECK(decided_by_the_turn > n / 4);
+}
+

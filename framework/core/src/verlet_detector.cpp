@@ -129,7 +129,9 @@ void VerletDetector::update_frames(const Scene& scene) {
   for (const Mesh& mesh : scene.meshes) {
     mesh_poses_.push_back(mesh.motion.pose(scene.time));
     to_mesh_.push_back(mesh_poses_.back().inverse());
-    periodic_axis_in_mesh_.push_back(to_mesh_.back().linear() * image_shift(scene.periodic, 1));
+    // the periodic axis's unit vector in the mesh's frame (zero without periodicity)
+    periodic_axis_in_mesh_.push_back(scene.periodic.enabled() ? Vec3(to_mesh_.back().linear() * Vec3::Unit(scene.periodic.axis))
+                                                              : Vec3::Zero());
   }
   planes_.clear();
   for (const Plane& plane : scene.planes) planes_.push_back(world_plane(plane, scene.time));
@@ -152,7 +154,13 @@ bool VerletDetector::find_expired(const Scene& scene, int threads) {
   const int axis = scene.periodic.enabled() ? scene.periodic.axis : -1;
   const double period = scene.periodic.enabled() ? scene.periodic.length() : 0.0;
   const double skin2 = skin_ * skin_;
+  // every list cleared here, not only by its thread: a team smaller than asked for (OMP_DYNAMIC,
+  // a thread limit) leaves the lists of the threads it lacks empty, not those of an earlier step
   expired_.resize(std::max<std::size_t>(expired_.size(), static_cast<std::size_t>(threads)));
+  for (int t = 0; t < threads; ++t) {
+    expired_[t].resize(meshes);
+    for (auto& list : expired_[t]) list.clear();
+  }
   farthest_.assign(2 * static_cast<std::size_t>(threads), 0.0);
 #pragma omp parallel num_threads(threads)
   {
@@ -174,11 +182,8 @@ bool VerletDetector::find_expired(const Scene& scene, int threads) {
     }
     farthest_[2 * t] = first2;
     farthest_[2 * t + 1] = second2;
-    std::vector<std::vector<int>>& mine = expired_[t];
-    mine.resize(meshes);
     for (std::size_t m = 0; m < meshes; ++m) {
-      std::vector<int>& expired = mine[m];
-      expired.clear();
+      std::vector<int>& expired = expired_[t][m];
       const FacetRows& rows = facets_[m];
       const Vec3* const q_listed = rows.q_listed.data();
       const Vec3* const axis_listed = rows.axis_listed.data();
