@@ -8,7 +8,9 @@
 # build and thread count the best and the median (the best is the least disturbed by other load).
 # PIN=cpus runs every run under `taskset -c cpus` (e.g. PIN=1 for one-thread runs on one vCPU:
 # steadier than letting the scheduler move the thread).
-# Usage: [SCENE=case1|slice|slice2d] [REPEATS=n] [PIN=cpus] tools/bench/ab.sh BASELINE_BUILD_DIR [CANDIDATE_BUILD_DIR=build] [threads...]
+# SETS="key=value ..." adds those --set overrides to every run (e.g. the slice before its wear
+# models record: SETS="wear.0.record_from=22.35 ... wear.5.record_from=22.35").
+# Usage: [SCENE=case1|slice|slice2d] [REPEATS=n] [PIN=cpus] [SETS=...] tools/bench/ab.sh BASELINE_BUILD_DIR [CANDIDATE_BUILD_DIR=build] [threads...]
 #   e.g. git worktree add /tmp/base HEAD~1 && cmake -S /tmp/base -B /tmp/base/build && cmake --build /tmp/base/build
 #        tools/bench/ab.sh /tmp/base/build build 1
 source "$(dirname "$0")/common.sh"
@@ -22,16 +24,18 @@ baseline="$1"
 candidate="${2:-build}"
 shift $(( $# >= 2 ? 2 : 1 ))
 out=$(mktemp -d)
+extra=()
+for assignment in ${SETS:-}; do extra+=(--set "$assignment"); done
 for repeat in $(seq "${REPEATS:-2}"); do
   for threads in ${@:-1 2}; do
     for build in "$baseline" "$candidate"; do
       MILLSIM="$build/bin/millsim"  # the runners of common.sh run this build
       LAUNCH=(${PIN:+taskset -c "$PIN"})
       case "${SCENE:-peers}" in
-        case1) run_case1_from_steady "$out/run" "$threads" 0.02 --set recorders=[] ;;
-        slice) run_slice_from_state "$out/run" "$threads" 0.1 ;;
-        slice2d) run_slice_from_state "$out/run" "$threads" 0.1 scenarios/industrial-wear/slice-2d-periodic.yaml ;;
-        *) run_from_settled "$out/run" "$threads" 0.62 --set recorders=[] ;;
+        case1) run_case1_from_steady "$out/run" "$threads" 0.02 --set recorders=[] "${extra[@]}" ;;
+        slice) run_slice_from_state "$out/run" "$threads" 0.1 "$SLICE" "${extra[@]}" ;;
+        slice2d) run_slice_from_state "$out/run" "$threads" 0.1 scenarios/industrial-wear/slice-2d-periodic.yaml "${extra[@]}" ;;
+        *) run_from_settled "$out/run" "$threads" 0.62 --set recorders=[] "${extra[@]}" ;;
       esac
       echo "threads $threads  $build  $("$PY" -c "import json; print(round(json.load(open('$out/run/summary.json'))['particle_steps_per_s']))") particle-steps/s"
     done
