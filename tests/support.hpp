@@ -1,9 +1,9 @@
 #pragma once
 // Helpers shared by the test executables.
 #include <millsim/registry.hpp>
-#include <millsim/app/run.hpp>
-#include <millsim/app/scenario_file.hpp>
-#include <millsim/app/state_file.hpp>
+#include <millsim/app/run/run.hpp>
+#include <millsim/app/files/scenario_file.hpp>
+#include <millsim/app/files/state_file.hpp>
 #include <millsim/scenario.hpp>
 
 #include <sys/wait.h>

@@ -3,7 +3,7 @@
 # already present are left as they are, and nothing is fetched when all are there.
 # --docs also installs what the plotting and study tools need (python3-matplotlib, numpy, yaml);
 # --checks what the checking build needs (tools/check-build.sh: clang, its sanitizer and libFuzzer
-# runtimes, LLVM's OpenMP).
+# runtimes, LLVM's OpenMP); --compare what tools/compare-outputs.sh needs (h5diff).
 set -euo pipefail
 
 packages=(
@@ -14,6 +14,7 @@ packages=(
 case "${1:-}" in
   --docs) packages+=(python3-matplotlib python3-numpy python3-yaml) ;;
   --checks) packages+=(clang-14 libclang-rt-14-dev libomp-14-dev) ;;
+  --compare) packages+=(hdf5-tools) ;;
 esac
 
 missing=()

@@ -1,5 +1,5 @@
 """Window averages with standard errors for tools/bench/time_vs_error.py, computed as
-`millsim report` computes them (framework/app/src/report.cpp; docs/report.md).
+`millsim report` computes them (framework/app/src/report/report.cpp; docs/report.md).
 
 Standard errors are batch means: the window's samples are cut into `batches` consecutive
 batches and the standard error is the standard deviation of the batch means over
@@ -12,7 +12,7 @@ BATCHES = 10
 
 def window_rows(path, start, end):
     """The rows of a recorder's CSV whose record interval (previous record, this record] has its
-    middle in [start, end] - as `millsim report` selects them (framework/app/src/report.cpp); the
+    middle in [start, end] - as `millsim report` selects them (framework/app/src/report/report.cpp); the
     first record closes no interval and belongs to no window."""
     rows, previous = [], None
     for r in csv.DictReader(open(path)):

@@ -1,4 +1,5 @@
 add_library(millsim_io SHARED
+  src/csv.cpp
   src/hdf5.cpp
   src/meshes.cpp)
 add_library(millsim::io ALIAS millsim_io)

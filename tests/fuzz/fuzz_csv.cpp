@@ -2,9 +2,9 @@
 /// recorders' column files, all from the same bytes.
 #include "fuzz_support.hpp"
 
-#include <millsim/app/liner.hpp>
-#include <millsim/app/report.hpp>
-#include <millsim/app/wear_report.hpp>
+#include <millsim/app/scene/liner.hpp>
+#include <millsim/app/report/report.hpp>
+#include <millsim/app/wear/wear_report.hpp>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace millsim;

@@ -2,7 +2,7 @@
 /// which is then validated as `millsim run --set ...` would.
 #include "fuzz_tree.hpp"
 
-#include <millsim/app/scenario_file.hpp>
+#include <millsim/app/files/scenario_file.hpp>
 
 #include <sstream>
 

@@ -1,7 +1,7 @@
 /// Scenario loader and validator: YAML text in, a Scenario or InputError diagnostics out.
 #include "fuzz_tree.hpp"
 
-#include <millsim/app/scenario_file.hpp>
+#include <millsim/app/files/scenario_file.hpp>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace millsim;

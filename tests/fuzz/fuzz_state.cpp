@@ -2,8 +2,8 @@
 /// `initial_state` and `--resume` read them.
 #include "fuzz_tree.hpp"
 
-#include <millsim/app/scenario_file.hpp>
-#include <millsim/app/state_file.hpp>
+#include <millsim/app/files/scenario_file.hpp>
+#include <millsim/app/files/state_file.hpp>
 
 #include <hdf5.h>
 

@@ -2,7 +2,7 @@
 /// (degenerate and inconsistently oriented facets, spheres it must enclose).
 #include "fuzz_support.hpp"
 
-#include <millsim/app/scenario_file.hpp>
+#include <millsim/app/files/scenario_file.hpp>
 
 namespace {
 

@@ -2,8 +2,8 @@
 /// variants' scenarios go through the scenario loader, fuzzed by fuzz_scenario).
 #include "fuzz_tree.hpp"
 
-#include <millsim/app/sweep.hpp>
-#include <millsim/app/wear_study.hpp>
+#include <millsim/app/sweep/sweep.hpp>
+#include <millsim/app/study/wear_study.hpp>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace millsim;

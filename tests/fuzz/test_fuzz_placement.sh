@@ -23,7 +23,7 @@ hdf5_report() {
 }
 millsim_report() {
   printf '%s\n' "==$1==ERROR: AddressSanitizer: heap-buffer-overflow on address 0x617000005a80" \
-    "    #0 0x7f8e34f79e1b in millsim::read_state() $PWD/framework/app/src/state_file.cpp:201:33" \
+    "    #0 0x7f8e34f79e1b in millsim::read_state() $PWD/framework/app/src/files/state_file.cpp:201:33" \
     "    #1 0x7f8e3245c62a in H5Aexists_by_name (/lib/x86_64-linux-gnu/libhdf5_serial.so.103+0x5c62a)" ""
 }
 folder() {  # PID BYTES: a fuzzing process's folder holding BYTES, nested as fuzz_study writes it

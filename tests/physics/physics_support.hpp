@@ -5,7 +5,7 @@
 #include "../support.hpp"
 
 #include <millsim/simulation.hpp>
-#include <millsim/app/timestep.hpp>
+#include <millsim/app/scene/timestep.hpp>
 
 #include <algorithm>
 #include <cmath>

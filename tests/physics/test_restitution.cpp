@@ -2,7 +2,7 @@
 // number of steps per contact, and the time-step advisor built on it (docs/physics.md#time-integration-and-time-step-rules).
 #include "physics_support.hpp"
 
-#include <millsim/app/timestep.hpp>
+#include <millsim/app/scene/timestep.hpp>
 
 #include <catch2/catch.hpp>
 

@@ -2,7 +2,7 @@
 // impacts, extreme stiffness and friction, and thin facets. Each has a pass criterion.
 #include "physics_support.hpp"
 
-#include <millsim/app/timestep.hpp>
+#include <millsim/app/scene/timestep.hpp>
 
 #include <catch2/catch.hpp>
 

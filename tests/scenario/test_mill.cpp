@@ -2,9 +2,9 @@
 // lab mill's smoke run.
 #include "../support.hpp"
 
-#include <millsim/app/liner.hpp>
-#include <millsim/app/mill.hpp>
-#include <millsim/app/report.hpp>
+#include <millsim/app/scene/liner.hpp>
+#include <millsim/app/scene/mill.hpp>
+#include <millsim/app/report/report.hpp>
 
 #include <catch2/catch.hpp>
 

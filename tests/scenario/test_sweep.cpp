@@ -3,8 +3,8 @@
 // the report against the variants' own reports.
 #include "../support.hpp"
 
-#include <millsim/app/report.hpp>
-#include <millsim/app/sweep.hpp>
+#include <millsim/app/report/report.hpp>
+#include <millsim/app/sweep/sweep.hpp>
 #include <millsim/io/hdf5.hpp>
 
 #include <catch2/catch.hpp>

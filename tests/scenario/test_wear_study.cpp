@@ -3,8 +3,8 @@
 // bitwise identical to an uninterrupted one, and bad study files refused with file:line.
 #include "../support.hpp"
 
-#include <millsim/app/liner.hpp>
-#include <millsim/app/report.hpp>
+#include <millsim/app/scene/liner.hpp>
+#include <millsim/app/report/report.hpp>
 
 #include <catch2/catch.hpp>
 

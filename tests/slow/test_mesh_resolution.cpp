@@ -3,7 +3,7 @@
 // errors (the criterion), over the same steady window.
 #include "../support.hpp"
 
-#include <millsim/app/report.hpp>
+#include <millsim/app/report/report.hpp>
 
 #include <catch2/catch.hpp>
 

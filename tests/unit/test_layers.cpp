@@ -1,10 +1,12 @@
-// The layers' dependency rule (docs/decisions.md, "Two layers"): the core includes only core
-// headers; io only core and io; plugins only the installed headers (core and io); nothing below
-// the application includes it.
+// The layers' dependency rule (docs/decisions.md, "Two layers"; docs/architecture.md): the core
+// includes only core headers; io only core and io; plugins only the installed headers (core and
+// io); nothing below the application includes it; and within the application each room includes
+// only its own and lower rooms' headers.
 #include "../support.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <regex>
 #include <set>
 
@@ -77,6 +79,47 @@ std::string listed(const std::vector<std::string>& lines) {
 const fs::path framework = source_dir / "framework";
 const fs::path core_headers = framework / "core" / "include";
 const fs::path io_headers = framework / "io" / "include";
+const fs::path app = framework / "app";
+
+/// The application's rooms, lowest first (docs/architecture.md): a room may include the headers
+/// of the rooms before it, never of those after it. The CLI (app/cli) sits above them all.
+const std::vector<std::string> rooms{"scene", "files", "report", "wear", "run", "study", "sweep"};
+
+/// The core's and io's headers and those of `rooms[0..last]`, as included ("millsim/app/scene/x.hpp").
+std::set<std::string> headers_up_to(const fs::path& app_root, std::size_t last) {
+  std::set<std::string> names = headers_of({core_headers, io_headers});
+  for (std::size_t r = 0; r <= last; ++r) {
+    const fs::path folder = app_root / "include" / "millsim" / "app" / rooms[r];
+    if (!fs::exists(folder)) continue;
+    for (const auto& item : fs::recursive_directory_iterator(folder))
+      if (item.is_regular_file() && item.path().extension() == ".hpp")
+        names.insert(fs::relative(item.path(), app_root / "include").generic_string());
+  }
+  return names;
+}
+
+/// Includes in each room's sources and headers of a later room's header, and folders that are
+/// no room (a new room must take its place in `rooms`).
+std::vector<std::string> room_violations(const fs::path& app_root) {
+  std::vector<std::string> bad;
+  for (const fs::path& parent : {app_root / "src", app_root / "include" / "millsim" / "app"}) {
+    for (const auto& item : fs::directory_iterator(parent)) {
+      const std::string name = item.path().filename().string();
+      if (item.is_directory() && std::find(rooms.begin(), rooms.end(), name) == rooms.end())
+        bad.push_back(item.path().string() + " (a folder that is no room of the application)");
+      else if (!item.is_directory())
+        bad.push_back(item.path().string() + " (a file outside the rooms)");
+    }
+  }
+  for (std::size_t r = 0; r < rooms.size(); ++r) {
+    const auto allowed = headers_up_to(app_root, r);
+    for (const fs::path& folder : {app_root / "src" / rooms[r], app_root / "include" / "millsim" / "app" / rooms[r]}) {
+      if (!fs::exists(folder)) continue;
+      for (const std::string& line : violations(folder, allowed, false)) bad.push_back(line);
+    }
+  }
+  return bad;
+}
 
 }  // namespace
 
@@ -103,14 +146,36 @@ TEST_CASE("plugins include only the installed headers, the core's and io's", "[l
 TEST_CASE("the layer check finds an application header, a plugin's file and HDF5 in a core file", "[layers]") {
   const fs::path fake = scratch_dir("layers_fake_core");
   fs::create_directories(fake / "src");
-  write_text(fake / "src" / "kernel.cpp", "#include <millsim/scene.hpp>\n#include <millsim/app/report.hpp>\n"
+  write_text(fake / "src" / "kernel.cpp", "#include <millsim/scene.hpp>\n#include <millsim/app/report/report.hpp>\n"
                                           "#include \"../../plugins/detector/grid/grid.cpp\"\n#include <hdf5.h>\n"
                                           "#include \"local.hpp\"\n");
   write_text(fake / "src" / "local.hpp", "#pragma once\n");
   const auto bad = violations(fake, headers_of({core_headers}), true);
   INFO(listed(bad));
   REQUIRE(bad.size() == 3);
-  CHECK_THAT(bad[0], Catch::Matchers::Contains("kernel.cpp:2: <millsim/app/report.hpp>"));
+  CHECK_THAT(bad[0], Catch::Matchers::Contains("kernel.cpp:2: <millsim/app/report/report.hpp>"));
   CHECK_THAT(bad[1], Catch::Matchers::Contains("kernel.cpp:3:") && Catch::Matchers::Contains("a file outside"));
   CHECK_THAT(bad[2], Catch::Matchers::Contains("kernel.cpp:4: <hdf5.h>"));
+}
+
+TEST_CASE("each application room includes only its own and lower rooms' headers", "[layers]") {
+  const auto bad = room_violations(app);
+  INFO(listed(bad));
+  CHECK(bad.empty());
+}
+
+TEST_CASE("the room check finds a higher room's header and a folder that is no room", "[layers]") {
+  const fs::path fake = scratch_dir("layers_fake_app");
+  for (const char* folder : {"src/scene", "src/report", "src/misc", "include/millsim/app/scene",
+                             "include/millsim/app/report"})
+    fs::create_directories(fake / folder);
+  write_text(fake / "include/millsim/app/scene/bodies.hpp", "#pragma once\n");
+  write_text(fake / "include/millsim/app/report/report.hpp", "#pragma once\n#include <millsim/app/scene/bodies.hpp>\n");
+  write_text(fake / "src/scene/bodies.cpp", "#include <millsim/app/scene/bodies.hpp>\n#include <millsim/app/report/report.hpp>\n");
+  write_text(fake / "src/report/report.cpp", "#include <millsim/app/report/report.hpp>\n#include <millsim/app/scene/bodies.hpp>\n");
+  const auto bad = room_violations(fake);
+  INFO(listed(bad));
+  REQUIRE(bad.size() == 2);
+  CHECK_THAT(bad[0], Catch::Matchers::Contains("misc") && Catch::Matchers::Contains("no room"));
+  CHECK_THAT(bad[1], Catch::Matchers::Contains("bodies.cpp:2: <millsim/app/report/report.hpp>"));
 }

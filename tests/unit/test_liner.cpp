@@ -1,7 +1,7 @@
 // Liner geometry (docs/mills.md#mill-geometry): mean diameter, discretisations, the ring mesh and profile files.
 #include "../support.hpp"
 
-#include <millsim/app/liner.hpp>
+#include <millsim/app/scene/liner.hpp>
 #include <millsim/io/meshes.hpp>
 
 #include <catch2/catch.hpp>

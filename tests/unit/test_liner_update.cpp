@@ -3,9 +3,9 @@
 // profile's round trip through a plate mesh.
 #include "../support.hpp"
 
-#include <millsim/app/liner.hpp>
-#include <millsim/app/liner_update.hpp>
-#include <millsim/app/report.hpp>
+#include <millsim/app/scene/liner.hpp>
+#include <millsim/app/wear/liner_update.hpp>
+#include <millsim/app/report/report.hpp>
 
 #include <catch2/catch.hpp>
 

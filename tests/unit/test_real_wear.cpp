@@ -2,9 +2,9 @@
 // uniform and a known linear loss between synthetic profiles, and the measured 2383-7060 h pair.
 #include "../support.hpp"
 
-#include <millsim/app/liner.hpp>
-#include <millsim/app/real_wear.hpp>
-#include <millsim/app/wear_report.hpp>
+#include <millsim/app/scene/liner.hpp>
+#include <millsim/app/wear/real_wear.hpp>
+#include <millsim/app/wear/wear_report.hpp>
 
 #include <catch2/catch.hpp>
 

@@ -1,7 +1,7 @@
 // The report's pieces against hand calculations: batch means, the steady-state criterion, the
 // limit contour of a known density, shoulder and toe angles, CSV errors.
 #include <millsim/error.hpp>
-#include <millsim/app/report.hpp>
+#include <millsim/app/report/report.hpp>
 
 #include <catch2/catch.hpp>
 

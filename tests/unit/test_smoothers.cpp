@@ -3,8 +3,8 @@
 // plane at p = 0, and `none`.
 #include "../support.hpp"
 
-#include <millsim/app/liner.hpp>
-#include <millsim/app/liner_update.hpp>
+#include <millsim/app/scene/liner.hpp>
+#include <millsim/app/wear/liner_update.hpp>
 #include <millsim/registry.hpp>
 
 #include <catch2/catch.hpp>

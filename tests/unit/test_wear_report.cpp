@@ -2,8 +2,8 @@
 // synthetic field with known plate averages, and the convergence measure.
 #include "../support.hpp"
 
-#include <millsim/app/liner.hpp>
-#include <millsim/app/wear_report.hpp>
+#include <millsim/app/scene/liner.hpp>
+#include <millsim/app/wear/wear_report.hpp>
 
 #include <catch2/catch.hpp>
 

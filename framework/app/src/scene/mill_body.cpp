@@ -1,0 +1,183 @@
+// The `mill` body of a scenario (docs/mills.md#mill-geometry): a shell or liner, its speed, end
+// walls or a periodic axis, and the charge on its initial lattice; what it is goes to
+// scene.derived as MillFacts.
+#include "body_readers.hpp"
+
+#include <millsim/app/scene/mill.hpp>
+
+#include <cmath>
+#include <numbers>
+#include <optional>
+
+namespace millsim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const ParamSpecs& mill_specs() {
+  static const ParamSpecs specs{
+      ParamSpec::string("type", "mill"), ParamSpec::string("name", "name of the liner mesh; the end walls are <name>_front / <name>_back").with_default("mill"),
+      ParamSpec::string("material", "material of the liner and end walls"),
+      ParamSpec::number("length", "m", "inner length along y").positive(),
+      ParamSpec::number("y_centre", "m", "y of the mill's middle").with_default("0"),
+      ParamSpec::node("liner", "plate profile liner: {profile | plate_mesh, plates, rows, discretisation, tolerance, vertices, segment, segments, size}").with_default("null"),
+      ParamSpec::number("shell_diameter", "m", "instead of a liner: a smooth cylinder of this diameter").with_default("null").positive(),
+      ParamSpec::integer("cylinder_segments", "facets around a smooth cylinder").with_default("96").at_least(3),
+      ParamSpec::node("speed", "{rpm: N} or {critical_pct: P} (of sqrt(g / r_mean)); the mill turns negatively about +y"),
+      ParamSpec::choice("ends", {"rotating_walls", "frictionless_walls", "periodic"},
+                        "rotating_walls: end planes turning with the mill, with friction; frictionless_walls: planes "
+                        "without tangential force; periodic: a periodic axis (a slice of a long mill)")
+          .with_default("rotating_walls"),
+      ParamSpec::node("charge", "{material, ball_diameter, balls | filling_pct with bulk_density, gap, liner_clearance, jitter, seed}")};
+  return specs;
+}
+
+const ParamSpecs& charge_specs() {
+  static const ParamSpecs specs{
+      material_spec(), ParamSpec::number("ball_diameter", "m", "ball diameter").positive(),
+      ParamSpec::integer("balls", "number of balls (or give filling_pct and bulk_density)").with_default("null").positive(),
+      ParamSpec::number("filling_pct", "%", "filling ratio of pi r_mean^2 L by balls with their interstices").with_default("null").positive(),
+      ParamSpec::number("bulk_density", "kg/m^3", "bulk density of the charge (with filling_pct)").with_default("null").positive(),
+      ParamSpec::number("gap", "-", "lattice gap between balls, fraction of the radius").with_default("0.1").positive(),
+      ParamSpec::number("liner_clearance", "-", "gap to the liner's innermost point, in radii").with_default("4").non_negative(),
+      ParamSpec::number("jitter", "-", "seeded uniform offset of each coordinate, fraction of the radius").with_default("0.04").non_negative(),
+      ParamSpec::integer("seed", "seed of the offsets").with_default("1").non_negative()};
+  return specs;
+}
+
+/// The `speed` block: rpm, or critical_pct of the critical speed at the mean radius; none after
+/// reporting an error.
+std::optional<double> read_mill_rpm(const BlockValidator& check, const Params& params, const std::string& path,
+                                    double critical) {
+  static const ParamSpecs speed_specs{
+      ParamSpec::number("rpm", "1/min", "rotation speed").with_default("null").positive(),
+      ParamSpec::number("critical_pct", "%", "rotation speed as a percentage of the critical speed").with_default("null").positive()};
+  Params speed = check.validate(params.node("speed"), join_path(path, "speed"), speed_specs);
+  if (speed.failed("rpm") || speed.failed("critical_pct")) return {};
+  if (speed.has("rpm") == speed.has("critical_pct")) {
+    check.error(params.node("speed"), join_path(path, "speed"), "give exactly one of rpm or critical_pct");
+    return {};
+  }
+  return speed.has("rpm") ? speed.number("rpm") : speed.number("critical_pct") / 100.0 * critical;
+}
+
+/// Where the charge goes and how its balls are counted.
+struct ChargeSpace {
+  double mean_radius, inner_radius, length, y;
+};
+
+/// The charge's ball count: given, or from the filling ratio; -1 after reporting an error.
+long long charge_ball_count(const BlockValidator& check, const Params& params, const Params& charge,
+                            const std::string& charge_path, const ChargeSpace& space, double ball_radius, double density) {
+  if (charge.failed("balls") || charge.failed("filling_pct") || charge.failed("bulk_density")) return -1;
+  if (charge.has("balls") == (charge.has("filling_pct") || charge.has("bulk_density"))) {
+    check.error(params.node("charge"), charge_path, "give either balls or filling_pct with bulk_density");
+    return -1;
+  }
+  if (charge.has("balls")) return charge.integer("balls");
+  if (!charge.has("filling_pct") || !charge.has("bulk_density")) {
+    check.error(params.node("charge"), charge_path, "filling_pct needs bulk_density, and the other way round");
+    return -1;
+  }
+  return ball_count(charge.number("filling_pct") / 100.0, space.mean_radius, space.length, charge.number("bulk_density"),
+                    density, ball_radius);
+}
+
+/// The `charge` block: its balls on the seeded lattice, added to `scene`. Fills `facts`' balls
+/// and filling; false after reporting an error.
+bool add_mill_charge(const BlockValidator& check, const Params& params, const std::string& path,
+                     const ChargeSpace& space, Scene& scene, MillFacts& facts) {
+  const std::string charge_path = join_path(path, "charge");
+  Params charge = check.validate(params.node("charge"), charge_path, charge_specs());
+  const int ball_material = find_material(check, charge, params.node("charge"), charge_path, scene);
+  if (ball_material < 0 || !charge.has("ball_diameter")) return false;
+  const double ball_radius = 0.5 * charge.number("ball_diameter");
+  const double density = scene.materials[ball_material].density;
+  const long long balls = charge_ball_count(check, params, charge, charge_path, space, ball_radius, density);
+  if (balls < 0) return false;
+  LatticeFill fill;
+  fill.ball_radius = ball_radius;
+  fill.gap = charge.number("gap");
+  fill.liner_clearance = charge.number("liner_clearance");
+  fill.inner_radius = space.inner_radius;
+  fill.y_low = space.y - 0.5 * space.length;
+  fill.y_high = space.y + 0.5 * space.length;
+  fill.count = balls;
+  fill.jitter = charge.number("jitter");
+  fill.seed = static_cast<std::uint64_t>(charge.integer("seed"));
+  std::vector<Vec3> sites;
+  try {
+    sites = fill_mill_lattice(fill);
+  } catch (const InputError& e) {
+    check.error(params.node("charge"), charge_path, e.what());
+    return false;
+  }
+  for (const Vec3& p : sites) scene.spheres.add(p, ball_radius, density, ball_material);
+  const double pi = std::numbers::pi, r = space.mean_radius;
+  facts.balls = static_cast<double>(balls);
+  if (charge.has("bulk_density"))  // the filling the whole number of balls gives
+    facts.filling_pct = 100.0 * balls * 4.0 / 3.0 * pi * std::pow(ball_radius, 3) * density /
+                        charge.number("bulk_density") / (pi * r * r * space.length);
+  return true;
+}
+
+/// The mill's ends: a periodic axis over its length, or two end walls turning with it.
+void add_mill_ends(const BlockValidator& check, YAML::Node block, const std::string& path, const Mesh& mesh,
+                   const std::string& ends, double length, double y, Scene& scene) {
+  if (ends == "periodic") {
+    if (scene.periodic.enabled())
+      check.error(block["ends"], join_path(path, "ends"), "the scenario's `periodic` block already sets a periodic axis");
+    scene.periodic = {1, y - 0.5 * length, y + 0.5 * length};
+    return;
+  }
+  for (int side = 0; side < 2; ++side) {
+    Plane wall;
+    wall.name = mesh.name + (side == 0 ? "_front" : "_back");
+    wall.point = Vec3(0.0, y + (side == 0 ? -0.5 : 0.5) * length, 0.0);
+    wall.normal = Vec3(0.0, side == 0 ? 1.0 : -1.0, 0.0);
+    wall.material = mesh.material;
+    wall.no_tangential = ends == "frictionless_walls";
+    wall.motion = mesh.motion;
+    scene.planes.push_back(wall);
+  }
+}
+
+}  // namespace
+
+/// `type: mill`: shell or liner, end walls or a periodic axis, rotation, and the charge on its
+/// initial lattice (docs/mills.md#mill-geometry). Its facts go to scene.derived.
+void read_mill(const BlockValidator& check, YAML::Node block, const std::string& path, const fs::path& dir, Scene& scene) {
+  Params params = check.validate(block, path, mill_specs());
+  const int material = find_material(check, params, block, path, scene);
+  if (material < 0 || !params.has("length") || !params.has("speed") || !params.has("charge")) return;
+  Mesh mesh;
+  const MillRadii radii = read_mill_shell(check, params, path, dir, mesh);
+  if (!(radii.mean > 0.0)) return;
+  const double critical = critical_speed_rpm(radii.mean, scene.gravity.norm());
+  const std::optional<double> rpm = read_mill_rpm(check, params, path, critical);
+  if (!rpm) return;
+  MillFacts facts;
+  facts.name = params.string("name");
+  facts.length_m = params.number("length");
+  facts.y_centre_m = params.number("y_centre");
+  const ChargeSpace space{radii.mean, radii.inner, facts.length_m, facts.y_centre_m};
+  if (!add_mill_charge(check, params, path, space, scene, facts)) return;
+  mesh.name = facts.name;
+  mesh.material = material;
+  Kinematics motion;
+  motion.axis = Vec3::UnitY();
+  motion.omega = -*rpm * 2.0 * std::numbers::pi / 60.0;  // negatively about +y: docs/mills.md#coordinates-and-rotation-sense
+  mesh.motion = motion;
+  add_mill_ends(check, block, path, mesh, params.string("ends"), facts.length_m, facts.y_centre_m, scene);
+  scene.meshes.push_back(std::move(mesh));
+  facts.mean_diameter_m = 2.0 * radii.mean;
+  facts.shell_diameter_m = 2.0 * radii.outer;  // the density plot's extent (docs/mills.md#outputs-of-a-mill-run)
+  facts.inner_diameter_m = 2.0 * radii.inner;
+  facts.critical_speed_rpm = critical;
+  facts.rpm = *rpm;
+  facts.critical_pct = 100.0 * *rpm / critical;
+  facts.write_to(scene.derived);
+}
+
+}  // namespace millsim

@@ -1,0 +1,143 @@
+// The study's calibration of K (docs/wear-study.md#calibration-wear_constant-calibrate): a DEM
+// run on each measured liner (the first step's own run on the first), the real wear between
+// consecutive measured profiles, the fit (wear/calibration.hpp), and its files.
+#include "study_kit.hpp"
+
+#include <millsim/app/scene/liner.hpp>
+#include <millsim/app/wear/calibration.hpp>
+#include <millsim/app/wear/real_wear.hpp>
+#include <millsim/atomic_file.hpp>
+#include <millsim/error.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+namespace millsim::study {
+
+namespace {
+
+/// Linear interpolation of (angle, value) pairs (angles rising), clamped at the ends.
+double interpolate(const std::vector<double>& x, const std::vector<double>& y, double at) {
+  if (at <= x.front()) return y.front();
+  if (at >= x.back()) return y.back();
+  const auto k = static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), at) - x.begin());
+  const double t = (at - x[k - 1]) / (x[k] - x[k - 1]);
+  return y[k - 1] + t * (y[k] - y[k - 1]);
+}
+
+/// An interval's fit data and where its master facets lie.
+struct MeasuredInterval {
+  CalibrationInterval data;
+  std::vector<double> x_mm;  ///< per master facet
+};
+
+/// The DEM run on the measured liner at the start of each interval (the first: the first step's
+/// run) and the real height-loss rate per master facet between its two profiles.
+std::vector<MeasuredInterval> measure_intervals(const StudyRun& s, const fs::path& first_run, double first_end_s) {
+  const WearStudy& study = s.study;
+  std::vector<MeasuredInterval> intervals;
+  for (auto it = study.calibration_profiles.begin(); std::next(it) != study.calibration_profiles.end(); ++it) {
+    fs::path run_dir = first_run;
+    if (it != study.calibration_profiles.begin()) {
+      run_dir = s.out / "calibration" / hours_text(it->first) / "run";
+      s.ensure_run(run_dir,
+                   s.continued(first_run / "final_state.h5", first_end_s,
+                               ".profile='" + fs::absolute(it->second).string() + "'"),
+                   "calibration run on the " + hours_text(it->first) + " profile");
+    }
+    const RunWear dem = read_run_wear(run_dir, s);
+    const double from_h = it->first, to_h = std::next(it)->first;
+    // a 1D mesh's real wear on its own segments; a 2D mesh's on the study's calibration segments
+    const int segments = dem.map.one_dimensional ? static_cast<int>(dem.map.masters()) : study.calibration_segments;
+    const RealWear real = real_wear(read_profile_csv(it->second), read_profile_csv(std::next(it)->second), s.mill.plates,
+                                    segments, to_h - from_h);
+    MeasuredInterval in{{from_h, to_h, dem.master_rate, {}}, {}};
+    for (std::size_t m = 0; m < dem.map.masters(); ++m) {
+      in.x_mm.push_back(nominal_plate_x_mm(dem.map.angle[m], dem.map.sector()));
+      in.data.real_rate.push_back(interpolate(real.angle, real.rate, dem.map.angle[m]));
+    }
+    intervals.push_back(std::move(in));
+  }
+  return intervals;
+}
+
+/// Per model and interval: calibration_<model>_<from>-<to>.csv, the rates along the plate.
+void write_plot_tables(const StudyRun& s, const std::vector<MeasuredInterval>& intervals, const CalibrationFit& fit) {
+  for (const std::string& model : fit.models)
+    for (std::size_t i = 0; i < intervals.size(); ++i) {
+      const MeasuredInterval& in = intervals[i];
+      const std::vector<double>& a = in.data.dem_rate.at(model);
+      std::ofstream plot(s.out / ("calibration_" + model + "_" + hours_text(in.data.from_h) + "-" + hours_text(in.data.to_h) + ".csv"));
+      plot << "x_mm,dem_rate_W_m2,K_interval_x_dem_m_s,K_x_dem_m_s,real_m_s\n" << std::setprecision(10);
+      for (std::size_t m = 0; m < a.size(); ++m)
+        plot << in.x_mm[m] << ',' << a[m] << ',' << fit.k.at(model)[i] * a[m] << ',' << fit.k_weighted.at(model) * a[m] << ','
+             << in.data.real_rate[m] << '\n';
+    }
+}
+
+/// calibration.csv: a row per model and interval, then each model's hour-weighted K and score.
+std::string calibration_csv(const std::vector<MeasuredInterval>& intervals, const CalibrationFit& fit) {
+  std::ostringstream csv;
+  csv << "model,from_h,to_h,K_m2_per_N,mse,relative_error\n";
+  for (std::size_t i = 0; i < intervals.size(); ++i)
+    for (const std::string& model : fit.models)
+      csv << model << ',' << exact(intervals[i].data.from_h) << ',' << exact(intervals[i].data.to_h) << ','
+          << exact(fit.k.at(model)[i]) << ',' << exact(fit.mse.at(model)[i]) << ',' << exact(fit.relative.at(model)[i]) << '\n';
+  for (const std::string& model : fit.models)
+    csv << model << ",all,all," << exact(fit.k_weighted.at(model)) << ",," << exact(fit.score.at(model)) << '\n';
+  return csv.str();
+}
+
+/// calibration.md's table: K per interval and weighted, the relative errors and their sum.
+std::string calibration_table(const std::vector<MeasuredInterval>& intervals, const CalibrationFit& fit) {
+  std::ostringstream table;
+  table << "| model | ";
+  for (const MeasuredInterval& in : intervals) table << "K " << in.data.from_h << "-" << in.data.to_h << " h (m^2/N) | ";
+  table << "K, hour-weighted (m^2/N) | ";
+  for (const MeasuredInterval& in : intervals) table << "error " << in.data.from_h << "-" << in.data.to_h << " h | ";
+  table << "sum of errors |\n|---|";
+  for (std::size_t i = 0; i < 2 * intervals.size() + 2; ++i) table << "---|";
+  table << "\n" << std::setprecision(3);
+  for (const std::string& model : fit.models) {
+    table << "| " << model << (model == fit.best ? " (best)" : "") << " | ";
+    for (double k : fit.k.at(model)) table << k << " | ";
+    table << fit.k_weighted.at(model) << " | ";
+    for (double relative : fit.relative.at(model)) table << relative << " | ";
+    table << fit.score.at(model) << " |\n";
+  }
+  return table.str();
+}
+
+}  // namespace
+
+double calibrate(const StudyRun& s, const fs::path& first_run, double first_end_s) {
+  const WearStudy& study = s.study;
+  const std::vector<MeasuredInterval> intervals = measure_intervals(s, first_run, first_end_s);
+  std::vector<CalibrationInterval> data;
+  for (const MeasuredInterval& in : intervals) data.push_back(in.data);
+  const CalibrationFit fit = fit_wear_constants(data);
+  write_plot_tables(s, intervals, fit);
+  const std::string csv = calibration_csv(intervals, fit);
+  if (!fit.k_weighted.count(study.model)) throw InputError("the calibration runs have no wear model " + study.model);
+  const double k = fit.k_weighted.at(study.model);
+  if (!(k > 0.0) || !std::isfinite(k))
+    throw NumericalError("the calibration gives no positive K for " + study.model +
+                         " (its DEM rates are zero on some interval's liner, or do not correlate with the real rates): see " +
+                         (s.out / "calibration.csv").string());
+  write_text_atomically(s.out / "calibration.csv", csv);
+  write_text_atomically(s.out / "calibration.md",
+                  "# Calibration of " + study.name + "\n\nK = sum(a b) / sum(a^2) over the master facets per interval (a: the DEM "
+                  "rate in W/m^2 on the liner measured at the interval's start, b: the real height-loss rate in m/s from the "
+                  "measured profiles), averaged weighted by the intervals' hours; error: mean squared error with the "
+                  "averaged K relative to the worst model of the interval. Best: the smallest sum.\n\n" +
+                  calibration_table(intervals, fit) + "\nBest model: " + fit.best + "; the study's model " + study.model +
+                  " has K = " + exact(k) + " m^2/N.\n");
+  s.log() << "study " << study.name << ": calibrated K = " << k << " m^2/N for " << study.model << " (best model: " << fit.best
+          << ")\n";
+  return k;
+}
+
+}  // namespace millsim::study

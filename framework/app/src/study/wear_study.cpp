@@ -1,0 +1,191 @@
+// The wear study's steps (docs/wear-study.md#the-procedure): per step a DEM run on the step's
+// liner, its rates on the master plate, the liner moved by K x rate x hours, smoothed and
+// regularised, the liners written at the step's output hours, and step.json; then the report.
+#include "study_kit.hpp"
+
+#include <millsim/app/files/json.hpp>
+#include <millsim/app/report/report.hpp>
+#include <millsim/app/wear/liner_update.hpp>
+#include <millsim/atomic_file.hpp>
+#include <millsim/error.hpp>
+#include <millsim/io/meshes.hpp>
+#include <millsim/version.hpp>
+
+#include <cctype>
+#include <iomanip>
+#include <sstream>
+
+namespace millsim {
+
+using namespace study;
+
+namespace {
+
+struct Advanced {
+  PlateSurface plate;
+  WearUpdate update;
+  double smoothed_m3 = 0.0;  ///< volume between the start and the smoothed, regularised plate
+};
+
+/// The start plate after `hours` at `rate` x K: updated, smoothed, regularised and checked.
+Advanced advance(const StudyRun& s, const PlateSurface& start, const std::vector<double>& rate, double k, double hours) {
+  Advanced a{start, {}, 0.0};
+  std::vector<double> loss(rate.size());
+  for (std::size_t f = 0; f < rate.size(); ++f) loss[f] = k * rate[f] * hours * seconds_per_hour;
+  a.update = apply_wear(a.plate, loss);
+  s.smoother->smooth(a.plate);
+  regularise(a.plate);
+  if (const std::string problem = worn_surface_problem(start, a.plate, loss); !problem.empty())
+    throw GeometryError("the liner after " + hours_text(hours) + " of wear, smoothed by " +
+                        s.study.smoother["type"].as<std::string>() + " (the update folded " +
+                        std::to_string(a.update.folded_facets) + " facets before smoothing): " + problem);
+  a.smoothed_m3 = volume_between(start, a.plate);
+  return a;
+}
+
+/// Writes the liner at `hours`: plate file, ParaView mesh, profile CSV.
+void write_liner(const StudyRun& s, const PlateSurface& plate, double hours, const std::string& provenance) {
+  for (const char* dir : {"plates", "liners", "profiles"}) fs::create_directories(s.out / dir);
+  write_plate_file(s.out / "plates" / ("plate_" + hours_text(hours) + ".h5"), plate, provenance);
+  const Mesh ring = tile_plates(plate, s.mill.plates);
+  write_atomically(s.out / "liners" / ("liner_" + hours_text(hours) + ".vtp"),
+                   [&](const fs::path& temporary) { write_vtp(ring, temporary); });
+  const std::vector<double> z = profile_z_mm(plate, s.stations_mm);
+  std::ostringstream csv;
+  csv << "# " << s.study.name << ": master-plate profile at " << hours << " h (" << provenance << "), millsim "
+      << MILLSIM_VERSION << "\n# z_mm: height with the tangent-line datum of the " << 1e3 * s.study.shell_radius
+      << " mm shell (as data/duolift_5p8m_profiles.csv), the mean over the slice's length\nx_mm,z_mm\n"
+      << std::setprecision(10);
+  for (std::size_t k = 0; k < z.size(); ++k) csv << s.stations_mm[k] << ',' << z[k] << '\n';
+  write_text_atomically(s.out / "profiles" / ("profile_" + hours_text(hours) + ".csv"), csv.str());
+}
+
+/// study_info.yaml (what the report reads) and study.resolved.yaml.
+void write_study_files(const StudyRun& s) {
+  const WearStudy& study = s.study;
+  YAML::Emitter info;
+  info << YAML::BeginMap << YAML::Key << "name" << YAML::Value << study.name << YAML::Key << "measured" << YAML::Value
+       << (study.measured.empty() ? std::string() : fs::absolute(study.measured).string()) << YAML::Key << "steps"
+       << YAML::Value << YAML::Flow << study.steps << YAML::Key << "outputs" << YAML::Value << YAML::Flow << study.outputs
+       << YAML::Key << "life_limit_mm" << YAML::Value << study.life_limit_mm << YAML::Key << "density_kg_m3"
+       << YAML::Value << s.mill.density << YAML::Key << "wear_model" << YAML::Value << study.model << YAML::Key
+       << "calibrate" << YAML::Value << study.calibrate << YAML::EndMap;
+  write_text_atomically(s.out / "study_info.yaml", std::string(info.c_str()) + "\n");
+  std::ostringstream resolved;
+  resolved << "# resolved by millsim " << MILLSIM_VERSION << " from " << study.file.string() << " (after --set)\n"
+           << study.resolved << "\n";
+  write_text_atomically(s.out / "study.resolved.yaml", resolved.str());
+}
+
+/// K as far as it is known before the first step: given, from another study's calibration, or
+/// this study's own from an earlier invocation (wear_constant.txt).
+double known_constant(const StudyRun& s, const fs::path& k_file) {
+  const WearStudy& study = s.study;
+  double k = study.wear_constant;
+  if (!study.constant_from.empty()) {
+    const fs::path source_out = calibrate_constant_source(study, s.registry, s.options);
+    k = study.constant_scale * calibrated_constant(source_out, study.model, study.constant_interval);
+    s.log() << "study " << study.name << ": K = " << k << " m^2/N (" << study.constant_scale << " x " << study.model << "'s K, "
+            << study.constant_interval << ", of " << source_out.string() << ")\n";
+  }
+  if (study.calibrate && fs::exists(k_file)) {
+    std::string text = read_text_file(k_file);
+    while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
+    k = positive_constant(text, k_file, 1, "K", "K");
+  }
+  return k;
+}
+
+/// One step's geometry: the liner at each output hour inside the step and at its end, and
+/// step.json with the volumes and checks of each.
+void advance_step(const StudyRun& s, std::size_t i, const fs::path& run_dir, const PlateSurface& start, double k) {
+  const WearStudy& study = s.study;
+  const double from_h = study.steps[i], to_h = study.steps[i + 1];
+  const RunWear wear = read_run_wear(run_dir, s);
+  const std::vector<double> rate = wear.plate_rate(study.model);
+  std::vector<double> hours;
+  for (double h : study.outputs)
+    if (h > from_h && h < to_h) hours.push_back(h);
+  hours.push_back(to_h);
+  std::ostringstream json;
+  json << "{\n  \"step\": " << i + 1 << ",\n  \"from_h\": " << from_h << ",\n  \"to_h\": " << to_h
+       << ",\n  \"wear_model\": " << json_string(study.model) << ",\n  \"wear_constant_m2_per_N\": " << exact(k)
+       << ",\n  \"power_W\": " << json_number(wear.power_w) << ",\n  \"run\": " << json_string(run_dir.string())
+       << ",\n  \"liners\": [";
+  for (std::size_t j = 0; j < hours.size(); ++j) {
+    const Advanced a = advance(s, start, rate, k, hours[j] - from_h);
+    write_liner(s, a.plate, hours[j], "step " + std::to_string(i + 1) + " rates from " + hours_text(from_h));
+    json << (j ? "," : "") << "\n    {\"hours\": " << hours[j] << ", \"predicted_m3\": " << json_number(a.update.predicted_m3)
+         << ", \"removed_m3\": " << json_number(a.update.removed_m3) << ", \"smoothed_m3\": " << json_number(a.smoothed_m3)
+         << ", \"max_move_mm\": " << json_number(1e3 * a.update.max_move_m) << ", \"min_height_mm\": "
+         << json_number(min_height_mm(a.plate)) << ", \"folded_before_smoothing\": " << a.update.folded_facets << "}";
+    s.log() << "study " << study.name << ": liner at " << hours_text(hours[j]) << ": removed " << a.update.removed_m3 * 1e6
+            << " cm^3 per plate (losses: " << a.update.predicted_m3 * 1e6 << "), after smoothing " << a.smoothed_m3 * 1e6
+            << " cm^3; lowest point " << min_height_mm(a.plate) << " mm above the shell";
+    if (a.update.folded_facets > 0) s.log() << "; " << a.update.folded_facets << " facets folded before smoothing, none after";
+    s.log() << "\n";
+  }
+  json << "\n  ]\n}\n";
+  write_text_atomically(run_dir.parent_path() / "step.json", json.str());
+}
+
+}  // namespace
+
+fs::path calibrate_constant_source(const WearStudy& study, PluginRegistry& registry, const StudyOptions& options) {
+  if (study.constant_from.empty()) return {};
+  const WearStudy source = read_wear_study(study.constant_from, {}, registry);
+  const fs::path source_out = fs::path("runs") / source.name;
+  if (fs::exists(source_out / "calibration.csv")) return source_out;
+  if (options.log)
+    *options.log << "study " << study.name << ": K comes from " << study.constant_from.string() << ", which has not been calibrated: "
+                 << "running it as far as its calibration in " << source_out.string() << "\n";
+  StudyOptions first = options;
+  first.output_dir = source_out;
+  first.stop_after_steps = 1;
+  run_wear_study(source, registry, first);
+  return source_out;
+}
+
+fs::path run_wear_study(const WearStudy& study, PluginRegistry& registry, const StudyOptions& options) {
+  const fs::path out = options.output_dir.empty() ? fs::path("runs") / study.name : options.output_dir;
+  fs::create_directories(out);
+  const StudyRun s{study, registry, options, out, study.mill,
+                   study.measured.empty() ? default_stations_mm() : read_csv_columns(study.measured)["x_mm"],
+                   make_smoother(study, registry, out)};
+  write_study_files(s);
+  const fs::path k_file = out / "wear_constant.txt";
+  double k = known_constant(s, k_file);
+  double end_s = (study.first_rotations + study.record_rotations) * s.mill.period_s;
+  fs::path previous_run;
+  int finished = 0;
+  for (std::size_t i = 0; i + 1 < study.steps.size(); ++i) {
+    const double from_h = study.steps[i];
+    const fs::path step_dir = out / "steps" / (std::to_string(i + 1) + "_" + hours_text(from_h));
+    const fs::path run_dir = step_dir / "run";
+    const fs::path start_plate = out / "plates" / ("plate_" + hours_text(from_h) + ".h5");  // written by the step before
+    if (i == 0) {
+      s.ensure_run(run_dir, s.from_rest(), "step 1 (" + hours_text(from_h) + ", from rest)");
+    } else {
+      s.ensure_run(run_dir,
+                   s.continued(previous_run / "final_state.h5", end_s,
+                               "={plate_mesh: '" + fs::absolute(start_plate).string() + "', plates: " + std::to_string(s.mill.plates) + "}"),
+                   "step " + std::to_string(i + 1) + " (" + hours_text(from_h) + ")");
+      end_s += (study.settle_rotations + study.record_rotations) * s.mill.period_s;
+    }
+    if (i == 0 && study.calibrate && !fs::exists(k_file)) {
+      k = calibrate(s, run_dir, end_s);
+      write_text_atomically(k_file, exact(k) + "\n");
+    }
+    previous_run = run_dir;
+    ++finished;
+    if (fs::exists(step_dir / "step.json")) continue;  // finished before: a rerun goes on past it
+    const PlateSurface start = i == 0 ? read_run_wear(run_dir, s).plate : read_plate_file(start_plate);
+    if (i == 0) write_liner(s, start, from_h, "the scenario's liner");
+    advance_step(s, i, run_dir, start, k);
+    if (options.stop_after_steps >= 0 && finished >= options.stop_after_steps) return out;
+  }
+  for (const std::string& line : report_wear_study(out, true)) s.log() << line << "\n";
+  return out;
+}
+
+}  // namespace millsim

@@ -1,0 +1,34 @@
+#pragma once
+// What the sweep's reading, running, Slurm and report parts share (not installed).
+#include <millsim/app/sweep/sweep.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace millsim::sweep_detail {
+
+/// The overrides a variant runs with: the sweep's `set:`, the continuation's state and end time
+/// (when `state` is given), then the variant's own values; with their sources.
+struct VariantInputs {
+  std::vector<std::string> overrides, sources;
+  double window_from_s = NAN;  ///< the continuation's averaging window start
+};
+VariantInputs variant_inputs(const Sweep& sweep, const SweepVariant& variant, const std::filesystem::path& state);
+
+inline std::filesystem::path variant_dir(const std::filesystem::path& out, const std::string& name) {
+  return out / "variants" / name;
+}
+
+/// The continued base's final state, or empty when it has not run (or the sweep continues none).
+std::filesystem::path finished_state(const Sweep& sweep, PluginRegistry& registry);
+
+/// Whether the variant finished before with the inputs it would read now (its fingerprint).
+bool variant_finished(const Sweep& sweep, const std::filesystem::path& out, const SweepVariant& variant,
+                      const std::filesystem::path& state, PluginRegistry& registry);
+
+/// Writes sweep_info.yaml: what `millsim report` needs to report the folder without the sweep file.
+void write_sweep_info(const Sweep& sweep, const std::filesystem::path& out, const std::filesystem::path& state);
+
+}  // namespace millsim::sweep_detail

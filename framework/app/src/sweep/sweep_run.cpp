@@ -1,0 +1,632 @@
+// Running a sweep: validation of every variant, the continued base run, one variant in this
+// process (with its fingerprint), and the local pool of child processes.
+#include <millsim/atomic_file.hpp>
+#include <millsim/app/run/run.hpp>
+#include <millsim/app/files/scenario_file.hpp>
+#include <millsim/app/sweep/sweep.hpp>
+#include <millsim/app/study/wear_study.hpp>
+#include <millsim/error.hpp>
+#include <millsim/version.hpp>
+
+#include <millsim/app/files/json.hpp>
+#include <millsim/app/run/progress_duration.hpp>
+#include <millsim/app/run/stop_signals.hpp>
+#include "sweep_internal.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <iomanip>
+#include <iterator>
+#include <map>
+#include <sstream>
+#include <thread>
+
+extern char** environ;
+
+namespace millsim {
+
+namespace fs = std::filesystem;
+using namespace sweep_detail;
+
+namespace {
+
+std::ostream& sink(const SweepOptions& options) {
+  static std::ostringstream nowhere;
+  return options.log ? *options.log : nowhere;
+}
+
+const SweepVariant& find_variant(const Sweep& sweep, const std::string& name) {
+  for (const SweepVariant& v : sweep.variants)
+    if (v.name == name) return v;
+  std::string names;
+  for (const SweepVariant& v : sweep.variants) names += (names.empty() ? "" : ", ") + v.name;
+  throw InputError(sweep.file.string() + ": no variant '" + name + "' (the sweep has: " + names + ")");
+}
+
+// 64-bit FNV-1a: a change detector for a variant's inputs, not a cryptographic hash.
+struct Fingerprint {
+  std::uint64_t h = 14695981039346656037ull;
+  void add(const std::string& bytes) {
+    for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
+    h = (h ^ 0xff) * 1099511628211ull;  // a separator, so that "ab"+"c" differs from "a"+"bc"
+  }
+  void add_file(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    add(file.string());
+    add(bytes.str());
+  }
+  std::string hex() const {
+    std::ostringstream out;
+    out << std::hex << std::setw(16) << std::setfill('0') << h;
+    return out.str();
+  }
+};
+
+/// Every file a resolved YAML tree names (a scalar that is the path of a file, as given or
+/// relative to `dir`), in the tree's order.
+void named_files(const YAML::Node& node, const fs::path& dir, std::vector<fs::path>& files) {
+  if (node.IsScalar()) {
+    const std::string& text = node.Scalar();
+    if (text.empty() || text.size() > 4096 || text.find('\n') != std::string::npos) return;
+    std::error_code error;
+    const fs::path candidate = fs::path(text).is_absolute() ? fs::path(text) : dir / text;
+    if (fs::is_regular_file(candidate, error)) files.push_back(fs::absolute(candidate));
+  } else if (node.IsSequence()) {
+    for (const YAML::Node& item : node) named_files(item, dir, files);
+  } else if (node.IsMap()) {
+    for (const auto& entry : node) named_files(entry.second, dir, files);
+  }
+}
+
+std::string emitted(const YAML::Node& node) {
+  YAML::Emitter out;
+  out << node;
+  return out.c_str();
+}
+
+/// Loads a variant as it will run (a scenario, or a wear study and its scenario), calling
+/// `tree(root, dir)` with every resolved YAML tree it reads.
+template <class Visit>
+void load_variant(const Sweep& sweep, const VariantInputs& in, PluginRegistry& registry, Visit&& tree) {
+  if (!sweep.base_is_study) {
+    const Scenario scenario = load_scenario(sweep.base, in.overrides, registry, in.sources);
+    tree(scenario.root, scenario.dir);
+    return;
+  }
+  const WearStudy study = read_wear_study(sweep.base, in.overrides, registry, in.sources);
+  tree(study.resolved, study.dir);
+  const Scenario scenario = load_scenario(study.scenario, study.scenario_overrides, registry);
+  tree(scenario.root, scenario.dir);
+}
+
+/// The tree without the keys that cannot change a run's results (when checkpoints are written,
+/// whether a scene is refused), so that adding them keeps finished variants valid.
+YAML::Node result_relevant(const YAML::Node& root) {
+  YAML::Node copy = YAML::Clone(root);
+  const YAML::Node& read = copy;
+  if (!read.IsMap()) return copy;
+  if (read["output"] && read["output"].IsMap())
+    for (const char* key : {"checkpoint_every", "checkpoint_every_wall"}) copy["output"].remove(key);
+  if (read["checks"] && read["checks"].IsMap()) copy["checks"].remove("spheres_inside_turning_meshes");
+  return copy;
+}
+
+void add_tree(Fingerprint& f, const YAML::Node& root, const fs::path& dir) {
+  f.add(emitted(result_relevant(root)));
+  std::vector<fs::path> files;
+  named_files(root, dir, files);
+  for (const fs::path& file : files) f.add_file(file);
+}
+
+std::string fingerprint_of(const Sweep& sweep, const VariantInputs& in, PluginRegistry& registry) {
+  Fingerprint f;
+  f.add(MILLSIM_VERSION);
+  load_variant(sweep, in, registry, [&](const YAML::Node& root, const fs::path& dir) { add_tree(f, root, dir); });
+  return f.hex();
+}
+
+enum class BaseRun { missing, changed, current };
+
+struct ContinuedRun {
+  fs::path dir;             ///< the continued scenario's output folder
+  std::string fingerprint;  ///< of the scenario as it reads now
+  BaseRun status = BaseRun::missing;
+};
+
+/// The continued scenario's run against the scenario as it reads now: the fingerprint its folder
+/// records (inputs.fingerprint, written when a sweep ran it or first took it over) or, for a run
+/// made outside a sweep, its scenario.resolved.yaml against the scenario's resolution now.
+ContinuedRun continued_run(const SweepContinuation& c, PluginRegistry& registry) {
+  const Scenario scenario = load_scenario(c.scenario, {}, registry);
+  Fingerprint f;
+  f.add(MILLSIM_VERSION);
+  add_tree(f, scenario.root, scenario.dir);
+  ContinuedRun run{scenario.output_dir, f.hex()};
+  if (!run_ok(run.dir) || !fs::exists(run.dir / "final_state.h5")) return run;
+  const fs::path record = run.dir / "inputs.fingerprint";
+  if (fs::exists(record)) {
+    run.status = read_text_file(record) == run.fingerprint + "\n" ? BaseRun::current : BaseRun::changed;
+    return run;
+  }
+  const bool same = resolves_as_before(scenario, run.dir);
+  run.status = same ? BaseRun::current : BaseRun::changed;
+  if (same) write_text_atomically(record, run.fingerprint + "\n");
+  return run;
+}
+
+/// A variant that finished with this fingerprint before.
+bool variant_done(const Sweep& sweep, const fs::path& dir, const std::string& fingerprint) {
+  const fs::path record = dir / "variant.json";
+  if (!fs::exists(record)) return false;
+  try {
+    const YAML::Node v = YAML::LoadFile(record.string());
+    if (v["status"].as<std::string>("") != "ok" || v["fingerprint"].as<std::string>("") != fingerprint) return false;
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+  return sweep.base_is_study ? fs::exists(dir / "study.csv") : run_ok(dir);
+}
+
+struct Outcome {
+  ExitCode exit_code = ExitCode::ok;
+  std::string message;
+  bool running = false;  ///< the record a variant starts with: no exit code yet
+};
+
+void write_variant_record(const fs::path& dir, const SweepVariant& v, const std::string& fingerprint, const Outcome& o,
+                          double wall_s, int threads) {
+  std::ostringstream json;
+  const char* status = o.running                              ? "running"
+                       : o.exit_code == ExitCode::ok          ? "ok"
+                       : o.exit_code == ExitCode::interrupted ? "interrupted"
+                                                              : "failed";
+  json << "{\n  \"name\": " << json_string(v.name) << ",\n  \"status\": " << json_string(status)
+       << ",\n  \"exit_code\": " << (o.running ? "null" : std::to_string(to_int(o.exit_code))) << ",\n  \"message\": " << json_string(o.message)
+       << ",\n  \"fingerprint\": " << json_string(fingerprint) << ",\n  \"wall_s\": " << json_number(wall_s)
+       << ",\n  \"threads\": " << threads << ",\n  \"millsim_version\": " << json_string(MILLSIM_VERSION) << ",\n  \"values\": {";
+  for (std::size_t k = 0; k < v.values.size(); ++k) {
+    YAML::Emitter value;
+    value << YAML::Flow << v.values[k].second;
+    json << (k ? ", " : "") << json_string(v.values[k].first) << ": " << json_string(value.c_str());
+  }
+  json << "}\n}\n";
+  fs::create_directories(dir);
+  write_text_atomically(dir / "variant.json", json.str());
+}
+
+Outcome run_variant_here(const Sweep& sweep, const VariantInputs& in, PluginRegistry& registry, const fs::path& dir,
+                         const SweepOptions& options) {
+  try {
+    if (sweep.base_is_study) {
+      const WearStudy study = read_wear_study(sweep.base, in.overrides, registry, in.sources);
+      StudyOptions run;
+      run.output_dir = dir;
+      run.threads = options.threads;
+      run.log = options.log;
+      run_wear_study(study, registry, run);
+      return {};
+    }
+    RunOptions run;
+    run.output_dir = dir;
+    run.threads = options.threads;
+    run.progress_lines = options.log != nullptr;
+    run.log = options.log;
+    if (!checkpoint_files(dir).empty()) try {  // the pool kept the folder: the same inputs, interrupted or killed
+        Scenario scenario = load_scenario(sweep.base, in.overrides, registry, in.sources);
+        const fs::path checkpoint = resume_from_checkpoint(scenario, dir);
+        sink(options) << "sweep " << sweep.name << ": resuming " << dir.string() << " from " << checkpoint.string() << "\n";
+        const RunSummary summary = run_scenario(scenario, registry, run);
+        return {summary.exit_code, summary.message};
+      } catch (const InputError& e) {  // a checkpoint that cannot be taken up: the variant starts afresh
+        sink(options) << "sweep " << sweep.name << ": " << dir.string() << " starts afresh (" << e.what() << ")\n";
+        fs::remove_all(dir / "checkpoints");
+      }
+    Scenario scenario = load_scenario(sweep.base, in.overrides, registry, in.sources);
+    const RunSummary summary = run_scenario(scenario, registry, run);
+    return {summary.exit_code, summary.message};
+  } catch (const std::exception& e) {  // a wear study's broken liner update too: a numerical failure of that variant
+    return {exit_code_of(e), e.what()};
+  }
+}
+
+}  // namespace
+
+void validate_variants(const Sweep& sweep, PluginRegistry& registry, std::vector<std::string>* notes) {
+  std::vector<Diagnostic> problems;
+  // every message names its variant: where the location (a sweep file line) does not already
+  auto keep = [&](const std::string& what, const InputError& e) {
+    if (e.diagnostics().empty()) {
+      Diagnostic d;
+      d.where.file = what;
+      d.message = e.what();
+      problems.push_back(d);
+    }
+    for (Diagnostic d : e.diagnostics()) {
+      if (d.where.file.find("(" + what + ")") == std::string::npos) d.message += " (" + what + ")";
+      problems.push_back(d);
+    }
+  };
+  fs::path state;
+  if (sweep.continuation) {
+    try {
+      state = finished_state(sweep, registry);  // loads the continued scenario: its errors show here
+      if (state.empty() && notes)
+        notes->push_back("the continued scenario " + sweep.continuation->scenario.string() +
+                         " has not run yet: the variants are checked without its final state");
+    } catch (const InputError& e) {
+      keep("study.continue.from", e);
+    }
+  }
+  for (const SweepVariant& v : sweep.variants) {
+    try {
+      load_variant(sweep, variant_inputs(sweep, v, state), registry, [](const YAML::Node&, const fs::path&) {});
+    } catch (const InputError& e) {
+      keep("variant " + v.name, e);
+    }
+  }
+  if (!problems.empty()) throw InputError(problems);
+}
+
+fs::path run_sweep_prerequisites(const Sweep& sweep, PluginRegistry& registry, const SweepOptions& options) {
+  const fs::path out = sweep_output_dir(sweep, options);
+  fs::create_directories(out);
+  if (sweep.base_is_study) {  // a K taken from another study: its calibration, once, before the variants
+    StudyOptions study;
+    study.threads = options.threads * std::max(1, options.jobs);
+    study.log = options.log;
+    for (const SweepVariant& v : sweep.variants)
+      calibrate_constant_source(read_wear_study(sweep.base, variant_inputs(sweep, v, {}).overrides, registry), registry, study);
+  }
+  if (!sweep.continuation) {
+    write_sweep_info(sweep, out, {});
+    return {};
+  }
+  const ContinuedRun base = continued_run(*sweep.continuation, registry);
+  if (base.status != BaseRun::current) {
+    Scenario scenario = load_scenario(sweep.continuation->scenario, {}, registry);
+    sink(options) << "sweep " << sweep.name << ": the variants continue " << sweep.continuation->scenario.string()
+                  << (base.status == BaseRun::missing ? ", which has not run: running it first in "
+                                                      : ", which has changed since its run: running it again in ")
+                  << base.dir.string() << "\n";
+    RunOptions run;
+    run.threads = options.threads * std::max(1, options.jobs);
+    run.progress_lines = options.log != nullptr;
+    run.log = options.log;
+    fs::remove(base.dir / "inputs.fingerprint");
+    if (!checkpoint_files(base.dir).empty()) try {  // interrupted or killed before: go on where it stopped
+        const fs::path checkpoint = resume_from_checkpoint(scenario, base.dir);
+        sink(options) << "sweep " << sweep.name << ": resuming it from " << checkpoint.string() << "\n";
+      } catch (const InputError& e) {
+        sink(options) << "sweep " << sweep.name << ": starting it afresh (" << e.what() << ")\n";
+        scenario = load_scenario(sweep.continuation->scenario, {}, registry);
+      }
+    const RunSummary summary = run_scenario(scenario, registry, run);
+    if (summary.exit_code == ExitCode::interrupted) throw InterruptedError("the continued scenario " + sweep.continuation->scenario.string() + " " + summary.message);
+    if (summary.exit_code != ExitCode::ok)
+      throw NumericalError("the continued scenario " + sweep.continuation->scenario.string() + " failed: " + summary.message);
+    write_text_atomically(base.dir / "inputs.fingerprint", base.fingerprint + "\n");
+  }
+  const fs::path state = fs::absolute(base.dir / "final_state.h5");
+  write_sweep_info(sweep, out, state);
+  return state;
+}
+
+namespace {
+
+/// The record a variant's folder holds, or the one the pool set aside before starting it again.
+YAML::Node previous_record(const fs::path& dir) {
+  for (const char* name : {"variant.json", "variant.previous.json"})
+    if (fs::exists(dir / name)) try {
+        return YAML::LoadFile((dir / name).string());
+      } catch (const YAML::Exception&) {
+      }
+  return {};
+}
+
+}  // namespace
+
+ExitCode run_sweep_variant(const Sweep& sweep, const std::string& name, PluginRegistry& registry, const SweepOptions& options) {
+  const SweepVariant& variant = find_variant(sweep, name);
+  const fs::path dir = variant_dir(sweep_output_dir(sweep, options), name);
+  const auto start = std::chrono::steady_clock::now();
+  const fs::path state = finished_state(sweep, registry);
+  const VariantInputs in = variant_inputs(sweep, variant, state);
+  std::string fingerprint;
+  Outcome outcome;
+  try {
+    if (sweep.continuation && state.empty())
+      throw InputError(sweep.file.string() + ": the continued scenario has not run (or has changed since): `millsim run " +
+                       sweep.file.string() + " --prerequisites-only` first");
+    fingerprint = fingerprint_of(sweep, in, registry);
+  } catch (const InputError& e) {
+    outcome = {ExitCode::input, e.what()};
+  }
+  if (outcome.exit_code == ExitCode::ok && variant_done(sweep, dir, fingerprint)) {
+    sink(options) << "sweep " << sweep.name << ": variant " << name << ": done before (" << dir.string() << ")\n";
+    return ExitCode::ok;
+  }
+  // a variant interrupted or killed with the same inputs goes on (a study from its finished
+  // steps, a run from its newest checkpoint); anything else starts afresh
+  const YAML::Node previous = previous_record(dir);
+  const bool resume = (sweep.base_is_study || !checkpoint_files(dir).empty()) && outcome.exit_code == ExitCode::ok &&
+                      previous.IsMap() && previous["fingerprint"].as<std::string>("") == fingerprint;
+  if (!resume) fs::remove_all(dir);
+  // the wall time of the earlier sittings it goes on from (one killed before its record: lost)
+  const double earlier_wall = resume && previous["wall_s"].IsScalar() ? previous["wall_s"].as<double>(0.0) : 0.0;
+  fs::create_directories(dir);
+  fs::remove(dir / "variant.previous.json");
+  if (outcome.exit_code == ExitCode::ok) {
+    write_variant_record(dir, variant, fingerprint, {ExitCode::ok, "running", true}, earlier_wall > 0.0 ? earlier_wall : NAN, options.threads);
+    outcome = run_variant_here(sweep, in, registry, dir, options);
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  write_variant_record(dir, variant, fingerprint, outcome, earlier_wall + wall, options.threads);
+  return outcome.exit_code;
+}
+
+// ---- the local pool ----
+
+namespace {
+
+struct Child {
+  pid_t pid;
+  std::size_t variant;
+  std::chrono::steady_clock::time_point start;
+};
+
+pid_t spawn_variant(const Sweep& sweep, const SweepVariant& v, const SweepOptions& options, const fs::path& out) {
+  std::vector<std::string> args{options.executable.string(), "run", sweep.file.string(), "--variant=" + v.name,
+                                "-o", out.string(), "--threads", std::to_string(options.threads)};
+  for (const std::string& o : options.sweep_overrides) args.insert(args.end(), {"--set", o});
+  for (const fs::path& folder : options.plugin_folders) args.insert(args.end(), {"--plugin-path", folder.string()});
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const fs::path log = out / "logs" / (v.name + ".log");
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  pid_t pid = -1;
+  const int error = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (error != 0) throw std::runtime_error("cannot start " + options.executable.string() + ": " + std::strerror(error));
+  return pid;
+}
+
+std::string duration_text(double seconds) {
+  std::ostringstream out;
+  const long s = std::lround(seconds);
+  if (s >= 3600) out << s / 3600 << "h" << std::setw(2) << std::setfill('0') << (s % 3600) / 60 << "m";
+  else out << s / 60 << "m" << std::setw(2) << std::setfill('0') << s % 60 << "s";
+  return out.str();
+}
+
+/// A failed child's code: what it exited with, a failure even where that reads ok.
+ExitCode failure_code(int exited_with) {
+  const ExitCode code = exit_code_from_int(exited_with);
+  return code == ExitCode::ok ? ExitCode::other : code;
+}
+
+/// Whether a child's variant.json says ok; a child that ended without a final record (a signal,
+/// a crash, an early exit) gets a failed one.
+bool child_succeeded(const SweepVariant& v, const fs::path& out, int status, const SweepOptions& options) {
+  const fs::path dir = variant_dir(out, v.name);
+  const YAML::Node record = fs::exists(dir / "variant.json") ? previous_record(dir) : YAML::Node();
+  const std::string recorded = record.IsMap() ? record["status"].as<std::string>("") : "";
+  if (recorded == "ok" || recorded == "failed" || recorded == "interrupted")
+    return recorded == "ok" && WIFEXITED(status) && exit_code_from_int(WEXITSTATUS(status)) == ExitCode::ok;
+  std::ostringstream why;
+  if (WIFSIGNALED(status)) why << "the variant's process ended by signal " << WTERMSIG(status);
+  else why << "the variant's process exited with code " << WEXITSTATUS(status) << " without a result";
+  why << " (log: " << (out / "logs" / (v.name + ".log")).string() << ")";
+  const std::string fingerprint = record.IsMap() ? record["fingerprint"].as<std::string>("") : "";
+  write_variant_record(dir, v, fingerprint, {WIFSIGNALED(status) ? ExitCode::other : failure_code(WEXITSTATUS(status)), why.str()}, NAN,
+                       options.threads);
+  return false;
+}
+
+/// While a pool runs: SIGINT and SIGTERM (Ctrl-C, a scheduler's time limit) are noted and the
+/// children stopped; children still running when the pool leaves (a signal, an error) are
+/// terminated and reaped, never left to write on.
+struct PoolGuard {
+  std::vector<Child>& running;
+  const StopSignals signals;
+  struct sigaction old_child {};
+  explicit PoolGuard(std::vector<Child>& r) : running(r) {
+    struct sigaction child {};
+    child.sa_handler = SIG_DFL;  // an inherited SIG_IGN would let the kernel reap the children before waitpid
+    sigemptyset(&child.sa_mask);
+    sigaction(SIGCHLD, &child, &old_child);
+  }
+  ~PoolGuard() {
+    for (const Child& c : running) kill(c.pid, SIGTERM);
+    for (const Child& c : running) waitpid(c.pid, nullptr, 0);
+    sigaction(SIGCHLD, &old_child, nullptr);
+  }
+};
+
+/// One pool per sweep folder at a time: a second would remove folders the first writes.
+struct FolderLock {
+  int fd = -1;
+  explicit FolderLock(const fs::path& out) {
+    const fs::path file = out / ".sweep.lock";
+    fd = open(file.c_str(), O_RDWR | O_CREAT, 0644);
+    if (fd < 0) throw std::runtime_error("cannot open " + file.string() + ": " + std::strerror(errno));
+    if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      close(fd);
+      throw InputError(out.string() + ": another millsim is running this sweep folder (" + file.string() + " is locked)");
+    }
+  }
+  ~FolderLock() { close(fd); }  // closing releases the lock
+};
+
+}  // namespace
+
+double logged_eta_s(const fs::path& log) {
+  std::ifstream in(log, std::ios::binary);
+  if (!in) return -1.0;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(std::max<std::streamoff>(0, size - 4096));  // the last progress lines
+  const std::string tail((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t at = tail.rfind("ETA ");
+  if (at == std::string::npos) return -1.0;
+  const double eta = parse_duration(tail.c_str() + at + 4);
+  if (eta < 0.0) return -1.0;
+  // the line is as old as the log's last write (a line comes every 5 % of a run)
+  const double age_s = std::chrono::duration<double>(fs::file_time_type::clock::now() - fs::last_write_time(log)).count();
+  return std::max(0.0, eta - std::max(0.0, age_s));
+}
+
+double sweep_time_left(const std::vector<double>& running_left, std::size_t waiting, double mean_s, int jobs) {
+  double work = mean_s * static_cast<double>(waiting), longest = 0.0;
+  for (double left : running_left) {
+    work += left;
+    longest = std::max(longest, left);
+  }
+  return std::max(work / std::max(1, jobs), longest);
+}
+
+ExitCode run_sweep(const Sweep& sweep, PluginRegistry& registry, const SweepOptions& options) {
+  std::vector<std::string> notes;
+  validate_variants(sweep, registry, &notes);
+  for (const std::string& note : notes) sink(options) << "sweep " << sweep.name << ": note: " << note << "\n";
+  const fs::path out = sweep_output_dir(sweep, options);
+  fs::create_directories(out / "logs");
+  const FolderLock lock(out);
+  const fs::path state = run_sweep_prerequisites(sweep, registry, options);
+  std::vector<std::size_t> waiting;
+  std::size_t done = 0, failed = 0, interrupted = 0;
+  for (std::size_t i = 0; i < sweep.variants.size(); ++i) {
+    const SweepVariant& v = sweep.variants[i];
+    if (variant_finished(sweep, out, v, state, registry)) ++done;
+    else waiting.push_back(i);
+  }
+  sink(options) << "sweep " << sweep.name << ": " << sweep.variants.size() << " variants, " << done << " done before, "
+                << waiting.size() << " to run, " << options.jobs << " at a time with " << options.threads << " thread"
+                << (options.threads == 1 ? "" : "s") << " each; logs in " << (out / "logs").string() << "\n";
+  std::vector<Child> running;
+  const PoolGuard guard(running);
+  std::vector<double> walls;
+  auto last_line = std::chrono::steady_clock::now();
+  auto progress = [&] {
+    std::ostringstream line;
+    line << "sweep " << sweep.name << ": " << done << "/" << sweep.variants.size() << " done, " << failed << " failed, "
+         << (interrupted > 0 ? std::to_string(interrupted) + " interrupted, " : "") << running.size() << " running, "
+         << waiting.size() << " waiting";
+    if (!walls.empty() && (running.size() + waiting.size()) > 0) {
+      double mean = 0.0;
+      for (double w : walls) mean += w / static_cast<double>(walls.size());
+      const auto now = std::chrono::steady_clock::now();
+      std::vector<double> running_left;
+      for (const Child& c : running) {  // a variant slower than the mean (a smaller dt) says what it has left
+        const double by_mean = mean - std::chrono::duration<double>(now - c.start).count();
+        running_left.push_back(std::max({0.0, by_mean, logged_eta_s(out / "logs" / (sweep.variants[c.variant].name + ".log"))}));
+      }
+      line << "; ETA " << duration_text(sweep_time_left(running_left, waiting.size(), mean, options.jobs));
+    }
+    sink(options) << line.str() << std::endl;
+    last_line = std::chrono::steady_clock::now();
+  };
+  std::reverse(waiting.begin(), waiting.end());  // pop_back takes them in the file's order
+  while (!waiting.empty() || !running.empty()) {
+    if (StopSignals::noted() != 0)
+      throw InterruptedError("sweep " + sweep.name + " interrupted by signal " + std::to_string(StopSignals::noted()) + " with " +
+                             std::to_string(running.size()) + " variant(s) running (stopped with a checkpoint); a rerun goes on");
+    bool changed = false;
+    while (!waiting.empty() && static_cast<int>(running.size()) < std::max(1, options.jobs)) {
+      const std::size_t i = waiting.back();
+      waiting.pop_back();
+      const fs::path dir = variant_dir(out, sweep.variants[i].name);
+      // its old record is set aside: a child that ends before writing a new one cannot leave an old "ok"
+      if (fs::exists(dir / "variant.json")) fs::rename(dir / "variant.json", dir / "variant.previous.json");
+      running.push_back({spawn_variant(sweep, sweep.variants[i], options, out), i, std::chrono::steady_clock::now()});
+      changed = true;
+    }
+    for (auto it = running.begin(); it != running.end();) {
+      int status = 0;
+      const pid_t ended = waitpid(it->pid, &status, WNOHANG);
+      if (ended == 0) {
+        ++it;
+        continue;
+      }
+      if (ended < 0) status = W_EXITCODE(1, 0);  // lost (ECHILD): recorded as failed without a result
+      const SweepVariant& v = sweep.variants[it->variant];
+      walls.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - it->start).count());
+      const bool ok = child_succeeded(v, out, status, options);
+      ++done;
+      if (!ok && WIFEXITED(status) && exit_code_from_int(WEXITSTATUS(status)) == ExitCode::interrupted) {  // a signal to the variant alone
+        ++interrupted;
+        sink(options) << "sweep " << sweep.name << ": variant " << v.name
+                      << " interrupted with a checkpoint (a rerun goes on from it)\n";
+      } else if (!ok) {
+        ++failed;
+        sink(options) << "sweep " << sweep.name << ": variant " << v.name << " failed (see "
+                      << (variant_dir(out, v.name) / "variant.json").string() << ")\n";
+      }
+      it = running.erase(it);
+      changed = true;
+    }
+    if (changed || std::chrono::steady_clock::now() - last_line > std::chrono::seconds(60)) progress();
+    if (!running.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  for (const std::string& line : report_sweep(out)) sink(options) << line << "\n";
+  return failed > 0 ? ExitCode::numerical : interrupted > 0 ? ExitCode::interrupted : ExitCode::ok;
+}
+
+namespace sweep_detail {
+
+fs::path finished_state(const Sweep& sweep, PluginRegistry& registry) {
+  if (!sweep.continuation) return {};
+  const ContinuedRun base = continued_run(*sweep.continuation, registry);
+  return base.status == BaseRun::current ? fs::absolute(base.dir / "final_state.h5") : fs::path();
+}
+
+bool variant_finished(const Sweep& sweep, const fs::path& out, const SweepVariant& variant, const fs::path& state,
+                      PluginRegistry& registry) {
+  try {
+    return variant_done(sweep, variant_dir(out, variant.name), fingerprint_of(sweep, variant_inputs(sweep, variant, state), registry));
+  } catch (const InputError&) {
+    return false;
+  }
+}
+
+void write_sweep_info(const Sweep& sweep, const fs::path& out, const fs::path& state) {
+  double from = sweep.report_from_s, to = sweep.report_to_s;
+  if (from < 0.0 && sweep.continuation && !state.empty()) from = variant_inputs(sweep, sweep.variants.front(), state).window_from_s;
+  YAML::Emitter info;
+  info << YAML::BeginMap << YAML::Key << "name" << YAML::Value << sweep.name << YAML::Key << "file" << YAML::Value
+       << sweep.file.string() << YAML::Key << "base" << YAML::Value << sweep.base.string() << YAML::Key << "base_is_study"
+       << YAML::Value << sweep.base_is_study << YAML::Key << "keys" << YAML::Value << YAML::Flow << sweep.keys << YAML::Key
+       << "report_from_s" << YAML::Value << from << YAML::Key << "report_to_s" << YAML::Value << to << YAML::Key << "variants"
+       << YAML::Value << YAML::BeginSeq;
+  for (const SweepVariant& v : sweep.variants) {
+    info << YAML::BeginMap << YAML::Key << "name" << YAML::Value << v.name << YAML::Key << "values" << YAML::Value << YAML::BeginMap;
+    for (const auto& [key, value] : v.values) info << YAML::Key << key << YAML::Value << YAML::Flow << value;
+    info << YAML::EndMap << YAML::EndMap;
+  }
+  info << YAML::EndSeq << YAML::EndMap;
+  write_text_atomically(out / "sweep_info.yaml", "# written by millsim " + std::string(MILLSIM_VERSION) + " from " +
+                                                   sweep.file.string() + "\n" + info.c_str() + "\n");
+  std::ofstream resolved(out / "sweep.resolved.yaml");
+  resolved << sweep.resolved << "\n";
+}
+
+}  // namespace sweep_detail
+
+}  // namespace millsim
