@@ -26,6 +26,8 @@ target_link_libraries(millsim_test_main PUBLIC Catch2::Catch2)
 function(add_millsim_tests target label)
   add_executable(${target} ${ARGN})
   target_link_libraries(${target} PRIVATE millsim_app millsim_test_main Catch2::Catch2)
+  # the plugins' own headers, e.g. <wear/finnie/finnie_formula.hpp>: tests reach a model's formula there
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/plugins)
   target_compile_definitions(${target} PRIVATE
     MILLSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     MILLSIM_BINARY_DIR="${PROJECT_BINARY_DIR}"

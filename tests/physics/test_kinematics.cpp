@@ -4,6 +4,7 @@
 #include "physics_support.hpp"
 
 #include <millsim/wear_kit.hpp>
+#include <wear/normal_damping_energy/normal_damping_energy_formula.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -99,6 +100,6 @@ TEST_CASE("normal damping wear read from a run's contacts is the ledger's normal
     const WearInputs in = wear_inputs(sim.scene(), c, 0);
     CHECK(in.is_new == (step == 0));
     CHECK(in.normal_force == Approx(-c.force[0].z()).epsilon(1e-12));
-    CHECK(wear_increment::normal_damping_energy(in, 1e-6) / 1e-6 == Approx(c.power_normal[0]).epsilon(1e-12));
+    CHECK(millsim_wear_normal_damping_energy::normal_damping_energy(in, 1e-6) / 1e-6 == Approx(c.power_normal[0]).epsilon(1e-12));
   }
 }

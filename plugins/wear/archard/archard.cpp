@@ -1,8 +1,10 @@
 // Wear model `archard`: |F_n| |v_t| dt per ball-facet contact and step (Archard's sliding wear without its constant)
-// (docs/wear.md#the-six-measures). The increment is wear_kit.hpp's; IncrementWearModel splits it
+// (docs/wear.md#the-six-measures). The increment is archard_formula.hpp's (this folder); IncrementWearModel splits it
 // over the contact's facets and accumulates it from record_from on.
 #include <millsim/plugin.hpp>
 #include <millsim/wear_kit.hpp>
+
+#include "archard_formula.hpp"
 
 namespace millsim_wear_archard {
 
@@ -10,7 +12,7 @@ using namespace millsim;
 
 struct Archard {
   static constexpr const char* unit = "N m";
-  static double increment(const WearInputs& w, double dt) { return wear_increment::archard(w, dt); }
+  static double increment(const WearInputs& w, double dt) { return archard(w, dt); }
 };
 
 const PluginInfo& info() {

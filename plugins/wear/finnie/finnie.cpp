@@ -1,8 +1,10 @@
 // Wear model `finnie`: f(a) m |v|^2 on a contact's first step (Finnie's erosion, a the impact angle to the surface)
-// (docs/wear.md#the-six-measures). The increment is wear_kit.hpp's; IncrementWearModel splits it
+// (docs/wear.md#the-six-measures). The increment is finnie_formula.hpp's (this folder); IncrementWearModel splits it
 // over the contact's facets and accumulates it from record_from on.
 #include <millsim/plugin.hpp>
 #include <millsim/wear_kit.hpp>
+
+#include "finnie_formula.hpp"
 
 namespace millsim_wear_finnie {
 
@@ -10,7 +12,7 @@ using namespace millsim;
 
 struct Finnie {
   static constexpr const char* unit = "J";
-  static double increment(const WearInputs& w, double /*dt*/) { return wear_increment::finnie(w); }
+  static double increment(const WearInputs& w, double /*dt*/) { return finnie(w); }
 };
 
 const PluginInfo& info() {

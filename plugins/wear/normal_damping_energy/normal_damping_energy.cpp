@@ -1,8 +1,10 @@
 // Wear model `normal_damping_energy`: cn v_n^2 dt per ball-facet contact and step while the normal force is not clamped
-// (docs/wear.md#the-six-measures). The increment is wear_kit.hpp's; IncrementWearModel splits it
+// (docs/wear.md#the-six-measures). The increment is normal_damping_energy_formula.hpp's (this folder); IncrementWearModel splits it
 // over the contact's facets and accumulates it from record_from on.
 #include <millsim/plugin.hpp>
 #include <millsim/wear_kit.hpp>
+
+#include "normal_damping_energy_formula.hpp"
 
 namespace millsim_wear_normal_damping_energy {
 
@@ -10,7 +12,7 @@ using namespace millsim;
 
 struct NormalDampingEnergy {
   static constexpr const char* unit = "J";
-  static double increment(const WearInputs& w, double dt) { return wear_increment::normal_damping_energy(w, dt); }
+  static double increment(const WearInputs& w, double dt) { return normal_damping_energy(w, dt); }
 };
 
 const PluginInfo& info() {

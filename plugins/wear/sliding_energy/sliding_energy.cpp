@@ -1,8 +1,10 @@
 // Wear model `sliding_energy`: F_t . v_t dt per ball-facet contact and step while sliding
-// (docs/wear.md#the-six-measures). The increment is wear_kit.hpp's; IncrementWearModel splits it
+// (docs/wear.md#the-six-measures). The increment is sliding_energy_formula.hpp's (this folder); IncrementWearModel splits it
 // over the contact's facets and accumulates it from record_from on.
 #include <millsim/plugin.hpp>
 #include <millsim/wear_kit.hpp>
+
+#include "sliding_energy_formula.hpp"
 
 namespace millsim_wear_sliding_energy {
 
@@ -10,7 +12,7 @@ using namespace millsim;
 
 struct SlidingEnergy {
   static constexpr const char* unit = "J";
-  static double increment(const WearInputs& w, double dt) { return wear_increment::sliding_energy(w, dt); }
+  static double increment(const WearInputs& w, double dt) { return sliding_energy(w, dt); }
 };
 
 const PluginInfo& info() {

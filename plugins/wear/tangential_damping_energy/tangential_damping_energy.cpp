@@ -1,8 +1,10 @@
 // Wear model `tangential_damping_energy`: F_d . v_t dt (the damper part ct v_t only) per ball-facet contact and step while not sliding
-// (docs/wear.md#the-six-measures). The increment is wear_kit.hpp's; IncrementWearModel splits it
+// (docs/wear.md#the-six-measures). The increment is tangential_damping_energy_formula.hpp's (this folder); IncrementWearModel splits it
 // over the contact's facets and accumulates it from record_from on.
 #include <millsim/plugin.hpp>
 #include <millsim/wear_kit.hpp>
+
+#include "tangential_damping_energy_formula.hpp"
 
 namespace millsim_wear_tangential_damping_energy {
 
@@ -10,7 +12,7 @@ using namespace millsim;
 
 struct TangentialDampingEnergy {
   static constexpr const char* unit = "J";
-  static double increment(const WearInputs& w, double dt) { return wear_increment::tangential_damping_energy(w, dt); }
+  static double increment(const WearInputs& w, double dt) { return tangential_damping_energy(w, dt); }
 };
 
 const PluginInfo& info() {
