@@ -17,9 +17,10 @@ const std::string all_six =
     "[{type: normal_damping_energy}, {type: tangential_damping_energy}, {type: sliding_energy}, {type: archard}, "
     "{type: finnie}, {type: excess_kinetic_energy}]";
 
-/// One ball of the physics.md#analytic-checks set over a flat square of two facets at z = 0.
+/// One ball of the physics.md#analytic-checks set over a flat square of two facets at z = 0
+/// (`floor_motion`: further keys of the floor's mesh, e.g. ", motion: {...}").
 std::string floor_scene(const Vec3& x, const Vec3& v, const Vec3& w, double mu, double gravity, double dt,
-                        const std::string& wear) {
+                        const std::string& wear, const std::string& floor_motion = "") {
   return R"(
 materials: {steel: {density: 7640}}
 gravity: [0, 0, )" + num(-gravity) + R"(]
@@ -30,7 +31,7 @@ bodies:
      velocities: [[)" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + R"(]],
      angular_velocities: [[)" + num(w.x()) + ", " + num(w.y()) + ", " + num(w.z()) + R"(]]}
   - {type: mesh, name: floor, material: steel, vertices: [[-0.5, -0.5, 0], [0.5, -0.5, 0], [0.5, 0.5, 0], [-0.5, 0.5, 0]],
-     triangles: [[0, 1, 2], [0, 2, 3]]}
+     triangles: [[0, 1, 2], [0, 2, 3]])" + floor_motion + R"(}
 contact: {type: linear_spring_slider_damper, kn: 1.0e5, kt: 1.0e5, cn: 18.6, ct: 18.6, mu: )" + num(mu) + R"(}
 wear: )" + wear + "\n";
 }
@@ -153,6 +154,50 @@ TEST_CASE("a rolling (sticking) contact: no sliding energy, tangential damping o
   CHECK(sum.at("excess_kinetic_energy") == 0.0);  // it began at rest on the floor
 }
 
+TEST_CASE("a spinning ball on a moving liner: the wear models see v + w x r less the liner's surface velocity there",
+          "[physics][wear]") {
+  // A floor that slides in its plane at V and turns at W about a vertical axis through P (at P0
+  // at t = 0), and a ball pressed 0.1 mm into it, moving and spinning. At the contact point p, the
+  // middle of the overlap, r = p - x from the ball's centre, the velocity relative to the liner is
+  // v + w x r - (V + W z x (p - (P0 + V t))); the law takes the ball's v, w of the half step
+  // before the force time t and the liner's velocity at t (physics.md#contact-kinematics).
+  const Vec3 x0(0.1, -0.2, radius - 1e-4), v0(0.3, 0.1, -0.05), w0(40.0, -60.0, 10.0);
+  const Vec3 V(0.2, -0.1, 0.0), P0(-0.2, 0.3, 0.0);
+  const double W = 3.0, dt = 1e-6;
+  Scenario s = scenario(floor_scene(x0, v0, w0, 0.75, 0.0, dt, "[{type: archard}, {type: sliding_energy}]",
+                                    ", motion: {axis: [0, 0, 1], point: [-0.2, 0.3, 0], omega: 3, velocity: [0.2, -0.1, 0]}"));
+  Simulation sim(s, registry(), test_support::scratch_dir("wear_moving_liner"));
+  const Vec3 n(0, 0, -1);  // from the ball to the floor, which stays in z = 0: it moves in its plane
+  double archard = 0.0, sliding = 0.0;
+  int sliding_steps = 0;
+  for (int step = 0; step < 5; ++step) {
+    const Vec3 x = sim.scene().spheres.x[0], v = sim.scene().spheres.v[0], w = sim.scene().spheres.w[0];
+    const double t = sim.scene().time;
+    sim.step();
+    const ContactList& c = sim.contacts();
+    REQUIRE(c.size() == 1);
+    const Vec3 r = (radius - 0.5 * (radius - x.z())) * n;
+    const Vec3 surface = V + (W * Vec3::UnitZ()).cross(x + r - (P0 + V * t));
+    const Vec3 v_c = v + w.cross(r) - surface;
+    const double v_n = n.dot(v_c);
+    const Vec3 v_t = v_c - v_n * n;
+    // the liner's motion and the spin each change v_t by far more than the tolerances below
+    REQUIRE(surface.norm() > 0.5 * v_t.norm());
+    REQUIRE(w.cross(r).norm() > 0.2 * v_t.norm());
+    const WearInputs in = wear_inputs(sim.scene(), c, 0);  // what the wear models read
+    INFO("step " << step << ": v_t " << in.v_t.transpose() << ", expected " << v_t.transpose());
+    CHECK(in.v_n == Approx(v_n).epsilon(1e-12));
+    CHECK((in.v_t - v_t).norm() < 1e-12 * v_t.norm());
+    const double f_n = std::abs(n.dot(c.force[0]));
+    archard += f_n * v_t.norm() * dt;
+    if (c.sliding[0]) sliding += (c.force[0] - n.dot(c.force[0]) * n).dot(v_t) * dt, ++sliding_steps;
+  }
+  REQUIRE(sliding_steps > 0);  // it slides: the liner drags it
+  const auto sum = totals(sim);
+  CHECK(sum.at("archard") == Approx(archard).epsilon(1e-12));
+  CHECK(sum.at("sliding_energy") == Approx(sliding).epsilon(1e-12));
+}
+
 TEST_CASE("over a tumbling drum, normal damping and sliding wear on the liner match the ledger's ball-liner dissipation",
           "[physics][wear]") {
   Scenario s = load_scenario(test_support::source_dir / "scenarios/examples/drum.yaml",
@@ -161,16 +206,48 @@ TEST_CASE("over a tumbling drum, normal damping and sliding wear on the liner ma
                              registry());
   Simulation sim(s, registry(), test_support::scratch_dir("wear_drum"));
   sim.enable_energy();
-  sim.run(s.time.steps());
+  // The sliding energy by its definition, F_t . v_t dt over the sliding ball-liner contacts, with
+  // v_t recomputed here from the scene at the law's time level: each ball's v and w before the
+  // step (the half step t - dt/2) at the contact point, less the turning shell's surface velocity
+  // at that point at the force time t, from its rigid motion. Only the contact geometry and the
+  // forces are taken from the run.
+  double sliding_by_hand = 0.0;
+  std::vector<Vec3> x(sim.scene().spheres.size()), v(x.size()), w(x.size());  // by sphere id
+  for (std::int64_t step = 0; step < s.time.steps(); ++step) {
+    const Spheres& before = sim.scene().spheres;
+    for (std::size_t i = 0; i < before.size(); ++i) {
+      x[before.id[i]] = before.x[i];
+      v[before.id[i]] = before.v[i];
+      w[before.id[i]] = before.w[i];
+    }
+    const double t = sim.scene().time;
+    sim.step();  // reorders the spheres, if at all, before it lists the contacts: index by id after it
+    const ContactList& c = sim.contacts();
+    const Spheres& after = sim.scene().spheres;
+    for (std::size_t k = 0; k < c.size(); ++k) {
+      if (c.kind[k] != ContactKind::sphere_facet || !c.sliding[k]) continue;
+      const int id = after.id[c.a[k]];
+      const Kinematics& shell = sim.scene().meshes[c.body[k]].motion;
+      const Vec3 p = c.point[k];
+      const Vec3 surface = shell.velocity + (shell.omega * shell.axis).cross(p - (shell.point + shell.velocity * t));
+      const Vec3 v_c = v[id] + w[id].cross(p - x[id]) - surface;
+      const Vec3& n = c.normal[k];
+      const Vec3 v_t = v_c - n.dot(v_c) * n;
+      const Vec3 f_t = c.force[k] - n.dot(c.force[k]) * n;
+      sliding_by_hand += f_t.dot(v_t) * sim.step_context().dt;
+    }
+  }
   const auto sum = totals(sim);
   const PowerTerms& liner = sim.energy().mesh_work;
   INFO("normal: wear " << sum.at("normal_damping_energy") << " J, ledger " << liner.normal << " J; sliding: wear "
-                       << sum.at("sliding_energy") << " J, ledger " << liner.sliding << " J");
-  REQUIRE(liner.sliding > 0.01 * sim.energy().work.dissipation());
+                       << sum.at("sliding_energy") << " J, by hand " << sliding_by_hand << " J, ledger "
+                       << liner.sliding << " J");
+  CHECK(liner.sliding > 0.01 * sim.energy().work.dissipation());
   // the same cn v_n^2 at the same velocities: equal but for the order of the sums
   CHECK(sum.at("normal_damping_energy") == Approx(liner.normal).epsilon(1e-9));
-  // the ledger books sliding with the velocity at the forces' time, the wear measure at the law's
-  // half step (physics.md#wear-measures)
+  // the wear measure takes the law's half-step velocities (physics.md#wear-measures): what the
+  // hand sum gives, but for rounding and the order of the sums
+  CHECK(sum.at("sliding_energy") == Approx(sliding_by_hand).epsilon(1e-9));
+  // the ledger books sliding with the velocity at the forces' time: close
   CHECK(sum.at("sliding_energy") == Approx(liner.sliding).epsilon(0.03));
-  CHECK(sum.at("sliding_energy") != liner.sliding);
 }
