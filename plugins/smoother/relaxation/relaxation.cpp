@@ -1,5 +1,5 @@
 // Smoother `relaxation`: `passes` Laplacian passes, every vertex replaced by the mean of its 1-ring
-// (across plate edges, SPEC 4 stage 6; docs/wear-study.md#smoothers). A pass moves all vertices at
+// (across plate edges; the study procedure's step 5, docs/wear-study.md#the-procedure and #smoothers). A pass moves all vertices at
 // once (from the previous pass's positions), so the result does not depend on vertex order; a sine
 // mode of the surface along a regular stripe mesh shrinks by (1 + 2 cos h cos(k h)) / 3 per pass (h the
 // segment angle).
