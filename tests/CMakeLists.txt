@@ -97,3 +97,8 @@ add_test(NAME "unit: tools/fuzz.sh places a finding that does not crash on repla
   COMMAND bash ${PROJECT_SOURCE_DIR}/tests/fuzz/test_fuzz_placement.sh)
 set_tests_properties("unit: tools/fuzz.sh places a finding that does not crash on replay by its fuzzing process's report"
   PROPERTIES LABELS unit)
+# tools/check-sizes.py (the size rule of docs/architecture.md) on a made-up tree, then on framework/
+add_test(NAME "unit: tools/check-sizes.py finds a long file and long functions, and framework/ keeps the size rule"
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_check_sizes.sh)
+set_tests_properties("unit: tools/check-sizes.py finds a long file and long functions, and framework/ keeps the size rule"
+  PROPERTIES LABELS unit)

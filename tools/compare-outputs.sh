@@ -9,9 +9,11 @@
 # slice with its six wear models recording from half a rotation, and a one-step wear study on that
 # slice with K calibrated on the 2383 and 7060 h profiles (1 + 1 rotations; about 6 min on 2 cores
 # for all four). Every .h5 is compared with h5diff (installed by tools/install-deps.sh --compare),
-# every other file with cmp, except: summary.json and step.json without their wall times, memory and
-# speed; run.yaml without the working folder; scenario.resolved.yaml without its first line (the
-# path it was resolved from); log files, which carry wall times, are left out.
+# every .csv and .vtp with cmp; the other files with cmp once the jobs' own folder in them is written
+# alike, and: summary.json and step.json without their wall times, memory and speed; run.yaml
+# without the working folder; the resolved files without their first line (the path they were
+# resolved from); report.md without its wall-time line; log files, which carry wall times, are
+# left out.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -35,20 +37,27 @@ run_jobs() {
   echo "compare-outputs: jobs written to $out"
 }
 
+# A file's text with its jobs folder written as OUT (paths in run.yaml, step.json, resolved files).
+in_root() { sed "s|$2|OUT|g" "$1"; }
+
 # A JSON file without the keys that measure the machine rather than the result.
 json_without_timing() {
-  sed -E 's/"(wall_s|particle_steps_per_s|peak_memory_mib|wall_time_s|working_dir)": [^,}]*,? ?//g; s/"phase_wall_s": \{[^}]*\},? ?//g' "$1"
+  in_root "$1" "$2" |
+    sed -E 's/"(wall_s|particle_steps_per_s|peak_memory_mib|wall_time_s|working_dir)": [^,}]*,? ?//g; s/"phase_wall_s": \{[^}]*\},? ?//g'
 }
 
+# compare_file A B ROOT_A ROOT_B: whether the two files hold the same result.
 compare_file() {
-  local a="$1" b="$2" name
+  local a="$1" b="$2" ra="$3" rb="$4" name
   name="$(basename "$a")"
   case "$name" in
     *.h5) h5diff -q "$a" "$b" >/dev/null 2>&1 ;;
-    summary.json | step.json) cmp -s <(json_without_timing "$a") <(json_without_timing "$b") ;;
-    run.yaml) cmp -s <(grep -v '^working_dir:' "$a") <(grep -v '^working_dir:' "$b") ;;
-    scenario.resolved.yaml) cmp -s <(tail -n +2 "$a") <(tail -n +2 "$b") ;;
-    *) cmp -s "$a" "$b" ;;
+    summary.json | step.json) cmp -s <(json_without_timing "$a" "$ra") <(json_without_timing "$b" "$rb") ;;
+    run.yaml) cmp -s <(in_root "$a" "$ra" | grep -v '^working_dir:') <(in_root "$b" "$rb" | grep -v '^working_dir:') ;;
+    scenario.resolved.yaml | study.resolved.yaml) cmp -s <(in_root "$a" "$ra" | tail -n +2) <(in_root "$b" "$rb" | tail -n +2) ;;
+    report.md) cmp -s <(in_root "$a" "$ra" | grep -v 'of wall time together') <(in_root "$b" "$rb" | grep -v 'of wall time together') ;;
+    *.csv | *.vtp) cmp -s "$a" "$b" ;;
+    *) cmp -s <(in_root "$a" "$ra") <(in_root "$b" "$rb") ;;
   esac
 }
 
@@ -57,7 +66,7 @@ compare_dirs() {
   command -v h5diff >/dev/null || { echo "compare-outputs: h5diff missing (tools/install-deps.sh --compare)" >&2; exit 2; }
   while IFS= read -r rel; do
     if [ ! -e "$b/$rel" ]; then echo "only in $a: $rel"; differ=$((differ + 1)); continue; fi
-    if compare_file "$a/$rel" "$b/$rel"; then same=$((same + 1)); else echo "differs: $rel"; differ=$((differ + 1)); fi
+    if compare_file "$a/$rel" "$b/$rel" "$(realpath "$a")" "$(realpath "$b")"; then same=$((same + 1)); else echo "differs: $rel"; differ=$((differ + 1)); fi
   done < <(cd "$a" && find . -type f ! -name '*.log' ! -path './*.log' | sed 's|^\./||' | sort)
   while IFS= read -r rel; do
     [ -e "$a/$rel" ] || { echo "only in $b: $rel"; differ=$((differ + 1)); }

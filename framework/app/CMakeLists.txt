@@ -29,6 +29,7 @@ add_library(millsim_app SHARED
   src/study/study_report.cpp
   src/study/wear_study.cpp
   src/sweep/sweep.cpp
+  src/sweep/sweep_pool.cpp
   src/sweep/sweep_report.cpp
   src/sweep/sweep_run.cpp
   src/sweep/sweep_slurm.cpp)

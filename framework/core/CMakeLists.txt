@@ -11,6 +11,8 @@ add_library(millsim SHARED
   src/scenario.cpp
   src/scene.cpp
   src/simulation.cpp
+  src/simulation_checks.cpp
+  src/simulation_state.cpp
   src/verlet_detector.cpp)
 add_library(millsim::millsim ALIAS millsim)
 target_include_directories(millsim PUBLIC

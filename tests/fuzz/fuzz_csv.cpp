@@ -3,7 +3,7 @@
 #include "fuzz_support.hpp"
 
 #include <millsim/app/scene/liner.hpp>
-#include <millsim/app/report/report.hpp>
+#include <millsim/io/csv.hpp>
 #include <millsim/app/wear/wear_report.hpp>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

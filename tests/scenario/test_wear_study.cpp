@@ -4,11 +4,15 @@
 #include "../support.hpp"
 
 #include <millsim/app/scene/liner.hpp>
-#include <millsim/app/report/report.hpp>
+#include <millsim/io/csv.hpp>
 
 #include <catch2/catch.hpp>
+#include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cmath>
 #include <iomanip>
+#include <map>
 #include <sstream>
 
 using namespace test_support;
@@ -25,6 +29,8 @@ fs::path small_study(const std::string& name, const std::string& extra = "") {
   millsim::ProfileCurve later = millsim::read_profile_csv(profile);
   for (double& r : later.radius) r += 0.001;
   millsim::write_profile_csv(dir / "later.csv", later, "# the lab plate 1 mm deeper");
+  for (double& r : later.radius) r += 0.003;  // 3 mm more in the next 200 h: another rate, another K, another weight
+  millsim::write_profile_csv(dir / "latest.csv", later, "# the lab plate 4 mm deeper");
   write_text(dir / "mill.yaml", R"(scenario: small_study_mill
 materials:
   steel: {density: 7640}
@@ -47,7 +53,7 @@ wear: [{type: archard}, {type: normal_damping_energy}]
   name: small
   scenario: mill.yaml
   wear_model: archard
-  calibration: {profiles: {0: )" + profile.string() + R"(, 100: later.csv}}
+  calibration: {profiles: {0: )" + profile.string() + R"(, 100: later.csv, 300: latest.csv}}
   smoother: {type: relaxation, passes: 1}
   steps: [0, 100, 200]
   outputs: [50, 100, 200]
@@ -58,6 +64,91 @@ wear: [{type: archard}, {type: normal_damping_energy}]
   life_limit_mm: 5
 )" + extra);
   return dir;
+}
+
+/// calibration.csv's rows by "model,from_h" and "model,all".
+struct CalibrationRow {
+  double k = NAN, mse = NAN, relative = NAN;
+  std::string text;  ///< K as written
+};
+std::map<std::string, CalibrationRow> read_calibration_csv(const fs::path& file) {
+  std::map<std::string, CalibrationRow> rows;
+  std::istringstream in(read_text(file));
+  std::string line;
+  std::getline(in, line);
+  REQUIRE(line == "model,from_h,to_h,K_m2_per_N,mse,relative_error");
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    while (cells.size() < 6) cells.emplace_back();
+    auto number = [](const std::string& cell) { return cell.empty() ? NAN : std::stod(cell); };
+    rows[cells[0] + "," + cells[1]] = {number(cells[3]), number(cells[4]), number(cells[5]), cells[3]};
+  }
+  return rows;
+}
+
+/// One calibration interval as this test reads it: each model's master-plate rate of the run
+/// on the interval's first liner, and the real height-loss rate at the master facets' angles.
+struct IntervalData {
+  std::map<std::string, std::vector<double>> dem;
+  std::vector<double> real;
+};
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream row(line);
+  for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+  return cells;
+}
+
+/// Linear interpolation in rising x, clamped at the ends.
+double interpolated(const std::vector<double>& x, const std::vector<double>& y, double at) {
+  if (at <= x.front()) return y.front();
+  if (at >= x.back()) return y.back();
+  std::size_t k = 1;
+  while (x[k] < at) ++k;
+  return y[k - 1] + (at - x[k - 1]) / (x[k] - x[k - 1]) * (y[k] - y[k - 1]);
+}
+
+IntervalData interval_data(const fs::path& run_dir, const fs::path& earlier, const fs::path& later, double hours,
+                           const fs::path& work) {
+  const auto wear = run(cli + " wear " + quoted(run_dir) + " -o " + quoted(work) + " --no-plots");
+  REQUIRE(wear.exit_code == 0);
+  // master_plate.csv: model,mesh,master_facet,angle_deg,...,rate_mean,...; text columns, so read here
+  std::istringstream in(read_text(work / "master_plate.csv"));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header = split_csv(line);
+  const auto column = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    REQUIRE(it != header.end());
+    return static_cast<std::size_t>(it - header.begin());
+  };
+  const std::size_t model_at = column("model"), angle_at = column("angle_deg"), rate_at = column("rate_mean");
+  IntervalData data;
+  std::vector<double> angle;
+  std::string first_model;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> cells = split_csv(line);
+    if (first_model.empty()) first_model = cells[model_at];
+    data.dem[cells[model_at]].push_back(std::stod(cells[rate_at]));
+    if (cells[model_at] == first_model) angle.push_back(std::stod(cells[angle_at]));
+  }
+  const fs::path real_file = work / "real.csv";
+  const auto real = run(cli + " real-wear " + quoted(earlier) + " " + quoted(later) + " --hours " + std::to_string(hours) +
+                        " --plates 20 --segments " + std::to_string(angle.size()) + " -o " + quoted(real_file));
+  REQUIRE(real.exit_code == 0);
+  const millsim::CsvColumns measured = millsim::read_csv_columns(real_file);
+  for (double a : angle) data.real.push_back(interpolated(measured["angle_deg"], measured["rate_m_s"], a));
+  return data;
+}
+
+/// K = sum(a b) / sum(a^2) (docs/wear-study.md#calibration-wear_constant-calibrate).
+double least_squares_k(const std::vector<double>& a, const std::vector<double>& b) {
+  double ab = 0.0, aa = 0.0;
+  for (std::size_t m = 0; m < a.size(); ++m) ab += a[m] * b[m], aa += a[m] * a[m];
+  return ab / aa;
 }
 
 }  // namespace
@@ -71,29 +162,47 @@ TEST_CASE("a wear study calibrates K, moves the liner step by step and reports",
   REQUIRE(ran.exit_code == 0);
   const fs::path out = dir / "out";
   CHECK_THAT(ran.output, Contains("calibrated K ="));
-  // calibration.csv: model,from_h,to_h,K_m2_per_N,...; archard's interval row first
-  std::istringstream calibration(read_text(out / "calibration.csv"));
-  std::string header, archard_row;
-  std::getline(calibration, header);
-  std::getline(calibration, archard_row);
-  CHECK(header == "model,from_h,to_h,K_m2_per_N,mse,relative_error");
-  REQUIRE_THAT(archard_row, Contains("archard,0,100,"));
-  const double k_interval = std::stod(archard_row.substr(std::string("archard,0,100,").size()));
-  CHECK(k_interval > 0.0);
-  // K from the one interval: sum(a b) / sum(a^2); b, measured along the surface normals, is 1 mm /
-  // 100 h where the plate faces the axis and 1 mm cos(tilt) / 100 h on the lifter's flanks
-  const millsim::CsvColumns plot = millsim::read_csv_columns(out / "calibration_archard_0h-100h.csv");
-  const double radial = 0.001 / 100 / 3600;
-  double ab = 0.0, aa = 0.0;
-  std::size_t facing = 0;
-  for (std::size_t m = 0; m < plot["real_m_s"].size(); ++m) {
-    CHECK(plot["real_m_s"][m] > 0.2 * radial);
-    CHECK(plot["real_m_s"][m] < 1.001 * radial);
-    facing += plot["real_m_s"][m] > 0.98 * radial;
-    ab += plot["dem_rate_W_m2"][m] * plot["real_m_s"][m], aa += plot["dem_rate_W_m2"][m] * plot["dem_rate_W_m2"][m];
+  // calibration.csv against the fit recomputed here from other commands' outputs: the DEM rates
+  // of each interval's run (`millsim wear`'s master plate) and the real rates between its two
+  // measured profiles (`millsim real-wear`)
+  const std::map<std::string, CalibrationRow> rows = read_calibration_csv(out / "calibration.csv");
+  const std::vector<IntervalData> intervals{
+      interval_data(out / "steps/1_0h/run", source_dir / "scenarios/lab-mill/liners/duolift_eu.csv", dir / "later.csv", 100.0,
+                    dir / "fit_0h"),
+      interval_data(out / "calibration/100h/run", dir / "later.csv", dir / "latest.csv", 200.0, dir / "fit_100h")};
+  const double hours[] = {100.0, 200.0};
+  std::map<std::string, double> weighted, score;
+  std::map<std::string, std::vector<double>> mse;
+  for (const std::string model : {"archard", "normal_damping_energy"}) {
+    for (std::size_t i = 0; i < intervals.size(); ++i) {
+      const double k = least_squares_k(intervals[i].dem.at(model), intervals[i].real);
+      INFO(model << " interval " << i);
+      CHECK(k > 0.0);
+      CHECK(rows.at(model + "," + std::to_string(100 * i)).k == Approx(k).epsilon(1e-6));
+      weighted[model] += k * hours[i] / 300.0;  // weighted by the intervals' hours
+    }
+    CHECK(rows.at(model + ",all").k == Approx(weighted[model]).epsilon(1e-6));
+    for (const IntervalData& in : intervals) {
+      double sum = 0.0;
+      for (std::size_t m = 0; m < in.real.size(); ++m) sum += std::pow(weighted[model] * in.dem.at(model)[m] - in.real[m], 2);
+      mse[model].push_back(sum / static_cast<double>(in.real.size()));
+    }
   }
-  CHECK(facing >= plot["real_m_s"].size() / 3);
-  CHECK(k_interval == Approx(ab / aa).epsilon(1e-6));
+  // the intervals' K differ (the second's real rate is 1.5 times the first's; the DEM's is not)
+  CHECK(rows.at("archard,0").k != Approx(rows.at("archard,100").k).epsilon(0.05));
+  for (std::size_t i = 0; i < intervals.size(); ++i) {
+    const double worst = std::max(mse["archard"][i], mse["normal_damping_energy"][i]);
+    for (const std::string model : {"archard", "normal_damping_energy"}) {
+      CHECK(rows.at(model + "," + std::to_string(100 * i)).mse == Approx(mse[model][i]).epsilon(1e-5));
+      CHECK(rows.at(model + "," + std::to_string(100 * i)).relative == Approx(mse[model][i] / worst).epsilon(1e-5));
+      score[model] += mse[model][i] / worst;
+    }
+  }
+  const std::string best = score["archard"] < score["normal_damping_energy"] ? "archard" : "normal_damping_energy";
+  CHECK(rows.at("archard,all").relative == Approx(score["archard"]).epsilon(1e-5));
+  CHECK_THAT(read_text(out / "calibration.md"), Contains("Best model: " + best + ";"));
+  // the study moves the liner with the hour-weighted K of its model
+  CHECK_THAT(read_text(out / "steps/1_0h/step.json"), Contains("\"wear_constant_m2_per_N\": " + rows.at("archard,all").text));
   for (const char* h : {"0h", "50h", "100h", "200h"}) {
     CHECK(fs::exists(out / "profiles" / (std::string("profile_") + h + ".csv")));
     CHECK(fs::exists(out / "liners" / (std::string("liner_") + h + ".vtp")));
@@ -119,6 +228,30 @@ TEST_CASE("a wear study calibrates K, moves the liner step by step and reports",
   const auto report = run(cli + " report " + quoted(out));
   CHECK(report.exit_code == 0);
   CHECK_THAT(report.output, Contains("study report"));
+}
+
+TEST_CASE("a study finds the drive power in the file its energy recorder is told to write", "[study]") {
+  const fs::path dir = small_study("power_file");
+  // one step with a given K; the scenario's energy recorder writes power.csv, not energy.csv
+  const auto ran = run(cli + " run " + quoted(dir / "study.yaml") + " -o " + quoted(dir / "out") + " --threads 1" +
+                       " --set study.wear_constant=1e-13 --set 'study.steps=[0, 100]' --set 'study.outputs=[100]'" +
+                       " --set 'study.set=[\"recorders.0.file=power.csv\"]'");
+  INFO(ran.output);
+  REQUIRE(ran.exit_code == 0);
+  const fs::path run_dir = dir / "out/steps/1_0h/run";
+  REQUIRE(fs::exists(run_dir / "power.csv"));
+  CHECK(!fs::exists(run_dir / "energy.csv"));
+  // the mean of drive_W over the recorded rotation (after the first: 1.5 s at 40 rpm), computed here
+  const millsim::CsvColumns energy = millsim::read_csv_columns(run_dir / "power.csv");
+  double sum = 0.0;
+  int samples = 0;
+  for (std::size_t k = 0; k < energy["time_s"].size(); ++k)
+    if (energy["time_s"][k] > 1.5) sum += energy["drive_W"][k], ++samples;
+  REQUIRE(samples > 50);
+  const YAML::Node step = YAML::LoadFile((dir / "out/steps/1_0h/step.json").string());
+  REQUIRE(step["power_W"].IsScalar());
+  CHECK(step["power_W"].as<double>() == Approx(sum / samples).epsilon(1e-9));
+  CHECK(step["power_W"].as<double>() > 0.0);
 }
 
 TEST_CASE("a resumed wear study skips finished steps and ends bitwise as the uninterrupted one", "[study]") {

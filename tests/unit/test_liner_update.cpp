@@ -5,7 +5,7 @@
 
 #include <millsim/app/scene/liner.hpp>
 #include <millsim/app/wear/liner_update.hpp>
-#include <millsim/app/report/report.hpp>
+#include <millsim/io/csv.hpp>
 
 #include <catch2/catch.hpp>
 

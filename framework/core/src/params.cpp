@@ -243,45 +243,87 @@ void BlockValidator::reject_unknown_keys(const YAML::Node& block, const std::str
   }
 }
 
-bool BlockValidator::check_value(const YAML::Node& node, const std::string& path, const ParamSpec& spec) const {
-  auto range_ok = [&](double x) {
-    bool ok = spec.min_exclusive ? x > spec.min : x >= spec.min;
-    ok = ok && (spec.max_exclusive ? x < spec.max : x <= spec.max);
-    if (!ok) error(node, path, "value " + format_number(x) + " is out of range: expected " + spec.range_text() +
-                                   (spec.unit.empty() || spec.unit == "-" ? "" : " " + spec.unit));
-    return ok;
-  };
-  auto finite_number = [&](const YAML::Node& item, const std::string& item_path, double& x) {
-    if (!parse_double(item, x)) {
-      error(item, item_path, "expected a number, got " + describe(item));
-      return false;
-    }
-    if (!std::isfinite(x)) {
-      error(item, item_path, "expected a finite number, got " + describe(item));
-      return false;
-    }
+namespace {
+
+/// Whether x lies in the spec's range; reports it otherwise.
+bool in_range(const BlockValidator& check, const YAML::Node& node, const std::string& path, const ParamSpec& spec,
+              double x) {
+  bool ok = spec.min_exclusive ? x > spec.min : x >= spec.min;
+  ok = ok && (spec.max_exclusive ? x < spec.max : x <= spec.max);
+  if (!ok) check.error(node, path, "value " + format_number(x) + " is out of range: expected " + spec.range_text() +
+                                       (spec.unit.empty() || spec.unit == "-" ? "" : " " + spec.unit));
+  return ok;
+}
+
+/// Whether the item is a finite number (into x); reports it otherwise.
+bool finite_number(const BlockValidator& check, const YAML::Node& item, const std::string& item_path, double& x) {
+  if (!parse_double(item, x)) {
+    check.error(item, item_path, "expected a number, got " + describe(item));
+    return false;
+  }
+  if (!std::isfinite(x)) {
+    check.error(item, item_path, "expected a finite number, got " + describe(item));
+    return false;
+  }
+  return true;
+}
+
+bool check_integer(const BlockValidator& check, const YAML::Node& node, const std::string& path, const ParamSpec& spec) {
+  double x = 0.0;
+  if (!finite_number(check, node, path, x)) return false;
+  if (x != std::floor(x)) {
+    check.error(node, path, "expected an integer, got " + describe(node));
+    return false;
+  }
+  if (!in_range(check, node, path, spec, x)) return false;
+  // int's range: every integer parameter is a count, a resolution or a seed, and the
+  // builders read them as int
+  if (x < std::numeric_limits<int>::min() || x > std::numeric_limits<int>::max()) {
+    check.error(node, path, "expected an integer between " + std::to_string(std::numeric_limits<int>::min()) + " and " +
+                                std::to_string(std::numeric_limits<int>::max()) + ", got " + describe(node));
+    return false;
+  }
+  return true;
+}
+
+bool check_choice(const BlockValidator& check, const YAML::Node& node, const std::string& path, const ParamSpec& spec) {
+  if (node.IsScalar() && std::find(spec.choices.begin(), spec.choices.end(), node.Scalar()) != spec.choices.end())
     return true;
-  };
+  std::string message = "expected " + spec.range_text() + ", got " + describe(node);
+  std::string suggestion = node.IsScalar() ? closest_match(node.Scalar(), spec.choices) : "";
+  if (!suggestion.empty()) message += "; did you mean '" + suggestion + "'?";
+  check.error(node, path, message);
+  return false;
+}
+
+/// A vector of 3 numbers, or a list of numbers each in the spec's range.
+bool check_numbers(const BlockValidator& check, const YAML::Node& node, const std::string& path, const ParamSpec& spec) {
+  const bool vector = spec.type == ParamType::vec3;
+  if (vector ? !node.IsSequence() || node.size() != 3 : !node.IsSequence()) {
+    check.error(node, path, vector ? "expected a vector of 3 numbers [x, y, z], got " + describe(node)
+                                   : "expected a list of numbers, got " + describe(node));
+    return false;
+  }
+  bool ok = true;
+  double x = 0.0;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const std::string item_path = path + "[" + std::to_string(i) + "]";
+    ok = (vector ? finite_number(check, node[i], item_path, x)
+                 : finite_number(check, node[i], item_path, x) && in_range(check, node, path, spec, x)) &&
+         ok;
+  }
+  return ok;
+}
+
+}  // namespace
+
+bool BlockValidator::check_value(const YAML::Node& node, const std::string& path, const ParamSpec& spec) const {
   double x = 0.0;
   switch (spec.type) {
     case ParamType::number:
-      return finite_number(node, path, x) && range_ok(x);
-    case ParamType::integer: {
-      if (!finite_number(node, path, x)) return false;
-      if (x != std::floor(x)) {
-        error(node, path, "expected an integer, got " + describe(node));
-        return false;
-      }
-      if (!range_ok(x)) return false;
-      // int's range: every integer parameter is a count, a resolution or a seed, and the
-      // builders read them as int
-      if (x < std::numeric_limits<int>::min() || x > std::numeric_limits<int>::max()) {
-        error(node, path, "expected an integer between " + std::to_string(std::numeric_limits<int>::min()) + " and " +
-                              std::to_string(std::numeric_limits<int>::max()) + ", got " + describe(node));
-        return false;
-      }
-      return true;
-    }
+      return finite_number(*this, node, path, x) && in_range(*this, node, path, spec, x);
+    case ParamType::integer:
+      return check_integer(*this, node, path, spec);
     case ParamType::boolean: {
       bool flag = false;
       if (node.IsScalar() && YAML::convert<bool>::decode(node, flag)) return true;
@@ -293,38 +335,10 @@ bool BlockValidator::check_value(const YAML::Node& node, const std::string& path
       error(node, path, "expected a non-empty string, got " + describe(node));
       return false;
     case ParamType::choice:
-      if (node.IsScalar() &&
-          std::find(spec.choices.begin(), spec.choices.end(), node.Scalar()) != spec.choices.end())
-        return true;
-      {
-        std::string message = "expected " + spec.range_text() + ", got " + describe(node);
-        std::string suggestion = node.IsScalar() ? closest_match(node.Scalar(), spec.choices) : "";
-        if (!suggestion.empty()) message += "; did you mean '" + suggestion + "'?";
-        error(node, path, message);
-      }
-      return false;
-    case ParamType::vec3: {
-      if (!node.IsSequence() || node.size() != 3) {
-        error(node, path, "expected a vector of 3 numbers [x, y, z], got " + describe(node));
-        return false;
-      }
-      bool ok = true;
-      for (std::size_t i = 0; i < 3; ++i)
-        ok = finite_number(node[i], path + "[" + std::to_string(i) + "]", x) && ok;
-      return ok;
-    }
-    case ParamType::number_list: {
-      if (!node.IsSequence()) {
-        error(node, path, "expected a list of numbers, got " + describe(node));
-        return false;
-      }
-      bool ok = true;
-      for (std::size_t i = 0; i < node.size(); ++i) {
-        std::string item_path = path + "[" + std::to_string(i) + "]";
-        ok = finite_number(node[i], item_path, x) && range_ok(x) && ok;
-      }
-      return ok;
-    }
+      return check_choice(*this, node, path, spec);
+    case ParamType::vec3:
+    case ParamType::number_list:
+      return check_numbers(*this, node, path, spec);
     case ParamType::node:
       return true;
   }

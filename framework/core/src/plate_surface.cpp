@@ -47,6 +47,70 @@ void link_twins(const PlateSurface& plate, const std::vector<int>& sources, cons
   }
 }
 
+/// Groups twin vertices into points (a breadth-first walk over the twin links): each vertex's
+/// point and where it lies relative to its point's first vertex.
+void group_twins(PlateSurface& plate, const std::vector<TwinLink>& links) {
+  const int n = static_cast<int>(plate.size());
+  std::vector<std::vector<std::pair<int, Shift>>> linked(plate.size());
+  for (const TwinLink& l : links) {
+    linked[static_cast<std::size_t>(l.from)].push_back({l.to, l.shift});
+    linked[static_cast<std::size_t>(l.to)].push_back({l.from, Shift{} - l.shift});
+  }
+  plate.point.assign(plate.size(), -1);
+  plate.offset.assign(plate.size(), Shift{});
+  plate.twins.clear();
+  for (int start = 0; start < n; ++start) {
+    if (plate.point[static_cast<std::size_t>(start)] >= 0) continue;
+    const int id = static_cast<int>(plate.twins.size());
+    plate.twins.push_back({start});
+    plate.point[static_cast<std::size_t>(start)] = id;
+    std::deque<int> queue{start};
+    while (!queue.empty()) {
+      const int v = queue.front();
+      queue.pop_front();
+      for (const auto& [w, shift] : linked[static_cast<std::size_t>(v)]) {
+        if (plate.point[static_cast<std::size_t>(w)] >= 0) continue;
+        plate.point[static_cast<std::size_t>(w)] = id;
+        plate.offset[static_cast<std::size_t>(w)] = plate.offset[static_cast<std::size_t>(v)] + shift;
+        plate.twins.back().push_back(w);
+        queue.push_back(w);
+      }
+    }
+  }
+}
+
+/// Each vertex's 1-ring and the facets round it across plate edges: those of all its twins,
+/// moved into its own copy.
+void link_rings(PlateSurface& plate) {
+  const int n = static_cast<int>(plate.size());
+  std::vector<std::vector<int>> own_ring(plate.size()), own_facets(plate.size());
+  for (std::size_t f = 0; f < plate.facets(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const auto v = static_cast<std::size_t>(plate.triangles[f][k]);
+      own_facets[v].push_back(static_cast<int>(f));
+      for (int j : {plate.triangles[f][(k + 1) % 3], plate.triangles[f][(k + 2) % 3]})
+        if (std::find(own_ring[v].begin(), own_ring[v].end(), j) == own_ring[v].end()) own_ring[v].push_back(j);
+    }
+  plate.ring.assign(plate.size(), {});
+  plate.facets_around.assign(plate.size(), {});
+  for (int v = 0; v < n; ++v) {
+    const auto sv = static_cast<std::size_t>(v);
+    // a physical neighbour is (its point, the copy it lies in relative to that point's reference)
+    std::vector<std::tuple<int, int, int>> seen{{plate.point[sv], plate.offset[sv].plate, plate.offset[sv].axial}};
+    for (int m : plate.twins[static_cast<std::size_t>(plate.point[sv])]) {
+      const Shift to_v = plate.offset[sv] - plate.offset[static_cast<std::size_t>(m)];
+      for (int u : own_ring[static_cast<std::size_t>(m)]) {
+        const Shift at = plate.offset[static_cast<std::size_t>(u)] + to_v;
+        const std::tuple<int, int, int> key{plate.point[static_cast<std::size_t>(u)], at.plate, at.axial};
+        if (std::find(seen.begin(), seen.end(), key) != seen.end()) continue;
+        seen.push_back(key);
+        plate.ring[sv].push_back({u, to_v});
+      }
+      for (int f : own_facets[static_cast<std::size_t>(m)]) plate.facets_around[sv].push_back({f, to_v});
+    }
+  }
+}
+
 }  // namespace
 
 Vec3 PlateSurface::moved_direction(const Vec3& d, const Shift& shift) const {
@@ -107,59 +171,8 @@ void PlateSurface::update_topology(double tolerance) {
   link_twins(*this, leading, trailing, {1, 0}, tolerance, "leading and trailing edges", links);
   if (periodic_ends) link_twins(*this, low, high, {0, 1}, tolerance, "two ends", links);
 
-  std::vector<std::vector<std::pair<int, Shift>>> linked(size());
-  for (const TwinLink& l : links) {
-    linked[static_cast<std::size_t>(l.from)].push_back({l.to, l.shift});
-    linked[static_cast<std::size_t>(l.to)].push_back({l.from, Shift{} - l.shift});
-  }
-  point.assign(size(), -1);
-  offset.assign(size(), Shift{});
-  twins.clear();
-  for (int start = 0; start < n; ++start) {
-    if (point[static_cast<std::size_t>(start)] >= 0) continue;
-    const int id = static_cast<int>(twins.size());
-    twins.push_back({start});
-    point[static_cast<std::size_t>(start)] = id;
-    std::deque<int> queue{start};
-    while (!queue.empty()) {
-      const int v = queue.front();
-      queue.pop_front();
-      for (const auto& [w, shift] : linked[static_cast<std::size_t>(v)]) {
-        if (point[static_cast<std::size_t>(w)] >= 0) continue;
-        point[static_cast<std::size_t>(w)] = id;
-        offset[static_cast<std::size_t>(w)] = offset[static_cast<std::size_t>(v)] + shift;
-        twins.back().push_back(w);
-        queue.push_back(w);
-      }
-    }
-  }
-
-  std::vector<std::vector<int>> own_ring(size()), own_facets(size());
-  for (std::size_t f = 0; f < facets(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      const auto v = static_cast<std::size_t>(triangles[f][k]);
-      own_facets[v].push_back(static_cast<int>(f));
-      for (int j : {triangles[f][(k + 1) % 3], triangles[f][(k + 2) % 3]})
-        if (std::find(own_ring[v].begin(), own_ring[v].end(), j) == own_ring[v].end()) own_ring[v].push_back(j);
-    }
-  ring.assign(size(), {});
-  facets_around.assign(size(), {});
-  for (int v = 0; v < n; ++v) {
-    const auto sv = static_cast<std::size_t>(v);
-    // a physical neighbour is (its point, the copy it lies in relative to that point's reference)
-    std::vector<std::tuple<int, int, int>> seen{{point[sv], offset[sv].plate, offset[sv].axial}};
-    for (int m : twins[static_cast<std::size_t>(point[sv])]) {
-      const Shift to_v = offset[sv] - offset[static_cast<std::size_t>(m)];
-      for (int u : own_ring[static_cast<std::size_t>(m)]) {
-        const Shift at = offset[static_cast<std::size_t>(u)] + to_v;
-        const std::tuple<int, int, int> key{point[static_cast<std::size_t>(u)], at.plate, at.axial};
-        if (std::find(seen.begin(), seen.end(), key) != seen.end()) continue;
-        seen.push_back(key);
-        ring[sv].push_back({u, to_v});
-      }
-      for (int f : own_facets[static_cast<std::size_t>(m)]) facets_around[sv].push_back({f, to_v});
-    }
-  }
+  group_twins(*this, links);
+  link_rings(*this);
 }
 
 }  // namespace millsim

@@ -27,31 +27,7 @@ PluginPtr<T> create_plugin(const PluginRegistry& registry, const PluginSelection
 /// A plugin's key in SavedState::plugins: its block path and name, e.g. "wear.0.impact_counter".
 std::string plugin_key(const PluginSelection& selection) { return selection.path + "." + selection.name; }
 
-/// A recorder's state describes its output files: only a resume in the same folder takes it.
-bool is_recorder_key(const std::string& key) { return key.rfind("recorders.", 0) == 0; }
-
-std::vector<double> work_values(const EnergyLedger& e) {
-  std::vector<double> values;
-  for (const PowerTerms* w : {&e.work, &e.mesh_work}) values.insert(values.end(), {w->drive, w->normal, w->tangential, w->sliding, w->clamp});
-  return values;
-}
-
-void set_work(EnergyLedger& e, const std::vector<double>& values, const fs::path& file) {
-  if (values.size() != 10) throw InputError(file.string() + ": /energy_work holds " + std::to_string(values.size()) + " values, not 10");
-  std::size_t k = 0;
-  for (PowerTerms* w : {&e.work, &e.mesh_work}) {
-    w->drive = values[k++], w->normal = values[k++], w->tangential = values[k++];
-    w->sliding = values[k++], w->clamp = values[k++];
-  }
-}
-
 double smallest_radius(const Spheres& s) { return s.r.empty() ? 0.0 : *std::min_element(s.r.begin(), s.r.end()); }
-
-std::string vector_text(const Vec3& v) {
-  std::ostringstream out;
-  out << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
-  return out.str();
-}
 
 }  // namespace
 
@@ -96,93 +72,6 @@ Simulation::Simulation(Scenario& scenario, const PluginRegistry& registry, const
   }
   speed_limit_ = scenario.checks.max_speed > 0.0 ? scenario.checks.max_speed : plausible_speed_limit();
   smallest_radius_ = smallest_radius(scenario.scene.spheres);
-}
-
-void Simulation::adopt_state(const SavedState& state, const std::vector<int>& ids_before) {
-  adopt_state(state);
-  smallest_radius_ = smallest_radius(scenario_.scene.spheres);  // the state brings its own radii
-  // the state may have its spheres in another memory order than the detector's lists
-  const Spheres& s = scenario_.scene.spheres;
-  if (s.id == ids_before) return;
-  const std::vector<std::uint32_t> by_id = s.indices_by_id();
-  new_index_.resize(s.size());
-  for (std::size_t i = 0; i < s.size(); ++i) new_index_[i] = by_id[ids_before[i]];
-  detector_->spheres_reordered(new_index_);
-}
-
-void Simulation::adopt_state(const SavedState& state) {
-  staggered_ = state.header.staggered;
-  Scene& scene = scenario_.scene;
-  // with the saved run's dt its clock continues as it was (the same rounding: an exact
-  // continuation); with another dt the new clock starts at the saved time
-  const bool same_dt = state.header.dt == context_.dt;
-  scene.time_origin = same_dt ? state.header.time_origin : state.header.time;
-  scene.step_origin = same_dt ? state.header.step_origin : state.header.step;
-  ignored_plugin_states_.clear();
-  resuming_ = state.resume;
-  if (state.resume) set_work(ledger_, state.energy_work, state.file);
-  for (const auto& [key, saved] : state.plugins) {
-    if (!state.keep_plugin_states) break;
-    if (is_recorder_key(key) && !state.resume) continue;
-    const auto taker = std::find_if(keyed_plugins_.begin(), keyed_plugins_.end(), [&wanted = key](const auto& p) { return p.first == wanted; });
-    if (taker == keyed_plugins_.end()) ignored_plugin_states_.push_back(key);
-    else taker->second->restore_state(saved);
-  }
-  contacts_.clear();
-  if (!state.keep_contact_history) return;
-  const ContactList& saved = state.contacts;
-  for (const std::string& name : saved.history_names())
-    if (contacts_.history_column(name) < 0)
-      throw InputError(state.file.string() + ": the state's contacts have history '" + name + "', which the contact "
-                       "law '" + scenario_.contact_law.name + "' does not keep: it was saved with another law (set "
-                       "initial_state.contact_history: drop to start the contacts afresh)");
-  for (std::size_t k = 0; k < saved.size(); ++k)
-    contacts_.add(saved.kind[k], saved.a[k], saved.b[k], saved.body[k], saved.normal[k], 0.0, Vec3::Zero());
-  contacts_.facet_identity_per_mesh = saved.facet_identity_per_mesh;
-  for (std::size_t h = 0; h < contacts_.history_names().size(); ++h) {
-    const int from = saved.history_column(contacts_.history_names()[h]);
-    if (from < 0)
-      throw InputError(state.file.string() + ": the state's contacts have no history '" + contacts_.history_names()[h] +
-                       "', which the contact law '" + scenario_.contact_law.name + "' needs: it was saved with "
-                       "another law (set initial_state.contact_history: drop to start the contacts afresh)");
-    contacts_.history(static_cast<int>(h)) = saved.history(from);
-  }
-}
-
-SavedState Simulation::saved_state(bool checkpoint) const {
-  const Scene& scene = scenario_.scene;
-  SavedState state;
-  state.header = {scenario_.name, scene.time, scene.step, context_.dt, staggered_, scene.time_origin, scene.step_origin};
-  state.contacts = contacts_;
-  for (const auto& [key, plugin] : keyed_plugins_)
-    if (checkpoint || !is_recorder_key(key))
-      if (PluginState saved = plugin->save_state(); !saved.empty()) state.plugins.emplace(key, std::move(saved));
-  if (checkpoint) state.energy_work = work_values(ledger_);
-  return state;
-}
-
-double Simulation::plausible_speed_limit() const {
-  // Ten times the fastest speed the scene can plausibly reach: an initial speed, a boundary's
-  // surface speed, plus free fall across the whole scene.
-  const Scene& scene = scenario_.scene;
-  const Spheres& s = scene.spheres;
-  double fastest = 1.0;
-  Vec3 low = Vec3::Constant(1e300), high = Vec3::Constant(-1e300);
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    fastest = std::max(fastest, s.v[i].norm() + s.w[i].norm() * s.r[i]);
-    low = low.cwiseMin(s.x[i]);
-    high = high.cwiseMax(s.x[i]);
-  }
-  double boundary = 0.0;
-  for (const Mesh& mesh : scene.meshes)
-    for (const Vec3& v : mesh.vertices) {
-      boundary = std::max(boundary, mesh.motion.velocity_at(v, 0.0).norm());
-      low = low.cwiseMin(v);
-      high = high.cwiseMax(v);
-    }
-  for (const Plane& plane : scene.planes) boundary = std::max(boundary, plane.motion.velocity.norm());
-  const double extent = s.size() || !scene.meshes.empty() ? (high - low).norm() : 0.0;
-  return 10.0 * (fastest + boundary + std::sqrt(2.0 * scene.gravity.norm() * extent));
 }
 
 void Simulation::enable_energy() {
@@ -364,6 +253,43 @@ struct TangentialRebooking {
   }
 };
 
+/// The chunks' partial sums added in chunk order, the same sums for any thread count: the
+/// ledger's powers and drive per boundary, and the step's work.
+void sum_energy_chunks(const std::vector<PowerTerms>& chunk_power, const std::vector<double>& chunk_drive,
+                       std::size_t meshes, std::size_t planes, double dt, EnergyLedger& ledger) {
+  const auto chunks = static_cast<std::int64_t>(chunk_power.size() / 2);
+  PowerTerms p, on_meshes;
+  std::fill(ledger.mesh_drive.begin(), ledger.mesh_drive.end(), 0.0);
+  std::fill(ledger.plane_drive.begin(), ledger.plane_drive.end(), 0.0);
+  auto add = [](PowerTerms& to, const PowerTerms& q) {
+    to.normal += q.normal;
+    to.tangential += q.tangential;
+    to.sliding += q.sliding;
+    to.clamp += q.clamp;
+  };
+  for (std::int64_t chunk = 0; chunk < chunks; ++chunk) {
+    add(p, chunk_power[2 * chunk]);
+    add(on_meshes, chunk_power[2 * chunk + 1]);
+    const double* drive = chunk_drive.data() + chunk * (meshes + planes);
+    for (std::size_t b = 0; b < meshes; ++b) ledger.mesh_drive[b] += drive[b];
+    for (std::size_t b = 0; b < planes; ++b) ledger.plane_drive[b] += drive[meshes + b];
+  }
+  for (double d : ledger.mesh_drive) p.drive += d;
+  for (double d : ledger.plane_drive) p.drive += d;
+  add(p, on_meshes);  // the other contacts' sums first, then the meshes': one order for any thread count
+  ledger.power = p;
+  ledger.mesh_power = on_meshes;
+  auto integrate = [dt](PowerTerms& work, const PowerTerms& power) {
+    work.drive += power.drive * dt;
+    work.normal += power.normal * dt;
+    work.tangential += power.tangential * dt;
+    work.sliding += power.sliding * dt;
+    work.clamp += power.clamp * dt;
+  };
+  integrate(ledger.work, p);
+  integrate(ledger.mesh_work, on_meshes);
+}
+
 }  // namespace
 
 void Simulation::account_energy() {
@@ -415,37 +341,7 @@ void Simulation::account_energy() {
       sums.clamp += c.power_clamp[k];
     }
   }
-  PowerTerms p, on_meshes;
-  std::fill(ledger_.mesh_drive.begin(), ledger_.mesh_drive.end(), 0.0);
-  std::fill(ledger_.plane_drive.begin(), ledger_.plane_drive.end(), 0.0);
-  auto add = [](PowerTerms& to, const PowerTerms& q) {
-    to.normal += q.normal;
-    to.tangential += q.tangential;
-    to.sliding += q.sliding;
-    to.clamp += q.clamp;
-  };
-  for (std::int64_t chunk = 0; chunk < chunks; ++chunk) {
-    add(p, chunk_power_[2 * chunk]);
-    add(on_meshes, chunk_power_[2 * chunk + 1]);
-    const double* drive = chunk_drive_.data() + chunk * (meshes + planes);
-    for (std::size_t b = 0; b < meshes; ++b) ledger_.mesh_drive[b] += drive[b];
-    for (std::size_t b = 0; b < planes; ++b) ledger_.plane_drive[b] += drive[meshes + b];
-  }
-  for (double d : ledger_.mesh_drive) p.drive += d;
-  for (double d : ledger_.plane_drive) p.drive += d;
-  add(p, on_meshes);  // the other contacts' sums first, then the meshes': one order for any thread count
-  ledger_.power = p;
-  ledger_.mesh_power = on_meshes;
-  const double dt = context_.dt;
-  auto integrate = [dt](PowerTerms& work, const PowerTerms& power) {
-    work.drive += power.drive * dt;
-    work.normal += power.normal * dt;
-    work.tangential += power.tangential * dt;
-    work.sliding += power.sliding * dt;
-    work.clamp += power.clamp * dt;
-  };
-  integrate(ledger_.work, p);
-  integrate(ledger_.mesh_work, on_meshes);
+  sum_energy_chunks(chunk_power_, chunk_drive_, meshes, planes, context_.dt, ledger_);
   account_sphere_energy();
 }
 
@@ -478,75 +374,6 @@ void Simulation::integrate() {
   first_suspect_ = first;
   scene.time = scene.time_origin + static_cast<double>(scene.step + 1 - scene.step_origin) * dt;  // no drift
   scene.step += 1;
-}
-
-void Simulation::fail(const std::string& what, const std::string& cause) const {
-  std::ostringstream out;
-  out << "step " << scenario_.scene.step << " (t = " << scenario_.scene.time << " s): " << what
-      << ". Likely cause: " << cause;
-  throw NumericalError(out.str());
-}
-
-/// A sphere faster than this is suspect: beyond the plausible speed, or moving more than
-/// checks.max_step_travel of the smallest radius in one step.
-double Simulation::fastest_plausible_speed() const {
-  return std::min(speed_limit_, scenario_.checks.max_step_travel * smallest_radius_ / context_.dt);
-}
-
-/// The message for the first suspect sphere that integrate() found, if any.
-void Simulation::check_state() const {
-  const Spheres& s = scenario_.scene.spheres;
-  const double dt = context_.dt;
-  const double travel = scenario_.checks.max_step_travel;
-  for (std::size_t i = static_cast<std::size_t>(first_suspect_); i < s.size(); ++i) {
-    if (!(s.x[i].allFinite() && s.v[i].allFinite() && s.w[i].allFinite()))
-      fail("non-finite state of sphere " + std::to_string(s.id[i]) + ": x = " + vector_text(s.x[i]) +
-               ", v = " + vector_text(s.v[i]) + ", force = " + vector_text(s.f[i]),
-           "the time step is too large for the contact stiffness and sphere mass, or a parameter is invalid");
-    if (s.v[i].norm() > speed_limit_)
-      fail("sphere " + std::to_string(s.id[i]) + " moves at " + std::to_string(s.v[i].norm()) +
-               " m/s, faster than anything in this scene can plausibly move (" + std::to_string(speed_limit_) +
-               " m/s, checks.max_speed): the energy is growing without bound",
-           "an unstable time step: dt above the stability bound 0.22 sqrt(m/k) for the stiffest spring "
-           "(see `millsim timestep`)");
-    const double step_length = s.v[i].norm() * dt;
-    if (step_length > travel * s.r[i])
-      fail("sphere " + std::to_string(s.id[i]) + " moved " + std::to_string(step_length) + " m in one step, more than " +
-               std::to_string(travel) + " of its radius (" + std::to_string(s.r[i]) + " m); speed " +
-               std::to_string(s.v[i].norm()) + " m/s",
-           "forces exploding because dt is too large for the stiffness and mass (stability bound "
-           "0.22 sqrt(m/k)), or an impact too fast for this dt (contacts would be missed)");
-  }
-}
-
-void Simulation::check_overlaps() const {
-  const ContactList& c = contacts_;
-  const Spheres& s = scenario_.scene.spheres;
-  const double limit = scenario_.checks.max_overlap;
-  // a parallel scan for the first suspect contact; the message comes from the serial pass below
-  const std::int64_t m = static_cast<std::int64_t>(c.size());
-  auto misordered = [&](std::int64_t k) {
-    return c.kind[k] == ContactKind::sphere_sphere && !pair_first(s, c.a[k], c.b[k]);
-  };
-  std::int64_t first = m;
-#pragma omp parallel for reduction(min : first) schedule(static) if (m > parallel_contacts)
-  for (std::int64_t k = 0; k < m; ++k)
-    if (misordered(k) || c.overlap[k] > limit * s.r[c.a[k]]) first = std::min(first, k);
-  for (std::int64_t k = first; k < m; ++k) {
-    if (misordered(k))
-      throw std::logic_error("detector '" + scenario_.detector.name + "' listed the pair of spheres " +
-                             std::to_string(s.id[c.a[k]]) + " and " + std::to_string(s.id[c.b[k]]) +
-                             " with body a the sphere of the larger id (a detector must follow pair_first())");
-    if (c.overlap[k] <= limit * s.r[c.a[k]]) continue;
-    std::string other = c.kind[k] == ContactKind::sphere_sphere ? "sphere " + std::to_string(s.id[c.b[k]])
-                        : c.kind[k] == ContactKind::sphere_facet
-                            ? "facet " + std::to_string(c.b[k]) + " of mesh '" + scenario_.scene.meshes[c.body[k]].name + "'"
-                            : "plane '" + scenario_.scene.planes[c.b[k]].name + "'";
-    fail("overlap of sphere " + std::to_string(s.id[c.a[k]]) + " with " + other + " is " + std::to_string(c.overlap[k]) +
-             " m, more than " + std::to_string(limit) + " of the radius " + std::to_string(s.r[c.a[k]]) + " m",
-         "the contact stiffness is too low for the impact speed and mass, or dt too large (a sphere moved deep "
-         "into another body within one step)");
-  }
 }
 
 void Simulation::step() {

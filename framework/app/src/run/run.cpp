@@ -230,17 +230,53 @@ void write_sphere_state_csv(const fs::path& file, const Scene& scene) {
   }
 }
 
-RunSummary run_scenario(Scenario& scenario, const PluginRegistry& registry, const RunOptions& options) {
-  const fs::path output_dir = options.output_dir.empty() ? scenario.output_dir : options.output_dir;
-  prepare_output_folder(output_dir);
-  const bool resuming = scenario.initial_state && scenario.initial_state->resume;
-  if (!resuming) {
-    fs::remove_all(output_dir / "checkpoints");  // a new run in this folder: older checkpoints are another run's
-    write_text_atomically(output_dir / "scenario.resolved.yaml", resolved_text(scenario));
-    write_run_record(output_dir, scenario);
-  }
-  if (options.threads > 0) omp_set_num_threads(options.threads);
+namespace {
 
+/// Wall time since the run began.
+struct WallClock {
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+  double elapsed() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); }
+};
+
+/// summary.json's timing marks, and the progress line: a live one on a terminal, one per 5 % of
+/// the steps (at least 10 s apart) in a log file.
+class ProgressReport {
+ public:
+  ProgressReport(const Scenario& scenario, const RunOptions& options, RunSummary& summary, const WallClock& clock,
+                 std::int64_t steps)
+      : scenario_(scenario), options_(options), summary_(summary), clock_(clock), steps_(steps),
+        timing_every_(std::max<std::int64_t>(1, options.timing_every)) {}
+
+  void operator()(std::int64_t done) {
+    if (done % timing_every_ == 0 || done == steps_) summary_.timing.push_back({done, scenario_.scene.time, clock_.elapsed()});
+    if (options_.log == nullptr) return;
+    const bool live = options_.progress && done % 64 == 0;
+    const bool line_due = options_.progress_lines && (done * 20) / steps_ != ((done - 1) * 20) / steps_;
+    if (!live && !line_due) return;
+    const double wall = clock_.elapsed();
+    if (live && wall - last_report_ < 0.25 && done < steps_) return;  // a terminal needs a few updates per second
+    if (!live && wall - last_report_ < 10.0) return;                  // a log file of a short run stays short
+    last_report_ = wall;
+    const double rate = done / std::max(wall, 1e-9);
+    std::ostringstream line;
+    line << (live ? "\r" : "") << "  t = " << std::fixed << std::setprecision(4) << scenario_.scene.time << " / "
+         << scenario_.time.end << " s  " << std::setprecision(0) << rate << " steps/s ("
+         << std::setprecision(2) << std::scientific << rate * summary_.balls << " particle-steps/s)  ETA "
+         << format_duration((steps_ - done) / rate) << (live ? "      " : "\n");
+    *options_.log << line.str() << std::flush;
+  }
+
+ private:
+  const Scenario& scenario_;
+  const RunOptions& options_;
+  RunSummary& summary_;
+  const WallClock& clock_;
+  std::int64_t steps_, timing_every_;
+  double last_report_ = 0.0;
+};
+
+/// What summary.json says of the run before it starts.
+RunSummary first_summary(const Scenario& scenario) {
   RunSummary summary;
   summary.scenario = scenario.name;
   summary.balls = scenario.scene.spheres.size();
@@ -251,88 +287,100 @@ RunSummary run_scenario(Scenario& scenario, const PluginRegistry& registry, cons
   summary.derived = scenario.scene.derived;
   if (scenario.initial_state) summary.initial_state = scenario.initial_state->file.string();
   summary.threads = omp_get_max_threads();
+  return summary;
+}
+
+/// A resumed run's wear outputs as its checkpoint left them.
+void restore_wear_outputs(const Scenario& scenario, const RunSummary& summary, WearOutput& wear) {
+  if (!wear.active()) return;
+  const auto saved = scenario.initial_state->app.find("wear_output");
+  if (saved == scenario.initial_state->app.end())
+    throw InputError(summary.initial_state + ": the checkpoint has no wear outputs' state, but the run has wear models");
+  wear.restore_state(saved->second);
+}
+
+/// How a run that stopped early ended, in its summary.
+void note_numerical_failure(RunSummary& summary, const NumericalError& e, const fs::path& output_dir, const Scene& scene) {
+  summary.status = "numerical_failure";
+  summary.message = std::string(e.what()) + " The state at the failure is in failure_state.csv.";
+  summary.exit_code = ExitCode::numerical;
+  write_sphere_state_csv(output_dir / "failure_state.csv", scene);
+}
+
+void note_interruption(RunSummary& summary, int signal, const fs::path& output_dir, const Scene& scene) {
+  summary.status = "interrupted";
+  summary.exit_code = ExitCode::interrupted;
+  std::ostringstream message;
+  message << "interrupted by " << signal_name(signal) << " at t = " << scene.time << " s (step " << scene.step
+          << "); a checkpoint is in " << (output_dir / "checkpoints").string() << ": `millsim run --resume "
+          << output_dir.string() << "` goes on from it";
+  summary.message = message.str();
+}
+
+/// The run's steps with wear outputs, progress, checkpoints and signals; then its final state,
+/// its wear outputs and the summary's contacts and phase times.
+void simulate(Scenario& scenario, const PluginRegistry& registry, const RunOptions& options, const fs::path& output_dir,
+              std::int64_t steps, const WallClock& clock, RunSummary& summary) {
+  ProgressReport progress(scenario, options, summary, clock, steps);
+  Simulation simulation(scenario, registry, output_dir);
+  if (options.log)
+    for (const std::string& key : simulation.ignored_plugin_states())
+      *options.log << "note: " << summary.initial_state << " holds the saved state of plugin " << key
+                   << ", which this scenario does not have (same block, position and name): ignored\n";
+  WearOutput wear(simulation, output_dir);
+  if (scenario.initial_state && scenario.initial_state->resume) restore_wear_outputs(scenario, summary, wear);
+  Checkpoints checkpoints(scenario, output_dir);
+  const StopSignals signals;
+  const std::int64_t kill_at = test_signal_step("MILLSIM_TEST_KILL_AT_STEP");
+  const std::int64_t term_at = test_signal_step("MILLSIM_TEST_TERM_AT_STEP");
+  auto step_done = [&](std::int64_t done) {
+    wear.after_step(simulation);
+    progress(done);
+    if (scenario.scene.step == kill_at) std::raise(SIGKILL);
+    if (scenario.scene.step == term_at) std::raise(SIGTERM);
+    if (StopSignals::noted() != 0) throw Interrupted{StopSignals::noted()};
+    if (done < steps && checkpoints.due(scenario.scene.step, clock.elapsed())) try {
+        checkpoints.write(simulation, wear, clock.elapsed());
+      } catch (const std::exception& e) {  // a full disk must not end the run: the next one may succeed
+        if (options.log) *options.log << "\nwarning: checkpoint at step " << scenario.scene.step << " not written: " << e.what() << "\n";
+      }
+  };
+  try {
+    simulation.run(steps, step_done);
+  } catch (const NumericalError& e) {
+    note_numerical_failure(summary, e, output_dir, scenario.scene);
+  } catch (const Interrupted& stop) {
+    checkpoints.write(simulation, wear, clock.elapsed());
+    note_interruption(summary, stop.signal, output_dir, scenario.scene);
+  }
+  simulation.finish();
+  wear.write(simulation);  // also after a failure: what was accumulated up to it
+  summary.contacts_final = simulation.contacts().size();
+  summary.contacts_mean = simulation.mean_contacts();
+  for (std::size_t p = 0; p < Simulation::phase_names().size(); ++p)
+    summary.phase_wall_s.emplace_back(Simulation::phase_names()[p], simulation.phase_seconds()[p]);
+  if (summary.exit_code == ExitCode::ok && scenario.write_final_state) write_state_file(output_dir / "final_state.h5", simulation);
+  if (summary.exit_code == ExitCode::ok) fs::remove_all(output_dir / "checkpoints");  // finished: nothing to resume
+}
+
+}  // namespace
+
+RunSummary run_scenario(Scenario& scenario, const PluginRegistry& registry, const RunOptions& options) {
+  const fs::path output_dir = options.output_dir.empty() ? scenario.output_dir : options.output_dir;
+  prepare_output_folder(output_dir);
+  if (!(scenario.initial_state && scenario.initial_state->resume)) {
+    fs::remove_all(output_dir / "checkpoints");  // a new run in this folder: older checkpoints are another run's
+    write_text_atomically(output_dir / "scenario.resolved.yaml", resolved_text(scenario));
+    write_run_record(output_dir, scenario);
+  }
+  if (options.threads > 0) omp_set_num_threads(options.threads);
+  RunSummary summary = first_summary(scenario);
   const std::int64_t first_step = scenario.scene.step;
   const std::int64_t steps = scenario.time.steps(scenario.scene.time);
-  const std::int64_t timing_every = std::max<std::int64_t>(1, options.timing_every);
-
-  const auto start = std::chrono::steady_clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-  double last_report = 0.0;
-  auto progress = [&](std::int64_t done) {
-    if (done % timing_every == 0 || done == steps) summary.timing.push_back({done, scenario.scene.time, elapsed()});
-    if (options.log == nullptr) return;
-    const bool live = options.progress && done % 64 == 0;
-    const bool line_due = options.progress_lines && (done * 20) / steps != ((done - 1) * 20) / steps;
-    if (!live && !line_due) return;
-    const double wall = elapsed();
-    if (live && wall - last_report < 0.25 && done < steps) return;  // a terminal needs a few updates per second
-    if (!live && wall - last_report < 10.0) return;                 // a log file of a short run stays short
-    last_report = wall;
-    const double rate = done / std::max(wall, 1e-9);
-    std::ostringstream line;
-    line << (live ? "\r" : "") << "  t = " << std::fixed << std::setprecision(4) << scenario.scene.time << " / "
-         << scenario.time.end << " s  " << std::setprecision(0) << rate << " steps/s ("
-         << std::setprecision(2) << std::scientific << rate * summary.balls << " particle-steps/s)  ETA "
-         << format_duration((steps - done) / rate) << (live ? "      " : "\n");
-    *options.log << line.str() << std::flush;
-  };
-  {
-    Simulation simulation(scenario, registry, output_dir);
-    if (options.log)
-      for (const std::string& key : simulation.ignored_plugin_states())
-        *options.log << "note: " << summary.initial_state << " holds the saved state of plugin " << key
-                     << ", which this scenario does not have (same block, position and name): ignored\n";
-    WearOutput wear(simulation, output_dir);
-    if (resuming && wear.active()) {
-      const auto saved = scenario.initial_state->app.find("wear_output");
-      if (saved == scenario.initial_state->app.end())
-        throw InputError(summary.initial_state + ": the checkpoint has no wear outputs' state, but the run has wear models");
-      wear.restore_state(saved->second);
-    }
-    Checkpoints checkpoints(scenario, output_dir);
-    const StopSignals signals;
-    const std::int64_t kill_at = test_signal_step("MILLSIM_TEST_KILL_AT_STEP");
-    const std::int64_t term_at = test_signal_step("MILLSIM_TEST_TERM_AT_STEP");
-    auto step_done = [&](std::int64_t done) {
-      wear.after_step(simulation);
-      progress(done);
-      if (scenario.scene.step == kill_at) std::raise(SIGKILL);
-      if (scenario.scene.step == term_at) std::raise(SIGTERM);
-      if (StopSignals::noted() != 0) throw Interrupted{StopSignals::noted()};
-      if (done < steps && checkpoints.due(scenario.scene.step, elapsed())) try {
-          checkpoints.write(simulation, wear, elapsed());
-        } catch (const std::exception& e) {  // a full disk must not end the run: the next one may succeed
-          if (options.log) *options.log << "\nwarning: checkpoint at step " << scenario.scene.step << " not written: " << e.what() << "\n";
-        }
-    };
-    try {
-      simulation.run(steps, step_done);
-    } catch (const NumericalError& e) {
-      summary.status = "numerical_failure";
-      summary.message = std::string(e.what()) + " The state at the failure is in failure_state.csv.";
-      summary.exit_code = ExitCode::numerical;
-      write_sphere_state_csv(output_dir / "failure_state.csv", scenario.scene);
-    } catch (const Interrupted& stop) {
-      checkpoints.write(simulation, wear, elapsed());
-      summary.status = "interrupted";
-      summary.exit_code = ExitCode::interrupted;
-      std::ostringstream message;
-      message << "interrupted by " << signal_name(stop.signal) << " at t = " << scenario.scene.time << " s (step "
-              << scenario.scene.step << "); a checkpoint is in " << (output_dir / "checkpoints").string()
-              << ": `millsim run --resume " << output_dir.string() << "` goes on from it";
-      summary.message = message.str();
-    }
-    simulation.finish();
-    wear.write(simulation);  // also after a failure: what was accumulated up to it
-    summary.contacts_final = simulation.contacts().size();
-    summary.contacts_mean = simulation.mean_contacts();
-    for (std::size_t p = 0; p < Simulation::phase_names().size(); ++p)
-      summary.phase_wall_s.emplace_back(Simulation::phase_names()[p], simulation.phase_seconds()[p]);
-    if (summary.exit_code == ExitCode::ok && scenario.write_final_state) write_state_file(output_dir / "final_state.h5", simulation);
-    if (summary.exit_code == ExitCode::ok) fs::remove_all(output_dir / "checkpoints");  // finished: nothing to resume
-  }
+  const WallClock clock;
+  simulate(scenario, registry, options, output_dir, steps, clock, summary);
   if (options.progress && options.log) *options.log << "\n";
-  summary.wall_s = elapsed();
+  summary.wall_s = clock.elapsed();
   rusage usage{};
   if (getrusage(RUSAGE_SELF, &usage) == 0) summary.peak_memory_mib = static_cast<double>(usage.ru_maxrss) / 1024.0;
   summary.steps = scenario.scene.step - first_step;

@@ -4,7 +4,7 @@
 // study.csv and report.md.
 #include "study_kit.hpp"
 
-#include <millsim/app/report/report.hpp>
+#include <millsim/io/csv.hpp>
 #include <millsim/atomic_file.hpp>
 #include <millsim/error.hpp>
 

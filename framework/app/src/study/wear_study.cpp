@@ -4,7 +4,7 @@
 #include "study_kit.hpp"
 
 #include <millsim/app/files/json.hpp>
-#include <millsim/app/report/report.hpp>
+#include <millsim/io/csv.hpp>
 #include <millsim/app/wear/liner_update.hpp>
 #include <millsim/atomic_file.hpp>
 #include <millsim/error.hpp>

@@ -1,9 +1,13 @@
 #pragma once
 // What the sweep's reading, running, Slurm and report parts share (not installed).
+#include <millsim/app/run/exit_code.hpp>
 #include <millsim/app/sweep/sweep.hpp>
+
+#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <filesystem>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -30,5 +34,23 @@ bool variant_finished(const Sweep& sweep, const std::filesystem::path& out, cons
 
 /// Writes sweep_info.yaml: what `millsim report` needs to report the folder without the sweep file.
 void write_sweep_info(const Sweep& sweep, const std::filesystem::path& out, const std::filesystem::path& state);
+
+/// Where a sweep's messages go (options.log, or nowhere).
+std::ostream& sink(const SweepOptions& options);
+
+/// How a variant's run ended, as its variant.json records it.
+struct Outcome {
+  ExitCode exit_code = ExitCode::ok;
+  std::string message;
+  bool running = false;  ///< the record a variant starts with: no exit code yet
+};
+
+/// Writes the variant's variant.json: status (running, ok, interrupted, failed), exit code,
+/// message, fingerprint, wall time, threads, version and its values.
+void write_variant_record(const std::filesystem::path& dir, const SweepVariant& v, const std::string& fingerprint,
+                          const Outcome& o, double wall_s, int threads);
+
+/// A variant folder's variant.json (or variant.previous.json), or a null node.
+YAML::Node previous_record(const std::filesystem::path& dir);
 
 }  // namespace millsim::sweep_detail

@@ -1,5 +1,5 @@
 // Running a sweep: validation of every variant, the continued base run, one variant in this
-// process (with its fingerprint), and the local pool of child processes.
+// process (with its fingerprint) and its record; the pool that runs them is sweep_pool.cpp.
 #include <millsim/atomic_file.hpp>
 #include <millsim/app/run/run.hpp>
 #include <millsim/app/files/scenario_file.hpp>
@@ -38,14 +38,50 @@ extern char** environ;
 namespace millsim {
 
 namespace fs = std::filesystem;
-using namespace sweep_detail;
 
-namespace {
+namespace sweep_detail {
 
 std::ostream& sink(const SweepOptions& options) {
   static std::ostringstream nowhere;
   return options.log ? *options.log : nowhere;
 }
+
+void write_variant_record(const fs::path& dir, const SweepVariant& v, const std::string& fingerprint, const Outcome& o,
+                          double wall_s, int threads) {
+  std::ostringstream json;
+  const char* status = o.running                              ? "running"
+                       : o.exit_code == ExitCode::ok          ? "ok"
+                       : o.exit_code == ExitCode::interrupted ? "interrupted"
+                                                              : "failed";
+  json << "{\n  \"name\": " << json_string(v.name) << ",\n  \"status\": " << json_string(status)
+       << ",\n  \"exit_code\": " << (o.running ? "null" : std::to_string(to_int(o.exit_code))) << ",\n  \"message\": " << json_string(o.message)
+       << ",\n  \"fingerprint\": " << json_string(fingerprint) << ",\n  \"wall_s\": " << json_number(wall_s)
+       << ",\n  \"threads\": " << threads << ",\n  \"millsim_version\": " << json_string(MILLSIM_VERSION) << ",\n  \"values\": {";
+  for (std::size_t k = 0; k < v.values.size(); ++k) {
+    YAML::Emitter value;
+    value << YAML::Flow << v.values[k].second;
+    json << (k ? ", " : "") << json_string(v.values[k].first) << ": " << json_string(value.c_str());
+  }
+  json << "}\n}\n";
+  fs::create_directories(dir);
+  write_text_atomically(dir / "variant.json", json.str());
+}
+
+/// The record a variant's folder holds, or the one the pool set aside before starting it again.
+YAML::Node previous_record(const fs::path& dir) {
+  for (const char* name : {"variant.json", "variant.previous.json"})
+    if (fs::exists(dir / name)) try {
+        return YAML::LoadFile((dir / name).string());
+      } catch (const YAML::Exception&) {
+      }
+  return {};
+}
+
+}  // namespace sweep_detail
+
+using namespace sweep_detail;
+
+namespace {
 
 const SweepVariant& find_variant(const Sweep& sweep, const std::string& name) {
   for (const SweepVariant& v : sweep.variants)
@@ -181,32 +217,7 @@ bool variant_done(const Sweep& sweep, const fs::path& dir, const std::string& fi
   return sweep.base_is_study ? fs::exists(dir / "study.csv") : run_ok(dir);
 }
 
-struct Outcome {
-  ExitCode exit_code = ExitCode::ok;
-  std::string message;
-  bool running = false;  ///< the record a variant starts with: no exit code yet
-};
 
-void write_variant_record(const fs::path& dir, const SweepVariant& v, const std::string& fingerprint, const Outcome& o,
-                          double wall_s, int threads) {
-  std::ostringstream json;
-  const char* status = o.running                              ? "running"
-                       : o.exit_code == ExitCode::ok          ? "ok"
-                       : o.exit_code == ExitCode::interrupted ? "interrupted"
-                                                              : "failed";
-  json << "{\n  \"name\": " << json_string(v.name) << ",\n  \"status\": " << json_string(status)
-       << ",\n  \"exit_code\": " << (o.running ? "null" : std::to_string(to_int(o.exit_code))) << ",\n  \"message\": " << json_string(o.message)
-       << ",\n  \"fingerprint\": " << json_string(fingerprint) << ",\n  \"wall_s\": " << json_number(wall_s)
-       << ",\n  \"threads\": " << threads << ",\n  \"millsim_version\": " << json_string(MILLSIM_VERSION) << ",\n  \"values\": {";
-  for (std::size_t k = 0; k < v.values.size(); ++k) {
-    YAML::Emitter value;
-    value << YAML::Flow << v.values[k].second;
-    json << (k ? ", " : "") << json_string(v.values[k].first) << ": " << json_string(value.c_str());
-  }
-  json << "}\n}\n";
-  fs::create_directories(dir);
-  write_text_atomically(dir / "variant.json", json.str());
-}
 
 Outcome run_variant_here(const Sweep& sweep, const VariantInputs& in, PluginRegistry& registry, const fs::path& dir,
                          const SweepOptions& options) {
@@ -325,20 +336,6 @@ fs::path run_sweep_prerequisites(const Sweep& sweep, PluginRegistry& registry, c
   return state;
 }
 
-namespace {
-
-/// The record a variant's folder holds, or the one the pool set aside before starting it again.
-YAML::Node previous_record(const fs::path& dir) {
-  for (const char* name : {"variant.json", "variant.previous.json"})
-    if (fs::exists(dir / name)) try {
-        return YAML::LoadFile((dir / name).string());
-      } catch (const YAML::Exception&) {
-      }
-  return {};
-}
-
-}  // namespace
-
 ExitCode run_sweep_variant(const Sweep& sweep, const std::string& name, PluginRegistry& registry, const SweepOptions& options) {
   const SweepVariant& variant = find_variant(sweep, name);
   const fs::path dir = variant_dir(sweep_output_dir(sweep, options), name);
@@ -376,217 +373,6 @@ ExitCode run_sweep_variant(const Sweep& sweep, const std::string& name, PluginRe
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   write_variant_record(dir, variant, fingerprint, outcome, earlier_wall + wall, options.threads);
   return outcome.exit_code;
-}
-
-// ---- the local pool ----
-
-namespace {
-
-struct Child {
-  pid_t pid;
-  std::size_t variant;
-  std::chrono::steady_clock::time_point start;
-};
-
-pid_t spawn_variant(const Sweep& sweep, const SweepVariant& v, const SweepOptions& options, const fs::path& out) {
-  std::vector<std::string> args{options.executable.string(), "run", sweep.file.string(), "--variant=" + v.name,
-                                "-o", out.string(), "--threads", std::to_string(options.threads)};
-  for (const std::string& o : options.sweep_overrides) args.insert(args.end(), {"--set", o});
-  for (const fs::path& folder : options.plugin_folders) args.insert(args.end(), {"--plugin-path", folder.string()});
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const fs::path log = out / "logs" / (v.name + ".log");
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  pid_t pid = -1;
-  const int error = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (error != 0) throw std::runtime_error("cannot start " + options.executable.string() + ": " + std::strerror(error));
-  return pid;
-}
-
-std::string duration_text(double seconds) {
-  std::ostringstream out;
-  const long s = std::lround(seconds);
-  if (s >= 3600) out << s / 3600 << "h" << std::setw(2) << std::setfill('0') << (s % 3600) / 60 << "m";
-  else out << s / 60 << "m" << std::setw(2) << std::setfill('0') << s % 60 << "s";
-  return out.str();
-}
-
-/// A failed child's code: what it exited with, a failure even where that reads ok.
-ExitCode failure_code(int exited_with) {
-  const ExitCode code = exit_code_from_int(exited_with);
-  return code == ExitCode::ok ? ExitCode::other : code;
-}
-
-/// Whether a child's variant.json says ok; a child that ended without a final record (a signal,
-/// a crash, an early exit) gets a failed one.
-bool child_succeeded(const SweepVariant& v, const fs::path& out, int status, const SweepOptions& options) {
-  const fs::path dir = variant_dir(out, v.name);
-  const YAML::Node record = fs::exists(dir / "variant.json") ? previous_record(dir) : YAML::Node();
-  const std::string recorded = record.IsMap() ? record["status"].as<std::string>("") : "";
-  if (recorded == "ok" || recorded == "failed" || recorded == "interrupted")
-    return recorded == "ok" && WIFEXITED(status) && exit_code_from_int(WEXITSTATUS(status)) == ExitCode::ok;
-  std::ostringstream why;
-  if (WIFSIGNALED(status)) why << "the variant's process ended by signal " << WTERMSIG(status);
-  else why << "the variant's process exited with code " << WEXITSTATUS(status) << " without a result";
-  why << " (log: " << (out / "logs" / (v.name + ".log")).string() << ")";
-  const std::string fingerprint = record.IsMap() ? record["fingerprint"].as<std::string>("") : "";
-  write_variant_record(dir, v, fingerprint, {WIFSIGNALED(status) ? ExitCode::other : failure_code(WEXITSTATUS(status)), why.str()}, NAN,
-                       options.threads);
-  return false;
-}
-
-/// While a pool runs: SIGINT and SIGTERM (Ctrl-C, a scheduler's time limit) are noted and the
-/// children stopped; children still running when the pool leaves (a signal, an error) are
-/// terminated and reaped, never left to write on.
-struct PoolGuard {
-  std::vector<Child>& running;
-  const StopSignals signals;
-  struct sigaction old_child {};
-  explicit PoolGuard(std::vector<Child>& r) : running(r) {
-    struct sigaction child {};
-    child.sa_handler = SIG_DFL;  // an inherited SIG_IGN would let the kernel reap the children before waitpid
-    sigemptyset(&child.sa_mask);
-    sigaction(SIGCHLD, &child, &old_child);
-  }
-  ~PoolGuard() {
-    for (const Child& c : running) kill(c.pid, SIGTERM);
-    for (const Child& c : running) waitpid(c.pid, nullptr, 0);
-    sigaction(SIGCHLD, &old_child, nullptr);
-  }
-};
-
-/// One pool per sweep folder at a time: a second would remove folders the first writes.
-struct FolderLock {
-  int fd = -1;
-  explicit FolderLock(const fs::path& out) {
-    const fs::path file = out / ".sweep.lock";
-    fd = open(file.c_str(), O_RDWR | O_CREAT, 0644);
-    if (fd < 0) throw std::runtime_error("cannot open " + file.string() + ": " + std::strerror(errno));
-    if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
-      close(fd);
-      throw InputError(out.string() + ": another millsim is running this sweep folder (" + file.string() + " is locked)");
-    }
-  }
-  ~FolderLock() { close(fd); }  // closing releases the lock
-};
-
-}  // namespace
-
-double logged_eta_s(const fs::path& log) {
-  std::ifstream in(log, std::ios::binary);
-  if (!in) return -1.0;
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  in.seekg(std::max<std::streamoff>(0, size - 4096));  // the last progress lines
-  const std::string tail((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::size_t at = tail.rfind("ETA ");
-  if (at == std::string::npos) return -1.0;
-  const double eta = parse_duration(tail.c_str() + at + 4);
-  if (eta < 0.0) return -1.0;
-  // the line is as old as the log's last write (a line comes every 5 % of a run)
-  const double age_s = std::chrono::duration<double>(fs::file_time_type::clock::now() - fs::last_write_time(log)).count();
-  return std::max(0.0, eta - std::max(0.0, age_s));
-}
-
-double sweep_time_left(const std::vector<double>& running_left, std::size_t waiting, double mean_s, int jobs) {
-  double work = mean_s * static_cast<double>(waiting), longest = 0.0;
-  for (double left : running_left) {
-    work += left;
-    longest = std::max(longest, left);
-  }
-  return std::max(work / std::max(1, jobs), longest);
-}
-
-ExitCode run_sweep(const Sweep& sweep, PluginRegistry& registry, const SweepOptions& options) {
-  std::vector<std::string> notes;
-  validate_variants(sweep, registry, &notes);
-  for (const std::string& note : notes) sink(options) << "sweep " << sweep.name << ": note: " << note << "\n";
-  const fs::path out = sweep_output_dir(sweep, options);
-  fs::create_directories(out / "logs");
-  const FolderLock lock(out);
-  const fs::path state = run_sweep_prerequisites(sweep, registry, options);
-  std::vector<std::size_t> waiting;
-  std::size_t done = 0, failed = 0, interrupted = 0;
-  for (std::size_t i = 0; i < sweep.variants.size(); ++i) {
-    const SweepVariant& v = sweep.variants[i];
-    if (variant_finished(sweep, out, v, state, registry)) ++done;
-    else waiting.push_back(i);
-  }
-  sink(options) << "sweep " << sweep.name << ": " << sweep.variants.size() << " variants, " << done << " done before, "
-                << waiting.size() << " to run, " << options.jobs << " at a time with " << options.threads << " thread"
-                << (options.threads == 1 ? "" : "s") << " each; logs in " << (out / "logs").string() << "\n";
-  std::vector<Child> running;
-  const PoolGuard guard(running);
-  std::vector<double> walls;
-  auto last_line = std::chrono::steady_clock::now();
-  auto progress = [&] {
-    std::ostringstream line;
-    line << "sweep " << sweep.name << ": " << done << "/" << sweep.variants.size() << " done, " << failed << " failed, "
-         << (interrupted > 0 ? std::to_string(interrupted) + " interrupted, " : "") << running.size() << " running, "
-         << waiting.size() << " waiting";
-    if (!walls.empty() && (running.size() + waiting.size()) > 0) {
-      double mean = 0.0;
-      for (double w : walls) mean += w / static_cast<double>(walls.size());
-      const auto now = std::chrono::steady_clock::now();
-      std::vector<double> running_left;
-      for (const Child& c : running) {  // a variant slower than the mean (a smaller dt) says what it has left
-        const double by_mean = mean - std::chrono::duration<double>(now - c.start).count();
-        running_left.push_back(std::max({0.0, by_mean, logged_eta_s(out / "logs" / (sweep.variants[c.variant].name + ".log"))}));
-      }
-      line << "; ETA " << duration_text(sweep_time_left(running_left, waiting.size(), mean, options.jobs));
-    }
-    sink(options) << line.str() << std::endl;
-    last_line = std::chrono::steady_clock::now();
-  };
-  std::reverse(waiting.begin(), waiting.end());  // pop_back takes them in the file's order
-  while (!waiting.empty() || !running.empty()) {
-    if (StopSignals::noted() != 0)
-      throw InterruptedError("sweep " + sweep.name + " interrupted by signal " + std::to_string(StopSignals::noted()) + " with " +
-                             std::to_string(running.size()) + " variant(s) running (stopped with a checkpoint); a rerun goes on");
-    bool changed = false;
-    while (!waiting.empty() && static_cast<int>(running.size()) < std::max(1, options.jobs)) {
-      const std::size_t i = waiting.back();
-      waiting.pop_back();
-      const fs::path dir = variant_dir(out, sweep.variants[i].name);
-      // its old record is set aside: a child that ends before writing a new one cannot leave an old "ok"
-      if (fs::exists(dir / "variant.json")) fs::rename(dir / "variant.json", dir / "variant.previous.json");
-      running.push_back({spawn_variant(sweep, sweep.variants[i], options, out), i, std::chrono::steady_clock::now()});
-      changed = true;
-    }
-    for (auto it = running.begin(); it != running.end();) {
-      int status = 0;
-      const pid_t ended = waitpid(it->pid, &status, WNOHANG);
-      if (ended == 0) {
-        ++it;
-        continue;
-      }
-      if (ended < 0) status = W_EXITCODE(1, 0);  // lost (ECHILD): recorded as failed without a result
-      const SweepVariant& v = sweep.variants[it->variant];
-      walls.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - it->start).count());
-      const bool ok = child_succeeded(v, out, status, options);
-      ++done;
-      if (!ok && WIFEXITED(status) && exit_code_from_int(WEXITSTATUS(status)) == ExitCode::interrupted) {  // a signal to the variant alone
-        ++interrupted;
-        sink(options) << "sweep " << sweep.name << ": variant " << v.name
-                      << " interrupted with a checkpoint (a rerun goes on from it)\n";
-      } else if (!ok) {
-        ++failed;
-        sink(options) << "sweep " << sweep.name << ": variant " << v.name << " failed (see "
-                      << (variant_dir(out, v.name) / "variant.json").string() << ")\n";
-      }
-      it = running.erase(it);
-      changed = true;
-    }
-    if (changed || std::chrono::steady_clock::now() - last_line > std::chrono::seconds(60)) progress();
-    if (!running.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  }
-  for (const std::string& line : report_sweep(out)) sink(options) << line << "\n";
-  return failed > 0 ? ExitCode::numerical : interrupted > 0 ? ExitCode::interrupted : ExitCode::ok;
 }
 
 namespace sweep_detail {

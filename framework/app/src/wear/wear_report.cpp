@@ -1,4 +1,4 @@
-#include <millsim/app/report/report.hpp>
+#include <millsim/io/csv.hpp>
 #include <millsim/app/scene/plate.hpp>
 #include <millsim/app/wear/wear_report.hpp>
 #include <millsim/error.hpp>
