@@ -1,5 +1,5 @@
-# Industrial mill, 500 mm axial slice (for comparison with the 250 mm one), 1D mesh, periodic along the axis (docs/wear.md#the-industrial-slice;
-# SPEC stages 1-2). The 5.8 m cement mill's first compartment at 13.48 rpm (76.75 % of critical with
+# Industrial mill, 500 mm axial slice (for comparison with the 250 mm one), 1D mesh, periodic along the axis (docs/wear.md#the-industrial-slice).
+# The 5.8 m cement mill's first compartment at 13.48 rpm (76.75 % of critical with
 # the 2.9 m shell radius) with the 36 Duolift plates of the 2383 h profile
 # (liners/duolift_5p8m_2383h.csv, docs/decisions.md D47). 5,187 balls of 70 mm: the real charge's
 # mass in 250 mm; 10,375 in this 500 mm slice. kn = kt = 2.5e6 N/m, e = 0.3 (cn from the lightest ball pair's m/2, 937 N s/m, for

@@ -1,5 +1,5 @@
 # Step-size sensitivity (docs/wear-study.md#step-size-sensitivity): study-1d-4-steps.yaml's steps
-# with twice its calibrated K. SPEC: the result is linear in K when steps are small, so this
+# with twice its calibrated K. The result is linear in K when steps are small, so this
 # study's profile at 2383 + d hours should match study-1d-4-steps' at 2383 + 2 d; the outputs are
 # the halves of study-1d-4-steps' (tools/wear/step_sensitivity.sh runs both and compares).
 study:

@@ -1,5 +1,5 @@
-# The multi-step liner-wear study on the 250 mm periodic slice with the 1D mesh (SPEC 4 stages 1-8;
-# docs/wear-study.md): 4 steps (2383, 12120, 23669, 33034 -> 41541 h), one relaxation pass, K
+# The multi-step liner-wear study on the 250 mm periodic slice with the 1D mesh
+# (docs/wear-study.md): 4 steps (2383, 12120, 23669, 33034 -> 41541 h), one relaxation pass, K
 # calibrated first on the measured 2383, 7060 and 12120 h profiles (DEM runs on the 2383 h liner -
 # step 1's own run - and on the 7060 h liner). Run: build/bin/millsim run scenarios/industrial-wear/study-1d-4-steps.yaml --threads 2
 study:

@@ -1,4 +1,4 @@
-# The 1D study with 8 steps and no smoothing (SPEC 4 stage 8's second reference choice;
+# The 1D study with 8 steps and no smoothing (a reference for the step-size choice;
 # docs/wear-study.md): a DEM run at every measured time through 12120 h, then about every 5,000 h,
 # on the 250 mm periodic slice. K: study-1d-4-steps.yaml's calibrated K (run as far as its
 # calibration first when runs/study-1d-4-steps has none).

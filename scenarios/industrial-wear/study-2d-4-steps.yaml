@@ -1,6 +1,6 @@
 # The 2D study: unstructured mesh on the 250 mm slice between frictionless walls (walls order the
-# balls in axial lanes, so grooves can start; SPEC 4), 4 steps with 2 relaxation passes, 8 recorded
-# rotations per step (SPEC 4 stage 2 for a 2D mesh). K: study-1d-4-steps.yaml's calibrated K.
+# balls in axial lanes, so grooves can start; docs/wear-study.md), 4 steps with 2 relaxation passes, 8 recorded
+# rotations per step (a 2D mesh needs more to converge: docs/wear.md). K: study-1d-4-steps.yaml's calibrated K.
 # Long: about 9 rotations of the 2D slice per step (docs/wear-study.md).
 study:
   type: wear

@@ -38,7 +38,7 @@ struct Figure {
 
 struct VariantRow {
   std::string name, status = "not run", message;
-  int exit_code = -1;
+  int exit_code = no_exit_code;
   double wall_s = NAN;
   std::vector<std::string> values;  ///< per swept key, as the variant resolved it
   std::map<std::string, Figure> figures;
@@ -146,7 +146,7 @@ VariantRow read_row(const fs::path& out, const YAML::Node& info, const YAML::Nod
   const YAML::Node record = YAML::LoadFile((dir / "variant.json").string());
   row.status = record["status"].as<std::string>("failed");
   if (row.status == "running") row.status = "interrupted";  // a record a variant starts with, never finished
-  row.exit_code = record["exit_code"].as<int>(-1);
+  row.exit_code = record["exit_code"].as<int>(no_exit_code);
   row.message = record["message"].as<std::string>("");
   row.wall_s = record["wall_s"].IsNull() ? NAN : record["wall_s"].as<double>(NAN);
   if (row.status != "ok") return row;

@@ -20,6 +20,9 @@ enum class ExitCode : int {
 
 constexpr int to_int(ExitCode code) { return static_cast<int>(code); }
 
+/// What a sweep's tables write for a variant without a code yet (running, or no record).
+inline constexpr int no_exit_code = -1;
+
 /// The code an int stands for (as read back from summary.json or a child process); codes
 /// millsim never writes read as ExitCode::other.
 MILLSIM_API ExitCode exit_code_from_int(int code);
