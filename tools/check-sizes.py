@@ -57,7 +57,7 @@ def code_only(text):
 
 
 SCOPE = re.compile(r"^(template\s*<.*>\s*)?(\w+\s+)*(namespace|class|struct|union|enum)\b")
-QUALIFIERS = re.compile(r"^(\s*(const|noexcept(\s*\([^()]*\))?|override|final|mutable|volatile|&&?|->\s*[\w:<>,\s*&]+))*\s*$")
+QUALIFIERS = re.compile(r"^(\s*(const|noexcept|override|final|mutable|volatile|try|&&?|->\s*[\w:<>,\s*&]+))*\s*$")
 
 
 def closing_paren(text, open_at):
@@ -72,21 +72,36 @@ def closing_paren(text, open_at):
     return -1
 
 
+def last_group(text):
+    """Where the last top-level parenthesised group of `text` ends, or -1."""
+    depth = 0
+    for k in range(len(text) - 1, -1, -1):
+        if text[k] == ")":
+            if depth == 0:
+                return k
+            depth += 1
+        elif text[k] == "(":
+            depth -= 1
+    return -1
+
+
 def brace_kind(statement):
     """What a '{' at namespace or class scope opens, from the statement before it: 'f' a function
-    body, 'i' a member's brace initialiser in a constructor's list, 's' anything else."""
+    body, 'i' a member's brace initialiser in a constructor's list, 's' anything else. The
+    parameter list is the first group (`f(int) : a_{x}, b_(y) {` is a constructor whatever its
+    initialisers) or, without an initialiser list, the last (`operator()(int) const`, a trailing
+    `-> decltype(x)`, a function-try-block)."""
     text = statement.strip()
     if not text or SCOPE.match(text) or text.endswith("=") or "(" not in text:
         return "s"
     close = closing_paren(text, text.index("("))
     if close < 0:
         return "s"
-    after = text[close + 1:]
-    if QUALIFIERS.match(after):
-        return "f"
-    if after.lstrip().startswith(":"):  # an initialiser list: the body follows its last ')' or '}'
+    after = text[close + 1:].lstrip()
+    if after.startswith(":") and not after.startswith("::"):  # an initialiser list: the body follows its last ')' or '}'
         return "f" if text[-1] in ")}" else "i"
-    return "s"
+    end = last_group(text)
+    return "f" if end >= 0 and QUALIFIERS.match(text[end + 1:]) else "s"
 
 
 def function_lengths(path):

@@ -331,6 +331,9 @@ TEST_CASE("a bad study file is refused with file:line before anything runs", "[s
   CHECK(smoother.exit_code == 2);
   CHECK_THAT(smoother.output, Contains("study.smoother.passes"));
   CHECK(!fs::exists(dir2 / "out"));
+  auto segments = run(cli + " check " + quoted(dir2 / "study.yaml") + " --set study.calibration.segments=0");
+  CHECK(segments.exit_code == 2);
+  CHECK_THAT(segments.output, Contains("study.calibration.segments") && Contains("expected a whole number >= 1"));
   auto model = run(cli + " check " + quoted(dir2 / "study.yaml") + " --set study.wear_model=finnie");
   CHECK(model.exit_code == 2);
   CHECK_THAT(model.output, Contains("no wear model 'finnie'"));

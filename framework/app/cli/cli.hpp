@@ -1,5 +1,5 @@
 #pragma once
-// The `millsim` command line's parts (docs/cli.md): one function per subcommand adds it, its
+// The `millsim` command line's parts (docs/architecture.md#where-to-add; README.md): one function per subcommand adds it, its
 // options and its action to the app; main() parses and runs the one chosen.
 #include <millsim/app/run/exit_code.hpp>
 #include <millsim/registry.hpp>

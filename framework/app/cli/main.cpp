@@ -1,5 +1,5 @@
 // The `millsim` command line: run, check, timestep, mesh, report, wear, real-wear and plugins
-// (docs/cli.md). Each subcommand is added by its own function (cli.hpp); this parses, runs the
+// (docs/architecture.md#where-to-add; README.md). Each subcommand is added by its own function (cli.hpp); this parses, runs the
 // chosen one and turns an error into its message and exit code (millsim/app/run/exit_code.hpp).
 #include "cli.hpp"
 

@@ -51,7 +51,7 @@ MillInfo read_mill_info(const fs::path& run_dir) {
     derived[item.first.as<std::string>()] = item.second.as<double>();
   const std::vector<MillFacts> mills = MillFacts::read_from(derived);
   if (mills.empty()) return info;
-  const MillFacts& mill = mills.front();
+  const MillFacts& mill = mills.back();  // several mills: the last by name, as the numbers were read before
   info.shell_radius = 0.5 * mill.shell_diameter_m;
   info.inner_radius = 0.5 * mill.inner_diameter_m;
   info.mean_radius = 0.5 * mill.mean_diameter_m;

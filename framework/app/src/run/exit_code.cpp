@@ -2,8 +2,6 @@
 #include <millsim/app/wear/liner_update.hpp>
 #include <millsim/error.hpp>
 
-#include <stdexcept>
-
 namespace millsim {
 
 ExitCode exit_code_from_int(int code) {
@@ -23,17 +21,6 @@ ExitCode exit_code_of(const std::exception& error) {
   if (dynamic_cast<const GeometryError*>(&error)) return ExitCode::numerical;
   if (dynamic_cast<const InterruptedError*>(&error)) return ExitCode::interrupted;
   return ExitCode::other;
-}
-
-void throw_for_exit_code(ExitCode code, const std::string& message) {
-  switch (code) {
-    case ExitCode::ok: return;
-    case ExitCode::input: throw InputError(message);
-    case ExitCode::numerical: throw NumericalError(message);
-    case ExitCode::interrupted: throw InterruptedError(message);
-    case ExitCode::other: break;
-  }
-  throw std::runtime_error(message);
 }
 
 }  // namespace millsim

@@ -38,28 +38,32 @@ struct MeasuredInterval {
 /// run) and the real height-loss rate per master facet between its two profiles.
 std::vector<MeasuredInterval> measure_intervals(const StudyRun& s, const fs::path& first_run, double first_end_s) {
   const WearStudy& study = s.study;
-  std::vector<MeasuredInterval> intervals;
+  std::vector<fs::path> run_dirs;  // every DEM run first, then their rates
   for (auto it = study.calibration_profiles.begin(); std::next(it) != study.calibration_profiles.end(); ++it) {
-    fs::path run_dir = first_run;
-    if (it != study.calibration_profiles.begin()) {
-      run_dir = s.out / "calibration" / hours_text(it->first) / "run";
-      s.ensure_run(run_dir,
-                   s.continued(first_run / "final_state.h5", first_end_s,
-                               ".profile='" + fs::absolute(it->second).string() + "'"),
-                   "calibration run on the " + hours_text(it->first) + " profile");
-    }
+    run_dirs.push_back(first_run);
+    if (it == study.calibration_profiles.begin()) continue;
+    run_dirs.back() = s.out / "calibration" / hours_text(it->first) / "run";
+    s.ensure_run(run_dirs.back(),
+                 s.continued(first_run / "final_state.h5", first_end_s, ".profile='" + fs::absolute(it->second).string() + "'"),
+                 "calibration run on the " + hours_text(it->first) + " profile");
+  }
+  std::vector<MeasuredInterval> intervals;
+  auto it = study.calibration_profiles.begin();
+  for (const fs::path& run_dir : run_dirs) {
     const RunWear dem = read_run_wear(run_dir, s);
-    const double from_h = it->first, to_h = std::next(it)->first;
+    const auto next = std::next(it);
+    const double from_h = it->first, to_h = next->first;
     // a 1D mesh's real wear on its own segments; a 2D mesh's on the study's calibration segments
     const int segments = dem.map.one_dimensional ? static_cast<int>(dem.map.masters()) : study.calibration_segments;
-    const RealWear real = real_wear(read_profile_csv(it->second), read_profile_csv(std::next(it)->second), s.mill.plates,
-                                    segments, to_h - from_h);
+    const RealWear real =
+        real_wear(read_profile_csv(it->second), read_profile_csv(next->second), s.mill.plates, segments, to_h - from_h);
     MeasuredInterval in{{from_h, to_h, dem.master_rate, {}}, {}};
     for (std::size_t m = 0; m < dem.map.masters(); ++m) {
       in.x_mm.push_back(nominal_plate_x_mm(dem.map.angle[m], dem.map.sector()));
       in.data.real_rate.push_back(interpolate(real.angle, real.rate, dem.map.angle[m]));
     }
     intervals.push_back(std::move(in));
+    it = next;
   }
   return intervals;
 }

@@ -1,4 +1,4 @@
-// The local pool of a sweep (docs/sweeps.md#running-a-sweep): every unfinished variant as a child
+// The local pool of a sweep (docs/sweeps.md#running-locally): every unfinished variant as a child
 // process `millsim run SWEEP --variant NAME`, `jobs` at a time, with a progress line and an ETA;
 // signals stop the children with their checkpoints.
 #include <millsim/app/run/progress_duration.hpp>
@@ -206,7 +206,7 @@ class Pool {
         ++it;
         continue;
       }
-      if (ended < 0) status = W_EXITCODE(1, 0);  // lost (ECHILD): recorded as failed without a result
+      if (ended < 0) status = W_EXITCODE(to_int(ExitCode::other), 0);  // lost (ECHILD): failed without a result
       const SweepVariant& v = sweep_.variants[it->variant];
       walls_.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - it->start).count());
       const bool ok = child_succeeded(v, out_, status, options_);
@@ -276,7 +276,8 @@ ExitCode run_sweep(const Sweep& sweep, PluginRegistry& registry, const SweepOpti
   sink(options) << "sweep " << sweep.name << ": " << sweep.variants.size() << " variants, " << done << " done before, "
                 << waiting.size() << " to run, " << options.jobs << " at a time with " << options.threads << " thread"
                 << (options.threads == 1 ? "" : "s") << " each; logs in " << (out / "logs").string() << "\n";
-  const ExitCode code = Pool(sweep, options, out, std::move(waiting), done).run();
+  Pool pool(sweep, options, out, std::move(waiting), done);  // its guard holds the signals through the report too
+  const ExitCode code = pool.run();
   for (const std::string& line : report_sweep(out)) sink(options) << line << "\n";
   return code;
 }

@@ -1,8 +1,7 @@
 #pragma once
 /// millsim's exit codes, the only place they are spelled (docs/architecture.md#exit-codes): what
 /// the command returns, summary.json's `exit_code` and a sweep variant's record. Library code
-/// throws the typed errors of millsim/error.hpp; exit_code_of maps one to its code, and
-/// throw_for_exit_code turns a finished run's code back into the error a caller throws.
+/// throws the typed errors of millsim/error.hpp; exit_code_of maps one to its code.
 #include <millsim/export.hpp>
 
 #include <exception>
@@ -29,9 +28,5 @@ MILLSIM_API ExitCode exit_code_from_int(int code);
 
 /// The code the CLI returns for an exception that ended a command.
 MILLSIM_API ExitCode exit_code_of(const std::exception& error);
-
-/// Throws the error that `code` stands for with `message` (InterruptedError, NumericalError,
-/// InputError, or std::runtime_error for ExitCode::other); returns for ExitCode::ok.
-MILLSIM_API void throw_for_exit_code(ExitCode code, const std::string& message);
 
 }  // namespace millsim
