@@ -254,6 +254,22 @@ TEST_CASE("a study finds the drive power in the file its energy recorder is told
   CHECK(step["power_W"].as<double>() > 0.0);
 }
 
+TEST_CASE("a study settles and records for fractions of a rotation", "[study]") {
+  const fs::path dir = small_study("fractions");
+  // 40 rpm: 1.5 s a rotation; step 1 from rest 1 + 1 rotations (to 3 s), step 2 settles 0.5 and records 1
+  const auto ran = run(cli + " run " + quoted(dir / "study.yaml") + " -o " + quoted(dir / "out") + " -q --threads 1" +
+                       " --set study.wear_constant=1e-13 --set study.settle_rotations=0.5 --set 'study.outputs=[200]'");
+  INFO(ran.output);
+  REQUIRE(ran.exit_code == 0);
+  const YAML::Node summary = YAML::LoadFile((dir / "out/steps/2_100h/run/summary.json").string());
+  CHECK(summary["simulated_s"].as<double>() == Approx(3.0 + 1.5 * 1.5).epsilon(1e-6));
+  const std::string record = read_text(dir / "out/steps/2_100h/run/run.yaml");
+  CHECK_THAT(record, Contains("wear.0.record_from=3.75"));
+  const auto zero = run(cli + " check " + quoted(dir / "study.yaml") + " --set study.record_rotations=0");
+  CHECK(zero.exit_code == 2);
+  CHECK_THAT(zero.output, Contains("study.record_rotations") && Contains("out of range"));
+}
+
 TEST_CASE("a resumed wear study skips finished steps and ends bitwise as the uninterrupted one", "[study]") {
   const fs::path full = small_study("resume_full"), parts = small_study("resume_parts");
   REQUIRE(run(cli + " run " + quoted(full / "study.yaml") + " -o " + quoted(full / "out") + " -q --threads 1").exit_code == 0);

@@ -144,9 +144,9 @@ const ParamSpecs& study_specs() {
       ParamSpec::number_list("outputs", "h", "hours at which profiles are written (between the first and last step)").with_default("[]"),
       ParamSpec::string("measured", "measured profiles CSV for the report (x_mm, <h>h_avg or <h>h_max and _min)").with_default("null"),
       ParamSpec::number("shell_radius", "m", "the shell radius: the datum of heights and of the measured profiles").positive(),
-      ParamSpec::integer("first_rotations", "rotations from rest before recording (first step)").with_default("2").at_least(0),
-      ParamSpec::integer("settle_rotations", "rotations on a new liner before recording (later steps)").with_default("1").at_least(0),
-      ParamSpec::integer("record_rotations", "recorded rotations per step").with_default("3").at_least(1),
+      ParamSpec::number("first_rotations", "-", "rotations from rest before recording (first step)").with_default("2").non_negative(),
+      ParamSpec::number("settle_rotations", "-", "rotations on a new liner before recording (later steps)").with_default("1").non_negative(),
+      ParamSpec::number("record_rotations", "-", "recorded rotations per step").with_default("3").positive(),
       ParamSpec::number("life_limit_mm", "mm", "smallest plate height above the shell the liner may reach").with_default("0").non_negative()};
   return specs;
 }
@@ -235,9 +235,9 @@ WearStudy read_wear_study_file(const fs::path& file, const std::vector<std::stri
   read_wear_constant(check, block["wear_constant"], p.node("wear_constant"), study);
   read_study_hours(check, block, p, study);
   study.shell_radius = p.number("shell_radius");
-  study.first_rotations = static_cast<int>(p.integer("first_rotations"));
-  study.settle_rotations = static_cast<int>(p.integer("settle_rotations"));
-  study.record_rotations = static_cast<int>(p.integer("record_rotations"));
+  study.first_rotations = p.number("first_rotations");
+  study.settle_rotations = p.number("settle_rotations");
+  study.record_rotations = p.number("record_rotations");
   study.life_limit_mm = p.number("life_limit_mm");
   study.smoother = p.node("smoother");
   smoother_params(check, block["smoother"], study.smoother, registry);

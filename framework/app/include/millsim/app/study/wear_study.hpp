@@ -49,7 +49,7 @@ struct MILLSIM_API WearStudy {
   std::vector<double> outputs;      ///< hours at which profiles are written
   std::filesystem::path measured;   ///< measured profiles CSV (x_mm, <h>h_avg or <h>h_max/_min), may be empty
   double shell_radius = 0.0;        ///< m, the datum of the measured heights
-  int first_rotations = 2, settle_rotations = 1, record_rotations = 3;
+  double first_rotations = 2, settle_rotations = 1, record_rotations = 3;  ///< of the mill; fractions allowed
   double life_limit_mm = 0.0;       ///< smallest plate height above the shell the liner may reach
   std::filesystem::path output_dir;
   std::vector<std::string> scenario_overrides;  ///< --set of the study file's `set:` list

@@ -1,0 +1,155 @@
+#!/usr/bin/env python3
+"""The table and plot of tools/bench/wear-time-vs-error.sh from its variants' study folders.
+
+    wear_time_vs_error.py RUNS_DIR MILLSIM TABLE.md PLOT.png
+
+Per finished variant (a folder with report.md and wall_s): its wall time on 2 cores; the profile
+RMS against the measured profiles at 7060 and 12120 h (study.csv); the RMS difference of its
+profiles at 23669 and 41541 h from reference-seed1's (the reference's own noise: reference-seed2
+against reference-seed1); the calibrated K (wear_constant.txt); c_k, the last rotation's
+convergence of the study's wear model in step 1's run (`millsim wear`, docs/wear.md). Writes the
+table (Markdown) and a plot of wall time against each error with the Pareto front marked.
+"""
+import csv
+import math
+import os
+import pathlib
+import subprocess
+import sys
+
+OUTPUT_HOURS = (7060, 12120)   # measured profiles in the repository (data/duolift_5p8m_profiles.csv)
+REFERENCE_HOURS = (23669, 41541)  # beyond the measurements: against the reference study
+REFERENCE, REFERENCE_TWIN = "reference-seed1", "reference-seed2"
+
+
+def rows_of(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(row for row in f if not row.startswith("#")))
+
+
+def profile(folder, hours):
+    path = folder / "profiles" / f"profile_{hours}h.csv"
+    return [float(r["z_mm"]) for r in rows_of(path)] if path.exists() else None
+
+
+def rms_between(a, b):
+    if a is None or b is None or len(a) != len(b):
+        return math.nan
+    return math.sqrt(sum((x - y) ** 2 for x, y in zip(a, b)) / len(a))
+
+
+def measured_rms(folder, hours):
+    for r in rows_of(folder / "study.csv"):
+        if abs(float(r["hours"]) - hours) < 1e-6:
+            return float(r["rms_mm"])
+    return math.nan
+
+
+def last_convergence(folder, millsim, model):
+    """c_k of `model` at the last recorded rotation of step 1's run, NaN with one rotation."""
+    run = folder / "steps" / "1_2383h" / "run"
+    out = folder / "step1_wear"
+    if not (out / "convergence.csv").exists():
+        subprocess.run([millsim, "wear", str(run), "-o", str(out), "--no-plots"], check=True,
+                       stdout=subprocess.DEVNULL)
+    values = [float(r["convergence"]) for r in rows_of(out / "convergence.csv") if r["model"] == model]
+    return values[-1] if values else math.nan
+
+
+def variant(folder, millsim, reference):
+    info = {r.split(":", 1)[0].strip(): r.split(":", 1)[1].strip()
+            for r in (folder / "study_info.yaml").read_text().splitlines() if ":" in r}
+    v = {"name": folder.name, "wall_min": float((folder / "wall_s").read_text()) / 60.0,
+         "K": float((folder / "wear_constant.txt").read_text()),
+         "settings": (folder / "settings").read_text().strip() if (folder / "settings").exists() else ""}
+    for h in OUTPUT_HOURS:
+        v[f"rms_{h}"] = measured_rms(folder, h)
+    for h in REFERENCE_HOURS:
+        v[f"ref_{h}"] = rms_between(profile(folder, h), profile(reference, h)) if reference else math.nan
+    v["c_k"] = last_convergence(folder, millsim, info.get("wear_model", "tangential_damping_energy"))
+    return v
+
+
+def pareto(points):
+    """Indices of the points no other point beats in both time and error (NaN errors left out)."""
+    front = []
+    for i, (t, e) in enumerate(points):
+        if math.isnan(e):
+            continue
+        if not any(t2 <= t and e2 <= e and (t2 < t or e2 < e) for j, (t2, e2) in enumerate(points)
+                   if j != i and not math.isnan(e2)):
+            front.append(i)
+    return front
+
+
+def fmt(x, digits=2):
+    return "-" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:.{digits}f}"
+
+
+def write_table(variants, path, runs_dir):
+    errors = [f"rms_{h}" for h in OUTPUT_HOURS] + [f"ref_{h}" for h in REFERENCE_HOURS]
+    lines = ["# The wear study's time against error", "",
+             "Written by `tools/bench/wear-time-vs-error.sh report` from the study folders in "
+             f"`{runs_dir}` (docs/performance.md#the-wear-studys-time-against-error). Wall time on 2 cores, "
+             "calibration included. RMS (mm): against the measured average profile at 7060 and 12120 h; "
+             "against reference-seed1's profile at 23669 and 41541 h (reference-seed2's row: the "
+             "reference's own noise). c_k: step 1's last rotation, the study's wear model. "
+             "On the Pareto front of wall time against an error: *.", "",
+             "| variant | wall (min) | RMS 7060 h | RMS 12120 h | vs ref 23669 h | vs ref 41541 h | K (m^2/N) | c_k | settings |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    fronts = {e: set(pareto([(v["wall_min"], v[e]) for v in variants])) for e in errors}
+    for i, v in enumerate(variants):
+        cells = [fmt(v[e]) + ("*" if i in fronts[e] else "") for e in errors]
+        lines.append(f"| {v['name']} | {fmt(v['wall_min'], 1)} | " + " | ".join(cells) +
+                     f" | {v['K']:.3e} | {fmt(v['c_k'], 3)} | `{v['settings'] or 'shipped'}` |")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text("\n".join(lines) + "\n")
+
+
+def plot(variants, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    errors = [(f"rms_{h}", f"RMS vs measured, {h} h (mm)") for h in OUTPUT_HOURS] + \
+             [(f"ref_{h}", f"RMS vs reference, {h} h (mm)") for h in REFERENCE_HOURS]
+    fig, axes = plt.subplots(2, 2, figsize=(11, 8))
+    for ax, (key, label) in zip(axes.flat, errors):
+        points = [(v["wall_min"], v[key]) for v in variants]
+        front = pareto(points)
+        for i, (v, (t, e)) in enumerate(zip(variants, points)):
+            if math.isnan(e):
+                continue
+            ax.plot(t, e, "o", color="C3" if i in front else "C0")
+            ax.annotate(v["name"], (t, e), fontsize=7, xytext=(3, 3), textcoords="offset points")
+        line = sorted((points[i] for i in front))
+        if line:
+            ax.plot(*zip(*line), "-", color="C3", lw=1, label="Pareto front")
+            ax.legend(fontsize=8)
+        ax.set_xlabel("wall time on 2 cores (min)")
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    fig.suptitle("1D periodic wear study: wall time against error")
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+
+
+def main():
+    runs_dir, millsim, table, image = pathlib.Path(sys.argv[1]), sys.argv[2], pathlib.Path(sys.argv[3]), pathlib.Path(sys.argv[4])
+    done = sorted(p for p in runs_dir.iterdir() if (p / "report.md").exists() and (p / "wall_s").exists())
+    reference = runs_dir / REFERENCE if (runs_dir / REFERENCE / "report.md").exists() else None
+    variants = [variant(p, millsim, reference if p.name != REFERENCE else None) for p in done]
+    order = {REFERENCE: 0, REFERENCE_TWIN: 1, "shipped": 2}
+    variants.sort(key=lambda v: (order.get(v["name"], 3), v["wall_min"]))
+    write_table(variants, table, runs_dir)
+    print(table.read_text())
+    if variants:
+        plot(variants, image)
+        print(f"wrote {table} and {image}")
+    waiting = sorted(p.name for p in runs_dir.iterdir() if p.is_dir() and p not in done)
+    if waiting:
+        print("not finished yet: " + ", ".join(waiting))
+
+
+if __name__ == "__main__":
+    main()
