@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs millsim's build and test dependencies from Debian packages. Idempotent: packages
+# Installs millsim's build and test dependencies from Debian packages (python3: the size rule's
+# check, tools/check-sizes.py, is a test). Idempotent: packages
 # already present are left as they are, and nothing is fetched when all are there.
 # --docs also installs what the plotting and study tools need (python3-matplotlib, numpy, yaml);
 # --checks what the checking build needs (tools/check-build.sh: clang, its sanitizer and libFuzzer
@@ -10,6 +11,7 @@ packages=(
   g++ cmake make pkg-config
   libyaml-cpp-dev libeigen3-dev libboost-dev libcli11-dev
   libhdf5-dev libvtk9-dev libgmsh-dev catch2
+  python3
 )
 case "${1:-}" in
   --docs) packages+=(python3-matplotlib python3-numpy python3-yaml) ;;
