@@ -66,7 +66,9 @@ Params smoother_params(const BlockValidator& check, const YAML::Node& where, con
 }
 
 /// K from a calibrated study's calibration.csv: the model's hour-weighted K ("all") or one interval's.
-double constant_from_calibration(const fs::path& folder, const std::string& model, const std::string& interval) {
+}  // namespace
+
+double study::calibrated_constant(const fs::path& folder, const std::string& model, const std::string& interval) {
   const fs::path file = folder / "calibration.csv";
   std::ifstream in(file);
   if (!in) throw InputError(file.string() + ": no such file (run the calibrated study first)");
@@ -87,6 +89,8 @@ double constant_from_calibration(const fs::path& folder, const std::string& mode
   }
   throw InputError(file.string() + ": no K for model " + model + " and interval " + interval);
 }
+
+namespace {
 
 void read_wear_constant(const BlockValidator& check, const YAML::Node& where, const YAML::Node& value, WearStudy& study) {
   if (value.IsMap()) {
@@ -270,8 +274,5 @@ PluginPtr<Smoother> study::make_smoother(const WearStudy& study, const PluginReg
                                    PluginArgs{params, no_scene, study.dir, out});
 }
 
-double study::calibrated_constant(const fs::path& folder, const std::string& model, const std::string& interval) {
-  return constant_from_calibration(folder, model, interval);
-}
 
 }  // namespace millsim

@@ -98,10 +98,10 @@ double known_constant(const StudyRun& s, const fs::path& k_file) {
 
 /// One step's geometry: the liner at each output hour inside the step and at its end, and
 /// step.json with the volumes and checks of each.
-void advance_step(const StudyRun& s, std::size_t i, const fs::path& run_dir, const PlateSurface& start, double k) {
+void advance_step(const StudyRun& s, std::size_t i, const fs::path& run_dir, const RunWear& wear, const PlateSurface& start,
+                  double k) {
   const WearStudy& study = s.study;
   const double from_h = study.steps[i], to_h = study.steps[i + 1];
-  const RunWear wear = read_run_wear(run_dir, s);
   const std::vector<double> rate = wear.plate_rate(study.model);
   std::vector<double> hours;
   for (double h : study.outputs)
@@ -179,9 +179,10 @@ fs::path run_wear_study(const WearStudy& study, PluginRegistry& registry, const 
     previous_run = run_dir;
     ++finished;
     if (fs::exists(step_dir / "step.json")) continue;  // finished before: a rerun goes on past it
-    const PlateSurface start = i == 0 ? read_run_wear(run_dir, s).plate : read_plate_file(start_plate);
+    const RunWear wear = read_run_wear(run_dir, s);
+    const PlateSurface start = i == 0 ? wear.plate : read_plate_file(start_plate);
     if (i == 0) write_liner(s, start, from_h, "the scenario's liner");
-    advance_step(s, i, run_dir, start, k);
+    advance_step(s, i, run_dir, wear, start, k);
     if (options.stop_after_steps >= 0 && finished >= options.stop_after_steps) return out;
   }
   for (const std::string& line : report_wear_study(out, true)) s.log() << line << "\n";
