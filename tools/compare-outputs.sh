@@ -12,8 +12,8 @@
 # every .csv and .vtp with cmp; the other files with cmp once the jobs' own folder in them is written
 # alike, and: summary.json and step.json without their wall times, memory and speed; run.yaml
 # without the working folder; the resolved files without their first line (the path they were
-# resolved from); report.md without its wall-time line; log files, which carry wall times, are
-# left out.
+# resolved from); report.md without its wall-time line; log files (wall times) and the plots'
+# .png files (written only where matplotlib is installed) are left out.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -67,10 +67,10 @@ compare_dirs() {
   while IFS= read -r rel; do
     if [ ! -e "$b/$rel" ]; then echo "only in $a: $rel"; differ=$((differ + 1)); continue; fi
     if compare_file "$a/$rel" "$b/$rel" "$(realpath "$a")" "$(realpath "$b")"; then same=$((same + 1)); else echo "differs: $rel"; differ=$((differ + 1)); fi
-  done < <(cd "$a" && find . -type f ! -name '*.log' ! -path './*.log' | sed 's|^\./||' | sort)
+  done < <(cd "$a" && find . -type f ! -name '*.log' ! -name '*.png' | sed 's|^\./||' | sort)
   while IFS= read -r rel; do
     [ -e "$a/$rel" ] || { echo "only in $b: $rel"; differ=$((differ + 1)); }
-  done < <(cd "$b" && find . -type f ! -name '*.log' | sed 's|^\./||' | sort)
+  done < <(cd "$b" && find . -type f ! -name '*.log' ! -name '*.png' | sed 's|^\./||' | sort)
   echo "compare-outputs: $same files identical, $differ differ or are missing"
   [ "$differ" -eq 0 ]
 }
