@@ -40,6 +40,12 @@ variants=(
   "steps-8|--set 'study.steps=$steps8'"
   "steps-12|--set 'study.steps=$steps12'"
   "rows-1|--set 'study.set=[\"bodies.0.liner.rows=1\"]'"
+  # the shipped setting's own noise: the same study on another lattice seed
+  "shipped-seed2|--set 'study.set=[\"bodies.0.charge.seed=2\"]'"
+  # combinations of the promising axes
+  "record-2-dt-7.5e-5|--set study.record_rotations=2 --set 'study.set=[\"time.dt=7.5e-5\"]'"
+  "record-2-dt-advisor-2pct|--set study.record_rotations=2 --set 'study.set=[\"time.dt=auto\", \"time.energy_budget=0.02\"]'"
+  "record-1-seed2|--set study.record_rotations=1 --set 'study.set=[\"bodies.0.charge.seed=2\"]'"
 )
 
 settings_of() {

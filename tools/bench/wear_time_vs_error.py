@@ -7,8 +7,10 @@ Per finished variant (a folder with report.md and wall_s): its wall time on 2 co
 RMS against the measured profiles at 7060 and 12120 h (study.csv); the RMS difference of its
 profiles at 23669 and 41541 h from reference-seed1's (the reference's own noise: reference-seed2
 against reference-seed1); the calibrated K (wear_constant.txt); c_k, the last rotation's
-convergence of the study's wear model in step 1's run (`millsim wear`, docs/wear.md). Writes the
-table (Markdown) and a plot of wall time against each error with the Pareto front marked.
+convergence of the study's wear model in step 1's run (`millsim wear`, docs/wear.md); the RMS
+difference of its 41541 h profile from the shipped variant's. A second table gives the seed noise:
+each variant `<name>-seed2` (reference-seed2: reference-seed1) against its seed-1 twin. Writes the
+tables (Markdown) and a plot of wall time against each error with the Pareto front marked.
 """
 import csv
 import math
@@ -20,6 +22,8 @@ import sys
 OUTPUT_HOURS = (7060, 12120)   # measured profiles in the repository (data/duolift_5p8m_profiles.csv)
 REFERENCE_HOURS = (23669, 41541)  # beyond the measurements: against the reference study
 REFERENCE, REFERENCE_TWIN = "reference-seed1", "reference-seed2"
+SHIPPED = "shipped"
+SEED_SUFFIX = "-seed2"
 
 
 def rows_of(path):
@@ -56,7 +60,7 @@ def last_convergence(folder, millsim, model):
     return values[-1] if values else math.nan
 
 
-def variant(folder, millsim, reference):
+def variant(folder, millsim, reference, shipped):
     info = {r.split(":", 1)[0].strip(): r.split(":", 1)[1].strip()
             for r in (folder / "study_info.yaml").read_text().splitlines() if ":" in r}
     v = {"name": folder.name, "wall_min": float((folder / "wall_s").read_text()) / 60.0,
@@ -66,6 +70,9 @@ def variant(folder, millsim, reference):
         v[f"rms_{h}"] = measured_rms(folder, h)
     for h in REFERENCE_HOURS:
         v[f"ref_{h}"] = rms_between(profile(folder, h), profile(reference, h)) if reference else math.nan
+    last = REFERENCE_HOURS[-1]
+    v["shipped_last"] = rms_between(profile(folder, last), profile(shipped, last)) if shipped else math.nan
+    v["profiles"] = {h: profile(folder, h) for h in REFERENCE_HOURS}
     v["c_k"] = last_convergence(folder, millsim, info.get("wear_model", "tangential_damping_energy"))
     return v
 
@@ -94,16 +101,47 @@ def write_table(variants, path, runs_dir):
              "calibration included. RMS (mm): against the measured average profile at 7060 and 12120 h; "
              "against reference-seed1's profile at 23669 and 41541 h (reference-seed2's row: the "
              "reference's own noise). c_k: step 1's last rotation, the study's wear model. "
+             "vs shipped: the RMS difference from the shipped variant's 41541 h profile. "
              "On the Pareto front of wall time against an error: *.", "",
-             "| variant | wall (min) | RMS 7060 h | RMS 12120 h | vs ref 23669 h | vs ref 41541 h | K (m^2/N) | c_k | settings |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "| variant | wall (min) | RMS 7060 h | RMS 12120 h | vs ref 23669 h | vs ref 41541 h | vs shipped 41541 h | K (m^2/N) | c_k | settings |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     fronts = {e: set(pareto([(v["wall_min"], v[e]) for v in variants])) for e in errors}
     for i, v in enumerate(variants):
         cells = [fmt(v[e]) + ("*" if i in fronts[e] else "") for e in errors]
         lines.append(f"| {v['name']} | {fmt(v['wall_min'], 1)} | " + " | ".join(cells) +
-                     f" | {v['K']:.3e} | {fmt(v['c_k'], 3)} | `{v['settings'] or 'shipped'}` |")
+                     f" | {fmt(v['shipped_last'])} | {v['K']:.3e} | {fmt(v['c_k'], 3)} | `{v['settings'] or 'shipped'}` |")
+    lines += seed_noise_table(variants)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text("\n".join(lines) + "\n")
+
+
+def seed_twin(name):
+    """The seed-1 variant a seed-2 variant repeats, or None."""
+    if name == REFERENCE_TWIN:
+        return REFERENCE
+    if name.endswith(SEED_SUFFIX):
+        return SHIPPED if name == SHIPPED + SEED_SUFFIX else name[:-len(SEED_SUFFIX)]
+    return None
+
+
+def seed_noise_table(variants):
+    """Each seed-2 variant against its seed-1 twin: how far the lattice seed alone moves each error."""
+    by_name = {v["name"]: v for v in variants}
+    pairs = [(by_name[seed_twin(v["name"])], v) for v in variants
+             if seed_twin(v["name"]) in by_name]
+    if not pairs:
+        return []
+    lines = ["", "## Seed noise", "",
+             "The same setting on lattice seeds 1 and 2: the difference of the RMS against the measured "
+             "profiles, the RMS difference between the two studies' profiles, and K's relative difference.", "",
+             "| seed 1 | seed 2 | d RMS 7060 h | d RMS 12120 h | between, 23669 h | between, 41541 h | d K / K |",
+             "|---|---|---|---|---|---|---|"]
+    for a, b in pairs:
+        between = [rms_between(a["profiles"][h], b["profiles"][h]) for h in REFERENCE_HOURS]
+        lines.append(f"| {a['name']} | {b['name']} | {fmt(b['rms_7060'] - a['rms_7060'])} | "
+                     f"{fmt(b['rms_12120'] - a['rms_12120'])} | {fmt(between[0])} | {fmt(between[1])} | "
+                     f"{fmt(100 * (b['K'] - a['K']) / a['K'], 1)} % |")
+    return lines
 
 
 def plot(variants, path):
@@ -138,7 +176,9 @@ def main():
     runs_dir, millsim, table, image = pathlib.Path(sys.argv[1]), sys.argv[2], pathlib.Path(sys.argv[3]), pathlib.Path(sys.argv[4])
     done = sorted(p for p in runs_dir.iterdir() if (p / "report.md").exists() and (p / "wall_s").exists())
     reference = runs_dir / REFERENCE if (runs_dir / REFERENCE / "report.md").exists() else None
-    variants = [variant(p, millsim, reference if p.name != REFERENCE else None) for p in done]
+    shipped = runs_dir / SHIPPED if (runs_dir / SHIPPED / "report.md").exists() else None
+    variants = [variant(p, millsim, reference if p.name != REFERENCE else None,
+                        shipped if p.name != SHIPPED else None) for p in done]
     order = {REFERENCE: 0, REFERENCE_TWIN: 1, "shipped": 2}
     variants.sort(key=lambda v: (order.get(v["name"], 3), v["wall_min"]))
     write_table(variants, table, runs_dir)
