@@ -16,7 +16,11 @@ add_test_plugin(test_duplicate_b duplicate twin)
 add_test_plugin(test_old_api version old_api TEST_PLUGIN_API=0)
 add_test_plugin(test_no_symbol nosymbol no_symbol TEST_PLUGIN_NO_SYMBOL=1)
 add_test_plugin(test_other_cpu cpu other_cpu TEST_PLUGIN_EIGEN_ALIGNMENT=1)
-set(TEST_PLUGINS test_wear test_kinematics test_smoother test_duplicate_a test_duplicate_b test_old_api test_no_symbol test_other_cpu)
+add_test_plugin(test_impacts units test_impacts TEST_PLUGIN_KIND_WEAR=1 TEST_PLUGIN_IMPACTS=1)
+add_test_plugin(test_unoptimised unoptimised test_unoptimised TEST_PLUGIN_KIND_WEAR=1)
+target_compile_options(test_unoptimised PRIVATE -O0)  # after the build type's -O2: __OPTIMIZE__ is not defined
+set(TEST_PLUGINS test_wear test_kinematics test_smoother test_duplicate_a test_duplicate_b test_old_api test_no_symbol test_other_cpu
+    test_impacts test_unoptimised)
 get_property(MILLSIM_PLUGINS GLOBAL PROPERTY MILLSIM_INSTALLED_PLUGINS)  # every plugin under plugins/
 
 add_library(millsim_test_main OBJECT test_main.cpp)

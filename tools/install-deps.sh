@@ -1,20 +1,23 @@
 #!/usr/bin/env bash
-# Installs millsim's build and test dependencies from Debian packages (python3: the size rule's
-# check, tools/check-sizes.py, is a test). Idempotent: packages
-# already present are left as they are, and nothing is fetched when all are there.
-# --docs also installs what the plotting and study tools need (python3-matplotlib, numpy, yaml);
-# --checks what the checking build needs (tools/check-build.sh: clang, its sanitizer and libFuzzer
-# runtimes, LLVM's OpenMP); --compare what tools/compare-outputs.sh needs (h5diff).
+# Installs millsim's build and test dependencies from Debian packages, and what its reports'
+# plots need (python3 with matplotlib, numpy and yaml: `millsim run` of a study or sweep and
+# `millsim wear` draw their plots through it; python3 also runs the size rule's check,
+# tools/check-sizes.py, a test). Idempotent: packages already present are left as they are, and
+# nothing is fetched when all are there.
+# --docs: what building the docs alone needs beyond that (nothing more at present; kept so that
+# older instructions work); --checks what the checking build needs (tools/check-build.sh: clang,
+# its sanitizer and libFuzzer runtimes, LLVM's OpenMP); --compare what tools/compare-outputs.sh
+# needs (h5diff).
 set -euo pipefail
 
 packages=(
   g++ cmake make pkg-config
   libyaml-cpp-dev libeigen3-dev libboost-dev libcli11-dev
   libhdf5-dev libvtk9-dev libgmsh-dev catch2
-  python3
+  python3 python3-matplotlib python3-numpy python3-yaml
 )
 case "${1:-}" in
-  --docs) packages+=(python3-matplotlib python3-numpy python3-yaml) ;;
+  --docs) ;;
   --checks) packages+=(clang-14 libclang-rt-14-dev libomp-14-dev) ;;
   --compare) packages+=(hdf5-tools) ;;
 esac

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Regenerates the validation plots of docs/physics.md from the physics tests' own data.
-# Needs a build (tools/build.sh) and python3-matplotlib (tools/install-deps.sh --docs).
+# Needs a build (tools/build.sh) and python3-matplotlib (tools/install-deps.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 data=$(mktemp -d)

@@ -3,7 +3,7 @@
 
 Usage: tools/physics-plots.sh  (runs the tests, then this script), or
        /usr/bin/python3 tools/plot_physics.py DATA_DIR OUTPUT_DIR
-Needs Debian's python3-matplotlib (tools/install-deps.sh --docs).
+Needs Debian's python3-matplotlib (tools/install-deps.sh).
 """
 import csv
 import sys

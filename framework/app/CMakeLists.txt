@@ -22,6 +22,7 @@ add_library(millsim_app SHARED
   src/wear/wear_output.cpp
   src/wear/wear_report.cpp
   src/run/exit_code.cpp
+  src/run/provenance.cpp
   src/run/run.cpp
   src/study/calibrate.cpp
   src/study/study_file.cpp
@@ -57,3 +58,6 @@ install(TARGETS millsim_app LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS millsim_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${PROJECT_SOURCE_DIR}/tools/wear/plot_wear.py ${PROJECT_SOURCE_DIR}/tools/wear/plot_study.py
   ${PROJECT_SOURCE_DIR}/tools/sweep/plot_sweep.py DESTINATION ${CMAKE_INSTALL_DATADIR}/millsim/tools)
+# the documentation, where `millsim --help` and the messages of an installed millsim point
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/CHANGELOG.md DESTINATION ${CMAKE_INSTALL_DOCDIR})

@@ -1,8 +1,10 @@
 // Tiny plugins for the registry tests. One source, several libraries: the macros choose the
 // kind, name, declared API version and Eigen alignment of each build.
 #include <millsim/plugin.hpp>
+#include <millsim/wear_kit.hpp>
 
 #include <fstream>
+#include <vector>
 
 #ifndef TEST_PLUGIN_NAME
 #error "define TEST_PLUGIN_NAME"
@@ -41,6 +43,29 @@ class TestWear final : public WearModel {
   long new_contacts_ = 0;
 };
 
+/// Counts, per facet, the contacts that start on it, in a unit that is not an energy
+/// ("impacts"): the tests of units that follow a model's value unit.
+class TestImpacts final : public WearModel {
+ public:
+  explicit TestImpacts(const PluginArgs& args) : record_from_(recording_start(args.params, args.scene)) {
+    for (const Mesh& mesh : args.scene.meshes) counts_.emplace_back(mesh.facets(), 0.0);
+  }
+  Needs needs() const override { return {.facet_shares = true}; }
+  void accumulate(const Scene&, const ContactList& contacts, const StepContext& step) override {
+    if (step.time < record_from_ - 1e-9 * step.dt) return;
+    recorded_ += step.dt;
+    for (std::size_t k = 0; k < contacts.size(); ++k)
+      if (contacts.kind[k] == ContactKind::sphere_facet && contacts.is_new[k]) ++counts_[contacts.body[k]][contacts.b[k]];
+  }
+  FacetWear facet_wear() const override {
+    return {.unit = "impacts", .record_from = record_from_, .recorded = recorded_, .value = counts_};
+  }
+
+ private:
+  double record_from_, recorded_ = 0.0;
+  std::vector<std::vector<double>> counts_;
+};
+
 /// Moves every vertex by `offset` along z: a smoother tests can check.
 class TestSmoother final : public Smoother {
  public:
@@ -58,7 +83,9 @@ class TestDetector final : public Detector {
 };
 
 std::unique_ptr<Plugin> create(const PluginArgs& args) {
-#if TEST_PLUGIN_KIND_WEAR
+#if TEST_PLUGIN_KIND_WEAR && TEST_PLUGIN_IMPACTS
+  return std::make_unique<TestImpacts>(args);
+#elif TEST_PLUGIN_KIND_WEAR
   return std::make_unique<TestWear>(args);
 #elif TEST_PLUGIN_KIND_SMOOTHER
   return std::make_unique<TestSmoother>(args);
@@ -76,7 +103,9 @@ constexpr PluginKind test_kind = PluginKind::detector;
 #endif
 
 ParamSpecs test_params() {
-#if TEST_PLUGIN_KIND_SMOOTHER
+#if TEST_PLUGIN_IMPACTS
+  return {record_from_spec()};
+#elif TEST_PLUGIN_KIND_SMOOTHER
   return {ParamSpec::number("offset", "m", "vertical shift of every vertex").with_default("0.001")};
 #else
   return {};

@@ -34,6 +34,23 @@ bodies:
 contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.8, mu: 0.5}
 )";
 
+/// A small mill with a smooth shell: 20 balls.
+const std::string mill = R"(scenario: catalogue_mill
+materials:
+  steel: {density: 7640}
+time: {dt: 1.0e-5, end: 0.001}
+bodies:
+  - type: mill
+    name: shell
+    material: steel
+    length: 0.04
+    shell_diameter: 0.8
+    speed: {critical_pct: 70}
+    ends: periodic
+    charge: {material: steel, ball_diameter: 0.015, balls: 20}
+contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.8, mu: 0.5}
+)";
+
 std::string replaced(std::string text, const std::string& from, const std::string& to) {
   const auto at = text.find(from);
   REQUIRE(at != std::string::npos);
@@ -95,11 +112,43 @@ TEST_CASE("every class of bad input is refused with exit code 2, a message that 
        {"bodies", "outside the turning mesh 'shell'", "must enclose the spheres"}},
       {"lattice_too_small", replaced(good, "count: 20", "count: 2000"),
        {"lattice_too_small.yaml:11:", "bodies.0.count", "2000 spheres requested", "holds only"}},
-      {"plugin_other_api", good, {"plugin API version 0", "this millsim has version"}, "--plugin-path " + quoted(plugin_sets / "version")},
-      {"plugin_other_cpu", good, {"other_cpu", "compiled for other CPU flags"}, "--plugin-path " + quoted(plugin_sets / "cpu")},
+      // a library that cannot be loaded is skipped (a run that needs none of it goes on); asked for, it is named with why
+      {"plugin_other_api", replaced(good, "contact: {", "detector: {type: old_api}\ncontact: {"),
+       {"plugin_other_api.yaml:17:", "unknown detector plugin 'old_api'", "plugin API version 0", "this millsim has version"},
+       "--plugin-path " + quoted(plugin_sets / "version")},
+      {"plugin_other_cpu", replaced(good, "contact: {", "detector: {type: other_cpu}\ncontact: {"),
+       {"unknown detector plugin 'other_cpu'", "compiled for other CPU flags"}, "--plugin-path " + quoted(plugin_sets / "cpu")},
       {"state_of_another_scene", good + "initial_state: {file: " + (dir / "other_run" / "final_state.h5").string() + "}\n",
        {"initial_state.file", "holds 30 spheres, the scenario's bodies 20"}},
       {"output_folder_not_writable", good, {"output folder", "cannot be created"}, "-o " + quoted(dir / "a_file" / "out")},
+      // values that are almost surely a unit mistake (docs/mills.md#plausibility-checks)
+      {"shell_in_millimetres", replaced(mill, "shell_diameter: 0.8", "shell_diameter: 800"),
+       {"shell_in_millimetres.yaml:10:", "bodies.0.shell_diameter", "shell radius is 400 m, above 10 m",
+        "set bodies.0.plausibility_checks: false"}},
+      {"shell_below_ball", replaced(mill, "shell_diameter: 0.8", "shell_diameter: 0.01"),
+       {"shell_below_ball.yaml:10:", "bodies.0.shell_diameter", "below a ball's radius (0.0075 m)"}},
+      {"speed_above_critical", replaced(mill, "{critical_pct: 70}", "{rpm: 600}"),
+       {"speed_above_critical.yaml:11:", "bodies.0.speed", "% of its critical speed", "10-100 %"}},
   };
   for (const BadInput& c : cases) check_refused(c, dir);
+}
+
+TEST_CASE("a deliberate value outside the plausible range passes with plausibility_checks: false", "[cli][bad-input]") {
+  const fs::path dir = scratch_dir("bad_input_deliberate");
+  write_text(dir / "fast.yaml", replaced(replaced(mill, "{critical_pct: 70}", "{critical_pct: 150}"), "ends: periodic",
+                                         "ends: periodic\n    plausibility_checks: false"));
+  const auto r = run(cli + " check " + quoted(dir / "fast.yaml"));
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.output, Contains("critical_pct = 150"));
+}
+
+TEST_CASE("a broken library on the plugin path is skipped with a warning: a run that needs none of it goes on", "[cli][bad-input]") {
+  const fs::path dir = scratch_dir("bad_input_skipped");
+  write_text(dir / "good.yaml", good);
+  const auto r = run(cli + " run " + quoted(dir / "good.yaml") + " -q -o " + quoted(dir / "out") + " --plugin-path " +
+                     quoted(plugin_sets / "version"));
+  INFO(r.output);
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.output, Contains("millsim: warning: skipped plugin library") && Contains("plugin API version 0"));
 }

@@ -24,6 +24,12 @@ TEST_CASE("millsim --version and --help of every command", "[cli]") {
   }
   CHECK(run(cli).exit_code == 2);  // a subcommand is required
   CHECK(run(cli + " fly").exit_code == 2);
+  // the top-level help names every subcommand with its line, the inputs of run, the plugin path and the docs
+  const std::string help = run(cli + " --help").output;
+  for (const char* command : {"run", "check", "timestep", "mesh", "report", "wear", "real-wear", "plugins"})
+    CHECK_THAT(help, Contains(std::string("  ") + command + " "));
+  CHECK_THAT(help, Contains("a wear study or a sweep") && Contains("MILLSIM_PLUGIN_PATH") && Contains("--plugin-path DIR"));
+  CHECK_THAT(help, Contains("Documentation: " + (source_dir / "docs").string()));  // a build tree's millsim: the source's docs
 }
 
 TEST_CASE("millsim check accepts the example and rejects an unknown key with its position", "[cli]") {

@@ -32,6 +32,7 @@ bodies:
     liner: {profile: )" + (source_dir / "scenarios/lab-mill/liners/duolift_eu.csv").string() +
          R"(, plates: 20, discretisation: equal, segments: 10, rows: 2}
     speed: {rpm: 60}
+    plausibility_checks: false  # above the critical speed on purpose
     ends: periodic
     charge: {material: steel, ball_diameter: 0.015, balls: 60, seed: 3}
 contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.5, mu: 0.5}
@@ -95,6 +96,80 @@ TEST_CASE("a mill run writes wear.h5 with a snapshot per recorded rotation, the 
   const std::vector<double> master_rate = master.read_doubles("/liner/archard/rate_mean");
   REQUIRE(master_rate.size() == 10);
   CHECK(sum(master_rate) / 10.0 == Approx(sum(rate) / static_cast<double>(facets)).epsilon(1e-12));  // equal areas
+}
+
+TEST_CASE("a wear model whose value is not an energy gets its own rate unit in wear.h5, millsim wear and a sweep's columns",
+          "[wear]") {
+  const fs::path dir = scratch_dir("wear_units");
+  const std::string plugins = " --plugin-path " + quoted(plugin_sets / "units");
+  const fs::path file = write_scenario("wear_units", small_mill("[{type: test_impacts}]", 0.6));
+  auto ran = run(cli + " run " + quoted(file) + " -o " + quoted(dir / "run") + plugins);
+  INFO(ran.output);
+  REQUIRE(ran.exit_code == 0);
+  const H5File wear = H5File::open(dir / "run" / "wear.h5");
+  CHECK(wear.string_attribute("/models/test_impacts", "unit") == "impacts");
+  CHECK(wear.string_attribute("/models/test_impacts", "rate_unit") == "impacts/(m^2 s)");
+  CHECK(sum(wear.read_doubles("/models/test_impacts/liner/value")) > 0.0);
+
+  auto mapped = run(cli + " wear " + quoted(dir / "run") + " --no-plots");
+  INFO(mapped.output);
+  REQUIRE(mapped.exit_code == 0);
+  CHECK_THAT(mapped.output, Contains("test_impacts on liner: mean"));
+  CHECK_THAT(mapped.output, Contains("peaks (impacts/(m^2 s))"));
+  CHECK_THAT(mapped.output, !Contains("W/m^2"));
+  // 0.6 s of a mill turning once a second: rates, but no convergence per rotation, and it says so
+  CHECK_THAT(mapped.output, Contains("test_impacts on liner: no convergence c_k: it recorded 0.6 s, 0 full rotation(s) of the "
+                                     "mill (1 s each)"));
+  const std::string table = read_text(dir / "run" / "wear" / "master_plate.csv");
+  CHECK_THAT(table, Contains(",rate_unit\n") && Contains(",impacts/(m^2 s)\n"));
+
+  write_text(dir / "sweep.yaml", "study:\n  type: sweep\n  name: units\n  base: " + file.string() +
+                                     "\n  set: [time.end=0.3]\n  grid:\n    contact.mu: [0.3, 0.5]\n");
+  auto swept = run(cli + " run " + quoted(dir / "sweep.yaml") + " -o " + quoted(dir / "sweep") + plugins);
+  INFO(swept.output);
+  REQUIRE(swept.exit_code == 0);
+  CHECK_THAT(read_text(dir / "sweep" / "sweep.csv"), Contains(",wear_test_impacts_impacts_per_m2_s,"));
+  CHECK(read_text(dir / "sweep" / "sweep_units.csv") == "column,unit\nwear_test_impacts_impacts_per_m2_s,impacts/(m^2 s)\n");
+}
+
+TEST_CASE("millsim wear refuses (exit 2) a run with nothing to map: no model recorded, or no mesh is a liner", "[wear]") {
+  const fs::path dir = scratch_dir("wear_nothing");
+  // a run shorter than its recording window does not start
+  const fs::path late = write_scenario("wear_late", small_mill("[{type: archard, record_from: 5}, {type: finnie}]", 0.1));
+  auto refused = run(cli + " run " + quoted(late) + " -q -o " + quoted(dir / "late"));
+  INFO(refused.output);
+  CHECK(refused.exit_code == 2);
+  CHECK_THAT(refused.output, Contains("wear.0.record_from: recording starts at 5 s, not before time.end (0.1 s)"));
+  // a window that opens after the last step's force time (0.1 - dt): a run, but nothing recorded
+  REQUIRE(run(cli + " run " + quoted(late) + " -q -o " + quoted(dir / "late") + " --set 'wear.*.record_from=0.09999'").exit_code == 0);
+  auto mapped = run(cli + " wear " + quoted(dir / "late") + " --no-plots");
+  INFO(mapped.output);
+  CHECK(mapped.exit_code == 2);
+  CHECK_THAT(mapped.output, Contains("nothing to map: no wear model recorded anything: archard (it records from 0.09999 s; the "
+                                     "run ended at 0.1 s); finnie (it records from 0.09999 s") &&
+                                Contains("--set 'wear.*.record_from=SECONDS'"));
+  CHECK_FALSE(fs::exists(dir / "late" / "wear" / "master_plate.csv"));
+
+  const fs::path drum = write_scenario("wear_floor", R"(scenario: wear_floor
+materials:
+  steel: {density: 7640}
+time: {dt: 2.0e-5, end: 0.1}
+bodies:
+  - {type: lattice, material: steel, radius: 0.005, low: [-0.05, -0.01, -0.05], high: [0.05, 0.01, 0.0], count: 30}
+  - {type: mesh, name: floor, material: steel, vertices: [[-0.1, -0.01, -0.06], [0.1, -0.01, -0.06], [0.1, 0.01, -0.06],
+     [-0.1, 0.01, -0.06]], triangles: [[0, 1, 2], [0, 2, 3]]}
+  - {type: plane, material: steel, point: [0, -0.01, 0], normal: [0, 1, 0], no_tangential: true}
+  - {type: plane, material: steel, point: [0, 0.01, 0], normal: [0, -1, 0], no_tangential: true}
+contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.5, mu: 0.5}
+recorders: []
+wear: [{type: excess_kinetic_energy}]
+)");
+  REQUIRE(run(cli + " run " + quoted(drum) + " -q -o " + quoted(dir / "drum")).exit_code == 0);
+  mapped = run(cli + " wear " + quoted(dir / "drum") + " --no-plots");
+  INFO(mapped.output);
+  CHECK(mapped.exit_code == 2);
+  CHECK_THAT(mapped.output, Contains("nothing to map: no mesh of the run is a mill liner with plates (mesh floor skipped: "));
+  CHECK_FALSE(fs::exists(dir / "drum" / "wear" / "master_plate.csv"));
 }
 
 TEST_CASE("before record_from a wear model asks for no kinematics or facet shares, and records the same wear", "[wear]") {
@@ -174,9 +249,9 @@ TEST_CASE("bad wear input is refused with file:line before anything runs", "[wea
   const std::vector<Case> cases{
       {"no_mesh", no_mesh, "no_mesh.yaml:19:8: wear.0.meshes: a wear model needs a mesh (a liner) to accumulate on"},
       {"late", small_mill("[{type: archard, record_from: {rotations: 3}}]"),
-       "late.yaml:16:37: wear.0.record_from: recording starts at 3 s, not before time.end (2.25 s)"},
+       "late.yaml:17:37: wear.0.record_from: recording starts at 3 s, not before time.end (2.25 s)"},
       {"unknown_mesh", small_mill("[{type: sliding_energy, meshes: [linr]}]"),
-       "unknown_mesh.yaml:16:39: wear.0.meshes: unknown mesh 'linr'; did you mean 'liner'? (meshes: liner)"},
+       "unknown_mesh.yaml:17:39: wear.0.meshes: unknown mesh 'linr'; did you mean 'liner'? (meshes: liner)"},
       {"bad_window", small_mill("[{type: finnie, record_from: {turns: 2}}]"),
        "wear.0.record_from: expected seconds >= 0 or {rotations: N}"}};
   for (const Case& c : cases) {

@@ -10,6 +10,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <fstream>
 #include <cmath>
 #include <iomanip>
 #include <map>
@@ -76,13 +77,14 @@ std::map<std::string, CalibrationRow> read_calibration_csv(const fs::path& file)
   std::istringstream in(read_text(file));
   std::string line;
   std::getline(in, line);
-  REQUIRE(line == "model,from_h,to_h,K_m2_per_N,mse,relative_error");
+  REQUIRE(line == "model,from_h,to_h,K,mse,relative_error,K_unit");
   while (std::getline(in, line)) {
     std::vector<std::string> cells;
     std::stringstream row(line);
     for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
-    while (cells.size() < 6) cells.emplace_back();
+    while (cells.size() < 7) cells.emplace_back();
     auto number = [](const std::string& cell) { return cell.empty() ? NAN : std::stod(cell); };
+    CHECK(cells[6] == "m^2/N");  // every built-in model's value is an energy (J or N m): K = m^3/J
     rows[cells[0] + "," + cells[1]] = {number(cells[3]), number(cells[4]), number(cells[5]), cells[3]};
   }
   return rows;
@@ -202,7 +204,7 @@ TEST_CASE("a wear study calibrates K, moves the liner step by step and reports",
   CHECK(rows.at("archard,all").relative == Approx(score["archard"]).epsilon(1e-5));
   CHECK_THAT(read_text(out / "calibration.md"), Contains("Best model: " + best + ";"));
   // the study moves the liner with the hour-weighted K of its model
-  CHECK_THAT(read_text(out / "steps/1_0h/step.json"), Contains("\"wear_constant_m2_per_N\": " + rows.at("archard,all").text));
+  CHECK_THAT(read_text(out / "steps/1_0h/step.json"), Contains("\"wear_constant\": " + rows.at("archard,all").text + ",\n  \"wear_constant_unit\": \"m^2/N\""));
   for (const char* h : {"0h", "50h", "100h", "200h"}) {
     CHECK(fs::exists(out / "profiles" / (std::string("profile_") + h + ".csv")));
     CHECK(fs::exists(out / "liners" / (std::string("liner_") + h + ".vtp")));
@@ -290,6 +292,40 @@ TEST_CASE("a resumed wear study skips finished steps and ends bitwise as the uni
     CHECK(read_text(full / "out" / file) == read_text(parts / "out" / file));
 }
 
+TEST_CASE("a study reruns the steps a rebuilt plugin computed, and K's unit follows the model's value unit", "[study]") {
+  const fs::path dir = small_study("rebuilt_plugin");
+  // the study's wear model from a library of its own, which the test "rebuilds" by changing its bytes
+  const fs::path plugins = dir / "plugins", library = plugins / "millsim_plugin_test_test_impacts.so";
+  fs::create_directories(plugins);
+  fs::copy_file(plugin_sets / "units" / "millsim_plugin_test_test_impacts.so", library);
+  const std::string study = cli + " run " + quoted(dir / "study.yaml") + " -o " + quoted(dir / "out") + " --threads 1" +
+                            " --plugin-path " + quoted(plugins) + " --set study.wear_constant=1e-15 --set study.wear_model=test_impacts" +
+                            " --set 'study.outputs=[200]' --set 'study.set=[\"wear=[{type: test_impacts}]\"]'";
+  const auto first = run(study);
+  INFO(first.output);
+  REQUIRE(first.exit_code == 0);
+  const YAML::Node step = YAML::LoadFile((dir / "out/steps/1_0h/step.json").string());
+  CHECK(step["wear_constant_unit"].as<std::string>() == "m^3/impacts");  // K x impacts/(m^2 s) = m/s
+  CHECK(step["libraries"]["wear test_impacts"]["path"].as<std::string>() == fs::canonical(library).string());
+  const std::string record = read_text(dir / "out/steps/1_0h/run/run.yaml");
+  CHECK_THAT(record, Contains("plugin_path:") && Contains(plugins.string()) && Contains("libmillsim_app:"));
+
+  const auto unchanged = run(study);
+  INFO(unchanged.output);
+  REQUIRE(unchanged.exit_code == 0);
+  CHECK_THAT(unchanged.output, Contains("step 1 (0h, from rest): done before") && Contains("step 2 (100h): done before"));
+  CHECK_THAT(unchanged.output, !Contains("running it again"));
+
+  std::ofstream(library, std::ios::app) << "rebuilt";  // other bytes: what a rebuild with another formula gives
+  const auto rebuilt = run(study);
+  INFO(rebuilt.output);
+  REQUIRE(rebuilt.exit_code == 0);
+  CHECK_THAT(rebuilt.output, Contains("step 1 (0h, from rest): running it again: a library that computes it has changed "
+                                      "(wear test_impacts: rebuilt (" + fs::canonical(library).string() + "))"));
+  CHECK_THAT(rebuilt.output, !Contains("done before"));  // step 2 continues step 1's new run: made again too
+  CHECK(fs::exists(dir / "out/steps/2_100h/step.json"));
+}
+
 TEST_CASE("a study takes K from a calibrated study's calibration.csv, and a damaged one is refused with its line",
           "[study]") {
   const fs::path dir = small_study("k_from_study");
@@ -306,7 +342,7 @@ TEST_CASE("a study takes K from a calibrated study's calibration.csv, and a dama
   record_rotations: 1
 )");
   // study.yaml's calibration, as if it had run (runs/<its name> from the working directory)
-  const std::string header = "model,from_h,to_h,K_m2_per_N,mse,relative_error\n";
+  const std::string header = "model,from_h,to_h,K_m2_per_N,mse,relative_error\n";  // a file before K_unit: read by position, m^2/N
   fs::create_directories(dir / "runs" / "small");
   write_text(dir / "runs/small/calibration.csv",
              header + "archard,0,100,1.25e-13,0,0\narchard,all,100,9e-13,0,0\nnormal_damping_energy,0,100,5e-13,0,0\n");
@@ -318,7 +354,7 @@ TEST_CASE("a study takes K from a calibrated study's calibration.csv, and a dama
   write_text(dir / "runs/small/calibration.csv", header + "archard,0,100,1.25e-1x,0,0\n");
   const auto damaged = run(in_dir + cli + " run from.yaml --threads 1 -o runs/again");
   CHECK(damaged.exit_code == 2);
-  CHECK_THAT(damaged.output, Contains("runs/small/calibration.csv:2: column 'K_m2_per_N': expected a number, got '1.25e-1x'"));
+  CHECK_THAT(damaged.output, Contains("runs/small/calibration.csv:2: column 'K': expected a number, got '1.25e-1x'"));
   // an interval no ball wore has K = nan (calibrate writes it so): refused, not a NaN wear rate
   write_text(dir / "runs/small/calibration.csv", header + "archard,0,100,nan,0,0\n");
   const auto no_k = run(in_dir + cli + " run from.yaml --threads 1 -o runs/again");

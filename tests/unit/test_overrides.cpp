@@ -53,6 +53,19 @@ TEST_CASE("malformed --set arguments are refused", "[overrides]") {
   CHECK_THAT(input_error_of([] { load_with({"time.=1"}); }), Contains("empty key"));
 }
 
+TEST_CASE("a '*' in an override stands for every item of a list", "[overrides]") {
+  const std::string recorders = "recorders=[{type: energy_csv}, {type: sphere_csv, interval: 0.5}, {type: energy_csv, file: b.csv}]";
+  Scenario s = load_with({recorders, "recorders.*.interval=1.5e-4", "bodies.*.material=steel"});
+  REQUIRE(s.recorders.size() == 3);
+  for (const PluginSelection& r : s.recorders) CHECK(r.params.number("interval") == 1.5e-4);
+  // each item's message points at the override that set it
+  const std::string message = input_error_of([&] { load_with({"bodies.*.material=nowhere"}); });
+  CHECK_THAT(message, Contains("--set bodies.*.material=nowhere") && Contains("bodies.1.material"));
+  CHECK_THAT(input_error_of([] { load_with({"time.*.dt=1"}); }), Contains("'*' stands for every item of a list, and 'time' is not a list"));
+  CHECK_THAT(input_error_of([] { load_with({"recorders=[]", "recorders.*.interval=1"}); }), Contains("'recorders' is empty"));
+  CHECK_THAT(input_error_of([] { load_with({"*.x=1"}); }), Contains("the scenario's top level is not a list"));
+}
+
 TEST_CASE("integers in any YAML number form are read as the validator accepted them", "[overrides]") {
   // found by tests/fuzz: 099 and 1e3 passed the integer check, then YAML's own conversion threw
   PluginRegistry registry;

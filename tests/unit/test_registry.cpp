@@ -4,6 +4,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <iostream>
+#include <sstream>
+
 using namespace millsim;
 using namespace test_support;
 using Catch::Matchers::Contains;
@@ -74,26 +77,71 @@ TEST_CASE("two libraries registering the same name are refused", "[registry]") {
   CHECK_THAT(message, Contains("millsim_plugin_test_test_duplicate_b.so"));
 }
 
-TEST_CASE("a plugin built for another API version is refused", "[registry]") {
-  PluginRegistry registry;
-  const std::string message = input_error_of([&] { registry.load_folder(plugin_sets / "version"); });
-  CHECK_THAT(message, Contains("plugin API version 0"));
-  CHECK_THAT(message, Contains("this millsim has version " + std::to_string(plugin_api_version)));
-  CHECK_FALSE(registry.contains(PluginKind::detector, "old_api"));
+namespace {
+
+/// Loads `folder` into a registry with the built-in plugins, capturing stderr's warnings.
+std::string load_capturing_warnings(PluginRegistry& registry, const fs::path& folder) {
+  load_plugins(registry);
+  std::ostringstream captured;
+  std::streambuf* const terminal = std::cerr.rdbuf(captured.rdbuf());
+  registry.load_folder(folder);
+  std::cerr.rdbuf(terminal);
+  return captured.str();
 }
 
-TEST_CASE("a plugin compiled for other CPU flags (Eigen alignment) is refused", "[registry]") {
+}  // namespace
+
+TEST_CASE("a plugin built for another API version is skipped with its reason, given again when it is asked for",
+          "[registry]") {
   PluginRegistry registry;
-  const std::string message = input_error_of([&] { registry.load_folder(plugin_sets / "cpu"); });
-  CHECK_THAT(message, Contains("compiled for other CPU flags"));
-  CHECK_THAT(message, Contains("Eigen alignment 1 bytes, millsim's " + std::to_string(EIGEN_MAX_STATIC_ALIGN_BYTES)));
+  const std::string warning = load_capturing_warnings(registry, plugin_sets / "version");
+  CHECK_THAT(warning, Contains("millsim: warning: skipped plugin library") && Contains("plugin API version 0"));
+  REQUIRE(registry.skipped().size() == 1);
+  CHECK_THAT(registry.skipped()[0].reason, Contains("this millsim has version " + std::to_string(plugin_api_version)));
+  CHECK_FALSE(registry.contains(PluginKind::detector, "old_api"));
+  CHECK(registry.contains(PluginKind::detector, "brute_force"));  // the others load: a run that needs none of it goes on
+  const std::string asked = input_error_of([&] { registry.info(PluginKind::detector, "old_api"); });
+  CHECK_THAT(asked, Contains("unknown detector plugin 'old_api'") && Contains("skipped plugin library") &&
+                        Contains("millsim_plugin_test_test_old_api.so was built for plugin API version 0"));
+  CHECK_THROWS_AS(registry.load_library(registry.skipped()[0].path), PluginError);  // one library named: an error
+}
+
+TEST_CASE("a plugin compiled for other CPU flags (Eigen alignment) is skipped with its reason", "[registry]") {
+  PluginRegistry registry;
+  const std::string warning = load_capturing_warnings(registry, plugin_sets / "cpu");
+  CHECK_THAT(warning, Contains("compiled for other CPU flags"));
+  CHECK_THAT(warning, Contains("Eigen alignment 1 bytes, millsim's " + std::to_string(EIGEN_MAX_STATIC_ALIGN_BYTES)));
   CHECK_FALSE(registry.contains(PluginKind::detector, "other_cpu"));
 }
 
-TEST_CASE("a library without the registration symbol is refused", "[registry]") {
+TEST_CASE("a plugin compiled without optimisation is reported once, when a run selects it", "[registry]") {
   PluginRegistry registry;
-  const std::string message = input_error_of([&] { registry.load_folder(plugin_sets / "nosymbol"); });
-  CHECK_THAT(message, Contains("no registration symbol 'millsim_plugin_info'"));
+  registry.load_folder(plugin_sets / "unoptimised");
+  registry.load_folder(plugin_sets / "kinds");
+  CHECK_FALSE(registry.info(PluginKind::wear, "test_unoptimised").optimised);
+  // built with this test's own flags (a sanitizer build may not optimise)
+  CHECK(registry.info(PluginKind::wear, "test_wear").optimised == MILLSIM_PLUGIN_OPTIMISED);
+  Scene scene;
+  std::ostringstream captured;
+  std::streambuf* const terminal = std::cerr.rdbuf(captured.rdbuf());
+  for (int k = 0; k < 2; ++k) registry.create<WearModel>(PluginKind::wear, "test_unoptimised", args_for(validated({}), scene));
+  std::cerr.rdbuf(terminal);
+  const std::string said = captured.str();
+  INFO(said);
+  CHECK_THAT(said, Contains("'test_unoptimised'") && Contains("compiled without optimisation") && Contains("CMAKE_BUILD_TYPE=Release"));
+  std::size_t times = 0;
+  for (std::size_t at = said.find("without optimisation"); at != std::string::npos; at = said.find("without optimisation", at + 1)) ++times;
+  CHECK(times == 1);
+}
+
+TEST_CASE("a library without the registration symbol, or no library at all, is skipped with its reason", "[registry]") {
+  PluginRegistry registry;
+  CHECK_THAT(load_capturing_warnings(registry, plugin_sets / "nosymbol"), Contains("no registration symbol 'millsim_plugin_info'"));
+  const fs::path broken = scratch_dir("registry_broken");
+  write_text(broken / "millsim_plugin_wear_broken.so", "not a library");  // "Bad file descriptor" broke every run
+  PluginRegistry other;
+  CHECK_THAT(load_capturing_warnings(other, broken), Contains("millsim_plugin_wear_broken.so: cannot load it"));
+  CHECK(other.contains(PluginKind::wear, "archard"));
 }
 
 TEST_CASE("a plugin object outlives the registry that created it", "[registry]") {

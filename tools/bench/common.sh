@@ -7,7 +7,7 @@ MILLSIM=${MILLSIM:-build/bin/millsim}  # another build: MILLSIM=/path/to/build/b
 LAUNCH=()  # a command the runners below put before millsim (instructions.sh: valgrind)
 PEERS=scenarios/examples/peers-drum.yaml
 SETTLED=runs/bench/peers-settled.h5
-PY=/usr/bin/python3  # Debian's, with matplotlib (tools/install-deps.sh --docs)
+PY=/usr/bin/python3  # Debian's, with matplotlib (tools/install-deps.sh)
 
 [ -x "$MILLSIM" ] || { echo "build first: tools/build.sh" >&2; exit 1; }
 tools/peers/generate.sh > /dev/null

@@ -69,7 +69,7 @@ def main(folder, plot, scene="peers' drum, 0.60-0.80 s from the settled state"):
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
     except ImportError:
-        print("# no matplotlib: plot skipped (tools/install-deps.sh --docs)")
+        print("# no matplotlib: plot skipped (tools/install-deps.sh)")
         return
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.6))
     markers = "osD^v<>p"

@@ -5,7 +5,7 @@ with the averaging window.
 
 Usage: /usr/bin/python3 tools/lab-mill/plot_report.py RUN_DIR [REPORT_DIR]
 (REPORT_DIR defaults to RUN_DIR/report). Writes density_xz.png, density_xy.png and series.png
-into REPORT_DIR. Needs Debian's python3-matplotlib and python3-numpy (tools/install-deps.sh --docs)."""
+into REPORT_DIR. Needs Debian's python3-matplotlib and python3-numpy (tools/install-deps.sh)."""
 import csv
 import json
 import os

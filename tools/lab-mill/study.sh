@@ -5,7 +5,7 @@
 # 17-25 min each on 2 quiet cores) into runs/lab-mill/CASE, reports it over the study's window 2.5-5 s
 # (`millsim report`, which also detects the steady state), plots it, and writes the results section of
 # docs/lab-mill.md from every reported case found under runs/lab-mill. --report-only skips the runs (reports and
-# the document from runs already there). Needs tools/install-deps.sh --docs for the plots.
+# the document from runs already there). Needs tools/install-deps.sh for the plots.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 threads=2

@@ -122,7 +122,7 @@ def main():
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
     except ImportError:
-        print("no matplotlib: plot skipped (tools/install-deps.sh --docs)")
+        print("no matplotlib: plot skipped (tools/install-deps.sh)")
         return
     fig, axes = plt.subplots(2, 1, figsize=(9, 5.5))
     for ax, (name, angles, radii, repeat) in zip(axes, (("perfecto_abab (9 deg repeat)", pa, pr, 9.0),

@@ -3,7 +3,7 @@
 the ratio of their amplitudes at each wavelength printed (docs/wear.md#axial-lanes-the-2d-slices).
 
 Usage: /usr/bin/python3 tools/wear/compare_spectra.py OUT.png MODEL RUN_DIR [RUN_DIR ...]
-Needs Debian's python3-matplotlib (tools/install-deps.sh --docs).
+Needs Debian's python3-matplotlib (tools/install-deps.sh).
 """
 import csv
 import sys

@@ -3,7 +3,7 @@
 real-wear` writes, with the earlier profile of the first beneath (docs/wear.md#real-wear-from-measured-profiles).
 
 Usage: /usr/bin/python3 tools/wear/plot_real_wear.py OUT.png REAL.csv[:LABEL] [REAL.csv[:LABEL] ...]
-Needs Debian's python3-matplotlib (tools/install-deps.sh --docs).
+Needs Debian's python3-matplotlib (tools/install-deps.sh).
 """
 import csv
 import sys

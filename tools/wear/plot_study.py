@@ -6,7 +6,7 @@ calibration_<model>.png: per interval, the real height-loss rate along the plate
 DEM rate (K of the interval and the hour-weighted K).
 
 Usage: /usr/bin/python3 tools/wear/plot_study.py STUDY_DIR   (millsim runs it after a study and its report)
-Needs Debian's python3-matplotlib (tools/install-deps.sh --docs).
+Needs Debian's python3-matplotlib (tools/install-deps.sh).
 """
 import re
 import sys

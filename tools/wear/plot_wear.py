@@ -6,7 +6,7 @@ rotation; on a 2D mesh also the plate seen from the axis and the axial spectrum.
 
 Usage: millsim wear RUN [--measured PROFILES_CSV]   (runs this script), or
        /usr/bin/python3 tools/wear/plot_wear.py WEAR_DIR [--measured WEAR_DIR/measured_loss.csv]
-Needs Debian's python3-matplotlib (tools/install-deps.sh --docs).
+Needs Debian's python3-matplotlib (tools/install-deps.sh).
 """
 import argparse
 import csv
@@ -44,6 +44,12 @@ def column(rows, name):
     return [float(r[name]) for r in rows]
 
 
+def rate_label(rows):
+    """The axis label of a model's rate, in the unit master_plate.csv gives (W/m^2 for an energy)."""
+    unit = rows[0].get("rate_unit") or "W/m^2"
+    return "rate (" + unit.replace("m^2", "m$^2$") + ")"
+
+
 def is_2d(rows):
     return len({round(float(r["y_m"]), 4) for r in rows}) > 3
 
@@ -64,7 +70,7 @@ def plot_top_view(model, mesh, rows, out):
     fig, ax = plt.subplots(figsize=(9, 4.8))
     x, y = column(rows, "x_nominal_mm"), [1e3 * v for v in column(rows, "y_m")]
     shade = ax.tricontourf(x, y, column(rows, "rate_mean"), levels=30, cmap="viridis")
-    fig.colorbar(shade, ax=ax, label="rate (W/m$^2$)")
+    fig.colorbar(shade, ax=ax, label=rate_label(rows))
     ax.set(xlabel="position along the plate, x (mm)", ylabel="axial position y (mm)", aspect="equal",
            title=f"{model} on {mesh}: master plate seen from the axis")
     fig.tight_layout()
@@ -101,7 +107,7 @@ def plot_model(model, mesh, rows, measured, out):
         x, mean = binned_along_plate(rows)
         fig, ax = plt.subplots(figsize=(8, 4.5))
         ax.plot(x, mean, "C0-", label=f"{model}, master plate averaged over y")
-        ax.set(xlabel="position along the plate, x (mm)", ylabel="rate (W/m$^2$)", title=f"{model} on {mesh}")
+        ax.set(xlabel="position along the plate, x (mm)", ylabel=rate_label(rows), title=f"{model} on {mesh}")
         if measured:
             twin = ax.twinx()
             twin.plot(measured[0], measured[1], "C3o--", ms=3, label="measured loss 2383-7060 h")
@@ -118,7 +124,7 @@ def plot_model(model, mesh, rows, measured, out):
     ax.fill_between(x, [m - s for m, s in zip(mean, std)], [m + s for m, s in zip(mean, std)], color="C0", alpha=0.3,
                     label="mean +- std")
     ax.plot(x, mean, "C0-", label=f"{model}, master plate")
-    ax.set(ylabel="rate (W/m$^2$)", title=f"{model} on {mesh}: rate along the plate")
+    ax.set(ylabel=rate_label(rows), title=f"{model} on {mesh}: rate along the plate")
     handles, labels = ax.get_legend_handles_labels()
     if measured:
         twin = ax.twinx()

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -41,8 +42,16 @@ void add_plugin_path_option(CLI::App* command, std::vector<std::string>& folders
 void load_default_plugins(PluginRegistry& registry, const std::vector<std::string>& extra_folders);
 
 /// Runs tools/<folder>/<script> (installed or in the source tree) with Debian's python3, where
-/// python3-matplotlib installs (tools/install-deps.sh --docs), before any other on PATH.
+/// python3-matplotlib installs (tools/install-deps.sh), before any other on PATH.
 void run_plot_script(const std::string& script, const std::string& arguments, const std::string& folder = "wear");
+
+/// Where the documentation is: the installed share/doc/millsim beside this executable, else the
+/// source tree's docs/ (a build tree's millsim), else empty.
+std::filesystem::path docs_folder();
+
+/// `text` with every "docs/..." reference pointing into the installed documentation folder when
+/// this millsim is installed (the source tree's relative paths mean nothing there).
+std::string with_doc_paths(const std::string& text);
 
 /// The numbers a scene builder derived (a mill's mean diameter, rpm, balls), one per line.
 void print_derived(const Scene& scene);

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <regex>
 
 namespace millsim::cli {
 
@@ -44,7 +45,32 @@ void run_plot_script(const std::string& script, const std::string& arguments, co
   const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
   const std::string command = python + " " + shell_quote(found.string()) + " " + arguments;
   if (std::system(command.c_str()) != 0)
-    std::cout << "note: the plots failed (they need python3-matplotlib: tools/install-deps.sh --docs); the tables are written\n";
+    std::cout << "note: the plots failed (they need python3 with matplotlib, numpy and yaml, which tools/install-deps.sh installs); "
+                 "the tables are written\n";
+}
+
+namespace {
+
+/// This executable's share/doc/millsim, where an install puts the docs.
+fs::path installed_docs() {
+  std::error_code error;
+  const fs::path exe = fs::canonical("/proc/self/exe", error);
+  return error ? fs::path() : exe.parent_path().parent_path() / "share" / "doc" / "millsim";
+}
+
+}  // namespace
+
+fs::path docs_folder() {
+  if (const fs::path installed = installed_docs(); fs::exists(installed / "scenarios.md")) return installed;
+  if (const fs::path source = fs::path(MILLSIM_SOURCE_DIR) / "docs"; fs::exists(source / "scenarios.md")) return source;
+  return {};
+}
+
+std::string with_doc_paths(const std::string& text) {
+  const fs::path installed = installed_docs();
+  if (!fs::exists(installed / "scenarios.md")) return text;
+  static const std::regex reference(R"((^|[\s(`'"])docs/)");
+  return std::regex_replace(text, reference, "$1" + installed.string() + "/");
 }
 
 void print_derived(const Scene& scene) {

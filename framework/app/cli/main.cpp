@@ -6,6 +6,7 @@
 #include <millsim/error.hpp>
 #include <millsim/version.hpp>
 
+#include <filesystem>
 #include <iostream>
 
 namespace {
@@ -14,11 +15,24 @@ using namespace millsim;
 
 /// An error that ended a command, as the user reads it.
 void print_error(const std::exception& error) {
+  const std::string what = cli::with_doc_paths(error.what());
   switch (exit_code_of(error)) {
-    case ExitCode::input: std::cerr << "millsim: error:\n" << error.what() << "\n"; break;
-    case ExitCode::numerical: std::cerr << "millsim: numerical failure: " << error.what() << "\n"; break;
-    default: std::cerr << "millsim: " << error.what() << "\n"; break;
+    case ExitCode::input: std::cerr << "millsim: error:\n" << what << "\n"; break;
+    case ExitCode::numerical: std::cerr << "millsim: numerical failure: " << what << "\n"; break;
+    default: std::cerr << "millsim: " << what << "\n"; break;
   }
+}
+
+/// What `millsim --help` adds below the subcommands: the inputs `run` takes, where plugins are
+/// found, and where the documentation is.
+std::string help_footer() {
+  const std::filesystem::path docs = cli::docs_folder();
+  return "\n`millsim run FILE` runs a scenario, a wear study or a sweep (a file with a `study:` block of type wear or "
+         "sweep);\n`millsim SUBCOMMAND --help` gives a subcommand's options.\nPlugins: millsim's own, then the folders of "
+         "MILLSIM_PLUGIN_PATH (colon-separated), --plugin-path DIR,\nand a scenario's `plugins: {paths: [...]}`.\n"
+         "Documentation: " +
+         (docs.empty() ? std::string("docs/ of the source tree") : docs.string()) +
+         " (README.md there or in the source tree; scenarios.md, wear-study.md, sweeps.md, writing-plugins.md)";
 }
 
 }  // namespace
@@ -27,6 +41,7 @@ int main(int argc, char** argv) {
   CLI::App app{"millsim - discrete element simulation of tumbling ball mills"};
   app.set_version_flag("--version", std::string("millsim ") + MILLSIM_VERSION);
   app.require_subcommand(1);
+  app.footer(help_footer());
   const std::vector<cli::Command> commands{
       cli::add_run_command(app),      cli::add_check_command(app),  cli::add_timestep_command(app),
       cli::add_mesh_command(app),     cli::add_report_command(app), cli::add_wear_command(app),

@@ -81,7 +81,7 @@ ExitCode run_sweep_file(const RunArguments& a, PluginRegistry& registry) {
 }
 
 /// `--resume RUN`: the scenario and overrides of RUN/run.yaml, loaded from the working folder
-/// the run started in, continued from RUN's newest checkpoint.
+/// the run started in with the plugin folders it had, continued from RUN's newest checkpoint.
 Scenario scenario_to_resume(const std::string& run_dir, PluginRegistry& registry, std::string& output_dir) {
   const fs::path dir = fs::absolute(run_dir), record = dir / "run.yaml";
   if (!fs::exists(record))
@@ -98,8 +98,10 @@ Scenario scenario_to_resume(const std::string& run_dir, PluginRegistry& registry
       throw InputError(record.string() + ": the run started in " + working.string() + ", which is gone");
     fs::current_path(working);
   }
+  // the plugin folders the run had (its --plugin-path and MILLSIM_PLUGIN_PATH), whatever the environment now
+  for (const YAML::Node& folder : run["plugin_path"]) registry.load_folder(folder.as<std::string>());
   Scenario scenario = load_scenario(run["scenario"].as<std::string>(""), run["set"].as<std::vector<std::string>>(), registry);
-  const fs::path checkpoint = resume_from_checkpoint(scenario, dir);
+  const fs::path checkpoint = resume_from_checkpoint(scenario, dir, registry);
   std::cout << "resuming " << dir.string() << " from " << checkpoint.filename().string() << " (t = " << scenario.scene.time
             << " s)" << std::endl;  // in a log even if the run is killed
   output_dir = dir.string();

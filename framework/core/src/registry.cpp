@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <iomanip>
+#include <iostream>
 #include <sstream>
 
 namespace millsim {
@@ -45,38 +46,44 @@ void PluginRegistry::load_folder(const fs::path& folder) {
       files.push_back(item.path());
   }
   std::sort(files.begin(), files.end());  // deterministic order, hence deterministic messages
-  for (const auto& file : files) load_library(file);
+  for (const auto& file : files) {
+    const std::string problem = try_load(file);
+    if (problem.empty()) continue;
+    skipped_.push_back({file, problem});
+    std::cerr << "millsim: warning: skipped " << problem << "\n";
+  }
 }
 
 void PluginRegistry::load_library(const fs::path& file) {
+  if (const std::string problem = try_load(file); !problem.empty()) throw PluginError(problem);
+}
+
+std::string PluginRegistry::try_load(const fs::path& file) {
   auto library = std::make_shared<boost::dll::shared_library>();
   boost::dll::fs::error_code error;
   library->load(file, boost::dll::load_mode::rtld_lazy | boost::dll::load_mode::rtld_local, error);
-  if (error) throw PluginError("cannot load plugin library " + file.string() + ": " + error.message());
+  if (error) return "plugin library " + file.string() + ": cannot load it: " + error.message();
   if (!library->has("millsim_plugin_info"))
-    throw PluginError("plugin library " + file.string() +
-                      " has no registration symbol 'millsim_plugin_info' (export one with "
-                      "MILLSIM_PLUGIN(function), see docs/writing-plugins.md)");
+    return "plugin library " + file.string() +
+           " has no registration symbol 'millsim_plugin_info' (export one with MILLSIM_PLUGIN(function), see "
+           "docs/writing-plugins.md)";
   auto& registration = library->get_alias<PluginInfoFunction>("millsim_plugin_info");
   const PluginInfo& info = registration();
   if (info.api_version != plugin_api_version)
-    throw PluginError("plugin library " + file.string() + " was built for plugin API version " +
-                      std::to_string(info.api_version) + ", this millsim has version " +
-                      std::to_string(plugin_api_version) + "; rebuild the plugin against this millsim");
+    return "plugin library " + file.string() + " was built for plugin API version " + std::to_string(info.api_version) +
+           ", this millsim has version " + std::to_string(plugin_api_version) + "; rebuild the plugin against this millsim";
   if (info.eigen_alignment != EIGEN_MAX_STATIC_ALIGN_BYTES)
-    throw PluginError("plugin library " + file.string() + " was compiled for other CPU flags than this millsim (Eigen "
-                      "alignment " + std::to_string(info.eigen_alignment) + " bytes, millsim's " +
-                      std::to_string(EIGEN_MAX_STATIC_ALIGN_BYTES) +
-                      "); build it through find_package(millsim), which passes millsim's -march, or with the "
-                      "same MILLSIM_ARCH");
-  if (info.name.empty() || info.create == nullptr)
-    throw PluginError("plugin library " + file.string() + " declares no name or no factory");
+    return "plugin library " + file.string() + " was compiled for other CPU flags than this millsim (Eigen alignment " +
+           std::to_string(info.eigen_alignment) + " bytes, millsim's " + std::to_string(EIGEN_MAX_STATIC_ALIGN_BYTES) +
+           "); build it through find_package(millsim), which passes millsim's -march, or with the same MILLSIM_ARCH";
+  if (info.name.empty() || info.create == nullptr) return "plugin library " + file.string() + " declares no name or no factory";
   const auto key = std::make_pair(info.kind, info.name);
   if (auto it = entries_.find(key); it != entries_.end())
     throw PluginError("duplicate " + std::string(to_string(info.kind)) + " plugin '" + info.name + "': " +
                       file.string() + " and " + it->second.path.string() +
                       " both register it; remove one from the plugin search path");
   entries_.emplace(key, Entry{&info, file, std::move(library)});
+  return {};
 }
 
 bool PluginRegistry::contains(PluginKind kind, const std::string& name) const {
@@ -90,9 +97,10 @@ const PluginRegistry::Entry& PluginRegistry::entry(PluginKind kind, const std::s
   for (const auto& n : names(kind)) valid += (valid.empty() ? "" : ", ") + n;
   std::string message = "unknown " + std::string(to_string(kind)) + " plugin '" + name + "'; valid names: " +
                         (valid.empty() ? "(none found)" : valid);
-  std::string folders;
+  std::string folders, skipped;
   for (const auto& f : folders_) folders += (folders.empty() ? "" : ", ") + f.string();
-  throw InputError(message + " (searched: " + folders + ")");
+  for (const auto& s : skipped_) skipped += "; skipped " + s.reason;
+  throw InputError(message + " (searched: " + folders + skipped + ")");
 }
 
 const PluginInfo& PluginRegistry::info(PluginKind kind, const std::string& name) const {
@@ -120,6 +128,10 @@ std::shared_ptr<Plugin> PluginRegistry::create_plugin(PluginKind kind, const std
                                                       const PluginArgs& args) const {
   const Entry& e = entry(kind, name);
   if (log_) *log_ << "selecting " << to_string(kind) << " " << name << " from " << e.path.string() << "\n";
+  if (!e.info->optimised && !e.warned_unoptimised->exchange(true))
+    std::cerr << "millsim: warning: the " << to_string(kind) << " plugin '" << name << "' (" << e.path.string()
+              << ") was compiled without optimisation and may run many times slower: build it with "
+                 "-DCMAKE_BUILD_TYPE=Release (find_package(millsim) chooses Release when no build type is given)\n";
   std::unique_ptr<Plugin> object = e.info->create(args);
   if (!object) throw PluginError("plugin '" + name + "' returned no object");
   // The deleter owns a reference to the library: the object dies first, then maybe the library.

@@ -2,6 +2,7 @@
 // anything recursive walks a tree, --set overrides, and what kind of input a file is.
 #include <millsim/app/files/yaml_file.hpp>
 
+#include <algorithm>
 #include <sstream>
 
 namespace millsim {
@@ -115,8 +116,48 @@ void set_path(YAML::Node node, const std::vector<std::string>& parts, const YAML
   }
 }
 
-/// One "a.b.c=value" override; errors name it as "--set ...".
-std::string apply_override(YAML::Node root, const std::string& text) {
+std::string joined_path(const std::vector<std::string>& parts) {
+  std::string out;
+  for (const std::string& part : parts) out += (out.empty() ? "" : ".") + part;
+  return out;
+}
+
+/// The concrete paths a path with `*` parts names: a `*` on a list stands for each of its items
+/// (`wear.*.record_from`: every wear model's). Reads `node` without creating anything.
+void expand_wildcards(const YAML::Node& node, const std::vector<std::string>& parts, std::size_t i,
+                      std::vector<std::string>& prefix, std::vector<std::vector<std::string>>& out, const std::string& text) {
+  if (i == parts.size()) {
+    out.push_back(prefix);
+    return;
+  }
+  const std::string& part = parts[i];
+  if (part == "*") {  // (an undefined node: a key that is not there)
+    std::string where = "the scenario's top level";
+    if (!prefix.empty()) where = std::string(1, '\'').append(joined_path(prefix)).append(1, '\'');  // GCC 12's -Wrestrict misfires on "'" + s
+    if (!node.IsDefined() || !node.IsSequence())
+      throw InputError("--set " + text + ": '*' stands for every item of a list, and " + where + " is not a list");
+    if (node.size() == 0) throw InputError("--set " + text + ": '*' stands for every item of a list, and " + where + " is empty");
+    for (std::size_t k = 0; k < node.size(); ++k) {
+      prefix.push_back(std::to_string(k));
+      expand_wildcards(node[k], parts, i + 1, prefix, out, text);
+      prefix.pop_back();
+    }
+    return;
+  }
+  YAML::Node child(YAML::NodeType::Undefined);
+  if (node.IsDefined() && node.IsSequence()) {
+    if (const auto index = index_of(part); index && *index < node.size()) child.reset(node[*index]);
+  } else if (node.IsDefined() && node.IsMap()) {
+    if (const YAML::Node found = node[part]; found.IsDefined()) child.reset(found);
+  }
+  prefix.push_back(part);
+  expand_wildcards(child, parts, i + 1, prefix, out, text);
+  prefix.pop_back();
+}
+
+/// One "a.b.c=value" override (a `*` part: every item of that list); errors name it as "--set
+/// ...". Returns the concrete paths it set.
+std::vector<std::string> apply_override(YAML::Node root, const std::string& text) {
   const auto equals = text.find('=');
   if (equals == std::string::npos || equals == 0) throw InputError("--set " + text + ": expected key.path=value");
   const std::string path = text.substr(0, equals);
@@ -136,8 +177,19 @@ std::string apply_override(YAML::Node root, const std::string& text) {
   } catch (const YAML::Exception& e) {
     throw InputError("--set " + text + ": the value is not valid YAML: " + e.msg);
   }
-  set_path(root, parts, value, text);
-  return path;
+  if (std::find(parts.begin(), parts.end(), "*") == parts.end()) {
+    set_path(root, parts, value, text);
+    return {path};
+  }
+  std::vector<std::vector<std::string>> concrete;
+  std::vector<std::string> prefix;
+  expand_wildcards(root, parts, 0, prefix, concrete, text);
+  std::vector<std::string> paths;
+  for (const std::vector<std::string>& each : concrete) {
+    set_path(root, each, YAML::Clone(value), text);
+    paths.push_back(joined_path(each));
+  }
+  return paths;
 }
 
 }  // namespace
@@ -146,14 +198,14 @@ void apply_overrides(YAML::Node root, const std::vector<std::string>& overrides,
                      const std::vector<std::string>& sources) {
   for (std::size_t i = 0; i < overrides.size(); ++i) {
     const bool sourced = i < sources.size();
-    std::string path;
+    std::vector<std::string> paths;
     try {
-      path = apply_override(root, overrides[i]);
+      paths = apply_override(root, overrides[i]);
     } catch (const InputError& e) {
       if (!sourced) throw;
       throw InputError(sources[i] + ": " + e.what());
     }
-    context.overrides[path] = sourced ? sources[i] : "--set " + overrides[i];
+    for (const std::string& path : paths) context.overrides[path] = sourced ? sources[i] : "--set " + overrides[i];
   }
 }
 

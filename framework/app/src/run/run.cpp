@@ -5,6 +5,7 @@
 
 #include <millsim/app/files/json.hpp>
 #include <millsim/app/run/progress_duration.hpp>
+#include <millsim/app/run/provenance.hpp>
 #include <millsim/app/run/stop_signals.hpp>
 
 #include <millsim/atomic_file.hpp>
@@ -85,12 +86,18 @@ std::string resolved_text(const Scenario& scenario) {
   return text.str();
 }
 
-/// run.yaml: what `millsim run --resume` loads the scenario from again.
-void write_run_record(const fs::path& output_dir, const Scenario& scenario) {
+/// run.yaml: what `millsim run --resume` loads the scenario from again (file, working folder,
+/// overrides, plugin folders) and the libraries that compute it.
+void write_run_record(const fs::path& output_dir, const Scenario& scenario, const PluginRegistry& registry) {
+  std::vector<std::string> folders;  // beyond the kernel's own plugin folder, which --resume loads anyway
+  const fs::path own = fs::weakly_canonical(PluginRegistry::default_search_path().front());
+  for (const fs::path& folder : registry.folders())
+    if (folder != own) folders.push_back(fs::absolute(folder).string());
   YAML::Emitter out;
   out << YAML::BeginMap << YAML::Key << "scenario" << YAML::Value << scenario.file.string() << YAML::Key
       << "working_dir" << YAML::Value << fs::current_path().string() << YAML::Key << "set" << YAML::Value << YAML::Flow
-      << scenario.overrides << YAML::EndMap;
+      << scenario.overrides << YAML::Key << "plugin_path" << YAML::Value << YAML::Block << folders << YAML::Key
+      << "libraries" << YAML::Value << libraries_node(scenario_libraries(scenario, registry)) << YAML::EndMap;
   write_text_atomically(output_dir / "run.yaml", "# how this run was loaded: `millsim run --resume <this folder>` reads it\n" +
                                                      std::string(out.c_str()) + "\n");
 }
@@ -147,12 +154,25 @@ bool resolves_as_before(const Scenario& scenario, const fs::path& run_dir) {
   }
 }
 
-fs::path resume_from_checkpoint(Scenario& scenario, const fs::path& run_dir) {
+std::vector<std::string> libraries_changed_since(const Scenario& scenario, const PluginRegistry& registry,
+                                                const fs::path& run_dir) {
+  YAML::Node recorded;
+  try {
+    recorded = YAML::LoadFile((run_dir / "run.yaml").string())["libraries"];
+  } catch (const YAML::Exception&) {
+  }
+  return library_changes(recorded, scenario_libraries(scenario, registry));
+}
+
+fs::path resume_from_checkpoint(Scenario& scenario, const fs::path& run_dir, const PluginRegistry& registry) {
   const fs::path resolved = run_dir / "scenario.resolved.yaml";
   if (!fs::exists(resolved)) throw InputError(run_dir.string() + ": not a run folder (no scenario.resolved.yaml)");
   if (!resolves_as_before(scenario, run_dir))
     throw InputError(run_dir.string() + ": the scenario reads differently now than when the run started (its resolved "
                      "form differs from " + resolved.string() + "): resuming would mix two scenarios; start a new run");
+  if (const auto changes = libraries_changed_since(scenario, registry, run_dir); !changes.empty())
+    throw InputError(run_dir.string() + ": the libraries that computed the run have changed since it started (" + joined(changes) +
+                     "): resuming would mix two builds' results; start a new run");
   const std::vector<fs::path> files = checkpoint_files(run_dir);
   if (files.empty())
     throw InputError(run_dir.string() + (run_ok(run_dir) ? ": the run has finished (summary.json): nothing to resume"
@@ -371,7 +391,7 @@ RunSummary run_scenario(Scenario& scenario, const PluginRegistry& registry, cons
   if (!(scenario.initial_state && scenario.initial_state->resume)) {
     fs::remove_all(output_dir / "checkpoints");  // a new run in this folder: older checkpoints are another run's
     write_text_atomically(output_dir / "scenario.resolved.yaml", resolved_text(scenario));
-    write_run_record(output_dir, scenario);
+    write_run_record(output_dir, scenario, registry);
   }
   if (options.threads > 0) omp_set_num_threads(options.threads);
   RunSummary summary = first_summary(scenario);

@@ -6,8 +6,10 @@
 #include <millsim/app/scene/mill.hpp>
 
 #include <cmath>
+#include <iomanip>
 #include <numbers>
 #include <optional>
+#include <sstream>
 
 namespace millsim {
 
@@ -29,7 +31,11 @@ const ParamSpecs& mill_specs() {
                         "rotating_walls: end planes turning with the mill, with friction; frictionless_walls: planes "
                         "without tangential force; periodic: a periodic axis (a slice of a long mill)")
           .with_default("rotating_walls"),
-      ParamSpec::node("charge", "{material, ball_diameter, balls | filling_pct with bulk_density, gap, liner_clearance, jitter, seed}")};
+      ParamSpec::node("charge", "{material, ball_diameter, balls | filling_pct with bulk_density, gap, liner_clearance, jitter, seed}"),
+      ParamSpec::boolean("plausibility_checks", "refuse a shell radius above 10 m or below a ball's radius, and a speed "
+                                                "outside 10-100 % of critical (almost surely a unit mistake; "
+                                                "docs/mills.md#plausibility-checks); false: allow them")
+          .with_default("true")};
   return specs;
 }
 
@@ -143,6 +149,40 @@ void add_mill_ends(const BlockValidator& check, YAML::Node block, const std::str
   }
 }
 
+/// A ball diameter the charge block gives as a positive number, else 0 (its own check reports it).
+double given_ball_diameter(const YAML::Node& block) {
+  double diameter = 0.0;
+  const YAML::Node charge = block["charge"];
+  if (charge.IsMap() && charge["ball_diameter"].IsScalar()) YAML::convert<double>::decode(charge["ball_diameter"], diameter);
+  return std::isfinite(diameter) && diameter > 0.0 ? diameter : 0.0;
+}
+
+/// Values that are almost surely a unit mistake (a profile in mm where m are expected gave a
+/// 5.5 km mill at 2388 % of critical): refused unless the body says plausibility_checks: false.
+void check_plausible(const BlockValidator& check, const Params& params, const YAML::Node& block, const std::string& path,
+                     const MillRadii& radii, double rpm, double critical) {
+  if (!params.boolean("plausibility_checks")) return;
+  const std::string allow = "; if that is meant, set " + join_path(path, "plausibility_checks") + ": false";
+  const char* shell_key = block["liner"] && !block["liner"].IsNull() ? "liner" : "shell_diameter";
+  auto number = [](double value) {
+    std::ostringstream out;
+    out << std::setprecision(4) << value;
+    return out.str();
+  };
+  if (radii.outer > 10.0)
+    check.error(block[shell_key], join_path(path, shell_key), "the mill's shell radius is " + number(radii.outer) +
+                " m, above 10 m: no tumbling mill is that large (a profile in millimetres where metres are expected?)" + allow);
+  if (const double ball = given_ball_diameter(block); ball > 0.0 && radii.inner < 0.5 * ball)
+    check.error(block[shell_key], join_path(path, shell_key), "the liner's innermost radius " + number(radii.inner) +
+                " m is below a ball's radius (" + number(0.5 * ball) + " m): the profile and the ball diameter are in "
+                "different units?" + allow);
+  const double pct = 100.0 * rpm / critical;
+  if (pct > 100.0 || pct < 10.0)
+    check.error(block["speed"], join_path(path, "speed"), "the mill turns at " + number(pct) + " % of its critical speed (" +
+                number(critical) + " rpm at the mean diameter " + number(2.0 * radii.mean) +
+                " m): a tumbling mill turns at 10-100 %" + allow);
+}
+
 }  // namespace
 
 /// `type: mill`: shell or liner, end walls or a periodic axis, rotation, and the charge on its
@@ -157,6 +197,7 @@ void read_mill(const BlockValidator& check, YAML::Node block, const std::string&
   const double critical = critical_speed_rpm(radii.mean, scene.gravity.norm());
   const std::optional<double> rpm = read_mill_rpm(check, params, path, critical);
   if (!rpm) return;
+  check_plausible(check, params, block, path, radii, *rpm, critical);
   MillFacts facts;
   facts.name = params.string("name");
   facts.length_m = params.number("length");

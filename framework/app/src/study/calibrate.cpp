@@ -13,6 +13,7 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <sstream>
 
 namespace millsim::study {
@@ -32,6 +33,7 @@ double interpolate(const std::vector<double>& x, const std::vector<double>& y, d
 struct MeasuredInterval {
   CalibrationInterval data;
   std::vector<double> x_mm;  ///< per master facet
+  std::map<std::string, WearUnits> units;  ///< by model
 };
 
 /// The DEM run on the measured liner at the start of each interval (the first: the first step's
@@ -57,7 +59,7 @@ std::vector<MeasuredInterval> measure_intervals(const StudyRun& s, const fs::pat
     const int segments = dem.map.one_dimensional ? static_cast<int>(dem.map.masters()) : study.calibration_segments;
     const RealWear real =
         real_wear(read_profile_csv(it->second), read_profile_csv(next->second), s.mill.plates, segments, to_h - from_h);
-    MeasuredInterval in{{from_h, to_h, dem.master_rate, {}}, {}};
+    MeasuredInterval in{{from_h, to_h, dem.master_rate, {}}, {}, dem.units};
     for (std::size_t m = 0; m < dem.map.masters(); ++m) {
       in.x_mm.push_back(nominal_plate_x_mm(dem.map.angle[m], dem.map.sector()));
       in.data.real_rate.push_back(interpolate(real.angle, real.rate, dem.map.angle[m]));
@@ -75,7 +77,8 @@ void write_plot_tables(const StudyRun& s, const std::vector<MeasuredInterval>& i
       const MeasuredInterval& in = intervals[i];
       const std::vector<double>& a = in.data.dem_rate.at(model);
       std::ofstream plot(s.out / ("calibration_" + model + "_" + hours_text(in.data.from_h) + "-" + hours_text(in.data.to_h) + ".csv"));
-      plot << "x_mm,dem_rate_W_m2,K_interval_x_dem_m_s,K_x_dem_m_s,real_m_s\n" << std::setprecision(10);
+      plot << "x_mm,dem_rate_" << in.units.at(model).rate_suffix << ",K_interval_x_dem_m_s,K_x_dem_m_s,real_m_s\n"
+           << std::setprecision(10);
       for (std::size_t m = 0; m < a.size(); ++m)
         plot << in.x_mm[m] << ',' << a[m] << ',' << fit.k.at(model)[i] * a[m] << ',' << fit.k_weighted.at(model) * a[m] << ','
              << in.data.real_rate[m] << '\n';
@@ -85,13 +88,16 @@ void write_plot_tables(const StudyRun& s, const std::vector<MeasuredInterval>& i
 /// calibration.csv: a row per model and interval, then each model's hour-weighted K and score.
 std::string calibration_csv(const std::vector<MeasuredInterval>& intervals, const CalibrationFit& fit) {
   std::ostringstream csv;
-  csv << "model,from_h,to_h,K_m2_per_N,mse,relative_error\n";
+  csv << "model,from_h,to_h,K,mse,relative_error,K_unit\n";
+  const auto& units = intervals.front().units;
   for (std::size_t i = 0; i < intervals.size(); ++i)
     for (const std::string& model : fit.models)
       csv << model << ',' << exact(intervals[i].data.from_h) << ',' << exact(intervals[i].data.to_h) << ','
-          << exact(fit.k.at(model)[i]) << ',' << exact(fit.mse.at(model)[i]) << ',' << exact(fit.relative.at(model)[i]) << '\n';
+          << exact(fit.k.at(model)[i]) << ',' << exact(fit.mse.at(model)[i]) << ',' << exact(fit.relative.at(model)[i]) << ','
+          << units.at(model).constant << '\n';
   for (const std::string& model : fit.models)
-    csv << model << ",all,all," << exact(fit.k_weighted.at(model)) << ",," << exact(fit.score.at(model)) << '\n';
+    csv << model << ",all,all," << exact(fit.k_weighted.at(model)) << ",," << exact(fit.score.at(model)) << ','
+        << units.at(model).constant << '\n';
   return csv.str();
 }
 
@@ -99,16 +105,16 @@ std::string calibration_csv(const std::vector<MeasuredInterval>& intervals, cons
 std::string calibration_table(const std::vector<MeasuredInterval>& intervals, const CalibrationFit& fit) {
   std::ostringstream table;
   table << "| model | ";
-  for (const MeasuredInterval& in : intervals) table << "K " << in.data.from_h << "-" << in.data.to_h << " h (m^2/N) | ";
-  table << "K, hour-weighted (m^2/N) | ";
+  for (const MeasuredInterval& in : intervals) table << "K " << in.data.from_h << "-" << in.data.to_h << " h | ";
+  table << "K, hour-weighted | K unit | ";
   for (const MeasuredInterval& in : intervals) table << "error " << in.data.from_h << "-" << in.data.to_h << " h | ";
   table << "sum of errors |\n|---|";
-  for (std::size_t i = 0; i < 2 * intervals.size() + 2; ++i) table << "---|";
+  for (std::size_t i = 0; i < 2 * intervals.size() + 3; ++i) table << "---|";
   table << "\n" << std::setprecision(3);
   for (const std::string& model : fit.models) {
     table << "| " << model << (model == fit.best ? " (best)" : "") << " | ";
     for (double k : fit.k.at(model)) table << k << " | ";
-    table << fit.k_weighted.at(model) << " | ";
+    table << fit.k_weighted.at(model) << " | " << intervals.front().units.at(model).constant << " | ";
     for (double relative : fit.relative.at(model)) table << relative << " | ";
     table << fit.score.at(model) << " |\n";
   }
@@ -134,12 +140,14 @@ double calibrate(const StudyRun& s, const fs::path& first_run, double first_end_
   write_text_atomically(s.out / "calibration.csv", csv);
   write_text_atomically(s.out / "calibration.md",
                   "# Calibration of " + study.name + "\n\nK = sum(a b) / sum(a^2) over the master facets per interval (a: the DEM "
-                  "rate in W/m^2 on the liner measured at the interval's start, b: the real height-loss rate in m/s from the "
+                  "rate (per m^2 and s; W/m^2 for an energy) on the liner measured at the interval's start, b: the real "
+                  "height-loss rate in m/s from the "
                   "measured profiles), averaged weighted by the intervals' hours; error: mean squared error with the "
                   "averaged K relative to the worst model of the interval. Best: the smallest sum.\n\n" +
                   calibration_table(intervals, fit) + "\nBest model: " + fit.best + "; the study's model " + study.model +
-                  " has K = " + exact(k) + " m^2/N.\n");
-  s.log() << "study " << study.name << ": calibrated K = " << k << " m^2/N for " << study.model << " (best model: " << fit.best
+                  " has K = " + exact(k) + " " + intervals.front().units.at(study.model).constant + ".\n");
+  s.log() << "study " << study.name << ": calibrated K = " << k << " " << intervals.front().units.at(study.model).constant
+          << " for " << study.model << " (best model: " << fit.best
           << ")\n";
   return k;
 }

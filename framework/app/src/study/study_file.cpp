@@ -68,7 +68,7 @@ Params smoother_params(const BlockValidator& check, const YAML::Node& where, con
 /// K from a calibrated study's calibration.csv: the model's hour-weighted K ("all") or one interval's.
 }  // namespace
 
-double study::calibrated_constant(const fs::path& folder, const std::string& model, const std::string& interval) {
+study::CalibratedConstant study::calibrated_constant(const fs::path& folder, const std::string& model, const std::string& interval) {
   const fs::path file = folder / "calibration.csv";
   std::ifstream in(file);
   if (!in) throw InputError(file.string() + ": no such file (run the calibrated study first)");
@@ -83,9 +83,10 @@ double study::calibrated_constant(const fs::path& folder, const std::string& mod
                                          : cells[1] != "all" && std::abs(parse_csv_number(cells[1], file, line_number, "from_h") -
                                                                          std::strtod(interval.c_str(), nullptr)) < 1e-9;
     if (!match) continue;
-    // calibrate() writes nan for an interval no ball wore
-    return positive_constant(cells[3], file, line_number, "K_m2_per_N", model + "'s K for interval " + interval,
-                             ": that interval calibrated no K");
+    // calibrate() writes nan for an interval no ball wore; a file before K_unit was in m^2/N
+    return {positive_constant(cells[3], file, line_number, "K", model + "'s K for interval " + interval,
+                              ": that interval calibrated no K"),
+            cells.size() > 6 ? cells[6] : std::string("m^2/N")};
   }
   throw InputError(file.string() + ": no K for model " + model + " and interval " + interval);
 }
@@ -127,7 +128,7 @@ void read_wear_constant(const BlockValidator& check, const YAML::Node& where, co
   char* end = nullptr;
   study.wear_constant = std::strtod(k.c_str(), &end);
   if (end == k.c_str() || *end != '\0' || !(study.wear_constant > 0.0) || !std::isfinite(study.wear_constant))
-    check.error(where, "study.wear_constant", "expected a positive number (m^2/N), 'calibrate' or {from_study: FILE}, got '" +
+    check.error(where, "study.wear_constant", "expected a positive number (m^3 per unit of the model's value: m^2/N for an energy), 'calibrate' or {from_study: FILE}, got '" +
                                                   describe(value) + "'");
 }
 
@@ -138,7 +139,7 @@ const ParamSpecs& study_specs() {
       ParamSpec::string("scenario", "the mill scenario (balls, contact law, wear models), relative to the study file"),
       ParamSpec::node("set", "overrides of the scenario's keys, [\"a.b=value\", ...]").with_default("[]"),
       ParamSpec::string("wear_model", "the scenario's wear model (its type) whose rates move the liner"),
-      ParamSpec::node("wear_constant", "K in m^2/N; `calibrate` (from the measured profiles first); or {from_study: FOLDER, "
+      ParamSpec::node("wear_constant", "K in m^3 per unit of the model's value (m^2/N for an energy); `calibrate` (from the measured profiles first); or {from_study: FOLDER, "
                                        "interval: all | <from hours>, scale: 1}: a calibrated study's K").with_default("calibrate"),
       ParamSpec::node("calibration", "{profiles: {hours: plate profile CSV, ...}, segments: 35}: measured liners (intervals "
                                      "are consecutive hours, the first must be the first step's); segments: equal segments "

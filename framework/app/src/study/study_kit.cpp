@@ -50,14 +50,23 @@ std::ostream& StudyRun::log() const {
   return options.log ? *options.log : sink;
 }
 
-/// A DEM run of the study's scenario with `overrides`, unless it finished before.
-void StudyRun::ensure_run(const fs::path& run_dir, std::vector<std::string> overrides, const std::string& what) const {
-  if (run_finished(run_dir)) {
-    log() << "study " << study.name << ": " << what << ": done before (" << run_dir.string() << ")\n";
-    return;
-  }
+/// A DEM run of the study's scenario with `overrides`, unless it finished before with the same
+/// resolved scenario and libraries.
+bool StudyRun::ensure_run(const fs::path& run_dir, std::vector<std::string> overrides, const std::string& what) const {
   overrides.insert(overrides.begin(), study.scenario_overrides.begin(), study.scenario_overrides.end());
   Scenario scenario = load_scenario(study.scenario, overrides, registry);
+  if (run_finished(run_dir)) {
+    const std::vector<std::string> changes = libraries_changed_since(scenario, registry, run_dir);
+    const bool same_scenario = resolves_as_before(scenario, run_dir);
+    if (same_scenario && changes.empty()) {
+      log() << "study " << study.name << ": " << what << ": done before (" << run_dir.string() << ")\n";
+      return false;
+    }
+    log() << "study " << study.name << ": " << what << ": running it again: "
+          << (!changes.empty() ? "a library that computes it has changed (" + joined(changes) + ")"
+                               : std::string("its scenario reads differently now"))
+          << "\n";
+  }
   const bool resuming = resumed(scenario, run_dir, what);
   if (!resuming) {
     fs::remove_all(run_dir);
@@ -84,6 +93,7 @@ void StudyRun::ensure_run(const fs::path& run_dir, std::vector<std::string> over
   if (summary.exit_code == ExitCode::interrupted) throw InterruptedError("study " + study.name + ": " + what + " " + summary.message);
   if (summary.exit_code != ExitCode::ok)
     throw NumericalError(what + " failed (" + run_dir.string() + "): " + summary.message);
+  return true;
 }
 
 /// Whether the run in `run_dir` goes on from a checkpoint (an interrupted or killed run of
@@ -91,7 +101,7 @@ void StudyRun::ensure_run(const fs::path& run_dir, std::vector<std::string> over
 bool StudyRun::resumed(Scenario& scenario, const fs::path& run_dir, const std::string& what) const {
   if (checkpoint_files(run_dir).empty()) return false;
   try {
-    const fs::path checkpoint = resume_from_checkpoint(scenario, run_dir);
+    const fs::path checkpoint = resume_from_checkpoint(scenario, run_dir, registry);
     log() << "study " << study.name << ": " << what << ": resuming from " << checkpoint.string() << "\n";
     return true;
   } catch (const InputError& e) {
@@ -142,6 +152,7 @@ RunWear read_run_wear(const fs::path& run_dir, const StudyRun& s) {
   double record_from = 0.0;
   for (const std::string& model : in.members("/models")) {
     w.master_rate[model] = master_stats(w.map, in.read_doubles("/models/" + model + "/" + s.mill.mesh_name + "/rate")).mean;
+    w.units[model] = wear_units(in.string_attribute("/models/" + model, "unit"));
     record_from = in.double_attribute("/models/" + model, "record_from_s");
   }
   // the energy recorder's file as the run's resolved scenario names it: any file name it was given

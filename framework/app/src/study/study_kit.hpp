@@ -1,9 +1,11 @@
 #pragma once
 // What the wear study's parts share (docs/wear-study.md): the study's context while it runs (its
 // DEM runs with their overrides), a run's master-plate rates and power, and small formatters.
+#include <millsim/app/run/provenance.hpp>
 #include <millsim/app/scene/plate.hpp>
 #include <millsim/app/study/wear_study.hpp>
 #include <millsim/app/wear/wear_report.hpp>
+#include <millsim/app/wear/wear_units.hpp>
 #include <millsim/plugin.hpp>
 #include <millsim/registry.hpp>
 #include <millsim/scenario.hpp>
@@ -36,8 +38,12 @@ double positive_constant(const std::string& text, const fs::path& file, int line
 /// The study's smoother plugin, its block validated (study_file.cpp).
 PluginPtr<Smoother> make_smoother(const WearStudy& study, const PluginRegistry& registry, const fs::path& out);
 /// K from a calibrated study's calibration.csv: the model's hour-weighted K ("all") or one
-/// interval's (study_file.cpp).
-double calibrated_constant(const fs::path& folder, const std::string& model, const std::string& interval);
+/// interval's, with its unit (the K_unit column; m^2/N in a file without it) (study_file.cpp).
+struct CalibratedConstant {
+  double k = 0.0;
+  std::string unit;
+};
+CalibratedConstant calibrated_constant(const fs::path& folder, const std::string& model, const std::string& interval);
 
 /// The study's context while it runs.
 struct StudyRun {
@@ -49,10 +55,13 @@ struct StudyRun {
   std::vector<double> stations_mm;
   PluginPtr<Smoother> smoother;
 
+  std::vector<LibraryHash> libraries;  ///< what computes the study's numbers: its scenario's libraries and the smoother's
+
   std::ostream& log() const;
-  /// A DEM run of the study's scenario with `overrides`, unless it finished before; throws
-  /// InterruptedError or NumericalError when the run ends so.
-  void ensure_run(const fs::path& run_dir, std::vector<std::string> overrides, const std::string& what) const;
+  /// A DEM run of the study's scenario with `overrides`, unless it finished before with the same
+  /// resolved scenario and libraries; returns whether it ran now. Throws InterruptedError or
+  /// NumericalError when the run ends so.
+  bool ensure_run(const fs::path& run_dir, std::vector<std::string> overrides, const std::string& what) const;
   /// Whether the run in `run_dir` goes on from a checkpoint (an interrupted or killed run of
   /// the same scenario); otherwise it starts afresh.
   bool resumed(Scenario& scenario, const fs::path& run_dir, const std::string& what) const;
@@ -69,6 +78,7 @@ struct RunWear {
   PlateSurface plate;
   std::vector<std::size_t> plate_facets;  ///< liner facet of each plate-0 facet
   std::map<std::string, std::vector<double>> master_rate;  ///< per master facet, by model
+  std::map<std::string, WearUnits> units;                 ///< by model, from its value unit in wear.h5
   double power_w = NAN;                   ///< mean drive power over the recording window
 
   std::vector<double> plate_rate(const std::string& model) const;

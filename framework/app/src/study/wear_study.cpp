@@ -4,6 +4,8 @@
 #include "study_kit.hpp"
 
 #include <millsim/app/files/json.hpp>
+#include <millsim/app/files/scenario_file.hpp>
+#include <millsim/app/run/run.hpp>
 #include <millsim/io/csv.hpp>
 #include <millsim/app/wear/liner_update.hpp>
 #include <millsim/atomic_file.hpp>
@@ -12,6 +14,7 @@
 #include <millsim/version.hpp>
 
 #include <cctype>
+#include <cstdlib>
 #include <iomanip>
 #include <sstream>
 
@@ -84,8 +87,9 @@ double known_constant(const StudyRun& s, const fs::path& k_file) {
   double k = study.wear_constant;
   if (!study.constant_from.empty()) {
     const fs::path source_out = calibrate_constant_source(study, s.registry, s.options);
-    k = study.constant_scale * calibrated_constant(source_out, study.model, study.constant_interval);
-    s.log() << "study " << study.name << ": K = " << k << " m^2/N (" << study.constant_scale << " x " << study.model << "'s K, "
+    const CalibratedConstant source_k = calibrated_constant(source_out, study.model, study.constant_interval);
+    k = study.constant_scale * source_k.k;
+    s.log() << "study " << study.name << ": K = " << k << " " << source_k.unit << " (" << study.constant_scale << " x " << study.model << "'s K, "
             << study.constant_interval << ", of " << source_out.string() << ")\n";
   }
   if (study.calibrate && fs::exists(k_file)) {
@@ -109,9 +113,10 @@ void advance_step(const StudyRun& s, std::size_t i, const fs::path& run_dir, con
   hours.push_back(to_h);
   std::ostringstream json;
   json << "{\n  \"step\": " << i + 1 << ",\n  \"from_h\": " << from_h << ",\n  \"to_h\": " << to_h
-       << ",\n  \"wear_model\": " << json_string(study.model) << ",\n  \"wear_constant_m2_per_N\": " << exact(k)
+       << ",\n  \"wear_model\": " << json_string(study.model) << ",\n  \"wear_constant\": " << exact(k)
+       << ",\n  \"wear_constant_unit\": " << json_string(wear.units.at(study.model).constant)
        << ",\n  \"power_W\": " << json_number(wear.power_w) << ",\n  \"run\": " << json_string(run_dir.string())
-       << ",\n  \"liners\": [";
+       << ",\n  \"libraries\": " << libraries_json(s.libraries) << ",\n  \"liners\": [";
   for (std::size_t j = 0; j < hours.size(); ++j) {
     const Advanced a = advance(s, start, rate, k, hours[j] - from_h);
     write_liner(s, a.plate, hours[j], "step " + std::to_string(i + 1) + " rates from " + hours_text(from_h));
@@ -129,15 +134,62 @@ void advance_step(const StudyRun& s, std::size_t i, const fs::path& run_dir, con
   write_text_atomically(run_dir.parent_path() / "step.json", json.str());
 }
 
+/// Whether the step's geometry (step.json) was computed by the libraries that would compute it now.
+bool step_current(const StudyRun& s, const fs::path& step_dir) {
+  const fs::path record = step_dir / "step.json";
+  if (!fs::exists(record)) return false;
+  try {
+    return library_changes(YAML::LoadFile(record.string())["libraries"], s.libraries).empty();
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+}
+
+/// Step `i` is computed again: its step.json and every later step come from it.
+void forget_after(const StudyRun& s, std::size_t i, const fs::path& step_dir) {
+  fs::remove(step_dir / "step.json");
+  if (!fs::is_directory(s.out / "steps")) return;
+  for (const auto& entry : fs::directory_iterator(s.out / "steps")) {
+    const std::string name = entry.path().filename().string();
+    const std::size_t number = std::strtoul(name.c_str(), nullptr, 10);  // "<step>_<hours>h"
+    if (number > i + 1) fs::remove_all(entry.path());
+  }
+}
+
+/// Step 1's run was made again: the calibration runs continue its final state, and K came from it.
+void forget_calibration(const StudyRun& s, const fs::path& k_file) {
+  fs::remove_all(s.out / "calibration");
+  fs::remove(k_file);
+}
+
+/// A calibrated study whose calibration the libraries of now computed: its step 1 run (whose
+/// final state the calibration runs continue) records them. A calibration.csv without runs
+/// beside it (a table written by hand) is taken as it is.
+bool calibration_current(const WearStudy& study, const fs::path& out, PluginRegistry& registry) {
+  if (!fs::exists(out / "calibration.csv")) return false;
+  const fs::path first_run = out / "steps" / ("1_" + hours_text(study.steps.front())) / "run";
+  if (!fs::exists(first_run / "run.yaml")) return true;
+  const Scenario scenario = load_scenario(study.scenario, study.scenario_overrides, registry);
+  return libraries_changed_since(scenario, registry, first_run).empty();
+}
+
 }  // namespace
+
+std::vector<LibraryHash> study_libraries(const WearStudy& study, const Scenario& scenario, const PluginRegistry& registry) {
+  std::vector<LibraryHash> out = scenario_libraries(scenario, registry);
+  out.push_back(plugin_library(registry, PluginKind::smoother, study.smoother["type"].as<std::string>()));
+  return out;
+}
 
 fs::path calibrate_constant_source(const WearStudy& study, PluginRegistry& registry, const StudyOptions& options) {
   if (study.constant_from.empty()) return {};
   const WearStudy source = read_wear_study(study.constant_from, {}, registry);
   const fs::path source_out = fs::path("runs") / source.name;
-  if (fs::exists(source_out / "calibration.csv")) return source_out;
+  if (calibration_current(source, source_out, registry)) return source_out;
   if (options.log)
-    *options.log << "study " << study.name << ": K comes from " << study.constant_from.string() << ", which has not been calibrated: "
+    *options.log << "study " << study.name << ": K comes from " << study.constant_from.string()
+                 << (fs::exists(source_out / "calibration.csv") ? ", whose calibration was computed by other libraries: "
+                                                                : ", which has not been calibrated: ")
                  << "running it as far as its calibration in " << source_out.string() << "\n";
   StudyOptions first = options;
   first.output_dir = source_out;
@@ -151,7 +203,8 @@ fs::path run_wear_study(const WearStudy& study, PluginRegistry& registry, const 
   fs::create_directories(out);
   const StudyRun s{study, registry, options, out, study.mill,
                    study.measured.empty() ? default_stations_mm() : read_csv_columns(study.measured)["x_mm"],
-                   make_smoother(study, registry, out)};
+                   make_smoother(study, registry, out),
+                   study_libraries(study, load_scenario(study.scenario, study.scenario_overrides, registry), registry)};
   write_study_files(s);
   const fs::path k_file = out / "wear_constant.txt";
   double k = known_constant(s, k_file);
@@ -163,13 +216,15 @@ fs::path run_wear_study(const WearStudy& study, PluginRegistry& registry, const 
     const fs::path step_dir = out / "steps" / (std::to_string(i + 1) + "_" + hours_text(from_h));
     const fs::path run_dir = step_dir / "run";
     const fs::path start_plate = out / "plates" / ("plate_" + hours_text(from_h) + ".h5");  // written by the step before
+    bool ran = false;
     if (i == 0) {
-      s.ensure_run(run_dir, s.from_rest(), "step 1 (" + hours_text(from_h) + ", from rest)");
+      ran = s.ensure_run(run_dir, s.from_rest(), "step 1 (" + hours_text(from_h) + ", from rest)");
+      if (ran) forget_calibration(s, k_file);
     } else {
-      s.ensure_run(run_dir,
-                   s.continued(previous_run / "final_state.h5", end_s,
-                               "={plate_mesh: '" + fs::absolute(start_plate).string() + "', plates: " + std::to_string(s.mill.plates) + "}"),
-                   "step " + std::to_string(i + 1) + " (" + hours_text(from_h) + ")");
+      ran = s.ensure_run(run_dir,
+                         s.continued(previous_run / "final_state.h5", end_s,
+                                     "={plate_mesh: '" + fs::absolute(start_plate).string() + "', plates: " + std::to_string(s.mill.plates) + "}"),
+                         "step " + std::to_string(i + 1) + " (" + hours_text(from_h) + ")");
       end_s += (study.settle_rotations + study.record_rotations) * s.mill.period_s;
     }
     if (i == 0 && study.calibrate && !fs::exists(k_file)) {
@@ -178,11 +233,14 @@ fs::path run_wear_study(const WearStudy& study, PluginRegistry& registry, const 
     }
     previous_run = run_dir;
     ++finished;
-    if (fs::exists(step_dir / "step.json")) continue;  // finished before: a rerun goes on past it
-    const RunWear wear = read_run_wear(run_dir, s);
-    const PlateSurface start = i == 0 ? wear.plate : read_plate_file(start_plate);
-    if (i == 0) write_liner(s, start, from_h, "the scenario's liner");
-    advance_step(s, i, run_dir, wear, start, k);
+    // finished before by the same libraries: a rerun goes on past it; else the later steps follow from it again
+    if (ran || !step_current(s, step_dir)) {
+      forget_after(s, i, step_dir);
+      const RunWear wear = read_run_wear(run_dir, s);
+      const PlateSurface start = i == 0 ? wear.plate : read_plate_file(start_plate);
+      if (i == 0) write_liner(s, start, from_h, "the scenario's liner");
+      advance_step(s, i, run_dir, wear, start, k);
+    }
     if (options.stop_after_steps >= 0 && finished >= options.stop_after_steps) return out;
   }
   for (const std::string& line : report_wear_study(out, true)) s.log() << line << "\n";

@@ -1,6 +1,7 @@
 #pragma once
 // What the sweep's reading, running, Slurm and report parts share (not installed).
 #include <millsim/app/run/exit_code.hpp>
+#include <millsim/app/run/provenance.hpp>
 #include <millsim/app/sweep/sweep.hpp>
 
 #include <yaml-cpp/yaml.h>
@@ -28,9 +29,11 @@ inline std::filesystem::path variant_dir(const std::filesystem::path& out, const
 /// The continued base's final state, or empty when it has not run (or the sweep continues none).
 std::filesystem::path finished_state(const Sweep& sweep, PluginRegistry& registry);
 
-/// Whether the variant finished before with the inputs it would read now (its fingerprint).
+/// Whether the variant finished before with the inputs it would read now (its fingerprint); for
+/// one that finished with others, why it runs again (a library or its inputs changed) in
+/// `rerun_reason` when given.
 bool variant_finished(const Sweep& sweep, const std::filesystem::path& out, const SweepVariant& variant,
-                      const std::filesystem::path& state, PluginRegistry& registry);
+                      const std::filesystem::path& state, PluginRegistry& registry, std::string* rerun_reason = nullptr);
 
 /// Writes sweep_info.yaml: what `millsim report` needs to report the folder without the sweep file.
 void write_sweep_info(const Sweep& sweep, const std::filesystem::path& out, const std::filesystem::path& state);
@@ -45,9 +48,16 @@ struct Outcome {
   bool running = false;  ///< the record a variant starts with: no exit code yet
 };
 
+/// A variant's inputs and libraries as one hash, with the libraries (so that a rerun can say
+/// which one changed).
+struct VariantFingerprint {
+  std::string hex;
+  std::vector<LibraryHash> libraries;
+};
+
 /// Writes the variant's variant.json: status (running, ok, interrupted, failed), exit code,
-/// message, fingerprint, wall time, threads, version and its values.
-void write_variant_record(const std::filesystem::path& dir, const SweepVariant& v, const std::string& fingerprint,
+/// message, fingerprint and libraries, wall time, threads, version and its values.
+void write_variant_record(const std::filesystem::path& dir, const SweepVariant& v, const VariantFingerprint& fingerprint,
                           const Outcome& o, double wall_s, int threads);
 
 /// A variant folder's variant.json (or variant.previous.json), or a null node.

@@ -87,7 +87,7 @@ bool child_succeeded(const SweepVariant& v, const fs::path& out, int status, con
   if (WIFSIGNALED(status)) why << "the variant's process ended by signal " << WTERMSIG(status);
   else why << "the variant's process exited with code " << WEXITSTATUS(status) << " without a result";
   why << " (log: " << (out / "logs" / (v.name + ".log")).string() << ")";
-  const std::string fingerprint = record.IsMap() ? record["fingerprint"].as<std::string>("") : "";
+  const VariantFingerprint fingerprint{record.IsMap() ? record["fingerprint"].as<std::string>("") : "", {}};
   write_variant_record(dir, v, fingerprint, {WIFSIGNALED(status) ? ExitCode::other : failure_code(WEXITSTATUS(status)), why.str()}, NAN,
                        options.threads);
   return false;
@@ -270,8 +270,13 @@ ExitCode run_sweep(const Sweep& sweep, PluginRegistry& registry, const SweepOpti
   std::vector<std::size_t> waiting;
   std::size_t done = 0;
   for (std::size_t i = 0; i < sweep.variants.size(); ++i) {
-    if (variant_finished(sweep, out, sweep.variants[i], state, registry)) ++done;
-    else waiting.push_back(i);
+    std::string why;
+    if (variant_finished(sweep, out, sweep.variants[i], state, registry, &why)) {
+      ++done;
+      continue;
+    }
+    waiting.push_back(i);
+    if (!why.empty()) sink(options) << "sweep " << sweep.name << ": variant " << sweep.variants[i].name << ": running it again: " << why << "\n";
   }
   sink(options) << "sweep " << sweep.name << ": " << sweep.variants.size() << " variants, " << done << " done before, "
                 << waiting.size() << " to run, " << options.jobs << " at a time with " << options.threads << " thread"

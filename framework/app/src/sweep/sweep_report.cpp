@@ -3,6 +3,7 @@
 #include <millsim/atomic_file.hpp>
 #include <millsim/app/report/report.hpp>
 #include <millsim/app/sweep/sweep.hpp>
+#include <millsim/app/wear/wear_units.hpp>
 #include <millsim/error.hpp>
 #include <millsim/io/hdf5.hpp>
 
@@ -23,7 +24,8 @@ using namespace sweep_detail;
 namespace {
 
 /// The figures compared across variants, in the index's column order (with a standard error for
-/// the powers); wear-model rates (wear_<model>_W_m2) follow where a run has them.
+/// the powers); wear-model rates (wear_<model>_<rate unit>, e.g. wear_archard_W_m2) follow where
+/// a run has them.
 const std::vector<std::string>& fixed_figure_names() {
   static const std::vector<std::string> names{
       "drive_W", "dissipation_W", "normal_W", "tangential_W", "sliding_W", "clamp_W", "artificial_pct",
@@ -42,6 +44,7 @@ struct VariantRow {
   double wall_s = NAN;
   std::vector<std::string> values;  ///< per swept key, as the variant resolved it
   std::map<std::string, Figure> figures;
+  std::map<std::string, std::string> units;  ///< of the wear figures (the fixed ones' units are in their names)
 };
 
 /// NODE and everything under it set to flow style, whatever style its source had: one line of text.
@@ -80,10 +83,12 @@ std::string value_at(const YAML::Node& tree, const std::string& key) {
   return out.c_str();
 }
 
-/// Every wear model's rate averaged over every liner mesh's area (W/m^2), from the run's wear.h5.
+/// Every wear model's rate averaged over every liner mesh's area (in the model's rate unit), from
+/// the run's wear.h5.
 void wear_figures(const fs::path& file, VariantRow& row) {
   const H5File in = H5File::open(file);
-  for (const std::string& model : in.members("/models"))
+  for (const std::string& model : in.members("/models")) {
+    const WearUnits units = wear_units(in.string_attribute("/models/" + model, "unit"));
     for (const std::string& mesh : in.members("/models/" + model)) {
       const std::vector<Vec3> x = in.read_vec3("/meshes/" + mesh + "/vertices");
       const std::vector<std::int32_t> t = in.read_ints("/meshes/" + mesh + "/triangles", 3);
@@ -95,11 +100,25 @@ void wear_figures(const fs::path& file, VariantRow& row) {
         power += rate[f] * facet;
         area += facet;
       }
-      row.figures["wear_" + model + (in.members("/models/" + model).size() > 1 ? "_" + mesh : "") + "_W_m2"] = {power / area, NAN};
+      const std::string column = "wear_" + model + (in.members("/models/" + model).size() > 1 ? "_" + mesh : "") + "_" + units.rate_suffix;
+      row.figures[column] = {power / area, NAN};
+      row.units[column] = units.rate;
     }
+  }
+}
+
+/// sweep_units.csv: the unit of each wear column of sweep.csv (for plots and other readers).
+void write_units_csv(const fs::path& file, const std::vector<VariantRow>& rows) {
+  std::map<std::string, std::string> units;
+  for (const VariantRow& r : rows) units.insert(r.units.begin(), r.units.end());
+  std::ostringstream csv;
+  csv << "column,unit\n";
+  for (const auto& [column, unit] : units) csv << column << "," << unit << "\n";
+  write_text_atomically(file, csv.str());
 }
 
 void run_figures(const fs::path& dir, const YAML::Node& info, VariantRow& row) {
+  if (fs::exists(dir / "wear.h5")) wear_figures(dir / "wear.h5", row);  // first: a run without an energy recorder has them too
   ReportOptions options;
   options.from = info["report_from_s"].as<double>(-1.0);
   options.to = info["report_to_s"].as<double>(-1.0);
@@ -116,7 +135,6 @@ void run_figures(const fs::path& dir, const YAML::Node& info, VariantRow& row) {
     row.figures["toe_deg"] = {r.angles.toe_deg, NAN};
   }
   for (const std::string& note : r.notes) row.message += (row.message.empty() ? "" : "; ") + note;
-  if (fs::exists(dir / "wear.h5")) wear_figures(dir / "wear.h5", row);
 }
 
 /// A wear study's last liner: lowest point, worn volume and the last profile error it has.
@@ -309,6 +327,7 @@ std::vector<std::string> report_sweep(const fs::path& out) {
     if (std::isfinite(r.wall_s)) wall += r.wall_s;
   }
   write_index_csv(out / "sweep.csv", keys, rows);
+  write_units_csv(out / "sweep_units.csv", rows);
   write_index_h5(out / "sweep.h5", keys, rows);
   std::ostringstream md;
   const double from = info["report_from_s"].as<double>(-1.0), to = info["report_to_s"].as<double>(-1.0);

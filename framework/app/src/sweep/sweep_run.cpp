@@ -1,6 +1,7 @@
 // Running a sweep: validation of every variant, the continued base run, one variant in this
 // process (with its fingerprint) and its record; the pool that runs them is sweep_pool.cpp.
 #include <millsim/atomic_file.hpp>
+#include <millsim/app/run/provenance.hpp>
 #include <millsim/app/run/run.hpp>
 #include <millsim/app/files/scenario_file.hpp>
 #include <millsim/app/sweep/sweep.hpp>
@@ -46,7 +47,7 @@ std::ostream& sink(const SweepOptions& options) {
   return options.log ? *options.log : nowhere;
 }
 
-void write_variant_record(const fs::path& dir, const SweepVariant& v, const std::string& fingerprint, const Outcome& o,
+void write_variant_record(const fs::path& dir, const SweepVariant& v, const VariantFingerprint& fingerprint, const Outcome& o,
                           double wall_s, int threads) {
   std::ostringstream json;
   const char* status = o.running                              ? "running"
@@ -55,7 +56,8 @@ void write_variant_record(const fs::path& dir, const SweepVariant& v, const std:
                                                               : "failed";
   json << "{\n  \"name\": " << json_string(v.name) << ",\n  \"status\": " << json_string(status)
        << ",\n  \"exit_code\": " << (o.running ? "null" : std::to_string(to_int(o.exit_code))) << ",\n  \"message\": " << json_string(o.message)
-       << ",\n  \"fingerprint\": " << json_string(fingerprint) << ",\n  \"wall_s\": " << json_number(wall_s)
+       << ",\n  \"fingerprint\": " << json_string(fingerprint.hex) << ",\n  \"libraries\": " << libraries_json(fingerprint.libraries)
+       << ",\n  \"wall_s\": " << json_number(wall_s)
        << ",\n  \"threads\": " << threads << ",\n  \"millsim_version\": " << json_string(MILLSIM_VERSION) << ",\n  \"values\": {";
   for (std::size_t k = 0; k < v.values.size(); ++k) {
     YAML::Emitter value;
@@ -91,27 +93,6 @@ const SweepVariant& find_variant(const Sweep& sweep, const std::string& name) {
   throw InputError(sweep.file.string() + ": no variant '" + name + "' (the sweep has: " + names + ")");
 }
 
-// 64-bit FNV-1a: a change detector for a variant's inputs, not a cryptographic hash.
-struct Fingerprint {
-  std::uint64_t h = 14695981039346656037ull;
-  void add(const std::string& bytes) {
-    for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
-    h = (h ^ 0xff) * 1099511628211ull;  // a separator, so that "ab"+"c" differs from "a"+"bc"
-  }
-  void add_file(const fs::path& file) {
-    std::ifstream in(file, std::ios::binary);
-    std::ostringstream bytes;
-    bytes << in.rdbuf();
-    add(file.string());
-    add(bytes.str());
-  }
-  std::string hex() const {
-    std::ostringstream out;
-    out << std::hex << std::setw(16) << std::setfill('0') << h;
-    return out.str();
-  }
-};
-
 /// Every file a resolved YAML tree names (a scalar that is the path of a file, as given or
 /// relative to `dir`), in the tree's order.
 void named_files(const YAML::Node& node, const fs::path& dir, std::vector<fs::path>& files) {
@@ -135,18 +116,19 @@ std::string emitted(const YAML::Node& node) {
 }
 
 /// Loads a variant as it will run (a scenario, or a wear study and its scenario), calling
-/// `tree(root, dir)` with every resolved YAML tree it reads.
+/// `tree(root, dir)` with every resolved YAML tree it reads; returns the libraries that compute it.
 template <class Visit>
-void load_variant(const Sweep& sweep, const VariantInputs& in, PluginRegistry& registry, Visit&& tree) {
+std::vector<LibraryHash> load_variant(const Sweep& sweep, const VariantInputs& in, PluginRegistry& registry, Visit&& tree) {
   if (!sweep.base_is_study) {
     const Scenario scenario = load_scenario(sweep.base, in.overrides, registry, in.sources);
     tree(scenario.root, scenario.dir);
-    return;
+    return scenario_libraries(scenario, registry);
   }
   const WearStudy study = read_wear_study(sweep.base, in.overrides, registry, in.sources);
   tree(study.resolved, study.dir);
   const Scenario scenario = load_scenario(study.scenario, study.scenario_overrides, registry);
   tree(scenario.root, scenario.dir);
+  return study_libraries(study, scenario, registry);
 }
 
 /// The tree without the keys that cannot change a run's results (when checkpoints are written,
@@ -168,11 +150,15 @@ void add_tree(Fingerprint& f, const YAML::Node& root, const fs::path& dir) {
   for (const fs::path& file : files) f.add_file(file);
 }
 
-std::string fingerprint_of(const Sweep& sweep, const VariantInputs& in, PluginRegistry& registry) {
+/// The variant's inputs as it would read them now and the libraries that would compute it.
+VariantFingerprint fingerprint_of(const Sweep& sweep, const VariantInputs& in, PluginRegistry& registry) {
   Fingerprint f;
   f.add(MILLSIM_VERSION);
-  load_variant(sweep, in, registry, [&](const YAML::Node& root, const fs::path& dir) { add_tree(f, root, dir); });
-  return f.hex();
+  VariantFingerprint out;
+  out.libraries = load_variant(sweep, in, registry, [&](const YAML::Node& root, const fs::path& dir) { add_tree(f, root, dir); });
+  add_libraries(f, out.libraries);
+  out.hex = f.hex();
+  return out;
 }
 
 enum class BaseRun { missing, changed, current };
@@ -191,6 +177,7 @@ ContinuedRun continued_run(const SweepContinuation& c, PluginRegistry& registry)
   Fingerprint f;
   f.add(MILLSIM_VERSION);
   add_tree(f, scenario.root, scenario.dir);
+  add_libraries(f, scenario_libraries(scenario, registry));
   ContinuedRun run{scenario.output_dir, f.hex()};
   if (!run_ok(run.dir) || !fs::exists(run.dir / "final_state.h5")) return run;
   const fs::path record = run.dir / "inputs.fingerprint";
@@ -202,6 +189,13 @@ ContinuedRun continued_run(const SweepContinuation& c, PluginRegistry& registry)
   run.status = same ? BaseRun::current : BaseRun::changed;
   if (same) write_text_atomically(record, run.fingerprint + "\n");
   return run;
+}
+
+/// Why a variant that ran before runs again: the libraries that changed, or its inputs.
+std::string why_again(const YAML::Node& previous, const VariantFingerprint& now) {
+  const std::vector<std::string> changes = library_changes(previous["libraries"], now.libraries);
+  return changes.empty() ? std::string("its inputs have changed since it ran")
+                         : "a library that computes it has changed (" + joined(changes) + ")";
 }
 
 /// A variant that finished with this fingerprint before.
@@ -238,7 +232,7 @@ Outcome run_variant_here(const Sweep& sweep, const VariantInputs& in, PluginRegi
     run.log = options.log;
     if (!checkpoint_files(dir).empty()) try {  // the pool kept the folder: the same inputs, interrupted or killed
         Scenario scenario = load_scenario(sweep.base, in.overrides, registry, in.sources);
-        const fs::path checkpoint = resume_from_checkpoint(scenario, dir);
+        const fs::path checkpoint = resume_from_checkpoint(scenario, dir, registry);
         sink(options) << "sweep " << sweep.name << ": resuming " << dir.string() << " from " << checkpoint.string() << "\n";
         const RunSummary summary = run_scenario(scenario, registry, run);
         return {summary.exit_code, summary.message};
@@ -319,7 +313,7 @@ fs::path run_sweep_prerequisites(const Sweep& sweep, PluginRegistry& registry, c
     run.log = options.log;
     fs::remove(base.dir / "inputs.fingerprint");
     if (!checkpoint_files(base.dir).empty()) try {  // interrupted or killed before: go on where it stopped
-        const fs::path checkpoint = resume_from_checkpoint(scenario, base.dir);
+        const fs::path checkpoint = resume_from_checkpoint(scenario, base.dir, registry);
         sink(options) << "sweep " << sweep.name << ": resuming it from " << checkpoint.string() << "\n";
       } catch (const InputError& e) {
         sink(options) << "sweep " << sweep.name << ": starting it afresh (" << e.what() << ")\n";
@@ -342,7 +336,7 @@ ExitCode run_sweep_variant(const Sweep& sweep, const std::string& name, PluginRe
   const auto start = std::chrono::steady_clock::now();
   const fs::path state = finished_state(sweep, registry);
   const VariantInputs in = variant_inputs(sweep, variant, state);
-  std::string fingerprint;
+  VariantFingerprint fingerprint;
   Outcome outcome;
   try {
     if (sweep.continuation && state.empty())
@@ -352,15 +346,17 @@ ExitCode run_sweep_variant(const Sweep& sweep, const std::string& name, PluginRe
   } catch (const InputError& e) {
     outcome = {ExitCode::input, e.what()};
   }
-  if (outcome.exit_code == ExitCode::ok && variant_done(sweep, dir, fingerprint)) {
+  if (outcome.exit_code == ExitCode::ok && variant_done(sweep, dir, fingerprint.hex)) {
     sink(options) << "sweep " << sweep.name << ": variant " << name << ": done before (" << dir.string() << ")\n";
     return ExitCode::ok;
   }
   // a variant interrupted or killed with the same inputs goes on (a study from its finished
   // steps, a run from its newest checkpoint); anything else starts afresh
   const YAML::Node previous = previous_record(dir);
-  const bool resume = (sweep.base_is_study || !checkpoint_files(dir).empty()) && outcome.exit_code == ExitCode::ok &&
-                      previous.IsMap() && previous["fingerprint"].as<std::string>("") == fingerprint;
+  const bool same_inputs = previous.IsMap() && previous["fingerprint"].as<std::string>("") == fingerprint.hex;
+  if (previous.IsMap() && !same_inputs && outcome.exit_code == ExitCode::ok)
+    sink(options) << "sweep " << sweep.name << ": variant " << name << ": running it again: " << why_again(previous, fingerprint) << "\n";
+  const bool resume = (sweep.base_is_study || !checkpoint_files(dir).empty()) && outcome.exit_code == ExitCode::ok && same_inputs;
   if (!resume) fs::remove_all(dir);
   // the wall time of the earlier sittings it goes on from (one killed before its record: lost)
   const double earlier_wall = resume && previous["wall_s"].IsScalar() ? previous["wall_s"].as<double>(0.0) : 0.0;
@@ -384,9 +380,16 @@ fs::path finished_state(const Sweep& sweep, PluginRegistry& registry) {
 }
 
 bool variant_finished(const Sweep& sweep, const fs::path& out, const SweepVariant& variant, const fs::path& state,
-                      PluginRegistry& registry) {
+                      PluginRegistry& registry, std::string* rerun_reason) {
   try {
-    return variant_done(sweep, variant_dir(out, variant.name), fingerprint_of(sweep, variant_inputs(sweep, variant, state), registry));
+    const fs::path dir = variant_dir(out, variant.name);
+    const VariantFingerprint now = fingerprint_of(sweep, variant_inputs(sweep, variant, state), registry);
+    if (variant_done(sweep, dir, now.hex)) return true;
+    const YAML::Node previous = previous_record(dir);
+    if (rerun_reason && previous.IsMap() && previous["status"].as<std::string>("") == "ok" &&
+        previous["fingerprint"].as<std::string>("") != now.hex)
+      *rerun_reason = why_again(previous, now);
+    return false;
   } catch (const InputError&) {
     return false;
   }

@@ -1,5 +1,6 @@
 #include <millsim/atomic_file.hpp>
 #include <millsim/app/wear/wear_output.hpp>
+#include <millsim/app/wear/wear_units.hpp>
 #include <millsim/error.hpp>
 #include <millsim/io/hdf5.hpp>
 #include <millsim/io/meshes.hpp>
@@ -99,7 +100,7 @@ void WearOutput::write_model(H5File& h5, const Model& model, const FacetWear& we
   }
   h5.set_attribute(group, "plugin", model.key);
   h5.set_attribute(group, "unit", wear.unit);
-  h5.set_attribute(group, "rate_unit", wear.unit == "J" || wear.unit == "N m" ? std::string("W/m^2") : wear.unit + "/(m^2 s)");
+  h5.set_attribute(group, "rate_unit", wear_units(wear.unit).rate);
   h5.set_attribute(group, "record_from_s", wear.record_from);
   h5.set_attribute(group, "recorded_s", wear.recorded);
 }

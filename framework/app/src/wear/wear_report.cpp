@@ -231,7 +231,7 @@ struct ReportFiles {
       : plate(dir / "master_plate.csv"), convergence(dir / "convergence.csv"), h5(H5File::create(dir / "master_plate.h5")) {
     plate << std::setprecision(10)
           << "model,mesh,master_facet,angle_deg,x_nominal_mm,radius_m,y_m,area_m2,facets,rate_mean,rate_std,rate_min,"
-             "rate_max,value_per_area_mean,contacts_mean,new_contacts_mean\n";
+             "rate_max,value_per_area_mean,contacts_mean,new_contacts_mean,rate_unit\n";
     convergence << std::setprecision(10) << "model,mesh,rotation,recorded_s,convergence\n";
     if (with_spectra) {
       spectra.open(dir / "axial_spectrum.csv");
@@ -247,6 +247,18 @@ void write_measured_loss(const fs::path& file, const fs::path& source, const Mea
         << "x_mm,loss_mm,z_2383h_mm\n";
   for (std::size_t k = 0; k < loss.x_mm.size(); ++k)
     table << loss.x_mm[k] << ',' << loss.loss_mm[k] << ',' << loss.earlier_mm[k] << '\n';
+}
+
+std::string joined_lines(const std::vector<std::string>& lines) {
+  std::string out;
+  for (const std::string& line : lines) out += (out.empty() ? "" : "; ") + line;
+  return out;
+}
+
+std::string short_number(double value) {
+  std::ostringstream out;
+  out << std::setprecision(4) << value;
+  return out.str();
 }
 
 /// Each mesh of wear.h5 mapped onto its master plate; meshes without one get a note.
@@ -327,6 +339,29 @@ std::string peaks_text(const std::vector<double>& x_mm, const std::vector<double
   return text.str();
 }
 
+/// Why a model has no convergence c_k: it compares the rates after two recorded rotations.
+std::string short_recording_note(const H5File& in, const std::string& model, const std::string& mesh, int rotations) {
+  const double recorded = in.double_attribute("/models/" + model, "recorded_s");
+  const double period = in.double_attribute("/", "rotation_period_s");  // 0: no turning mesh
+  std::ostringstream note;
+  note << std::setprecision(4) << model << " on " << mesh << ": no convergence c_k: it recorded " << recorded << " s, "
+       << (std::isfinite(period) && period > 0.0 ? std::to_string(rotations) + " full rotation(s) of the mill (" +
+                                                       short_number(period) + " s each)"
+                                                 : std::string("and the scene has no turning mesh"))
+       << ", and c_k compares the rates after two; run longer (or record from earlier) for it";
+  return note.str();
+}
+
+/// Models that recorded nothing (the run ended before their record_from), with why.
+std::vector<std::string> silent_models(const H5File& in, const std::vector<std::string>& models) {
+  std::vector<std::string> out;
+  for (const std::string& model : models)
+    if (!(in.double_attribute("/models/" + model, "recorded_s") > 0.0))
+      out.push_back(model + " (it records from " + short_number(in.double_attribute("/models/" + model, "record_from_s")) +
+                    " s; the run ended at " + short_number(in.double_attribute("/", "time_s")) + " s)");
+  return out;
+}
+
 /// One model on one mesh: the master plate's table rows and datasets, rotations, spectrum, and
 /// the terminal's summary line.
 void report_model(const H5File& in, ReportFiles& files, const std::string& model, const MeshTables& mesh,
@@ -339,18 +374,19 @@ void report_model(const H5File& in, ReportFiles& files, const std::string& model
     return in.has(at + name) ? master_stats(map, in.read_doubles(at + name)).mean : std::vector<double>(map.masters(), NAN);
   };
   const std::vector<double> contacts = optional_mean("contacts"), new_contacts = optional_mean("new_contacts");
+  const std::string rate_unit = in.string_attribute("/models/" + model, "rate_unit");
   for (std::size_t m = 0; m < map.masters(); ++m)
     files.plate << model << ',' << mesh.name << ',' << m << ',' << angle_deg[m] << ',' << x_mm[m] << ',' << map.radius[m]
                 << ',' << map.y[m] << ',' << map.area[m] << ',' << map.count[m] << ',' << rate.mean[m] << ','
                 << rate.std[m] << ',' << rate.min[m] << ',' << rate.max[m] << ',' << per_area[m] << ',' << contacts[m]
-                << ',' << new_contacts[m] << '\n';
+                << ',' << new_contacts[m] << ',' << rate_unit << '\n';
   const std::string group = "/" + mesh.name + "/" + model;
   files.h5.write(group + "/rate_mean", rate.mean);
   files.h5.write(group + "/rate_std", rate.std);
   files.h5.write(group + "/rate_min", rate.min);
   files.h5.write(group + "/rate_max", rate.max);
   files.h5.write(group + "/value_per_area_mean", per_area);
-  files.h5.set_attribute(group, "rate_unit", in.string_attribute("/models/" + model, "rate_unit"));
+  files.h5.set_attribute(group, "rate_unit", rate_unit);
   files.h5.set_attribute(group, "recorded_s", in.double_attribute("/models/" + model, "recorded_s"));
 
   int last_rotation = 0;
@@ -362,7 +398,7 @@ void report_model(const H5File& in, ReportFiles& files, const std::string& model
     }
   const double mean = std::accumulate(rate.mean.begin(), rate.mean.end(), 0.0) / static_cast<double>(map.masters());
   std::ostringstream line;
-  line << std::setprecision(4) << model << " on " << mesh.name << ": mean " << mean << " W/m^2, peaks (W/m^2) ";
+  line << std::setprecision(4) << model << " on " << mesh.name << ": mean " << mean << " " << rate_unit << ", peaks (" << rate_unit << ") ";
   if (map.one_dimensional) {
     line << peaks_text(x_mm, rate.mean, 4);  // master facets in plate order
   } else {
@@ -371,6 +407,7 @@ void report_model(const H5File& in, ReportFiles& files, const std::string& model
   }
   if (std::isfinite(last_c)) line << std::setprecision(3) << ", convergence c_" << last_rotation << " = " << last_c;
   report.lines.push_back(line.str());
+  if (!std::isfinite(last_c)) report.lines.push_back(short_recording_note(in, model, mesh.name, last_rotation));
 }
 
 }  // namespace
@@ -383,13 +420,23 @@ WearReport make_wear_report(const fs::path& run_dir, fs::path output, const fs::
   WearReport report;
   report.output = output.empty() ? run_dir / "wear" : output;
   const MeasuredLoss loss = measured.empty() ? MeasuredLoss{} : read_measured_loss(measured);  // bad input first
+  const std::vector<MeshTables> meshes = read_plate_maps(in, report);
+  if (meshes.empty())
+    throw InputError(file.string() + ": nothing to map: no mesh of the run is a mill liner with plates (" + joined_lines(report.lines) +
+                     "); `millsim wear` maps a `mill` body's liner onto its master plate (docs/wear.md#master-plate-and-convergence)");
+  const std::vector<std::string> all_models = in.members("/models"), silent = silent_models(in, all_models);
+  if (silent.size() == all_models.size())
+    throw InputError(file.string() + ": nothing to map: no wear model recorded anything: " + joined_lines(silent) +
+                     "; run longer, or give an earlier record_from (every model's: --set 'wear.*.record_from=SECONDS')");
+  for (const std::string& model : all_models)
+    if (std::none_of(silent.begin(), silent.end(), [&](const std::string& s) { return s.rfind(model + " (", 0) == 0; }))
+      report.models.push_back(model);
+  for (const std::string& note : silent) report.lines.push_back("skipped, recorded nothing: " + note);
   fs::create_directories(report.output);
   if (!measured.empty()) {
     write_measured_loss(report.output / "measured_loss.csv", measured, loss);
     report.lines.push_back("measured loss 2383-7060 h, peaks (mm) " + peaks_text(loss.x_mm, loss.loss_mm, 3));
   }
-  const std::vector<MeshTables> meshes = read_plate_maps(in, report);
-  report.models = in.members("/models");
   for (const MeshTables& m : meshes) report.meshes.push_back(m.name);
   const bool any_2d = std::any_of(meshes.begin(), meshes.end(), [](const MeshTables& m) { return !m.map.one_dimensional; });
   ReportFiles files(report.output, any_2d);

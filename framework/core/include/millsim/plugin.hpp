@@ -23,7 +23,7 @@ namespace millsim {
 
 /// Bumped whenever an interface or PluginInfo changes; plugins built against another value are
 /// refused at load time.
-inline constexpr int plugin_api_version = 10;  // 10: VerletDetector::facets_near per sphere instead of list_facets (facet rows listed again sphere by sphere), FacetRows, Plugin::needs_at (needs per step); 9: PluginArgs::resuming, recorders' states only in checkpoints; 8: Smoother::smooth(PlateSurface&); 7: WearModel::facet_wear instead of write, FacetWear; 6: PluginInfo without stub, kinds contact and wear, Needs::facet_shares and contact_kinematics, ContactList kinematics columns, TimestepData, ContactLaw::provides_kinematics, Plugin::save_state/restore_state; 5: PluginInfo::eigen_alignment, VerletDetector layout; 4: ContactList and VerletDetector layouts, TangentialSpring::bind; 3: sphere ids and reordering; 2: saved state, time origin, facet segments, VerletDetector
+inline constexpr int plugin_api_version = 11;  // 11: PluginInfo::optimised (whether the plugin was compiled with optimisation); 10: VerletDetector::facets_near per sphere instead of list_facets (facet rows listed again sphere by sphere), FacetRows, Plugin::needs_at (needs per step); 9: PluginArgs::resuming, recorders' states only in checkpoints; 8: Smoother::smooth(PlateSurface&); 7: WearModel::facet_wear instead of write, FacetWear; 6: PluginInfo without stub, kinds contact and wear, Needs::facet_shares and contact_kinematics, ContactList kinematics columns, TimestepData, ContactLaw::provides_kinematics, Plugin::save_state/restore_state; 5: PluginInfo::eigen_alignment, VerletDetector layout; 4: ContactList and VerletDetector layouts, TangentialSpring::bind; 3: sphere ids and reordering; 2: saved state, time origin, facet segments, VerletDetector
 
 /// The kinds of plugin; each kind's name is also its scenario key (`detector`, `contact`, `wear`,
 /// `recorders`' items) and its folder under plugins/.
@@ -224,6 +224,12 @@ class MILLSIM_API Recorder : public Plugin {
   virtual void finish();
 };
 
+#if defined(__OPTIMIZE__)
+#define MILLSIM_PLUGIN_OPTIMISED true
+#else
+#define MILLSIM_PLUGIN_OPTIMISED false
+#endif
+
 /// What a plugin library declares about its plugin, filled with designated initialisers:
 ///   static const PluginInfo info{.kind = PluginKind::recorder, .name = "my_recorder",
 ///                                .summary = "...", .params = {...}, .create = &make_plugin<MyRecorder>};
@@ -243,6 +249,10 @@ struct MILLSIM_API PluginInfo {
   /// and fixes the layout of Eigen's fixed-size types in the scene, which plugin and kernel must
   /// agree on.
   int eigen_alignment = EIGEN_MAX_STATIC_ALIGN_BYTES;
+  /// Whether the plugin was compiled with optimisation, also from its own compile flags: the
+  /// registry warns once when a run selects one that was not (a wear model built without a build
+  /// type ran 37 times slower than in Release).
+  bool optimised = MILLSIM_PLUGIN_OPTIMISED;
 };
 
 using PluginInfoFunction = const PluginInfo&();

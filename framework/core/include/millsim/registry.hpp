@@ -4,6 +4,7 @@
 #include <millsim/export.hpp>
 #include <millsim/plugin.hpp>
 
+#include <atomic>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -36,12 +37,22 @@ class MILLSIM_API PluginRegistry {
   /// trees), then every folder of MILLSIM_PLUGIN_PATH (colon-separated).
   static std::vector<std::filesystem::path> default_search_path();
 
-  /// Loads every plugin library in `folder` (not recursive); a missing folder is ignored.
-  /// Throws PluginError for a library without the registration symbol, an API version
-  /// mismatch, or a name already registered for the same kind.
+  /// Loads every plugin library in `folder` (not recursive); a missing folder is ignored. A
+  /// library that cannot be loaded (not a library, no registration symbol, another plugin API
+  /// version or CPU flags) is skipped with a warning on stderr that gives its reason, and the
+  /// reason is kept: asking for a plugin that is then not found names the skipped libraries.
+  /// Throws PluginError for a name already registered for the same kind (which library was
+  /// meant cannot be guessed).
   void load_folder(const std::filesystem::path& folder);
-  /// Loads one library file.
+  /// Loads one library file; throws PluginError for any problem.
   void load_library(const std::filesystem::path& file);
+
+  /// A library load_folder skipped, and why.
+  struct Skipped {
+    std::filesystem::path path;
+    std::string reason;
+  };
+  const std::vector<Skipped>& skipped() const { return skipped_; }
   /// Where messages such as "selecting <kind> <name> from <path>" go (nullptr: nowhere).
   void set_log(std::ostream* log) { log_ = log; }
 
@@ -68,12 +79,18 @@ class MILLSIM_API PluginRegistry {
     const PluginInfo* info;
     std::filesystem::path path;
     std::shared_ptr<boost::dll::shared_library> library;
+    /// An unoptimised plugin is reported once per registry (create_plugin is const and may run
+    /// on several threads' behalf).
+    std::shared_ptr<std::atomic<bool>> warned_unoptimised = std::make_shared<std::atomic<bool>>(false);
   };
   std::shared_ptr<Plugin> create_plugin(PluginKind kind, const std::string& name,
                                         const PluginArgs& args) const;
   const Entry& entry(PluginKind kind, const std::string& name) const;
   std::map<std::pair<PluginKind, std::string>, Entry> entries_;
+  /// Loads `file`, or returns why it cannot be (a duplicate name throws).
+  std::string try_load(const std::filesystem::path& file);
   std::vector<std::filesystem::path> folders_;
+  std::vector<Skipped> skipped_;
   std::ostream* log_ = nullptr;
 };
 

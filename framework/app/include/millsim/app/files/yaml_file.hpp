@@ -28,7 +28,8 @@ MILLSIM_API void check_yaml_limits(const YAML::Node& root, const std::string& wh
 /// its type: this asks in the safe order.
 MILLSIM_API std::optional<std::string> scalar_at(const YAML::Node& map, const std::string& key);
 
-/// Applies "a.b.c=value" overrides (value parsed as YAML; numeric parts index sequences).
+/// Applies "a.b.c=value" overrides (value parsed as YAML; numeric parts index sequences; a `*`
+/// part stands for every item of a list: "wear.*.record_from=1.0").
 /// Records each overridden path in `context` so messages can point at the command line, or at
 /// `sources[i]` where given (a sweep file's "file:line:col (variant ...)").
 MILLSIM_API void apply_overrides(YAML::Node root, const std::vector<std::string>& overrides,

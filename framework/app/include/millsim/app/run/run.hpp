@@ -76,8 +76,15 @@ MILLSIM_API std::vector<std::filesystem::path> checkpoint_files(const std::files
 /// Makes `scenario` (loaded as the run in `run_dir` was: same file, same overrides) resume that
 /// run from its newest readable checkpoint: spheres, contacts, the plugins' and recorders'
 /// states, the energy integrals and the wear outputs. Returns the checkpoint. Throws InputError
-/// when the folder has none, none can be read, or the scenario reads differently now.
-MILLSIM_API std::filesystem::path resume_from_checkpoint(Scenario& scenario, const std::filesystem::path& run_dir);
+/// when the folder has none, none can be read, the scenario reads differently now, or a library
+/// that computes it differs from the one its run.yaml records (millsim/app/run/provenance.hpp).
+MILLSIM_API std::filesystem::path resume_from_checkpoint(Scenario& scenario, const std::filesystem::path& run_dir,
+                                                         const PluginRegistry& registry);
+
+/// What differs between the libraries the run in `run_dir` records (run.yaml) and those that
+/// would compute `scenario` now, one line each; empty when the same.
+MILLSIM_API std::vector<std::string> libraries_changed_since(const Scenario& scenario, const PluginRegistry& registry,
+                                                             const std::filesystem::path& run_dir);
 
 MILLSIM_API void write_summary_json(const std::filesystem::path& file, const RunSummary& summary);
 

@@ -5,8 +5,10 @@
 /// one settling rotation), the master plate's rates of the chosen wear model, K (given, or
 /// calibrated on measured profiles first), the geometry update, the smoother, regularisation,
 /// the next liner. Resumable at step granularity: finished runs and steps are skipped.
+#include <millsim/app/run/provenance.hpp>
 #include <millsim/export.hpp>
 #include <millsim/registry.hpp>
+#include <millsim/scenario.hpp>
 
 #include <yaml-cpp/yaml.h>
 
@@ -70,6 +72,11 @@ struct MILLSIM_API StudyOptions {
   bool progress_lines = true;
   int stop_after_steps = -1;         ///< tests: stop after this many finished steps (-1: run to the end)
 };
+
+/// What computes a study's numbers: its scenario's libraries (millsim/app/run/provenance.hpp) and
+/// its smoother's.
+MILLSIM_API std::vector<LibraryHash> study_libraries(const WearStudy& study, const Scenario& scenario,
+                                                     const PluginRegistry& registry);
 
 /// For `wear_constant: {from_study}`: runs the source study as far as its calibration unless it
 /// has one (runs/<source name>). Returns that folder (empty when K does not come from a study).
