@@ -60,7 +60,8 @@ add_millsim_tests(millsim_unit_tests unit
   unit/test_real_wear.cpp
   unit/test_liner_update.cpp
   unit/test_smoothers.cpp
-  unit/test_hdf5.cpp)
+  unit/test_hdf5.cpp
+  unit/test_provenance.cpp)
 target_link_libraries(millsim_unit_tests PRIVATE HDF5::HDF5)  # test_hdf5.cpp writes shapes millsim never writes
 add_millsim_tests(millsim_physics_tests physics
   physics/test_basic_physics.cpp
@@ -101,6 +102,10 @@ add_test(NAME "unit: tools/fuzz.sh places a finding that does not crash on repla
   COMMAND bash ${PROJECT_SOURCE_DIR}/tests/fuzz/test_fuzz_placement.sh)
 set_tests_properties("unit: tools/fuzz.sh places a finding that does not crash on replay by its fuzzing process's report"
   PROPERTIES LABELS unit)
+# docs/writing-wear-models.md's commands, top to bottom, against an install of this build
+add_test(NAME "slow: the wear-model tutorial runs top to bottom"
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tutorials/test_wear_model_tutorial.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties("slow: the wear-model tutorial runs top to bottom" PROPERTIES LABELS slow)
 # tools/check-sizes.py (the size rule of docs/architecture.md) on a made-up tree, then on framework/
 add_test(NAME "unit: tools/check-sizes.py finds a long file and long functions, and framework/ keeps the size rule"
   COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_check_sizes.sh)

@@ -62,6 +62,7 @@ struct BadInput {
   std::string scenario;  ///< the scenario's text
   std::vector<std::string> message;  ///< what the message must contain
   std::string extra = "";            ///< more command-line arguments
+  std::vector<std::string> absent = {};  ///< what it must not contain (follow-on errors)
 };
 
 /// Runs `millsim run` on the case and checks exit code 2, the message and that nothing was written.
@@ -73,6 +74,7 @@ void check_refused(const BadInput& c, const fs::path& dir) {
   INFO(c.name << ": " << r.output);
   CHECK(r.exit_code == 2);
   for (const std::string& part : c.message) CHECK_THAT(r.output, Contains(part));
+  for (const std::string& part : c.absent) CHECK_THAT(r.output, !Contains(part));
   CHECK_FALSE(fs::exists(out));
 }
 
@@ -82,6 +84,7 @@ TEST_CASE("every class of bad input is refused with exit code 2, a message that 
   const fs::path dir = scratch_dir("bad_input");
   // input files the cases name
   write_text(dir / "bad_profile.csv", "angle_deg,radius_m\n0,0.38\n9,\n18,0.38\n");
+  write_text(dir / "no_radius.csv", "angle_deg,height_m\n0,0.38\n9,0.37\n18,0.38\n");
   write_text(dir / "truncated.stl", "solid x\nfacet normal 0 0 1\n outer loop\n vertex 0 0 0\n");
   write_text(dir / "degenerate.stl", "solid x\nfacet normal 0 0 1\n outer loop\n vertex 0 0 0\n vertex 1 0 0\n vertex 2 0 0\n"
                                      " endloop\nendfacet\nendsolid x\n");
@@ -129,6 +132,14 @@ TEST_CASE("every class of bad input is refused with exit code 2, a message that 
        {"shell_below_ball.yaml:10:", "bodies.0.shell_diameter", "below a ball's radius (0.0075 m)"}},
       {"speed_above_critical", replaced(mill, "{critical_pct: 70}", "{rpm: 600}"),
        {"speed_above_critical.yaml:11:", "bodies.0.speed", "% of its critical speed", "10-100 %"}},
+      {"charge_without_ball_diameter", replaced(mill, "ball_diameter: 0.015, ", ""),
+       {"bodies.0.charge.ball_diameter", "missing required key"}},
+      // the first error of a block, and what follows from it counted, not listed
+      {"profile_without_radius",
+       replaced(mill, "shell_diameter: 0.8", "liner: {profile: no_radius.csv, plates: 20, rows: 1}") +
+           "wear: [{type: archard}, {type: finnie}, {type: sliding_energy}]\n",
+       {"no_radius.csv", "radius_m", "further problems of the plugins' checks against the scene follow from the error above"},
+       "", {"no mesh"}},
   };
   for (const BadInput& c : cases) check_refused(c, dir);
 }

@@ -133,6 +133,12 @@ TEST_CASE("every variant is validated before any runs, each error naming the var
   CHECK_THAT(check.output, Contains("sweep.yaml:6:") && Contains("(variant mu=-1)") && Contains("contact.mu"));
   CHECK_THAT(check.output, Contains("sweep.yaml:8:") && Contains("(variant kn=fast)") && Contains("contact.kn"));
   CHECK_THAT(check.output, !Contains("variant mu=0.5"));
+  // a key the sweep's set: misspells is blamed on that line, not on the base file
+  const fs::path misspelt = write_sweep(dir, "  name: bad\n  base: " + drum.string() + "\n  set: [contacts.mu=0.3]\n  variants: [{contact.mu: 0.5}]\n");
+  const auto blamed = run(cli + " check " + quoted(misspelt));
+  CHECK(blamed.exit_code == 2);
+  CHECK_THAT(blamed.output, Contains("sweep.yaml:5:") && Contains("contacts: unknown key; did you mean 'contact'?"));
+  write_sweep(dir, "  name: bad\n  base: " + drum.string() + "\n  grid:\n    contact.mu: [0.5, -1]\n  variants:\n    - {contact.kn: fast}\n");
   const auto run_it = run(cli + " run " + quoted(file) + " -o " + quoted(dir / "out"));
   CHECK(run_it.exit_code == 2);
   CHECK_FALSE(fs::exists(dir / "out" / "variants"));  // nothing ran
@@ -214,7 +220,7 @@ TEST_CASE("a sweep continues a base run, resumes finished variants, reruns faile
     write_text(dir / "base.yaml", text);
     const auto after_edit = run(command + " --set study.variants=[]");
     CHECK(after_edit.exit_code == 0);
-    CHECK_THAT(after_edit.output, Contains("which has changed since its run: running it again"));
+    CHECK_THAT(after_edit.output, Contains("which has changed since its run (its inputs have changed): running it again"));
     CHECK_THAT(after_edit.output, Contains("0 done before, 2 to run"));
     const auto again = run(command + " --set study.variants=[]");
     CHECK_THAT(again.output, Contains("2 done before, 0 to run") && !Contains("running it again"));

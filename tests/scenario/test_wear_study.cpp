@@ -256,6 +256,14 @@ TEST_CASE("a study finds the drive power in the file its energy recorder is told
   CHECK(step["power_W"].as<double>() > 0.0);
 }
 
+TEST_CASE("a bad value in a study's set: list is reported at its line in the study file", "[study]") {
+  const fs::path dir = small_study("bad_set", "  set: [\"contact.mu=-1\"]\n");
+  const auto r = run(cli + " check " + quoted(dir / "study.yaml"));
+  INFO(r.output);
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Contains("study.yaml:15:") && Contains(" (study.set): contact.mu: value -1 is out of range"));
+}
+
 TEST_CASE("a study settles and records for fractions of a rotation", "[study]") {
   const fs::path dir = small_study("fractions");
   // 40 rpm: 1.5 s a rotation; step 1 from rest 1 + 1 rotations (to 3 s), step 2 settles 0.5 and records 1

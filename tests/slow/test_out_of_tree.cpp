@@ -42,7 +42,7 @@ std::string install(const fs::path& dir) {
 /// `dir`/build; returns the installed millsim.
 std::string install_and_build(const fs::path& dir, const fs::path& example) {
   const std::string installed = install(dir);
-  build_plugin(example, dir / "build", dir / "prefix", "-DCMAKE_BUILD_TYPE=Release");
+  build_plugin(example, dir / "build", dir / "prefix", "-DCMAKE_BUILD_TYPE=Release -DIMPACT_POWER_TESTS=OFF");
   return installed;
 }
 
@@ -148,7 +148,7 @@ TEST_CASE("a sweep reruns the variants a rebuilt plugin computed, and only those
   const fs::path dir = scratch_dir("out_of_tree_rebuilt");
   const std::string installed = install(dir);
   const fs::path source = copied_tutorial(dir), build = dir / "build";
-  build_plugin(source, build, dir / "prefix");  // no build type: find_package(millsim) chooses Release
+  build_plugin(source, build, dir / "prefix", "-DIMPACT_POWER_TESTS=OFF");  // no build type: find_package(millsim) chooses Release
   CHECK_THAT(read_text(build / "CMakeCache.txt"), Contains("CMAKE_BUILD_TYPE:STRING=Release"));
   write_text(dir / "sweep.yaml", "study:\n  type: sweep\n  name: rebuilt\n  base: " + (source / "scenario.yaml").string() +
                                      "\n  set: [time.end=0.15]\n  grid:\n    wear.0.k: [1.0, 2.0]\n");
@@ -168,7 +168,7 @@ TEST_CASE("a sweep reruns the variants a rebuilt plugin computed, and only those
   REQUIRE(text.find(formula) != std::string::npos);
   text.replace(text.find(formula), formula.size(), "2.0 * " + formula);
   write_text(code, text);
-  build_plugin(source, build, dir / "prefix");
+  build_plugin(source, build, dir / "prefix", "-DIMPACT_POWER_TESTS=OFF");
   const auto second = run(sweep);
   INFO(second.output);
   REQUIRE(second.exit_code == 0);
@@ -189,7 +189,7 @@ TEST_CASE("an out-of-tree plugin's interrupted run resumes without the plugin va
   const fs::path dir = scratch_dir("out_of_tree_resume");
   const std::string installed = install(dir);
   const fs::path source = copied_tutorial(dir), build = dir / "build";
-  build_plugin(source, build, dir / "prefix", "-DCMAKE_BUILD_TYPE=Debug");
+  build_plugin(source, build, dir / "prefix", "-DCMAKE_BUILD_TYPE=Debug -DIMPACT_POWER_TESTS=OFF");
   const std::string scenario = "'" + (source / "scenario.yaml").string() + "'";
   const auto stopped = run("MILLSIM_TEST_TERM_AT_STEP=4000 MILLSIM_PLUGIN_PATH='" + build.string() + "' '" + installed + "' run " +
                            scenario + " -o '" + (dir / "run").string() + "' --set output.checkpoint_every=0.05");

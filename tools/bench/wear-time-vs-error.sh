@@ -46,6 +46,8 @@ variants=(
   "record-2-dt-7.5e-5|--set study.record_rotations=2 --set 'study.set=[\"time.dt=7.5e-5\"]'"
   "record-2-dt-advisor-2pct|--set study.record_rotations=2 --set 'study.set=[\"time.dt=auto\", \"time.energy_budget=0.02\"]'"
   "record-1-seed2|--set study.record_rotations=1 --set 'study.set=[\"bodies.0.charge.seed=2\"]'"
+  "settle-0.5-dt-advisor-2pct|--set study.settle_rotations=0.5 --set 'study.set=[\"time.dt=auto\", \"time.energy_budget=0.02\"]'"
+  "settle-0.5-dt-7.5e-5|--set study.settle_rotations=0.5 --set 'study.set=[\"time.dt=7.5e-5\"]'"
 )
 
 settings_of() {

@@ -98,14 +98,28 @@ Scenario scenario_to_resume(const std::string& run_dir, PluginRegistry& registry
       throw InputError(record.string() + ": the run started in " + working.string() + ", which is gone");
     fs::current_path(working);
   }
-  // the plugin folders the run had (its --plugin-path and MILLSIM_PLUGIN_PATH), whatever the environment now
-  for (const YAML::Node& folder : run["plugin_path"]) registry.load_folder(folder.as<std::string>());
   Scenario scenario = load_scenario(run["scenario"].as<std::string>(""), run["set"].as<std::vector<std::string>>(), registry);
   const fs::path checkpoint = resume_from_checkpoint(scenario, dir, registry);
   std::cout << "resuming " << dir.string() << " from " << checkpoint.filename().string() << " (t = " << scenario.scene.time
             << " s)" << std::endl;  // in a log even if the run is killed
   output_dir = dir.string();
   return scenario;
+}
+
+/// The plugins a run to resume had: millsim's own folder and the folders its run.yaml records
+/// (its --plugin-path, MILLSIM_PLUGIN_PATH and scenario's plugins.paths then), in place of the
+/// environment's now, which may hold another build of the same plugin; then `extra`. A run.yaml
+/// without the record (an older millsim's) gets the default folders.
+void load_resume_plugins(PluginRegistry& registry, const std::string& run_dir, const std::vector<std::string>& extra) {
+  YAML::Node recorded;
+  try {
+    recorded = YAML::LoadFile((fs::path(run_dir) / "run.yaml").string())["plugin_path"];
+  } catch (const YAML::Exception&) {
+  }
+  if (!recorded.IsDefined() || !recorded.IsSequence()) return load_default_plugins(registry, extra);
+  registry.load_folder(PluginRegistry::default_search_path().front());
+  for (const YAML::Node& folder : recorded) registry.load_folder(folder.as<std::string>());
+  for (const std::string& folder : extra) registry.load_folder(folder);
 }
 
 /// A scenario (or the run to resume) run to its end; its summary's code.
@@ -138,7 +152,8 @@ ExitCode run_one_scenario(const RunArguments& a, PluginRegistry& registry) {
 ExitCode run(const RunArguments& a) {
   PluginRegistry registry;
   if (!a.quiet) registry.set_log(&std::cout);
-  load_default_plugins(registry, a.plugin_folders);
+  if (a.resume_dir.empty()) load_default_plugins(registry, a.plugin_folders);
+  else load_resume_plugins(registry, a.resume_dir, a.plugin_folders);
   if (a.resume_dir.empty()) {
     if (a.scenario.empty()) throw InputError("run: a scenario file, or --resume RUN_DIR, is required");
     switch (input_kind(a.scenario)) {

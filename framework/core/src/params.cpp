@@ -138,12 +138,14 @@ ParamSpec& ParamSpec::below(double value) {
 }
 
 SourceLocation YamlContext::locate(const YAML::Node& node, const std::string& key_path) const {
-  for (const auto& [path, text] : overrides) {
-    bool inside = key_path == path || key_path.rfind(path + ".", 0) == 0;
-    // a --set from the command line, or a location a driver recorded (a sweep file's line)
-    if (inside) return {text.rfind("--set ", 0) == 0 ? "command line " + text : text, 0, 0};
-  }
   const YAML::Mark mark = node.IsDefined() ? node.Mark() : YAML::Mark::null_mark();
+  for (const auto& [path, text] : overrides) {
+    const bool inside = key_path == path || key_path.rfind(path + ".", 0) == 0;
+    // a map the override created on its way (`contacts` of `contacts.mu=0.3`): no line in the file
+    const bool created_by_it = mark.is_null() && path.rfind(key_path + ".", 0) == 0;
+    // a --set from the command line, or a location a driver recorded (a sweep file's line)
+    if (inside || created_by_it) return {text.rfind("--set ", 0) == 0 ? "command line " + text : text, 0, 0};
+  }
   if (mark.is_null()) return {file, 0, 0};
   return {file, mark.line + 1, mark.column + 1};
 }

@@ -27,11 +27,18 @@ const std::vector<std::string> top_level_keys{"scenario", "description", "plugin
                                               "periodic", "time", "checks", "bodies", "detector", "contact",
                                               "recorders", "wear", "output", "initial_state"};
 
+/// What the plugins' checks against the scene find once the scene itself failed (a liner that
+/// could not be read leaves no mesh): consequences of that error, counted and not listed.
+struct FollowOns {
+  bool scene_failed = false;
+  std::size_t count = 0;
+};
+
 /// Validates a plugin block `{type: name, ...}` against the selected plugin's own schema.
 std::optional<PluginSelection> read_plugin_block(const BlockValidator& check, YAML::Node block,
                                                  const std::string& path, PluginKind kind,
                                                  const PluginRegistry& registry, const Scene& scene,
-                                                 const std::string& default_type = "") {
+                                                 FollowOns& follow_ons, const std::string& default_type = "") {
   if (!block.IsDefined() || block.IsNull()) {
     if (default_type.empty()) {
       check.error(block, path, "missing required block (a " + std::string(to_string(kind)) +
@@ -90,20 +97,29 @@ std::optional<PluginSelection> read_plugin_block(const BlockValidator& check, YA
       info.check(selection.params, scene, own);
     } catch (const InvalidParameterError&) {  // the failed value's own error is reported; the other blocks go on
     }
-    for (const Diagnostic& d : own.items())
-      if (!failed.count(d.key)) check.diagnostics().add(d.where, d.key, d.message);
+    for (const Diagnostic& d : own.items()) {
+      if (failed.count(d.key)) continue;
+      if (follow_ons.scene_failed) ++follow_ons.count;
+      else check.diagnostics().add(d.where, d.key, d.message);
+    }
   }
   return selection;
 }
 
 void read_plugin_list(const BlockValidator& check, YAML::Node list, const std::string& path, PluginKind kind,
-                      const PluginRegistry& registry, const Scene& scene, std::vector<PluginSelection>& out) {
+                      const PluginRegistry& registry, const Scene& scene, FollowOns& follow_ons,
+                      std::vector<PluginSelection>& out) {
   if (!list.IsDefined() || list.IsNull()) return;
   if (!check.expect_sequence(list, path)) return;
   for (std::size_t i = 0; i < list.size(); ++i)
-    if (auto selection = read_plugin_block(check, list[i], join_path(path, std::to_string(i)), kind, registry, scene))
+    if (auto selection = read_plugin_block(check, list[i], join_path(path, std::to_string(i)), kind, registry, scene, follow_ons))
       out.push_back(std::move(*selection));
 }
+
+/// The detector, contact law, recorders and wear models; after a scene that failed, what their
+/// checks against it find is one line ("N further problems follow from it").
+void read_plugin_blocks(const BlockValidator& check, YAML::Node root, const PluginRegistry& registry, Scenario& scenario,
+                        bool scene_failed);
 
 void read_materials(const BlockValidator& check, YAML::Node block, Scene& scene) {
   if (!block.IsDefined() || block.IsNull()) {
@@ -274,20 +290,12 @@ Scenario read_scenario_blocks(YAML::Node root, Scenario scenario, PluginRegistry
   read_periodic(check, root["periodic"], scenario.scene);
   read_time(check, root["time"], scenario.time);
   read_checks(check, child_map(root, "checks"), scenario.checks);
-  read_bodies(check, root["bodies"], scenario.dir, scenario.scene);
+  const bool scene_failed = !read_bodies(check, root["bodies"], scenario.dir, scenario.scene);
   if (check.diagnostics().empty() && scenario.checks.spheres_inside_turning_meshes)
     check_enclosure(check, root["bodies"], scenario.scene);
   if (check.diagnostics().empty()) read_initial_state(check, root, scenario);
 
-  const Scene& scene = scenario.scene;
-  if (auto d = read_plugin_block(check, child_map(root, "detector"), "detector", PluginKind::detector, registry, scene,
-                                 "grid"))
-    scenario.detector = *d;
-  if (auto law = read_plugin_block(check, root["contact"], "contact", PluginKind::contact, registry, scene))
-    scenario.contact_law = *law;
-  read_plugin_list(check, root["recorders"], "recorders", PluginKind::recorder, registry, scene, scenario.recorders);
-  read_plugin_list(check, root["wear"], "wear", PluginKind::wear, registry, scene, scenario.wear_models);
-  check_recording_windows(check, scenario);
+  read_plugin_blocks(check, root, registry, scenario, scene_failed);
 
   static const ParamSpecs output_specs{
       ParamSpec::string("dir", "output folder, relative to the working directory (default runs/<scenario>)")
@@ -310,6 +318,25 @@ Scenario read_scenario_blocks(YAML::Node root, Scenario scenario, PluginRegistry
   diagnostics.throw_if_any();
   scenario.root = root;
   return scenario;
+}
+
+void read_plugin_blocks(const BlockValidator& check, YAML::Node root, const PluginRegistry& registry, Scenario& scenario,
+                        bool scene_failed) {
+  const Scene& scene = scenario.scene;
+  FollowOns follow_ons{scene_failed};
+  if (auto d = read_plugin_block(check, child_map(root, "detector"), "detector", PluginKind::detector, registry, scene,
+                                 follow_ons, "grid"))
+    scenario.detector = *d;
+  if (auto law = read_plugin_block(check, root["contact"], "contact", PluginKind::contact, registry, scene, follow_ons))
+    scenario.contact_law = *law;
+  read_plugin_list(check, root["recorders"], "recorders", PluginKind::recorder, registry, scene, follow_ons, scenario.recorders);
+  read_plugin_list(check, root["wear"], "wear", PluginKind::wear, registry, scene, follow_ons, scenario.wear_models);
+  if (!scene_failed) check_recording_windows(check, scenario);
+  if (follow_ons.count > 0)
+    check.diagnostics().add({scenario.context.file, 0, 0}, "bodies",
+                            std::to_string(follow_ons.count) + " further problem" + (follow_ons.count == 1 ? "" : "s") +
+                                " of the plugins' checks against the scene follow from the error above (the scene could "
+                                "not be built); they are not listed");
 }
 
 Scenario read_scenario(YAML::Node root, Scenario scenario, PluginRegistry& registry) {

@@ -129,16 +129,19 @@ std::string libraries_json(const std::vector<LibraryHash>& libraries) {
 }
 
 std::vector<std::string> library_changes(const YAML::Node& recorded, const std::vector<LibraryHash>& now) {
-  if (!recorded.IsMap()) return {"no record of the libraries that computed it (an older millsim ran it)"};
+  // a const node's operator[] gives an invalid node for a missing key: IsDefined() first
+  if (!recorded.IsDefined() || !recorded.IsMap()) return {"no record of the libraries that computed it (an older millsim ran it)"};
   std::vector<std::string> changes;
-  if (recorded["plugin_api_version"].as<int>(-1) != plugin_api_version)
-    changes.push_back("plugin API version " + recorded["plugin_api_version"].as<std::string>("?") + " then, " +
+  const YAML::Node api = recorded["plugin_api_version"];
+  if (!api.IsDefined() || api.as<int>(-1) != plugin_api_version)
+    changes.push_back("plugin API version " + (api.IsDefined() ? api.as<std::string>("?") : std::string("?")) + " then, " +
                       std::to_string(plugin_api_version) + " now");
   for (const LibraryHash& lib : now) {
     const YAML::Node before = recorded[lib.role];
-    if (!before.IsMap()) changes.push_back(lib.role + ": not used before (" + lib.path.string() + ")");
-    else if (before["hash"].as<std::string>("") != lib.hash)
-      changes.push_back(lib.role + ": " + (before["path"].as<std::string>("") == lib.path.string() ? "rebuilt" : "another library") +
+    if (!before.IsDefined() || !before.IsMap()) changes.push_back(lib.role + ": not used before (" + lib.path.string() + ")");
+    else if (!before["hash"].IsDefined() || before["hash"].as<std::string>("") != lib.hash)
+      changes.push_back(lib.role + ": " +
+                        (before["path"].IsDefined() && before["path"].as<std::string>("") == lib.path.string() ? "rebuilt" : "another library") +
                         " (" + lib.path.string() + ")");
   }
   for (const auto& entry : recorded) {

@@ -179,30 +179,41 @@ void check_enclosure(const BlockValidator& check, const YAML::Node& list, const 
   }
 }
 
-void read_bodies(const BlockValidator& check, YAML::Node list, const fs::path& dir, Scene& scene) {
+bool read_bodies(const BlockValidator& check, YAML::Node list, const fs::path& dir, Scene& scene) {
   const std::vector<std::string> names = body_type_names();
   if (!list.IsDefined() || list.IsNull()) {
     check.error(list, "bodies", "missing required list of bodies (types: " + listed(names) + ")");
-    return;
+    return false;
   }
-  if (!check.expect_sequence(list, "bodies")) return;
+  if (!check.expect_sequence(list, "bodies")) return false;
+  bool all_built = true;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string path = join_path("bodies", std::to_string(i));
     YAML::Node block = list[i];
-    if (!check.expect_map(block, path)) continue;
+    if (!check.expect_map(block, path)) {
+      all_built = false;
+      continue;
+    }
     const YAML::Node type = block["type"];
     const std::string name = type.IsScalar() ? type.Scalar() : "";
     const auto known = std::find_if(body_types.begin(), body_types.end(), [&](const auto& t) { return t.first == name; });
     if (known != body_types.end()) {
+      const std::size_t before = scene.spheres.size() + scene.meshes.size() + scene.planes.size();
+      const std::size_t errors = check.diagnostics().size();
       known->second(check, block, path, dir, scene);
+      // a body with an error that added nothing failed (one with an implausible value is still built)
+      if (check.diagnostics().size() > errors && scene.spheres.size() + scene.meshes.size() + scene.planes.size() == before)
+        all_built = false;
       continue;
     }
+    all_built = false;
     std::string message = type.IsDefined() ? "unknown body type " + describe(type) : "missing required key";
     std::string suggestion = closest_match(name, names);
     if (!suggestion.empty()) message += "; did you mean '" + suggestion + "'?";
     message += " (valid types: " + listed(names) + ")";
     check.error(type.IsDefined() ? type : block, join_path(path, "type"), message);
   }
+  return all_built;
 }
 
 }  // namespace millsim

@@ -152,8 +152,10 @@ void add_mill_ends(const BlockValidator& check, YAML::Node block, const std::str
 /// A ball diameter the charge block gives as a positive number, else 0 (its own check reports it).
 double given_ball_diameter(const YAML::Node& block) {
   double diameter = 0.0;
-  const YAML::Node charge = block["charge"];
-  if (charge.IsMap() && charge["ball_diameter"].IsScalar()) YAML::convert<double>::decode(charge["ball_diameter"], diameter);
+  const YAML::Node charge = block["charge"];  // a const node's operator[]: an invalid node when missing
+  if (!charge.IsDefined() || !charge.IsMap()) return 0.0;
+  const YAML::Node given = charge["ball_diameter"];
+  if (given.IsDefined() && given.IsScalar()) YAML::convert<double>::decode(given, diameter);
   return std::isfinite(diameter) && diameter > 0.0 ? diameter : 0.0;
 }
 

@@ -202,9 +202,22 @@ void read_calibration(const BlockValidator& check, const YAML::Node& block, cons
                 "the first calibration profile must be the first step's liner (" + hours_text(study.steps.front()) + ")");
 }
 
+/// The study's `set:` list, each item with where it was written: its line in the study file, or
+/// the line of the sweep or command line that set it (a bad value is reported there).
+void read_scenario_overrides(const YamlContext& context, const YAML::Node& block, const YAML::Node& set, WearStudy& study) {
+  const YAML::Node written = block["set"];
+  for (std::size_t i = 0; i < set.size(); ++i) {
+    study.scenario_overrides.push_back(set[i].as<std::string>());
+    const YAML::Node item = written.IsDefined() && written.IsSequence() && i < written.size() ? written[i] : written;
+    SourceLocation at = context.locate(item, "study.set." + std::to_string(i));
+    if (at.line == 0 && at.file == context.file) at = context.locate(written, "study.set");
+    study.scenario_override_sources.push_back(at.str() + " (study.set)");
+  }
+}
+
 /// The scenario's mill as the study needs it, and its wear model; throws InputError otherwise.
 StudyMill check_study_scenario(const WearStudy& study, PluginRegistry& registry) {
-  Scenario scenario = load_scenario(study.scenario, study.scenario_overrides, registry);
+  Scenario scenario = load_scenario(study.scenario, study.scenario_overrides, registry, study.scenario_override_sources);
   const StudyMill facts = study_mill(scenario);
   if (facts.body < 0) throw InputError(study.scenario.string() + ": the study needs a `mill` body with a `liner`");
   const YAML::Node critical = scenario.root["bodies"][facts.body]["speed"]["critical_pct"];
@@ -235,7 +248,7 @@ WearStudy read_wear_study_file(const fs::path& file, const std::vector<std::stri
   if (p.string("type") != "wear") throw InputError(file.string() + ": a " + p.string("type") + " study, not a wear study");
   study.name = p.string("name");
   study.scenario = study.dir / p.string("scenario");
-  for (const YAML::Node& o : p.node("set")) study.scenario_overrides.push_back(o.as<std::string>());
+  read_scenario_overrides(context, block, p.node("set"), study);
   study.model = p.string("wear_model");
   read_wear_constant(check, block["wear_constant"], p.node("wear_constant"), study);
   read_study_hours(check, block, p, study);

@@ -54,7 +54,8 @@ std::ostream& StudyRun::log() const {
 /// resolved scenario and libraries.
 bool StudyRun::ensure_run(const fs::path& run_dir, std::vector<std::string> overrides, const std::string& what) const {
   overrides.insert(overrides.begin(), study.scenario_overrides.begin(), study.scenario_overrides.end());
-  Scenario scenario = load_scenario(study.scenario, overrides, registry);
+  const std::vector<std::string>& sources = study.scenario_override_sources;  // the study's own overrides follow: none
+  Scenario scenario = load_scenario(study.scenario, overrides, registry, sources);
   if (run_finished(run_dir)) {
     const std::vector<std::string> changes = libraries_changed_since(scenario, registry, run_dir);
     const bool same_scenario = resolves_as_before(scenario, run_dir);
@@ -70,7 +71,7 @@ bool StudyRun::ensure_run(const fs::path& run_dir, std::vector<std::string> over
   const bool resuming = resumed(scenario, run_dir, what);
   if (!resuming) {
     fs::remove_all(run_dir);
-    scenario = load_scenario(study.scenario, overrides, registry);
+    scenario = load_scenario(study.scenario, overrides, registry, sources);
   }
   log() << "study " << study.name << ": " << what << ": " << scenario.time.steps(scenario.scene.time) << " steps to "
         << scenario.time.end << " s in " << run_dir.string() << "\n";
@@ -87,7 +88,7 @@ bool StudyRun::ensure_run(const fs::path& run_dir, std::vector<std::string> over
     log() << "study " << study.name << ": " << what << ": its checkpoint cannot be taken up (" << e.what()
           << "): starting afresh\n";
     fs::remove_all(run_dir);
-    scenario = load_scenario(study.scenario, overrides, registry);
+    scenario = load_scenario(study.scenario, overrides, registry, sources);
     summary = run_scenario(scenario, registry, run);
   }
   if (summary.exit_code == ExitCode::interrupted) throw InterruptedError("study " + study.name + ": " + what + " " + summary.message);

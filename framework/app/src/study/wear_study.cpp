@@ -169,7 +169,7 @@ bool calibration_current(const WearStudy& study, const fs::path& out, PluginRegi
   if (!fs::exists(out / "calibration.csv")) return false;
   const fs::path first_run = out / "steps" / ("1_" + hours_text(study.steps.front())) / "run";
   if (!fs::exists(first_run / "run.yaml")) return true;
-  const Scenario scenario = load_scenario(study.scenario, study.scenario_overrides, registry);
+  const Scenario scenario = load_scenario(study.scenario, study.scenario_overrides, registry, study.scenario_override_sources);
   return libraries_changed_since(scenario, registry, first_run).empty();
 }
 
@@ -204,7 +204,7 @@ fs::path run_wear_study(const WearStudy& study, PluginRegistry& registry, const 
   const StudyRun s{study, registry, options, out, study.mill,
                    study.measured.empty() ? default_stations_mm() : read_csv_columns(study.measured)["x_mm"],
                    make_smoother(study, registry, out),
-                   study_libraries(study, load_scenario(study.scenario, study.scenario_overrides, registry), registry)};
+                   study_libraries(study, load_scenario(study.scenario, study.scenario_overrides, registry, study.scenario_override_sources), registry)};
   write_study_files(s);
   const fs::path k_file = out / "wear_constant.txt";
   double k = known_constant(s, k_file);

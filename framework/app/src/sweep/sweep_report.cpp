@@ -341,7 +341,10 @@ std::vector<std::string> report_sweep(const fs::path& out) {
   md << " Index: sweep.csv, sweep.h5.\n\n" << markdown_table(keys, rows, study) << "\n";
   for (const VariantRow& r : rows)
     if (r.status == "failed" || !r.message.empty()) md << "- " << r.name << ": " << r.message << "\n";
-  md << "\n![figures](sweep.png)\n" << (study ? "" : "\n![density-limit contours](contours.png)\n");
+  md << "\nThe figures against the grid's main axis (sweep.png, tools/sweep/plot_sweep.py):\n\n![figures](sweep.png)\n";
+  if (!study)
+    md << "\nWhere the energy goes (the dissipation shares of the table, stacked per variant):\n\n![dissipation shares](shares.png)\n"
+       << "\nThe density-limit contours of every variant:\n\n![density-limit contours](contours.png)\n";
   write_text_atomically(out / "report.md", md.str());
   return {"sweep report: " + (out / "report.md").string() + " (" + std::to_string(ok) + " ok, " + std::to_string(failed) +
               " failed, " + std::to_string(not_run) + " not run or interrupted); index: sweep.csv, sweep.h5"};

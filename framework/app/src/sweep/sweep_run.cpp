@@ -126,7 +126,7 @@ std::vector<LibraryHash> load_variant(const Sweep& sweep, const VariantInputs& i
   }
   const WearStudy study = read_wear_study(sweep.base, in.overrides, registry, in.sources);
   tree(study.resolved, study.dir);
-  const Scenario scenario = load_scenario(study.scenario, study.scenario_overrides, registry);
+  const Scenario scenario = load_scenario(study.scenario, study.scenario_overrides, registry, study.scenario_override_sources);
   tree(scenario.root, scenario.dir);
   return study_libraries(study, scenario, registry);
 }
@@ -167,6 +167,7 @@ struct ContinuedRun {
   fs::path dir;             ///< the continued scenario's output folder
   std::string fingerprint;  ///< of the scenario as it reads now
   BaseRun status = BaseRun::missing;
+  std::string why;          ///< when changed: which library, or its inputs
 };
 
 /// The continued scenario's run against the scenario as it reads now: the fingerprint its folder
@@ -178,14 +179,16 @@ ContinuedRun continued_run(const SweepContinuation& c, PluginRegistry& registry)
   f.add(MILLSIM_VERSION);
   add_tree(f, scenario.root, scenario.dir);
   add_libraries(f, scenario_libraries(scenario, registry));
-  ContinuedRun run{scenario.output_dir, f.hex()};
+  ContinuedRun run{scenario.output_dir, f.hex(), BaseRun::missing, ""};
   if (!run_ok(run.dir) || !fs::exists(run.dir / "final_state.h5")) return run;
   const fs::path record = run.dir / "inputs.fingerprint";
+  const std::vector<std::string> changes = libraries_changed_since(scenario, registry, run.dir);
+  run.why = changes.empty() ? "its inputs have changed" : "a library that computes it has changed (" + joined(changes) + ")";
   if (fs::exists(record)) {
     run.status = read_text_file(record) == run.fingerprint + "\n" ? BaseRun::current : BaseRun::changed;
     return run;
   }
-  const bool same = resolves_as_before(scenario, run.dir);
+  const bool same = resolves_as_before(scenario, run.dir) && changes.empty();  // a run made outside a sweep
   run.status = same ? BaseRun::current : BaseRun::changed;
   if (same) write_text_atomically(record, run.fingerprint + "\n");
   return run;
@@ -305,7 +308,7 @@ fs::path run_sweep_prerequisites(const Sweep& sweep, PluginRegistry& registry, c
     Scenario scenario = load_scenario(sweep.continuation->scenario, {}, registry);
     sink(options) << "sweep " << sweep.name << ": the variants continue " << sweep.continuation->scenario.string()
                   << (base.status == BaseRun::missing ? ", which has not run: running it first in "
-                                                      : ", which has changed since its run: running it again in ")
+                                                      : ", which has changed since its run (" + base.why + "): running it again in ")
                   << base.dir.string() << "\n";
     RunOptions run;
     run.threads = options.threads * std::max(1, options.jobs);

@@ -7,7 +7,9 @@
 
 namespace millsim {
 
-void read_bodies(const BlockValidator& check, YAML::Node list, const std::filesystem::path& dir, Scene& scene);
+/// Returns whether every body was built (one with an error that added nothing was not: what
+/// needs the scene, such as a wear model's mesh, then follows from that error).
+bool read_bodies(const BlockValidator& check, YAML::Node list, const std::filesystem::path& dir, Scene& scene);
 
 /// A turning mesh (a mill's liner, a drum's shell) must enclose the spheres: none may start on
 /// the back of its facets (`checks.spheres_inside_turning_meshes`).

@@ -55,6 +55,7 @@ struct MILLSIM_API WearStudy {
   double life_limit_mm = 0.0;       ///< smallest plate height above the shell the liner may reach
   std::filesystem::path output_dir;
   std::vector<std::string> scenario_overrides;  ///< --set of the study file's `set:` list
+  std::vector<std::string> scenario_override_sources;  ///< where each was written (the study file's line, or a sweep's)
   YAML::Node resolved;              ///< the study file after --set overrides, with defaults
   StudyMill mill;                   ///< from the scenario
 };
