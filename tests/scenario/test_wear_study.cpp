@@ -262,6 +262,12 @@ TEST_CASE("a bad value in a study's set: list is reported at its line in the stu
   INFO(r.output);
   CHECK(r.exit_code == 2);
   CHECK_THAT(r.output, Contains("study.yaml:15:") && Contains(" (study.set): contact.mu: value -1 is out of range"));
+  const auto map = run(cli + " check " + quoted(dir / "study.yaml") + " --set 'study.set={contact.mu: 0.3}'");
+  CHECK(map.exit_code == 2);
+  CHECK_THAT(map.output, Contains("study.set: expected a list of \"key=value\" overrides of the scenario"));
+  const auto nested = run(cli + " check " + quoted(dir / "study.yaml") + " --set 'study.set=[[contact.mu=0.3]]'");
+  CHECK(nested.exit_code == 2);
+  CHECK_THAT(nested.output, Contains("study.set.0: expected \"key=value\""));
 }
 
 TEST_CASE("a study settles and records for fractions of a rotation", "[study]") {

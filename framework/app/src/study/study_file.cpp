@@ -204,11 +204,20 @@ void read_calibration(const BlockValidator& check, const YAML::Node& block, cons
 
 /// The study's `set:` list, each item with where it was written: its line in the study file, or
 /// the line of the sweep or command line that set it (a bad value is reported there).
-void read_scenario_overrides(const YamlContext& context, const YAML::Node& block, const YAML::Node& set, WearStudy& study) {
+void read_scenario_overrides(const BlockValidator& check, const YAML::Node& block, const YAML::Node& set, WearStudy& study) {
+  const YamlContext& context = check.context();
   const YAML::Node written = block["set"];
+  if (!set.IsSequence()) {
+    check.error(written, "study.set", "expected a list of \"key=value\" overrides of the scenario, got " + describe(set));
+    return;
+  }
   for (std::size_t i = 0; i < set.size(); ++i) {
-    study.scenario_overrides.push_back(set[i].as<std::string>());
     const YAML::Node item = written.IsDefined() && written.IsSequence() && i < written.size() ? written[i] : written;
+    if (!set[i].IsScalar()) {
+      check.error(item, "study.set." + std::to_string(i), "expected \"key=value\", got " + describe(set[i]));
+      continue;
+    }
+    study.scenario_overrides.push_back(set[i].Scalar());
     SourceLocation at = context.locate(item, "study.set." + std::to_string(i));
     if (at.line == 0 && at.file == context.file) at = context.locate(written, "study.set");
     study.scenario_override_sources.push_back(at.str() + " (study.set)");
@@ -248,7 +257,7 @@ WearStudy read_wear_study_file(const fs::path& file, const std::vector<std::stri
   if (p.string("type") != "wear") throw InputError(file.string() + ": a " + p.string("type") + " study, not a wear study");
   study.name = p.string("name");
   study.scenario = study.dir / p.string("scenario");
-  read_scenario_overrides(context, block, p.node("set"), study);
+  read_scenario_overrides(check, block, p.node("set"), study);
   study.model = p.string("wear_model");
   read_wear_constant(check, block["wear_constant"], p.node("wear_constant"), study);
   read_study_hours(check, block, p, study);
