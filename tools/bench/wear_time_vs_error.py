@@ -63,7 +63,9 @@ def last_convergence(folder, millsim, model):
 def variant(folder, millsim, reference, shipped):
     info = {r.split(":", 1)[0].strip(): r.split(":", 1)[1].strip()
             for r in (folder / "study_info.yaml").read_text().splitlines() if ":" in r}
-    v = {"name": folder.name, "wall_min": float((folder / "wall_s").read_text()) / 60.0,
+    # a variant that ran beside other work (a seed twin, whose time is its twin's) has no wall time here
+    comparable = not (folder / "wall_not_comparable").exists()
+    v = {"name": folder.name, "wall_min": float((folder / "wall_s").read_text()) / 60.0 if comparable else math.nan,
          "K": float((folder / "wear_constant.txt").read_text()),
          "settings": (folder / "settings").read_text().strip() if (folder / "settings").exists() else ""}
     for h in OUTPUT_HOURS:
@@ -81,10 +83,10 @@ def pareto(points):
     """Indices of the points no other point beats in both time and error (NaN errors left out)."""
     front = []
     for i, (t, e) in enumerate(points):
-        if math.isnan(e):
+        if math.isnan(e) or math.isnan(t):
             continue
         if not any(t2 <= t and e2 <= e and (t2 < t or e2 < e) for j, (t2, e2) in enumerate(points)
-                   if j != i and not math.isnan(e2)):
+                   if j != i and not math.isnan(e2) and not math.isnan(t2)):
             front.append(i)
     return front
 
@@ -102,6 +104,7 @@ def write_table(variants, path, runs_dir):
              "against reference-seed1's profile at 23669 and 41541 h (reference-seed2's row: the "
              "reference's own noise). c_k: step 1's last rotation, the study's wear model. "
              "vs shipped: the RMS difference from the shipped variant's 41541 h profile. "
+             "Wall '-': the variant ran beside other work (a seed twin: its time is its twin's). "
              "On the Pareto front of wall time against an error: *.", "",
              "| variant | wall (min) | RMS 7060 h | RMS 12120 h | vs ref 23669 h | vs ref 41541 h | vs shipped 41541 h | K (m^2/N) | c_k | settings |",
              "|---|---|---|---|---|---|---|---|---|---|"]
@@ -155,7 +158,7 @@ def plot(variants, path):
         points = [(v["wall_min"], v[key]) for v in variants]
         front = pareto(points)
         for i, (v, (t, e)) in enumerate(zip(variants, points)):
-            if math.isnan(e):
+            if math.isnan(e) or math.isnan(t):
                 continue
             ax.plot(t, e, "o", color="C3" if i in front else "C0")
             ax.annotate(v["name"], (t, e), fontsize=7, xytext=(3, 3), textcoords="offset points")
@@ -180,7 +183,8 @@ def main():
     variants = [variant(p, millsim, reference if p.name != REFERENCE else None,
                         shipped if p.name != SHIPPED else None) for p in done]
     order = {REFERENCE: 0, REFERENCE_TWIN: 1, "shipped": 2}
-    variants.sort(key=lambda v: (order.get(v["name"], 3), v["wall_min"]))
+    variants.sort(key=lambda v: (order.get(v["name"], 3), math.isnan(v["wall_min"]),
+                                 0.0 if math.isnan(v["wall_min"]) else v["wall_min"]))
     write_table(variants, table, runs_dir)
     print(table.read_text())
     if variants:
