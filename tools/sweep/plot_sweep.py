@@ -160,10 +160,7 @@ def plot_figures(folder, rows, keys, columns):
         fig.legend(handles=handles, loc="center left", bbox_to_anchor=(1.0, 0.5), fontsize=8, title=", ".join(others))
     fig.suptitle(f"sweep {info.get('name', '')}: figures against {key}", fontsize=10)
     fig.tight_layout()
-    out = os.path.join(folder, "sweep.png")
-    fig.savefig(out, dpi=110, bbox_inches="tight")
-    plt.close(fig)
-    print("wrote", out)
+    save(fig, folder, "sweep.png")
 
 
 def plot_shares(folder, rows):
@@ -183,7 +180,11 @@ def plot_shares(folder, rows):
     ax.legend(loc="center left", bbox_to_anchor=(1.0, 0.5), fontsize=8)
     ax.set_title("where the energy goes, per variant", fontsize=10)
     fig.tight_layout()
-    out = os.path.join(folder, "shares.png")
+    save(fig, folder, "shares.png")
+
+
+def save(fig, folder, name):
+    out = os.path.join(folder, name)
     fig.savefig(out, dpi=110, bbox_inches="tight")
     plt.close(fig)
     print("wrote", out)
@@ -213,10 +214,7 @@ def plot_contours(folder, rows):
     ax.set_title("density-limit contours")
     ax.legend(loc="center left", bbox_to_anchor=(1.0, 0.5), fontsize=7)
     fig.tight_layout()
-    out = os.path.join(folder, "contours.png")
-    fig.savefig(out, dpi=110, bbox_inches="tight")
-    plt.close(fig)
-    print("wrote", out)
+    save(fig, folder, "contours.png")
 
 
 def main():

@@ -2,6 +2,7 @@
 // contour by marching squares, the shoulder and toe angles, balls carried by the liner, and the
 // density summed over a window.
 #include <millsim/app/report/charge_shape.hpp>
+#include <millsim/app/report/text.hpp>
 
 #include <millsim/error.hpp>
 #include <millsim/io/hdf5.hpp>
@@ -17,12 +18,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// A time or length for messages, as short as its value allows (2.5, not 2.500000).
-std::string short_number(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
 
 }  // namespace
 

@@ -3,6 +3,7 @@
 #include <millsim/app/report/report.hpp>
 
 #include <millsim/app/files/json.hpp>
+#include <millsim/app/report/text.hpp>
 #include <millsim/app/scene/mill.hpp>
 #include <millsim/error.hpp>
 #include <millsim/io/hdf5.hpp>
@@ -26,12 +27,6 @@ bool ends_with(const std::string& text, const std::string& suffix) {
   return text.size() > suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-/// A time or length for messages, as short as its value allows (2.5, not 2.500000).
-std::string short_number(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
 
 }  // namespace
 

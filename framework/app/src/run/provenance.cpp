@@ -2,6 +2,7 @@
 #include <millsim/app/run/provenance.hpp>
 
 #include <millsim/app/files/json.hpp>
+#include <millsim/atomic_file.hpp>
 #include <millsim/io/csv.hpp>
 #include <millsim/registry.hpp>
 #include <millsim/scenario.hpp>
@@ -24,11 +25,8 @@ void Fingerprint::add(const std::string& bytes) {
 }
 
 void Fingerprint::add_file(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
   add(file.string());
-  add(bytes.str());
+  add(read_text_file(file));
 }
 
 std::string Fingerprint::hex() const {
@@ -52,11 +50,8 @@ std::string file_hash(const fs::path& file) {
   std::lock_guard<std::mutex> lock(mutex);
   if (auto it = known.find(file); it != known.end() && it->second.size == size && it->second.modified == modified)
     return it->second.hash;
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
   Fingerprint f;
-  f.add(bytes.str());
+  f.add(read_text_file(file));
   known[file] = {size, modified, f.hex()};
   return f.hex();
 }
@@ -128,6 +123,10 @@ std::string libraries_json(const std::vector<LibraryHash>& libraries) {
   return json.str();
 }
 
+std::string library_change_text(const std::vector<std::string>& changes) {
+  return "a library that computes it has changed (" + joined(changes) + ")";
+}
+
 std::vector<std::string> library_changes(const YAML::Node& recorded, const std::vector<LibraryHash>& now) {
   // a const node's operator[] gives an invalid node for a missing key: IsDefined() first
   if (!recorded.IsDefined() || !recorded.IsMap()) return {"no record of the libraries that computed it (an older millsim ran it)"};
@@ -152,12 +151,6 @@ std::vector<std::string> library_changes(const YAML::Node& recorded, const std::
     if (!used) changes.push_back(role + ": used then, not now");
   }
   return changes;
-}
-
-std::string joined(const std::vector<std::string>& lines) {
-  std::string out;
-  for (const std::string& line : lines) out += (out.empty() ? "" : "; ") + line;
-  return out;
 }
 
 }  // namespace millsim

@@ -64,7 +64,7 @@ bool StudyRun::ensure_run(const fs::path& run_dir, std::vector<std::string> over
       return false;
     }
     log() << "study " << study.name << ": " << what << ": running it again: "
-          << (!changes.empty() ? "a library that computes it has changed (" + joined(changes) + ")"
+          << (!changes.empty() ? library_change_text(changes)
                                : std::string("its scenario reads differently now"))
           << "\n";
   }

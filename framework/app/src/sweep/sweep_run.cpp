@@ -183,7 +183,7 @@ ContinuedRun continued_run(const SweepContinuation& c, PluginRegistry& registry)
   if (!run_ok(run.dir) || !fs::exists(run.dir / "final_state.h5")) return run;
   const fs::path record = run.dir / "inputs.fingerprint";
   const std::vector<std::string> changes = libraries_changed_since(scenario, registry, run.dir);
-  run.why = changes.empty() ? "its inputs have changed" : "a library that computes it has changed (" + joined(changes) + ")";
+  run.why = changes.empty() ? "its inputs have changed" : library_change_text(changes);
   if (fs::exists(record)) {
     run.status = read_text_file(record) == run.fingerprint + "\n" ? BaseRun::current : BaseRun::changed;
     return run;
@@ -198,7 +198,7 @@ ContinuedRun continued_run(const SweepContinuation& c, PluginRegistry& registry)
 std::string why_again(const YAML::Node& previous, const VariantFingerprint& now) {
   const std::vector<std::string> changes = library_changes(previous["libraries"], now.libraries);
   return changes.empty() ? std::string("its inputs have changed since it ran")
-                         : "a library that computes it has changed (" + joined(changes) + ")";
+                         : library_change_text(changes);
 }
 
 /// A variant that finished with this fingerprint before.

@@ -1,4 +1,5 @@
 #include <millsim/io/csv.hpp>
+#include <millsim/app/report/text.hpp>
 #include <millsim/app/scene/plate.hpp>
 #include <millsim/app/wear/wear_report.hpp>
 #include <millsim/error.hpp>
@@ -249,18 +250,6 @@ void write_measured_loss(const fs::path& file, const fs::path& source, const Mea
     table << loss.x_mm[k] << ',' << loss.loss_mm[k] << ',' << loss.earlier_mm[k] << '\n';
 }
 
-std::string joined_lines(const std::vector<std::string>& lines) {
-  std::string out;
-  for (const std::string& line : lines) out += (out.empty() ? "" : "; ") + line;
-  return out;
-}
-
-std::string short_number(double value) {
-  std::ostringstream out;
-  out << std::setprecision(4) << value;
-  return out.str();
-}
-
 /// Each mesh of wear.h5 mapped onto its master plate; meshes without one get a note.
 std::vector<MeshTables> read_plate_maps(const H5File& in, WearReport& report) {
   std::vector<MeshTables> meshes;
@@ -346,7 +335,7 @@ std::string short_recording_note(const H5File& in, const std::string& model, con
   std::ostringstream note;
   note << std::setprecision(4) << model << " on " << mesh << ": no convergence c_k: it recorded " << recorded << " s, "
        << (std::isfinite(period) && period > 0.0 ? std::to_string(rotations) + " full rotation(s) of the mill (" +
-                                                       short_number(period) + " s each)"
+                                                       short_number(period, 4) + " s each)"
                                                  : std::string("and the scene has no turning mesh"))
        << ", and c_k compares the rates after two; run longer (or record from earlier) for it";
   return note.str();
@@ -357,8 +346,8 @@ std::vector<std::string> silent_models(const H5File& in, const std::vector<std::
   std::vector<std::string> out;
   for (const std::string& model : models)
     if (!(in.double_attribute("/models/" + model, "recorded_s") > 0.0))
-      out.push_back(model + " (it records from " + short_number(in.double_attribute("/models/" + model, "record_from_s")) +
-                    " s; the run ended at " + short_number(in.double_attribute("/", "time_s")) + " s)");
+      out.push_back(model + " (it records from " + short_number(in.double_attribute("/models/" + model, "record_from_s"), 4) +
+                    " s; the run ended at " + short_number(in.double_attribute("/", "time_s"), 4) + " s)");
   return out;
 }
 
@@ -422,11 +411,11 @@ WearReport make_wear_report(const fs::path& run_dir, fs::path output, const fs::
   const MeasuredLoss loss = measured.empty() ? MeasuredLoss{} : read_measured_loss(measured);  // bad input first
   const std::vector<MeshTables> meshes = read_plate_maps(in, report);
   if (meshes.empty())
-    throw InputError(file.string() + ": nothing to map: no mesh of the run is a mill liner with plates (" + joined_lines(report.lines) +
+    throw InputError(file.string() + ": nothing to map: no mesh of the run is a mill liner with plates (" + joined(report.lines) +
                      "); `millsim wear` maps a `mill` body's liner onto its master plate (docs/wear.md#master-plate-and-convergence)");
   const std::vector<std::string> all_models = in.members("/models"), silent = silent_models(in, all_models);
   if (silent.size() == all_models.size())
-    throw InputError(file.string() + ": nothing to map: no wear model recorded anything: " + joined_lines(silent) +
+    throw InputError(file.string() + ": nothing to map: no wear model recorded anything: " + joined(silent) +
                      "; run longer, or give an earlier record_from (every model's: --set 'wear.*.record_from=SECONDS')");
   for (const std::string& model : all_models)
     if (std::none_of(silent.begin(), silent.end(), [&](const std::string& s) { return s.rfind(model + " (", 0) == 0; }))

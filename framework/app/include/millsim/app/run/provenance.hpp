@@ -4,6 +4,7 @@
 /// Runs record it in run.yaml; sweeps, studies and --resume compare it with what would compute
 /// the run now, so that a rebuilt plugin or millsim never leaves an old result standing
 /// (docs/state.md#what-computed-a-run).
+#include <millsim/app/report/text.hpp>
 #include <millsim/export.hpp>
 #include <millsim/plugin.hpp>
 
@@ -61,7 +62,8 @@ MILLSIM_API std::string libraries_json(const std::vector<LibraryHash>& libraries
 /// A record without the map (a run of an older millsim) gives one line saying so.
 MILLSIM_API std::vector<std::string> library_changes(const YAML::Node& recorded, const std::vector<LibraryHash>& now);
 
-/// The lines joined with "; ".
-MILLSIM_API std::string joined(const std::vector<std::string>& lines);
+/// Why a run is made again, from library_changes' lines: "a library that computes it has changed
+/// (wear impact_power: rebuilt (PATH))".
+MILLSIM_API std::string library_change_text(const std::vector<std::string>& changes);
 
 }  // namespace millsim
