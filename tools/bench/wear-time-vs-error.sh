@@ -48,6 +48,14 @@ variants=(
   "record-1-seed2|--set study.record_rotations=1 --set 'study.set=[\"bodies.0.charge.seed=2\"]'"
   "settle-0.5-dt-advisor-2pct|--set study.settle_rotations=0.5 --set 'study.set=[\"time.dt=auto\", \"time.energy_budget=0.02\"]'"
   "settle-0.5-dt-7.5e-5|--set study.settle_rotations=0.5 --set 'study.set=[\"time.dt=7.5e-5\"]'"
+  "record-2-dt-advisor-2pct-seed2|--set study.record_rotations=2 --set 'study.set=[\"time.dt=auto\", \"time.energy_budget=0.02\", \"bodies.0.charge.seed=2\"]'"
+  "steps-8-record-2-dt-advisor-2pct|--set 'study.steps=$steps8' --set study.record_rotations=2 --set 'study.set=[\"time.dt=auto\", \"time.energy_budget=0.02\"]'"
+  "settle-0.5-record-2-dt-advisor-2pct|--set study.settle_rotations=0.5 --set study.record_rotations=2 --set 'study.set=[\"time.dt=auto\", \"time.energy_budget=0.02\"]'"
+  # timing twins: the same settings run again next to each other (the machine's speed drifts
+  # 20-40 % an hour, so only times from one sitting compare); their results are byte-identical
+  # to the first runs'
+  "shipped-retime|"
+  "record-2-dt-advisor-2pct-retime|--set study.record_rotations=2 --set 'study.set=[\"time.dt=auto\", \"time.energy_budget=0.02\"]'"
 )
 
 settings_of() {

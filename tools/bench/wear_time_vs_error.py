@@ -9,9 +9,14 @@ profiles at 23669 and 41541 h from reference-seed1's (the reference's own noise:
 against reference-seed1); the calibrated K (wear_constant.txt); c_k, the last rotation's
 convergence of the study's wear model in step 1's run (`millsim wear`, docs/wear.md); the RMS
 difference of its 41541 h profile from the shipped variant's. A second table gives the seed noise:
-each variant `<name>-seed2` (reference-seed2: reference-seed1) against its seed-1 twin. Writes the
-tables (Markdown) and a plot of wall time against each error with the Pareto front marked.
+each variant `<name>-seed2` (reference-seed2: reference-seed1) against its seed-1 twin. A third
+gives the timing twins: each variant `<name>-retime` (the same settings run again in one sitting
+with the others, as the machine's speed drifts between hours) with its time against
+shipped-retime's and whether its results are byte-identical to its first run's. Writes the tables
+(Markdown) and a plot of wall time against each error with the Pareto front marked (timing twins
+left out: their errors are their first runs').
 """
+import filecmp
 import csv
 import math
 import os
@@ -24,6 +29,7 @@ REFERENCE_HOURS = (23669, 41541)  # beyond the measurements: against the referen
 REFERENCE, REFERENCE_TWIN = "reference-seed1", "reference-seed2"
 SHIPPED = "shipped"
 SEED_SUFFIX = "-seed2"
+RETIME_SUFFIX = "-retime"
 
 
 def rows_of(path):
@@ -95,7 +101,7 @@ def fmt(x, digits=2):
     return "-" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:.{digits}f}"
 
 
-def write_table(variants, path, runs_dir):
+def write_table(variants, retimed, path, runs_dir):
     errors = [f"rms_{h}" for h in OUTPUT_HOURS] + [f"ref_{h}" for h in REFERENCE_HOURS]
     lines = ["# The wear study's time against error", "",
              "Written by `tools/bench/wear-time-vs-error.sh report` from the study folders in "
@@ -114,6 +120,7 @@ def write_table(variants, path, runs_dir):
         lines.append(f"| {v['name']} | {fmt(v['wall_min'], 1)} | " + " | ".join(cells) +
                      f" | {fmt(v['shipped_last'])} | {v['K']:.3e} | {fmt(v['c_k'], 3)} | `{v['settings'] or 'shipped'}` |")
     lines += seed_noise_table(variants)
+    lines += retime_table(retimed, runs_dir)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text("\n".join(lines) + "\n")
 
@@ -144,6 +151,34 @@ def seed_noise_table(variants):
         lines.append(f"| {a['name']} | {b['name']} | {fmt(b['rms_7060'] - a['rms_7060'])} | "
                      f"{fmt(b['rms_12120'] - a['rms_12120'])} | {fmt(between[0])} | {fmt(between[1])} | "
                      f"{fmt(100 * (b['K'] - a['K']) / a['K'], 1)} % |")
+    return lines
+
+
+def same_results(first, again):
+    """Whether two runs of one setting wrote the same profiles, calibration and study table."""
+    names = ["study.csv", "wear_constant.txt"] + \
+        [str(p.relative_to(first)) for p in sorted((first / "profiles").glob("*.csv"))]
+    return all((again / n).exists() and filecmp.cmp(first / n, again / n, shallow=False) for n in names)
+
+
+def retime_table(retimed, runs_dir):
+    """The timing twins: run again in one sitting, their times against shipped-retime's."""
+    if not retimed:
+        return []
+    base = next((t for t in retimed if t["name"] == SHIPPED + RETIME_SUFFIX), None)
+    lines = ["", "## Times from one sitting", "",
+             "The machine's speed drifts 20-40 % an hour, so the first runs' times above come from "
+             "different hours. These variants ran again one after the other (`<name>-retime`); "
+             "their time against shipped-retime's is the comparable ratio.", "",
+             "| variant | first run (min) | again (min) | against shipped, again | results byte-identical |",
+             "|---|---|---|---|---|"]
+    for t in retimed:
+        first = runs_dir / t["name"][:-len(RETIME_SUFFIX)]
+        first_min = float((first / "wall_s").read_text()) / 60.0 if (first / "wall_s").exists() else math.nan
+        ratio = t["wall_min"] / base["wall_min"] if base else math.nan
+        same = "yes" if same_results(first, runs_dir / t["name"]) else "**no**"
+        lines.append(f"| {t['name'][:-len(RETIME_SUFFIX)]} | {fmt(first_min, 1)} | {fmt(t['wall_min'], 1)} | "
+                     f"{fmt(ratio)} | {same} |")
     return lines
 
 
@@ -180,12 +215,15 @@ def main():
     done = sorted(p for p in runs_dir.iterdir() if (p / "report.md").exists() and (p / "wall_s").exists())
     reference = runs_dir / REFERENCE if (runs_dir / REFERENCE / "report.md").exists() else None
     shipped = runs_dir / SHIPPED if (runs_dir / SHIPPED / "report.md").exists() else None
+    retimed = [{"name": p.name, "wall_min": float((p / "wall_s").read_text()) / 60.0}
+               for p in done if p.name.endswith(RETIME_SUFFIX)]
     variants = [variant(p, millsim, reference if p.name != REFERENCE else None,
-                        shipped if p.name != SHIPPED else None) for p in done]
+                        shipped if p.name != SHIPPED else None)
+                for p in done if not p.name.endswith(RETIME_SUFFIX)]
     order = {REFERENCE: 0, REFERENCE_TWIN: 1, "shipped": 2}
     variants.sort(key=lambda v: (order.get(v["name"], 3), math.isnan(v["wall_min"]),
                                  0.0 if math.isnan(v["wall_min"]) else v["wall_min"]))
-    write_table(variants, table, runs_dir)
+    write_table(variants, retimed, table, runs_dir)
     print(table.read_text())
     if variants:
         plot(variants, image)
