@@ -71,6 +71,7 @@ add_millsim_tests(millsim_physics_tests physics
   physics/test_stability.cpp
   physics/test_hertz_mindlin.cpp
   physics/test_tangential.cpp
+  physics/test_coulomb.cpp
   physics/test_kinematics.cpp
   physics/test_facet_tally.cpp
   physics/test_wear_models.cpp)
@@ -110,4 +111,16 @@ set_tests_properties("slow: the wear-model tutorial runs top to bottom" PROPERTI
 add_test(NAME "unit: tools/check-sizes.py finds a long file and long functions, and framework/ keeps the size rule"
   COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/test_check_sizes.sh)
 set_tests_properties("unit: tools/check-sizes.py finds a long file and long functions, and framework/ keeps the size rule"
+  PROPERTIES LABELS unit)
+# tools/liners/valley_seats.py on V valleys of known flank angles (Debian's python3 with numpy:
+# tools/install-deps.sh)
+add_test(NAME "unit: tools/liners/valley_seats.py reads the flank angles of known V valleys to 0.1 degree and their locking"
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/test_valley_seats.py)
+set_tests_properties("unit: tools/liners/valley_seats.py reads the flank angles of known V valleys to 0.1 degree and their locking"
+  PROPERTIES LABELS unit)
+# tools/liners/make_lab_liners.py: version 2 of the Perfecto stand-in follows its rules, and the
+# committed lab liners are what the generator writes (version 1 unchanged)
+add_test(NAME "unit: the lab liners: perfecto_abab_v2 is the smallest base that locks no ball, and make_lab_liners.py writes every committed liner"
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/test_lab_liners.py)
+set_tests_properties("unit: the lab liners: perfecto_abab_v2 is the smallest base that locks no ball, and make_lab_liners.py writes every committed liner"
   PROPERTIES LABELS unit)

@@ -2,7 +2,7 @@
 # 19,054 balls for 0.15 s (15,000 steps: the charge lands on the liner and starts to be lifted),
 # for CI and quick looks. The full case is case1.yaml.
 scenario: case1-smoke
-description: lab mill case 1 (Perfecto ABAB, 30 % filling, 70 % critical speed), first 0.15 s
+description: lab mill case 1 (perfecto_abab_v2, 30 % filling, 70 % critical speed), first 0.15 s
 
 materials:
   steel: {density: 7640}
@@ -15,7 +15,7 @@ bodies:
     material: steel
     length: 0.400
     y_centre: 0.200
-    liner: {profile: liners/perfecto_abab.csv, plates: 40, discretisation: curvature, tolerance: 0, vertices: 30, rows: 1}
+    liner: {profile: liners/perfecto_abab_v2.csv, plates: 40, discretisation: curvature, tolerance: 0, vertices: 30, rows: 1}
     speed: {critical_pct: 70}
     ends: rotating_walls
     charge: {material: steel, ball_diameter: 0.015, filling_pct: 30, bulk_density: 4580, jitter: 0.04, seed: 1}

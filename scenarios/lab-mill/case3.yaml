@@ -1,10 +1,10 @@
-# Laboratory mill, case 3 (docs/lab-mill.md#study-definition; ../shared/data/lab_mill_cases.yaml): perfecto_abab liner,
+# Laboratory mill, case 3 (docs/lab-mill.md#study-definition; ../shared/data/lab_mill_cases.yaml): perfecto_abab_v2 liner,
 # 40 % filling, 80 % of the critical speed (from the liner's mean diameter). validation case: a prediction (measured power not in the repo).
 # docs/lab-mill.md#study-definition's calibrated model: kn = kt = 1e5 N/m, e = 0.8 (gives cn), ct = cn, mu = 0.75 for
 # ball-ball and ball-wall, dt = 1e-5 s, 5 s simulated, samples every 0.01 s (averages over
 # 2.5-5 s). Rotating end walls with friction.
 scenario: case3
-description: lab mill case 3 (perfecto_abab, 40 % filling, 80 % critical speed)
+description: lab mill case 3 (perfecto_abab_v2, 40 % filling, 80 % critical speed)
 
 materials:
   steel: {density: 7640}
@@ -17,7 +17,7 @@ bodies:
     material: steel
     length: 0.400
     y_centre: 0.200
-    liner: {profile: liners/perfecto_abab.csv, plates: 40, discretisation: curvature, tolerance: 0, vertices: 30, rows: 1}
+    liner: {profile: liners/perfecto_abab_v2.csv, plates: 40, discretisation: curvature, tolerance: 0, vertices: 30, rows: 1}
     speed: {critical_pct: 80}
     ends: rotating_walls
     charge: {material: steel, ball_diameter: 0.015, filling_pct: 40, bulk_density: 4580, jitter: 0.04, seed: 1}

@@ -20,7 +20,8 @@ const std::string all_six =
 /// One ball of the physics.md#analytic-checks set over a flat square of two facets at z = 0
 /// (`floor_motion`: further keys of the floor's mesh, e.g. ", motion: {...}").
 std::string floor_scene(const Vec3& x, const Vec3& v, const Vec3& w, double mu, double gravity, double dt,
-                        const std::string& wear, const std::string& floor_motion = "") {
+                        const std::string& wear, const std::string& floor_motion = "",
+                        const std::string& coulomb = "spring_and_damper") {
   return R"(
 materials: {steel: {density: 7640}}
 gravity: [0, 0, )" + num(-gravity) + R"(]
@@ -32,7 +33,8 @@ bodies:
      angular_velocities: [[)" + num(w.x()) + ", " + num(w.y()) + ", " + num(w.z()) + R"(]]}
   - {type: mesh, name: floor, material: steel, vertices: [[-0.5, -0.5, 0], [0.5, -0.5, 0], [0.5, 0.5, 0], [-0.5, 0.5, 0]],
      triangles: [[0, 1, 2], [0, 2, 3]])" + floor_motion + R"(}
-contact: {type: linear_spring_slider_damper, kn: 1.0e5, kt: 1.0e5, cn: 18.6, ct: 18.6, mu: )" + num(mu) + R"(}
+contact: {type: linear_spring_slider_damper, kn: 1.0e5, kt: 1.0e5, cn: 18.6, ct: 18.6, mu: )" + num(mu) +
+         ", coulomb: " + coulomb + R"(}
 wear: )" + wear + "\n";
 }
 
@@ -115,13 +117,17 @@ TEST_CASE("oblique impacts: Finnie's f(a) m |v|^2 and m v_n^2 above 0.1 m/s, on 
 TEST_CASE("a sustained sliding contact: sliding energy and Archard until it rolls, no tangential damping while it slides",
           "[physics][wear]") {
   // A ball resting on the floor, thrown along it without spin: it slides until v = 5/7 v0 and then
-  // rolls; sliding friction takes 2/7 of its kinetic energy, (1/7) m v0^2.
+  // rolls; sliding friction takes 2/7 of its kinetic energy, (1/7) m v0^2. The same with either
+  // Coulomb limit (the damper acts on neither slide).
+  const std::string coulomb = GENERATE("spring_and_damper", "spring");
+  INFO("coulomb: " << coulomb);
   const double v0 = 1.0, mu = 0.3, g = 9.81, dt = 5e-6;
   const double rest = mass * g / kn;
   const double t_roll = 2.0 * v0 / (7.0 * mu * g);  // 0.097 s
   Scenario s = scenario(floor_scene({0.1, -0.2, radius - rest}, {v0, 0, 0}, Vec3::Zero(), mu, g, dt,
                                     "[{type: sliding_energy}, {type: archard}, {type: tangential_damping_energy}, "
-                                    "{type: sliding_energy, record_from: 0.05}]"));
+                                    "{type: sliding_energy, record_from: 0.05}]",
+                                    "", coulomb));
   Simulation sim(s, registry(), test_support::scratch_dir("wear_sliding"));
   sim.run(static_cast<std::int64_t>(0.05 / dt));
   const double sliding_at_005 = totals(sim).at("sliding_energy");

@@ -32,7 +32,8 @@ TEST_CASE("ball counts and speeds of the four lab cases from their filling and %
                          (4.0 / 3.0 * std::numbers::pi * std::pow(0.0075, 3));
   CHECK(by_hand == Approx(19054.8).margin(0.05));
   CHECK(ball_count(0.30, 0.386, 0.4, 4580, 7640, 0.0075) == 19054);
-  const double perfecto = liner_mean_radius("perfecto_abab", 40), duolift = liner_mean_radius("duolift_eu", 20);
+  const double perfecto = liner_mean_radius("perfecto_abab_v2", 40), duolift = liner_mean_radius("duolift_eu", 20);
+  CHECK(liner_mean_radius("perfecto_abab_v1", 40) == Approx(perfecto).epsilon(1e-9));  // the same mill on version 1
   CHECK(ball_count(0.30, perfecto, 0.4, 4580, 7640, 0.0075) == 19054);  // case 1, 2
   CHECK(ball_count(0.40, perfecto, 0.4, 4580, 7640, 0.0075) == 25406);  // case 3
   CHECK(ball_count(0.30, duolift, 0.4, 4580, 7640, 0.0075) == 18642);   // case 4
@@ -137,7 +138,9 @@ TEST_CASE("the lab mill's smoke run: all 19,054 balls land and are lifted, every
   CHECK(xz == Approx(19054));
   CHECK(xy == Approx(19054));
   CHECK(rep.density.xz.columns == 150);
-  CHECK(rep.density.xy.rows == 75);  // 0.4 m of length over 0.8 m of diameter
+  // 0.4 m of length over the grid's width, the liner's outermost diameter: perfecto_abab_v2's
+  // plates meet 9.5 mm inside the 0.8 m shell
+  CHECK(rep.density.xy.rows == std::lround(150 * 0.4 / (0.8 - 2 * 0.0095)));  // 77
   CHECK(std::isfinite(rep.angles.shoulder_deg));
   CHECK(std::isfinite(rep.angles.toe_deg));
   for (const char* file : {"report.json", "report.md", "density_xz.csv", "density_xy.csv", "limit_contour_xz.csv"})

@@ -285,6 +285,35 @@ TEST_CASE("a swept map the base writes in block style takes one line of the repo
   CHECK(index[0].at("contact") == "{type: linear; kn: 1.0e5; layers: [1; 2]}");  // the index's commas become ;
 }
 
+TEST_CASE("a sweep's index and report carry the carried-ball count of each variant's own report", "[sweep]") {
+  // a 60 mm periodic slice of the lab mill at 20 % filling for 0.3 s: balls lie in the liner's
+  // valleys at the bottom and move with it
+  const fs::path dir = scratch_dir("sweep_carried");
+  const fs::path lab = source_dir / "scenarios" / "lab-mill" / "case1-smoke.yaml";
+  const fs::path file = write_sweep(
+      dir, "  name: carried\n  base: " + lab.string() +
+               "\n  set: [bodies.0.length=0.06, bodies.0.y_centre=0.03, bodies.0.ends=periodic, "
+               "bodies.0.charge.filling_pct=20, time.end=0.3, "
+               "\"recorders=[{type: energy_csv, interval: 0.01}, {type: position_density, interval: 0.01, block: 0.05}]\"]\n"
+               "  grid: {contact.mu: [0.75]}\n");
+  const auto r = run("cd " + quoted(dir) + " && " + cli + " run sweep.yaml -o out --threads 1");
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const auto index = csv_rows(dir / "out" / "sweep.csv");
+  REQUIRE(index.size() == 1);
+  millsim::ReportOptions own;
+  own.output = dir / "own-report";
+  const millsim::Report report = millsim::make_report(dir / "out" / "variants" / "mu=0.75", own);
+  REQUIRE(report.has_final_state);
+  CHECK(report.carried.carried > 0);
+  CHECK(number_of(index[0].at("carried_balls")) == report.carried.carried);
+  CHECK(number_of(index[0].at("carried_above_axis")) == report.carried.carried_above_axis);
+  CHECK_THAT(read_text(dir / "out" / "report.md"),
+             Contains("carried balls (above the axis)") &&
+                 Contains(" " + std::to_string(report.carried.carried) + " (" +
+                          std::to_string(report.carried.carried_above_axis) + ") |"));
+}
+
 TEST_CASE("a running variant's ETA is read from its log's last progress line", "[sweep]") {
   const fs::path dir = scratch_dir("sweep_logged_eta");
   const fs::path log = dir / "linear.log";

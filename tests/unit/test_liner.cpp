@@ -162,15 +162,21 @@ TEST_CASE("profile files: read back what was written, bad lines named", "[liner]
   CHECK_THAT(input_error_of([&] { read_profile_csv(dir / "radius.csv"); }), Contains("radius.csv:3: the radius must be"));
 }
 
-TEST_CASE("the frozen lab liners have docs/lab-mill.md#study-definition's mean diameters", "[liner]") {
+TEST_CASE("the frozen lab liners have docs/liners.md#the-laboratory-liners' mean diameters", "[liner]") {
   const fs::path liners = source_dir / "scenarios" / "lab-mill" / "liners";
-  const ProfileCurve perfecto = read_profile_csv(liners / "perfecto_abab.csv");
+  const ProfileCurve perfecto = read_profile_csv(liners / "perfecto_abab_v2.csv");
+  const ProfileCurve perfecto_v1 = read_profile_csv(liners / "perfecto_abab_v1.csv");
   const ProfileCurve duolift = read_profile_csv(liners / "duolift_eu.csv");
   CHECK(ring_problem(perfecto, 40).empty());
+  CHECK(ring_problem(perfecto_v1, 40).empty());
   CHECK(ring_problem(duolift, 20).empty());
   CHECK(mean_diameter(perfecto, 40) == Approx(0.772).epsilon(1e-6));
+  CHECK(mean_diameter(perfecto_v1, 40) == Approx(0.772).epsilon(1e-6));
   CHECK(mean_diameter(duolift, 20) == Approx(0.7636).epsilon(1e-6));
-  CHECK_THAT(perfecto.provenance, Contains("RECONSTRUCTION"));
+  CHECK_THAT(perfecto.provenance, Contains("RECONSTRUCTION") && Contains("b = 9.5 mm"));
+  // version 2's plates meet 9.5 mm above the 0.400 m shell (its base), version 1's on it
+  CHECK(perfecto.radius.front() == Approx(0.400 - 0.0095).epsilon(1e-12));
+  CHECK(perfecto_v1.radius.front() == Approx(0.400).epsilon(1e-12));
   // the lab study's coarse / medium / fine meshes: 15 / 30 / 45 vertices per plate, 1120 / 2320 / 3520 facets
   for (int vertices : {15, 30, 45}) {
     const Mesh mesh = build_liner_mesh(refine_by_curvature(perfecto, 0.0, vertices), {40, 0.0, 0.4, 1});
@@ -211,7 +217,7 @@ bodies:
   - type: mesh
     name: liner
     material: steel
-    liner: {profile: scenarios/lab-mill/liners/perfecto_abab.csv, plates: 40, length: 0.4, y_centre: 0.2, rows: 3,
+    liner: {profile: scenarios/lab-mill/liners/perfecto_abab_v2.csv, plates: 40, length: 0.4, y_centre: 0.2, rows: 3,
             discretisation: curvature, tolerance: 0, vertices: 30}
 contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.8, mu: 0.75}
 )";
@@ -229,12 +235,12 @@ contact: {type: linear_spring_slider_damper, kn: 1.0e5, restitution: 0.8, mu: 0.
   // a plate count that does not fit the profile is named with the file
   const std::string message = input_error_of(
       [&] { load_scenario_text(yaml, "liner.yaml", {"bodies.1.liner.plates=20"}, registry, source_dir); });
-  CHECK_THAT(message, Contains("bodies.1.liner.plates") && Contains("perfecto_abab.csv: the profile spans 9 deg"));
+  CHECK_THAT(message, Contains("bodies.1.liner.plates") && Contains("perfecto_abab_v2.csv: the profile spans 9 deg"));
 }
 
 TEST_CASE("a built liner exported to STL imports as the same mesh", "[liner]") {
   const fs::path dir = scratch_dir("liner_stl");
-  const ProfileCurve plate = read_profile_csv(source_dir / "scenarios" / "lab-mill" / "liners" / "perfecto_abab.csv");
+  const ProfileCurve plate = read_profile_csv(source_dir / "scenarios" / "lab-mill" / "liners" / "perfecto_abab_v2.csv");
   const Mesh liner = build_liner_mesh(refine_by_curvature(plate, 0.0, 15), {40, 0.0, 0.4, 2});
   write_stl(liner, dir / "liner.stl");
   const Mesh back = read_stl(dir / "liner.stl");

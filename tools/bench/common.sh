@@ -29,18 +29,26 @@ run_from_settled() {
 }
 
 # Lab-mill case 1 in its pseudo-steady state (the lab-mill issue's benchmark scene): the final
-# state of a full run (runs/lab-mill/case1, tools/lab-mill/study.sh) when there is one, else
-# case 1 run once to 2.5 s (about 15 minutes on 2 cores) -> runs/bench/case1-steady.h5, with its
-# time in case1-steady.time.
+# state of a full run (runs/lab-mill/case1, tools/lab-mill/study.sh) when there is one on case 1's
+# liner, else case 1 run once to 2.5 s (about 15 minutes on 2 cores) -> runs/bench/case1-steady.h5,
+# with its time in case1-steady.time and its liner profile in case1-steady.liner (a state made on
+# another liner, such as the first Perfecto stand-in's, is made again: its balls would stand in
+# the new liner's plates).
 CASE1=scenarios/lab-mill/case1.yaml
 CASE1_STATE=runs/bench/case1-steady.h5
+liner_of() { grep -o 'liners/[A-Za-z0-9_.-]*\.csv' "$1" | head -1; }
 lab_case1_state() {
-  if [ -f "$CASE1_STATE" ] && [ -f "${CASE1_STATE%.h5}.time" ]; then return; fi
+  local liner
+  liner="$(liner_of "$CASE1")"
+  if [ -f "$CASE1_STATE" ] && [ -f "${CASE1_STATE%.h5}.time" ] && [ "$(cat "${CASE1_STATE%.h5}.liner" 2>/dev/null)" = "$liner" ]; then
+    return
+  fi
   mkdir -p "$(dirname "$CASE1_STATE")"
-  if [ -f runs/lab-mill/case1/final_state.h5 ]; then
+  if [ -f runs/lab-mill/case1/final_state.h5 ] && [ "$(liner_of runs/lab-mill/case1/scenario.resolved.yaml)" = "$liner" ]; then
     cp runs/lab-mill/case1/final_state.h5 "$CASE1_STATE"
     "$PY" -c "import json; print(json.load(open('runs/lab-mill/case1/summary.json'))['simulated_s'])" \
       > "${CASE1_STATE%.h5}.time"
+    echo "$liner" > "${CASE1_STATE%.h5}.liner"
     return
   fi
   echo "bench: running lab-mill case 1 to its steady state at 2.5 s (once) -> $CASE1_STATE" >&2
@@ -48,6 +56,7 @@ lab_case1_state() {
     --threads "${SETTLE_THREADS:-2}"
   mv runs/bench/case1-settle/final_state.h5 "$CASE1_STATE"
   echo 2.5 > "${CASE1_STATE%.h5}.time"
+  echo "$liner" > "${CASE1_STATE%.h5}.liner"
 }
 
 # Runs case 1 from its steady state for DURATION seconds: run_case1_from_steady OUT THREADS DURATION [--set ...]

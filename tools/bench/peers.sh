@@ -5,12 +5,16 @@
 # steps from the jittered start and then the timed window of 10,000 steps (0.6-0.7 s).
 # Prints per code and n: particle-steps/s over the window, liner and end-wall power averaged over
 # the window, contacts at the end; then the ratio millsim / LIGGGHTS. JSON lines.
-# The codes differ in detail (LIGGGHTS limits the spring alone by Coulomb, millsim spring plus
-# damper; LIGGGHTS counts a ball on a facet edge once per facet, millsim once): compare the
-# powers as a sanity check, not digit by digit.
-# Usage: tools/bench/peers.sh [threads...]   (default: 1 2; about 15 minutes on 2 cores)
+# The codes differ in detail (LIGGGHTS limits the spring alone by Coulomb, millsim by default
+# spring plus damper; LIGGGHTS counts a ball on a facet edge once per facet, millsim once):
+# compare the powers as a sanity check, not digit by digit. COULOMB=spring runs millsim with
+# LIGGGHTS' Coulomb limit (contact.coulomb: spring) for a like-with-like comparison; the speed
+# figures of docs/performance.md are on the default (spring_and_damper).
+# Usage: [COULOMB=spring_and_damper|spring] tools/bench/peers.sh [threads...]   (default: 1 2; about 15 minutes on 2 cores)
 #        MILLSIM_ONLY=1 tools/bench/peers.sh ...   (skip LIGGGHTS)
 source "$(dirname "$0")/common.sh"
+coulomb="${COULOMB:-spring_and_damper}"
+case "$coulomb" in spring_and_damper | spring) ;; *) echo "COULOMB must be spring_and_damper or spring, not '$coulomb'" >&2; exit 2 ;; esac
 out=$(mktemp -d)
 data=scenarios/examples/peers-data
 balls="$(pwd)/$data/balls_jitter.data"
@@ -29,17 +33,17 @@ for threads in ${@:-1 2}; do
   fi
   # drive power sampled every 0.5 ms (200 samples in the window), as LIGGGHTS averages every 10 steps
   "$MILLSIM" run "$PEERS" -q -o "$out/millsim$threads" --threads "$threads" --set output.final_state=false \
-    --set recorders.0.interval=0.0005
-  "$PY" - "$out" "$threads" "${MILLSIM_ONLY:-}" <<'PY'
+    --set recorders.0.interval=0.0005 --set "contact.coulomb=$coulomb"
+  "$PY" - "$out" "$threads" "${MILLSIM_ONLY:-}" "$coulomb" <<'PY'
 import csv, json, os, re, sys
-out, threads, millsim_only = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+out, threads, millsim_only, coulomb = sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.argv[4]
 run = f"{out}/millsim{threads}"
 summary = json.load(open(f"{run}/summary.json"))
 marks = {m["step"]: m["wall_s"] for m in summary["timing"]}
 window = marks[70000] - marks[60000]
 rows = [r for r in csv.DictReader(open(f"{run}/energy.csv")) if 0.6 < float(r["time_s"]) <= 0.7 + 1e-9]
 mean = lambda key: sum(float(r[key]) for r in rows) / len(rows)
-mine = {"code": "millsim", "threads": threads, "window_steps": 10000, "window_wall_s": round(window, 2),
+mine = {"code": "millsim", "coulomb": coulomb, "threads": threads, "window_steps": 10000, "window_wall_s": round(window, 2),
         "particle_steps_per_s": round(summary["balls"] * 10000 / window),
         "liner_power_W": round(mean("drive_liner_W"), 1),
         "end_wall_power_W": round(mean("drive_front_wall_W") + mean("drive_back_wall_W"), 1),

@@ -1,61 +1,254 @@
 #!/usr/bin/env python3
-"""Where a ball seats in a liner profile's valleys, and how steep the flanks it touches are.
+"""Where a ball seats in a liner profile's valleys, how steep the flanks it touches are, and
+whether it locks there by friction (docs/liners.md#ball-locking-valleys).
 
-Usage: /usr/bin/python3 tools/liners/valley_seats.py PROFILE.csv PLATE_DEG BALL_RADIUS_M [MU]
+Usage: /usr/bin/python3 tools/liners/valley_seats.py LINER PLATE_DEG BALL_RADIUS_M [MU [MARGIN_DEG]]
 
-For each valley of one plate (profile copied to both neighbours), finds the outermost position of
-a ball's centre that keeps the ball clear of the profile (radial bisection on a 0.005 degree
-sweep), and the angle between its contact normals and the inward radial. A ball wedged between
-flanks whose normals stand more than 90 - atan(MU) degrees from the radial (flanks less than
-atan(MU) off the radial) is self-locking by friction (docs/lab-mill.md). Needs python3-numpy."""
+LINER is a profile file (angle_deg,radius_m; docs/liners.md#profile-files) or a binary STL of a
+built liner (`millsim mesh SCENARIO -o liner.stl`: the mesh a scene meshes, whose vertices a
+discretisation places, with steeper or gentler chords than the profile's), read at its lowest y.
+
+As a module: seats(angles_deg, radii_m, plate_deg, ball_radius) -> [Seat], and
+locking_seats(seats, mu, margin_deg) -> the seats that lock.
+
+The profile (angle_deg, radius_m: one plate, copied to both neighbours) is taken as the polyline
+millsim meshes between its points. A ball's centre on the ray at angle a can go out to c(a), the
+largest distance from the axis at which the ball still clears every segment (bisection to 1e-12 m
+on exact point-segment distances). The seats are the local maxima of c(a): found on a 0.01 degree
+sweep, then refined by golden-section search to 1e-9 rad. At a seat the ball touches the profile
+on one side of its centre's radial or on both (a wedge); on each side the contact is the nearest
+point of the profile to the centre. A flank's angle off the radial is 90 degrees less the angle
+between the contact normal (contact to centre) and the inward radial at the centre: 0 for a wall
+along the radial, 90 for a floor across it.
+
+Two verdicts. A wedge of flanks theta1 and theta2 off the radial holds a ball by friction alone
+(the two contact forces equal, opposite and along the chord between the contacts, which makes
+the angle (theta1 + theta2) / 2 with both normals) when tan((theta1 + theta2) / 2) < mu:
+wedge_locks(). The lab liner's rule (docs/liners.md#ball-locking-valleys) is stricter and
+judges flank by flank: a two-sided seat fails at mu with a margin when a flank it touches stands
+less than atan(mu) + margin off the radial: locking_seats(). Needs python3-numpy
+(tools/install-deps.sh)."""
 import csv
+import dataclasses
 import math
 import sys
 
 import numpy as np
 
+SWEEP_STEP_DEG = 0.01    # the seat search's sweep of centre angles
+CONTACT_TOLERANCE = 1e-7  # m: a side whose nearest point is farther than radius + this is not touched
+GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
+
+
+@dataclasses.dataclass
+class Flank:
+    side: str                 # "before" (smaller angle than the centre's) or "after"
+    contact_deg: float        # the contact point's angle
+    off_radial_deg: float     # the flank's angle off the radial through the ball's centre
+
+
+@dataclasses.dataclass
+class Seat:
+    angle_deg: float          # the ball centre's angle
+    centre_radius: float      # its distance from the axis (m)
+    flanks: list              # the touched flanks: one (a floor) or two (a wedge)
+
+    @property
+    def wedged(self):
+        return len(self.flanks) == 2
+
+    def steepest_deg(self):
+        return min(f.off_radial_deg for f in self.flanks)
+
 
 def read_profile(path):
     with open(path) as f:
-        rows = [r for r in csv.DictReader(line for line in f if not line.startswith("#"))]
-    return np.radians([float(r["angle_deg"]) for r in rows]), np.array([float(r["radius_m"]) for r in rows])
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+    return [float(r["angle_deg"]) for r in rows], [float(r["radius_m"]) for r in rows]
+
+
+def read_stl_section(path, plate_deg):
+    """One plate of a binary STL liner's cross-section at its lowest y: the vertices there as
+    (angle_deg from the first vertex at or after angle 0, radius), angles rising along the
+    liner's motion (the mill turns negatively about +y: angle = atan2(-x, z)). The mesh is
+    periodic, so the window of one plate from any vertex closes on a vertex."""
+    with open(path, "rb") as f:
+        data = f.read()
+    if len(data) < 84:
+        raise SystemExit(f"{path}: not a binary STL (shorter than its header)")
+    count = int(np.frombuffer(data[80:84], dtype="<u4")[0])
+    if len(data) != 84 + 50 * count:
+        raise SystemExit(f"{path}: not a binary STL ({len(data)} bytes for {count} facets; "
+                         "`millsim mesh SCENARIO -o liner.stl` writes one)")
+    record = np.dtype([("normal", "<f4", 3), ("vertices", "<f4", (3, 3)), ("attribute", "<u2")])
+    vertices = np.frombuffer(data[84:], dtype=record)["vertices"].reshape(-1, 3).astype(float)
+    section = vertices[np.abs(vertices[:, 1] - vertices[:, 1].min()) < 1e-6]
+    angles = np.round(np.degrees(np.arctan2(-section[:, 0], section[:, 2])), 7) % 360.0
+    radii = np.hypot(section[:, 0], section[:, 2])
+    unique = sorted({(round(a, 7), r) for a, r in zip(angles, radii)})
+    merged = []
+    for a, r in unique:  # the same vertex from several facets
+        if not merged or a - merged[-1][0] > 1e-6:
+            merged.append((a, r))
+    start = merged[0][0]
+    window = [(a - start, r) for a, r in merged if a - start <= plate_deg + 1e-6]
+    if abs(window[-1][0] - plate_deg) > 1e-4:
+        raise SystemExit(f"{path}: no vertex one plate ({plate_deg} deg) after the first: is the plate angle right?")
+    return [a for a, _ in window], [r for _, r in window]
+
+
+def read_liner(path, plate_deg):
+    """A profile file's points, or a binary STL liner's cross-section (by the file's extension)."""
+    if path.lower().endswith(".stl"):
+        return read_stl_section(path, plate_deg)
+    return read_profile(path)
+
+
+def periodic_segments(angles_deg, radii, plate_deg):
+    """The profile's segments over three plates (the plate and both neighbours) in the plane:
+    x = r sin(angle), z = r cos(angle); returns the segments' start and end points (n x 2)."""
+    angles = np.radians(np.asarray(angles_deg, dtype=float))
+    r = np.asarray(radii, dtype=float)
+    span = math.radians(plate_deg)
+    a = np.concatenate([angles - span, angles, angles + span])
+    rr = np.concatenate([r, r, r])
+    points = np.column_stack([rr * np.sin(a), rr * np.cos(a)])
+    keep = np.any(np.abs(np.diff(points, axis=0)) > 0.0, axis=1)  # a plate's last point is the next one's first
+    return points[:-1][keep], points[1:][keep]
+
+
+def nearest_points(centres, starts, ends):
+    """The nearest point of every segment to every centre: (n_centres x n_segments x 2)."""
+    d = ends - starts
+    t = np.einsum("csk,sk->cs", centres[:, None, :] - starts[None, :, :], d) / np.einsum("sk,sk->s", d, d)
+    t = np.clip(t, 0.0, 1.0)
+    return starts[None, :, :] + t[..., None] * d[None, :, :]
+
+
+def outermost_centres(angles_rad, starts, ends, ball_radius):
+    """c(a) for each angle: the farthest centre from the axis that clears the profile."""
+    angles_rad = np.atleast_1d(angles_rad)
+    directions = np.column_stack([np.sin(angles_rad), np.cos(angles_rad)])
+    radii = np.hypot(starts[:, 0], starts[:, 1])
+    low = np.full(len(angles_rad), radii.min() - 2.0 * ball_radius)
+    high = np.full(len(angles_rad), radii.max())
+    while np.max(high - low) > 1e-12:
+        mid = 0.5 * (low + high)
+        centres = mid[:, None] * directions
+        gap = np.min(np.linalg.norm(nearest_points(centres, starts, ends) - centres[:, None, :], axis=2), axis=1)
+        clear = gap > ball_radius
+        low, high = np.where(clear, mid, low), np.where(clear, high, mid)
+    return low
+
+
+def refine_seat(a_low, a_high, starts, ends, ball_radius):
+    """The angle of c's maximum in [a_low, a_high] by golden-section search (c is unimodal there)."""
+    c = lambda a: outermost_centres(a, starts, ends, ball_radius)[0]
+    x1, x2 = a_high - GOLDEN * (a_high - a_low), a_low + GOLDEN * (a_high - a_low)
+    f1, f2 = c(x1), c(x2)
+    while a_high - a_low > 1e-9:
+        if f1 < f2:
+            a_low, x1, f1 = x1, x2, f2
+            x2 = a_low + GOLDEN * (a_high - a_low)
+            f2 = c(x2)
+        else:
+            a_high, x2, f2 = x2, x1, f1
+            x1 = a_high - GOLDEN * (a_high - a_low)
+            f1 = c(x1)
+    best = 0.5 * (a_low + a_high)
+    return best, c(best)
+
+
+def touched_flanks(angle, centre_radius, starts, ends, ball_radius):
+    """The nearest contact on each side of the centre's radial, if the ball touches that side (one
+    contact when both sides' nearest points are the same point: a vertex or a floor under the
+    centre)."""
+    centre = centre_radius * np.array([math.sin(angle), math.cos(angle)])
+    points = nearest_points(centre[None, :], starts, ends)[0]
+    distances = np.linalg.norm(points - centre, axis=1)
+    radial = centre / centre_radius
+    side = points[:, 0] * radial[1] - points[:, 1] * radial[0]  # >= 0: at the centre's angle or larger
+    contacts = []
+    for name, on_side in (("before", side < 0.0), ("after", side >= 0.0)):
+        if not np.any(on_side):
+            continue
+        k = np.flatnonzero(on_side)[np.argmin(distances[on_side])]
+        if distances[k] <= ball_radius + CONTACT_TOLERANCE:
+            contacts.append((name, points[k], distances[k]))
+    if len(contacts) == 2 and np.linalg.norm(contacts[0][1] - contacts[1][1]) < 1e-6:
+        contacts = [contacts[0] if contacts[0][2] <= contacts[1][2] else contacts[1]]
+    flanks = []
+    for name, point, distance in contacts:
+        normal = (centre - point) / distance
+        to_normal = math.degrees(math.acos(max(-1.0, min(1.0, float(-normal @ radial)))))
+        flanks.append(Flank(name, math.degrees(math.atan2(point[0], point[1])), 90.0 - to_normal))
+    return flanks
+
+
+def seats(angles_deg, radii, plate_deg, ball_radius):
+    """The seats of one plate's valleys for a ball of the given radius, in angle order."""
+    starts, ends = periodic_segments(angles_deg, radii, plate_deg)
+    sweep = np.radians(np.arange(-1.0, plate_deg + 1.0 + SWEEP_STEP_DEG / 2, SWEEP_STEP_DEG))
+    c = outermost_centres(sweep, starts, ends, ball_radius)
+    found = []
+    for k in range(1, len(sweep) - 1):
+        if not (c[k] >= c[k - 1] and c[k] > c[k + 1]):
+            continue
+        angle, centre = refine_seat(sweep[k - 1], sweep[k + 1], starts, ends, ball_radius)
+        if not 0.0 <= math.degrees(angle) < plate_deg:
+            continue
+        found.append(Seat(math.degrees(angle), centre, touched_flanks(angle, centre, starts, ends, ball_radius)))
+    return found
+
+
+def lock_limit_deg(mu, margin_deg):
+    """The least angle off the radial at which a wedge's flank does not lock at mu with the margin."""
+    return math.degrees(math.atan(mu)) + margin_deg
+
+
+def locking_seats(found, mu, margin_deg=0.0):
+    """The rule's verdict: the two-sided seats with a touched flank steeper than the lock limit."""
+    limit = lock_limit_deg(mu, margin_deg)
+    return [s for s in found if s.wedged and s.steepest_deg() < limit]
+
+
+def wedge_locks(seat, mu):
+    """The wedge's own verdict: friction alone holds the ball (the mean flank angle within the
+    friction angle)."""
+    if not seat.wedged:
+        return False
+    mean = 0.5 * (seat.flanks[0].off_radial_deg + seat.flanks[1].off_radial_deg)
+    return math.tan(math.radians(mean)) < mu
+
+
+def describe(seat, mu, margin_deg=0.0):
+    flanks = ", ".join(f"{f.side} flank {f.off_radial_deg:.1f} deg off the radial (contact at {f.contact_deg:.2f} deg)"
+                       for f in seat.flanks)
+    if wedge_locks(seat, mu):
+        verdict = f"self-locking at mu = {mu:g}"
+    elif locking_seats([seat], mu, margin_deg):
+        verdict = f"not self-locking, but a flank within atan(mu) + {margin_deg:g} deg (fails the rule)"
+    else:
+        verdict = "not locking (passes the rule)"
+    return (f"seat at {seat.angle_deg:.2f} deg, centre {seat.centre_radius:.5f} m from the axis, "
+            f"{'a wedge' if seat.wedged else 'one contact'}: {flanks}: {verdict}")
 
 
 def main():
+    if len(sys.argv) < 4:
+        print(__doc__.split("\n\n")[1], file=sys.stderr)
+        return 2
     path, plate, radius = sys.argv[1], float(sys.argv[2]), float(sys.argv[3])
     mu = float(sys.argv[4]) if len(sys.argv) > 4 else 0.75
-    angle, r = read_profile(path)
-    span = math.radians(plate)
-    angle = np.concatenate([angle - span, angle, angle + span])
-    r = np.concatenate([r, r, r])
-    dense = np.linspace(angle.min(), angle.max(), 20000)
-    rd = np.interp(dense, angle, r)
-    px, pz = rd * np.sin(dense), rd * np.cos(dense)
-    seats = []
-    for degrees in np.arange(-1.0, plate + 1.0, 0.005):
-        a = math.radians(degrees)
-        low, high = rd.min() - 2 * radius, rd.max()
-        for _ in range(40):
-            mid = 0.5 * (low + high)
-            clear = np.min(np.hypot(px - mid * math.sin(a), pz - mid * math.cos(a))) > radius
-            low, high = (mid, high) if clear else (low, mid)
-        seats.append((degrees, low))
-    print(f"{path}: ball radius {radius} m, friction angle {math.degrees(math.atan(mu)):.1f} deg")
-    for k in range(1, len(seats) - 1):
-        (d, c), (_, before), (_, after) = seats[k], seats[k - 1], seats[k + 1]
-        if not (c >= before and c > after) or not (0.0 <= d < plate):
-            continue
-        a = math.radians(d)
-        cx, cz = c * math.sin(a), c * math.cos(a)
-        near = np.hypot(px - cx, pz - cz) < radius + 2e-5
-        normals = [math.degrees(math.acos(max(-1.0, min(1.0, (-(cx - x) * cx - (cz - z) * cz) / c /
-                                                          math.hypot(cx - x, cz - z)))))
-                   for x, z in zip(px[near], pz[near])]
-        off_radial = 90.0 - max(normals)
-        print(f"  seat at {d:.2f} deg: centre {c:.4f} m from the axis; contact normals up to {max(normals):.0f} deg "
-              f"from the inward radial (flank {off_radial:.0f} deg off the radial: "
-              f"{'self-locking' if math.tan(math.radians(off_radial)) < mu else 'not locking'} for mu = {mu})")
+    margin = float(sys.argv[5]) if len(sys.argv) > 5 else 0.0
+    angles, radii = read_liner(path, plate)
+    print(f"{path}: ball radius {radius} m, mu = {mu}: a wedge locks below "
+          f"{lock_limit_deg(mu, margin):.1f} deg off the radial (friction angle "
+          f"{math.degrees(math.atan(mu)):.1f} deg + margin {margin:g} deg)")
+    for seat in seats(angles, radii, plate, radius):
+        print("  " + describe(seat, mu, margin))
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

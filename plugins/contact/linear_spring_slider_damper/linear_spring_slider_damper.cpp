@@ -1,7 +1,9 @@
 // Contact law `linear_spring_slider_damper` (docs/physics.md#contact-laws): linear normal spring and damper without
 // attraction, incremental tangential spring rotated with the contact, tangential damper, and a
-// Coulomb limit on the total tangential force. Pair values are given directly, or as
-// elementary values per material combined in series (friction: the smaller).
+// Coulomb limit on the total tangential force (`coulomb: spring_and_damper`, the source's) or on
+// the spring alone with the damper only while sticking (`coulomb: spring`, as LIGGGHTS and YADE).
+// Pair values are given directly, or as elementary values per material combined in series
+// (friction: the smaller).
 #include <millsim/contact_law_kit.hpp>
 #include <millsim/plugin.hpp>
 
@@ -83,6 +85,7 @@ class LinearSpringSliderDamper final : public ContactLaw, public TimestepData {
     const double lightest = m.empty() ? 0.0 : *std::min_element(m.begin(), m.end());
     restitution_ = p.has("restitution") ? p.number("restitution") : -1.0;
     per_contact_damping_ = restitution_ > 0.0 && p.string("damping_mass") == "per_contact";
+    limit_spring_only_ = p.string("coulomb") == "spring";
     Diagnostics diagnostics;
     std::vector<PairValues> elementary;
     if (p.has("materials")) elementary = read_elementary(p, args.scene, diagnostics);
@@ -126,17 +129,24 @@ class LinearSpringSliderDamper final : public ContactLaw, public TimestepData {
       const double ct = v.ct_follows_cn ? cn : v.ct;
       const double elastic = v.kn * c.overlap[k];
       const double normal_force = clamped_normal_force(elastic, cn, p.v_n);
-      Vec3 tangential_force = Vec3::Zero();
+      Vec3 tangential_force = Vec3::Zero(), tangential_damper = Vec3::Zero();
       if (p.tangential) {
         Vec3 spring = spring_columns.rotated(c, k, s.w[c.a[k]], p.w2, dt) + v.kt * dt * p.v_t;
-        tangential_force = spring + ct * p.v_t;
-        c.sliding[k] = coulomb_limit(tangential_force, spring, v.mu * normal_force);
+        tangential_damper = ct * p.v_t;
+        if (limit_spring_only_) {
+          c.sliding[k] = coulomb_limit_on_spring(spring, v.mu * normal_force);
+          if (c.sliding[k]) tangential_damper.setZero();  // a sliding contact has no damper
+          tangential_force = spring + tangential_damper;
+        } else {
+          tangential_force = spring + tangential_damper;
+          c.sliding[k] = coulomb_limit(tangential_force, spring, v.mu * normal_force);
+        }
         spring_columns.store(c, k, spring);
         if (step.needs.energy) (c.sliding[k] ? c.power_sliding : c.power_tangential)[k] = tangential_force.dot(p.v_t);
       }
       if (step.needs.energy) book_normal_energy(c, k, elastic, cn, p.v_n);
       if (step.needs.contact_kinematics)
-        store_kinematics(c, k, p, cn * p.v_n, p.tangential ? Vec3(ct * p.v_t) : Vec3::Zero(), elastic + cn * p.v_n < 0.0);
+        store_kinematics(c, k, p, cn * p.v_n, tangential_damper, elastic + cn * p.v_n < 0.0);
       store_force(c, k, p, normal_force, tangential_force);
     }
   }
@@ -188,6 +198,7 @@ class LinearSpringSliderDamper final : public ContactLaw, public TimestepData {
   std::vector<PairValues> pairs_;  ///< [material a * materials_ + material b]
   double restitution_ = -1.0;      ///< > 0: cn from restitution
   bool per_contact_damping_ = false;
+  bool limit_spring_only_ = false;  ///< coulomb: spring
   TangentialSpring spring_;
 };
 
@@ -221,7 +232,8 @@ const PluginInfo& info() {
       .kind = PluginKind::contact,
       .name = "linear_spring_slider_damper",
       .summary = "linear spring-slider-damper (docs/physics.md#contact-laws): kn dx + cn v_n without attraction, rotated tangential spring, "
-      "Coulomb limit on spring + damper; pair values, or elementary values per material in series",
+      "Coulomb limit on spring + damper (or on the spring alone: coulomb: spring); pair values, or elementary values per "
+      "material in series",
       .params = {ParamSpec::number("kn", "N/m", "normal stiffness of a pair (required unless `materials` is given)")
            .with_default("null").positive(),
        ParamSpec::number("kt", "N/m", "tangential stiffness of a pair (default: kn)").with_default("null").non_negative(),
@@ -235,6 +247,11 @@ const PluginInfo& info() {
            .with_default("lightest_sphere_pair"),
        ParamSpec::number("ct", "N s/m", "tangential damping coefficient of a pair (default: equal to cn)")
            .with_default("null").non_negative(),
+       ParamSpec::choice("coulomb", {"spring_and_damper", "spring"},
+                         "what the Coulomb limit mu F_n bounds: the total tangential force, spring and damper "
+                         "scaled together on slip (the source's law), or the spring alone, set to mu F_n on slip, "
+                         "with the damper added only while sticking (LIGGGHTS' tangential history, YADE)")
+           .with_default("spring_and_damper"),
        ParamSpec::number("mu", "-", "friction coefficient of a pair (required unless `materials` is given)")
            .with_default("null").non_negative(),
        ParamSpec::node("materials", "instead of pair values: material name -> elementary {kn, kt, cn, ct, mu}; a "

@@ -9,9 +9,9 @@ t = 0: the mill builder's lattice with its seeded jitter), and writes into OUTDI
                       0.419 m (> the 0.4 m shell), normals into the mill (LIGGGHTS's planes cannot
                       turn; millsim's end walls are planes turning with the mill)
   balls.data          the balls as a LIGGGHTS data file
-  params.txt          cn (N s/m) from e = 0.8 with m_eff = half a ball's mass, as millsim's
-                      linear_spring_slider_damper does by default, and the rpm
-Usage: make_case1_files.py LINER_STL SPHERES_CSV SUMMARY_JSON OUTDIR
+  params.txt          cn (N s/m) from the restitution e (default 0.8, case 1's) with m_eff = half a
+                      ball's mass, as millsim's linear_spring_slider_damper does by default, and the rpm
+Usage: make_case1_files.py LINER_STL SPHERES_CSV SUMMARY_JSON OUTDIR [RESTITUTION]
 """
 import csv
 import json
@@ -26,7 +26,7 @@ import make_mesh  # noqa: E402
 
 DENSITY = 7640.0
 KN = 1.0e5
-RESTITUTION = 0.8
+DEFAULT_RESTITUTION = 0.8
 make_mesh.CAP_R = 0.42  # its discs reach 0.4 m; the lab shell is 0.4 m
 
 
@@ -42,6 +42,7 @@ def read_binary_stl(path):
 
 def main():
     liner_stl, spheres_csv, summary_json, outdir = sys.argv[1:5]
+    restitution = float(sys.argv[5]) if len(sys.argv) > 5 else DEFAULT_RESTITUTION
     os.makedirs(outdir, exist_ok=True)
     make_mesh.write_stl(os.path.join(outdir, "liner.stl"), "liner", read_binary_stl(liner_stl))
     make_mesh.write_stl(os.path.join(outdir, "cap0.stl"), "cap0", make_mesh.cap(0.0, +1))
@@ -55,12 +56,12 @@ def main():
         for k, b in enumerate(balls, start=1):
             f.write("%d 1 %.9g %.9g %s %s %s\n" % (k, 2 * radius, DENSITY, b["x_m"], b["y_m"], b["z_m"]))
     mass = DENSITY * 4.0 / 3.0 * math.pi * radius ** 3
-    log_e = math.log(RESTITUTION)
+    log_e = math.log(restitution)
     cn = -2.0 * log_e * math.sqrt(0.5 * mass * KN) / math.sqrt(math.pi ** 2 + log_e ** 2)
     rpm = json.load(open(summary_json))["derived"]["liner.rpm"]
     with open(os.path.join(outdir, "params.txt"), "w") as f:
         f.write("%.10g %.10g\n" % (cn, rpm))
-    print("cn = %.6g N s/m, rpm = %.6g, %d balls, files in %s" % (cn, rpm, len(balls), outdir))
+    print("e = %g: cn = %.6g N s/m, rpm = %.6g, %d balls, files in %s" % (restitution, cn, rpm, len(balls), outdir))
 
 
 if __name__ == "__main__":

@@ -4,25 +4,32 @@
 # millsim (docs/lab-mill.md, Discussion). Builds the files (make_case1_files.py), runs
 # in.case1 on RANKS MPI ranks (default 2) to END seconds (default 3.5), then prints the mean
 # rotation power (liner + end walls) over FROM..END (default 2.5) with its standard error
-# (from 0.1 s block means) next to millsim's `millsim report` figure for the same window when
-# a full millsim run of case 1 is there (MILLSIM_RUN, else runs/lab-mill/case1 from
-# tools/lab-mill/study.sh, else runs/check7/case1). About 25 minutes for 3.5 s on 2 cores.
-# Usage: [RANKS=2] [END=3.5] [FROM=2.5] [MILLSIM_RUN=dir] tools/lab-mill/liggghts/run-case1.sh [OUTDIR=runs/liggghts-case1]
+# (from 0.1 s block means) next to millsim's `millsim report` figure for the same window: of
+# MILLSIM_RUN when given, else of millsim run here on the same start and model to END
+# (OUTDIR/millsim; kept and reused while its settings are the same).
+# E (restitution, default 0.8) and MU (friction, default 0.75) set both codes' model; COULOMB
+# sets millsim's Coulomb limit: spring_and_damper (default, the source's law) or spring
+# (LIGGGHTS' own: the spring alone limited, the damper only while sticking; like with like).
+# About 25 minutes for 3.5 s on 2 cores for LIGGGHTS, as long again for millsim.
+# Usage: [RANKS=2] [END=3.5] [FROM=2.5] [E=0.8] [MU=0.75] [COULOMB=spring_and_damper|spring] [MILLSIM_RUN=dir]
+#        tools/lab-mill/liggghts/run-case1.sh [OUTDIR=runs/liggghts-case1]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../../.."
 out="${1:-runs/liggghts-case1}"
 ranks="${RANKS:-2}" end="${END:-3.5}" from="${FROM:-2.5}"
+e="${E:-0.8}" mu="${MU:-0.75}" coulomb="${COULOMB:-spring_and_damper}"
+case "$coulomb" in spring_and_damper | spring) ;; *) echo "COULOMB must be spring_and_damper or spring, not '$coulomb'" >&2; exit 2 ;; esac
 command -v liggghts > /dev/null || { echo "needs LIGGGHTS: apt-get install --no-install-recommends liggghts" >&2; exit 1; }
 mkdir -p "$out"
 build/bin/millsim mesh scenarios/lab-mill/case1.yaml -o "$out/liner-binary.stl" > /dev/null
 build/bin/millsim run scenarios/lab-mill/case1.yaml -q -o "$out/start" --set time.end=1.0e-5 \
   --set 'recorders=[{type: sphere_csv, interval: 1.0}]' --set output.final_state=false
 /usr/bin/python3 tools/lab-mill/liggghts/make_case1_files.py "$out/liner-binary.stl" "$out/start/spheres.csv" \
-  "$out/start/summary.json" "$out"
+  "$out/start/summary.json" "$out" "$e"
 read -r cn rpm < "$out/params.txt"
 steps=$(/usr/bin/python3 -c "print(round($end / 1.0e-5))")
 mpirun --allow-run-as-root --oversubscribe -np "$ranks" liggghts -in tools/lab-mill/liggghts/in.case1 \
-  -var DIR "$out" -var CN "$cn" -var RPM "$rpm" -var NSTEPS "$steps" -log "$out/log.liggghts" -echo none > "$out/stdout.txt"
+  -var DIR "$out" -var CN "$cn" -var RPM "$rpm" -var NSTEPS "$steps" -var MU "$mu" -log "$out/log.liggghts" -echo none > "$out/stdout.txt"
 /usr/bin/python3 - "$out/power.txt" "$from" "$end" <<'PY'
 import statistics, sys
 rows = [list(map(float, l.split())) for l in open(sys.argv[1]) if l.strip() and not l.startswith("#")]
@@ -34,9 +41,15 @@ error = statistics.stdev(blocks) / len(blocks) ** 0.5 if len(blocks) > 1 else fl
 print(f"LIGGGHTS rotation power {start}-{end} s: {statistics.mean(total):.1f} +- {error:.1f} W "
       f"(liner {statistics.mean(k[2] for k in kept):.1f} W, {len(kept)} samples of 0.01 s)")
 PY
-for run in ${MILLSIM_RUN:-} runs/lab-mill/case1 runs/check7/case1; do
-  if [ -f "$run/energy.csv" ]; then
-    echo "millsim ($run), same window:"; build/bin/millsim report "$run" --from "$from" --to "$end" | grep -E "drive_avg|window"
-    break
-  fi
-done
+settings=(--set "contact.restitution=$e" --set "contact.mu=$mu" --set "contact.coulomb=$coulomb" --set "time.end=$end")
+run="${MILLSIM_RUN:-$out/millsim}"
+# the liner is part of what the run must match (case1.yaml may move to another stand-in)
+made_with="$(grep -o 'liners/[A-Za-z0-9_.-]*\.csv' scenarios/lab-mill/case1.yaml | head -1) ${settings[*]}"
+if [ -z "${MILLSIM_RUN:-}" ] && [ "$(cat "$run/settings.txt" 2>/dev/null)" != "$made_with" ]; then
+  echo "millsim: case 1 with ${settings[*]} -> $run"
+  rm -rf "$run"
+  build/bin/millsim run scenarios/lab-mill/case1.yaml -q -o "$run" --threads "$ranks" "${settings[@]}"
+  echo "$made_with" > "$run/settings.txt"
+fi
+echo "millsim ($run), same window:"
+build/bin/millsim report "$run" --from "$from" --to "$end" | grep -E "drive_avg|window"

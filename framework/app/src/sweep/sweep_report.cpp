@@ -25,12 +25,14 @@ namespace {
 
 /// The figures compared across variants, in the index's column order (with a standard error for
 /// the powers); wear-model rates (wear_<model>_<rate unit>, e.g. wear_archard_W_m2) follow where
-/// a run has them.
+/// a run has them. carried_balls / carried_above_axis: `millsim report`'s count of the final
+/// state's balls beyond the liner's innermost radius that move with the liner (all, and those
+/// above the axis: carried round), so that a liner that locks balls shows in every comparison.
 const std::vector<std::string>& fixed_figure_names() {
   static const std::vector<std::string> names{
       "drive_W", "dissipation_W", "normal_W", "tangential_W", "sliding_W", "clamp_W", "artificial_pct",
       "normal_share_pct", "tangential_share_pct", "sliding_share_pct", "clamp_share_pct", "shoulder_deg", "toe_deg",
-      "min_height_mm", "worn_volume_m3", "profile_rms_mm"};
+      "carried_balls", "carried_above_axis", "min_height_mm", "worn_volume_m3", "profile_rms_mm"};
   return names;
 }
 
@@ -133,6 +135,10 @@ void run_figures(const fs::path& dir, const YAML::Node& info, VariantRow& row) {
   if (r.has_density) {
     row.figures["shoulder_deg"] = {r.angles.shoulder_deg, NAN};
     row.figures["toe_deg"] = {r.angles.toe_deg, NAN};
+  }
+  if (r.has_final_state) {
+    row.figures["carried_balls"] = {static_cast<double>(r.carried.carried), NAN};
+    row.figures["carried_above_axis"] = {static_cast<double>(r.carried.carried_above_axis), NAN};
   }
   for (const std::string& note : r.notes) row.message += (row.message.empty() ? "" : "; ") + note;
 }
@@ -276,6 +282,13 @@ std::string cell(const VariantRow& r, const std::string& figure, int digits, dou
   return out.str();
 }
 
+/// "carried (above the axis)": both counts in one cell.
+std::string carried_cell(const VariantRow& r) {
+  const auto all = r.figures.find("carried_balls"), above = r.figures.find("carried_above_axis");
+  if (all == r.figures.end() || above == r.figures.end()) return "-";
+  return number_text(all->second.mean) + " (" + number_text(above->second.mean) + ")";
+}
+
 std::string markdown_table(const std::vector<std::string>& keys, const std::vector<VariantRow>& rows, bool study) {
   const std::vector<std::pair<std::string, std::string>> columns =
       study ? std::vector<std::pair<std::string, std::string>>{{"min_height_mm", "lowest point (mm)"},
@@ -287,7 +300,8 @@ std::string markdown_table(const std::vector<std::string>& keys, const std::vect
                                                                {"sliding_share_pct", "sliding %"},
                                                                {"artificial_pct", "artificial %"},
                                                                {"shoulder_deg", "shoulder (deg)"},
-                                                               {"toe_deg", "toe (deg)"}};
+                                                               {"toe_deg", "toe (deg)"},
+                                                               {"carried_balls", "carried balls (above the axis)"}};
   std::ostringstream t;
   t << "| variant |";
   for (const std::string& k : keys) t << " " << k << " |";
@@ -299,7 +313,11 @@ std::string markdown_table(const std::vector<std::string>& keys, const std::vect
     t << "| " << r.name << " |";
     for (const std::string& v : r.values) t << " " << v << " |";
     for (const auto& c : columns)
-      t << " " << (c.first == "worn_volume_m3" ? cell(r, c.first, 1, 1e6) : cell(r, c.first, c.first == "drive_W" ? 1 : 2)) << " |";
+      t << " "
+        << (c.first == "worn_volume_m3"  ? cell(r, c.first, 1, 1e6)
+            : c.first == "carried_balls" ? carried_cell(r)
+                                         : cell(r, c.first, c.first == "drive_W" ? 1 : 2))
+        << " |";
     t << " " << r.status << (r.status == "failed" ? " (exit " + std::to_string(r.exit_code) + ")" : "") << " | "
       << (std::isfinite(r.wall_s) ? number_text(r.wall_s / 60.0, 3) : "-") << " |\n";
   }

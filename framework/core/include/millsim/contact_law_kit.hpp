@@ -139,6 +139,17 @@ MILLSIM_HOT_INLINE bool coulomb_limit(Vec3& tangential_force, Vec3& spring, doub
   return true;
 }
 
+/// Coulomb limit on the spring alone (LIGGGHTS' tangential history, YADE's viscoelastic law):
+/// when |spring| exceeds the limit the contact slides and the spring is set to the limit along
+/// itself; the caller adds its damper only while it sticks. Returns whether it slides.
+MILLSIM_HOT_INLINE bool coulomb_limit_on_spring(Vec3& spring, double limit) {
+  const double magnitude2 = spring.squaredNorm();
+  if (magnitude2 <= limit * limit) return false;
+  const double magnitude = std::sqrt(magnitude2);
+  spring *= magnitude > 0.0 ? limit / magnitude : 0.0;
+  return true;
+}
+
 /// Normal energy terms of docs/physics.md#power-and-energy-bookkeeping: damper power while the force is not clamped, otherwise the
 /// elastic energy released without pushing (clamp loss). `elastic` is the spring force.
 MILLSIM_HOT_INLINE void book_normal_energy(ContactList& c, std::size_t k, double elastic, double damping, double v_n) {
