@@ -37,6 +37,8 @@ struct StickSlip {
   double slide_power_error = 0.0;  ///< max |P_sliding - mu F_n v| / (mu F_n v0), above `slide_until`
   bool slid_throughout = true;     ///< above the speed `slide_until`
   double restick_speed = -1.0;     ///< the speed at the first sticking step after the onset (-1: none)
+  double sliding_damper = 0.0;     ///< max |tangential_damper| of the contact kinematics while sliding (N)
+  double sticking_damper_error = 0.0;  ///< max |tangential_damper - ct v_t| while sticking (N)
 };
 
 /// The speed below which spring and damper together fall under mu F_n while sliding decelerates.
@@ -45,7 +47,8 @@ const double chatter_speed = ct * (mu * kn * overlap) / (mass * kt);
 /// The stick and the slide down to a tenth of the slip's speed at onset; sliding checked while the
 /// speed exceeds `slide_until`.
 StickSlip stick_then_slide(const std::string& coulomb, double slide_until) {
-  Scenario scenario = physics::scenario(R"(
+  // test_kinematics asks for the contact kinematics that wear models read
+  Scenario scenario = physics::scenario(test_plugins_block() + R"(
 materials: {steel: {density: 7640}}
 gravity: [0, 0, 0]
 time: {dt: )" + num(dt) + R"(, end: 0.01}
@@ -54,6 +57,7 @@ bodies:
   - {type: plane, material: steel, point: [0, 0, 0], normal: [0, 0, 1]}
 contact: {type: linear_spring_slider_damper, kn: 1.0e5, kt: )" + num(kt) + ", cn: 18.6, ct: " + num(ct) +
                                         ", mu: " + num(mu) + ", coulomb: " + coulomb + R"(}
+wear: [{type: test_kinematics}]
 )");
   Simulation sim(scenario, registry(), test_support::scratch_dir("coulomb_" + coulomb));
   sim.enable_energy();
@@ -72,6 +76,11 @@ contact: {type: linear_spring_slider_damper, kn: 1.0e5, kt: )" + num(kt) + ", cn
     const double t = sim.scene().time, x = s.x[0].x();
     const bool sliding = sim.contacts().size() == 1 && sim.contacts().sliding[0] == 1;
     if (sliding && r.onset < 0.0) r.onset = t - dt;
+    if (sim.contacts().size() == 1) {
+      const ContactList& c = sim.contacts();
+      if (sliding) r.sliding_damper = std::max(r.sliding_damper, c.tangential_damper[0].norm());
+      else r.sticking_damper_error = std::max(r.sticking_damper_error, (c.tangential_damper[0] - ct * c.tangential_velocity[0]).norm());
+    }
     if (t < r.exact_onset - 2.0 * dt) {
       r.stick_error = std::max(r.stick_error, std::abs(x - stick.x(t)));
     } else if (t > r.exact_onset + 2.0 * dt) {
@@ -101,6 +110,8 @@ TEST_CASE("coulomb: the limit on spring and damper slips when kt x + ct x' reach
   CHECK(r.slide_power_error < 1e-3);
   CHECK(r.slid_throughout);
   CHECK(r.restick_speed == Approx(chatter_speed).epsilon(0.05));  // at kt v = ct a it sticks again
+  CHECK(r.sliding_damper > 0.5 * ct * v0);  // the kinematics' damper: ct v_t, sliding or not
+  CHECK(r.sticking_damper_error < 1e-9);
 }
 
 TEST_CASE("coulomb: spring: the spring alone slips at mu F_n, later than spring and damper, then slides without the damper",
@@ -118,4 +129,6 @@ TEST_CASE("coulomb: spring: the spring alone slips at mu F_n, later than spring 
   CHECK(spring.slide_power_error < 1e-3);
   CHECK(spring.slid_throughout);  // down to a tenth of its speed: the spring alone never falls under mu F_n
   CHECK(spring.restick_speed == -1.0);
+  CHECK(spring.sliding_damper == 0.0);  // the damper does not act on a slide, and the kinematics say so
+  CHECK(spring.sticking_damper_error < 1e-9);
 }

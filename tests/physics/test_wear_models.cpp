@@ -118,7 +118,7 @@ TEST_CASE("a sustained sliding contact: sliding energy and Archard until it roll
           "[physics][wear]") {
   // A ball resting on the floor, thrown along it without spin: it slides until v = 5/7 v0 and then
   // rolls; sliding friction takes 2/7 of its kinetic energy, (1/7) m v0^2. The same with either
-  // Coulomb limit (the damper acts on neither slide).
+  // Coulomb limit: a slide's force is mu F_n in both.
   const std::string coulomb = GENERATE("spring_and_damper", "spring");
   INFO("coulomb: " << coulomb);
   const double v0 = 1.0, mu = 0.3, g = 9.81, dt = 5e-6;

@@ -101,6 +101,8 @@ TEST_CASE("every class of bad input is refused with exit code 2, a message that 
       {"unknown_key", replaced(good, "time: {", "tyme: {"), {"unknown_key.yaml:4:1", "unknown", "did you mean 'time'"}},
       {"wrong_type", replaced(good, "end: 0.001", "end: soon"), {"wrong_type.yaml:4:", "time.end", "expected a number"}},
       {"out_of_range", replaced(good, "restitution: 0.8", "restitution: 1.8"), {"out_of_range.yaml:17:", "contact.restitution", "out of range: expected (0, 1]"}},
+      {"spring_limit_without_spring", replaced(good, "restitution: 0.8,", "restitution: 0.8, kt: 0, coulomb: spring,"),
+       {"spring_limit_without_spring.yaml:17:", "contact.kt", "nothing would limit the damper"}},
       {"non_finite", replaced(good, "density: 7640", "density: .nan"), {"non_finite.yaml:3:", "materials.steel.density", "finite"}},
       {"missing_file", replaced(good, mesh, "stl: none.stl"), {"missing_file.yaml:15:", "bodies.1.stl", "none.stl: STL file not found"}},
       {"unreadable_file", replaced(good, mesh, "stl: a_folder.stl"), {"unreadable_file.yaml:15:", "bodies.1.stl", "a folder, not a STL file"}},

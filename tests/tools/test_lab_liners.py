@@ -5,8 +5,8 @@ generator reproduces every committed lab liner byte for byte (version 1 unchange
 The rules are checked on the committed file with this test's own arithmetic: the mean diameter
 by the shoelace area of the profile's polygon, b from the file's outermost radius (where A and B
 meet), h_A from its innermost; no seat locks (tools/liners/valley_seats.py, tested on known V
-valleys by test_valley_seats.py); and the profile rebuilt here on the grid value below b, with its
-wave height found here for the same mean diameter, does lock."""
+valleys by test_valley_seats.py); and the profile rebuilt here on every grid value below b, with
+its wave height found here for the same mean diameter, fails the rule."""
 import filecmp
 import math
 import os
@@ -78,10 +78,11 @@ class PerfectoVersion2(unittest.TestCase):
         self.assertEqual(len(found), 2, found)  # the valleys where A meets B and B meets A
         self.assertEqual(valley_seats.locking_seats(found, MU, MARGIN), [])
 
-    def test_the_grid_value_below_locks(self):
-        below = round(self.base / GRID) * GRID - GRID
-        found = valley_seats.seats(*raised_cosine_plate(below, wave_for_diameter(below)), 9.0, BALL)
-        self.assertTrue(valley_seats.locking_seats(found, MU, MARGIN), found)
+    def test_every_grid_value_below_fails_the_rule(self):
+        for k in range(round(self.base / GRID)):
+            below = k * GRID
+            found = valley_seats.seats(*raised_cosine_plate(below, wave_for_diameter(below)), 9.0, BALL)
+            self.assertTrue(valley_seats.locking_seats(found, MU, MARGIN), (below, found))
 
 
 class Generator(unittest.TestCase):

@@ -106,11 +106,12 @@ class KnownV(unittest.TestCase):
         self.assertTrue(valley_seats.locking_seats([seat], 0.75, 0.0))
 
     def test_a_binary_stl_liner_reads_as_its_profile(self):
-        # two plates of the asymmetric V extruded along y as millsim's STL writer lays them out
-        # (angle rising along the motion = atan2(-x, z)); its section gives the profile's seats
+        # two plates of the asymmetric V extruded along y as framework/app/src/scene/liner.cpp
+        # lays a liner out (x = r cos, z = r sin of the profile's angle); its section gives the
+        # profile's seats
         angles, radii, span, _ = v_plate(30.0, 50.0)
         ring = [(a + k * span, r) for k in range(2) for a, r in zip(angles, radii)]
-        points = [(-r * math.sin(math.radians(a)), r * math.cos(math.radians(a))) for a, r in ring]
+        points = [(r * math.cos(math.radians(a)), r * math.sin(math.radians(a))) for a, r in ring]
         facets = []
         for (x0, z0), (x1, z1) in zip(points[:-1], points[1:]):
             if (x0, z0) == (x1, z1):
@@ -134,6 +135,24 @@ class KnownV(unittest.TestCase):
         for a, b in zip(from_stl[0].flanks, from_profile[0].flanks):
             self.assertEqual(a.side, b.side)
             self.assertAlmostEqual(a.off_radial_deg, b.off_radial_deg, delta=1e-3)
+
+    def test_a_symmetric_valley_on_the_plates_boundary_is_found_once(self):
+        # found near 0 and near the plate's end: kept once, whatever the rounding, at any angle
+        for flank_deg in (10.0, 13.0, 16.0, 20.0, 34.0, 37.0, 40.0, 55.0):
+            angles, radii, span, apex = v_plate(flank_deg, flank_deg)
+            shifted = [0.0, angles[2] - apex, span]
+            found = valley_seats.seats(shifted, [APEX_RADIUS, HUMP_RADIUS, APEX_RADIUS], span, BALL)
+            self.assertEqual(len(found), 1, (flank_deg, found))
+            self.assertLess(min(found[0].angle_deg, span - found[0].angle_deg), 1e-4)
+            if flank_deg >= 16.0:  # narrower, and the ball bridges the V on the humps' tips
+                self.assertEqual(bool(valley_seats.locking_seats(found, 0.75, 5.0)), flank_deg < 41.87, flank_deg)
+
+    def test_a_profile_that_is_not_one_plate_is_refused(self):
+        angles, radii, span, _ = v_plate(30.0, 30.0)
+        with self.assertRaisesRegex(ValueError, "spans"):
+            valley_seats.seats(angles, radii, 2.0 * span, BALL)
+        with self.assertRaisesRegex(ValueError, "plates would not join"):
+            valley_seats.seats(angles, radii[:-1] + [radii[-1] + 1e-3], span, BALL)
 
     def test_a_valley_on_the_plates_boundary_is_found_once(self):
         # the same asymmetric V cut at its apex: the plate runs apex, hump, apex, so the valley

@@ -7,7 +7,11 @@
 # lattice seeds for its own noise. Each variant is a study folder in runs/bench/wear-tve/<name>;
 # a rerun skips finished variants and goes on with an unfinished one from its finished steps
 # (and its step in progress from its checkpoint). Wall time per variant: the sum of the
-# invocations' times, in <name>/wall_s.
+# invocations' times, in <name>/wall_s. THREADS (default 2) sets the threads per run: results are
+# the same bytes at any count, so the references, whose time is not compared, may run side by
+# side on one thread each (`THREADS=1 ... run reference-seed1 & THREADS=1 ... run reference-seed2`:
+# two threads give the slice 1.52x one thread (docs/performance.md), so two one-thread runs side
+# by side should use the cores better); a variant whose time is compared runs alone on 2.
 #
 #   tools/bench/wear-time-vs-error.sh run [NAME...]    # runs the named variants (all when none), in order
 #   tools/bench/wear-time-vs-error.sh report           # the table and the plot from what has run
@@ -78,12 +82,13 @@ run_variant() {
   echo "$settings" > "$dir/settings"
   echo "wear-time-vs-error: $name: $settings"
   start=$(date +%s.%N)
-  eval "\"$MILLSIM\" run \"$study\" -o \"$dir\" --threads 2 $settings" >> "$dir.log" 2>&1 || {
+  eval "\"$MILLSIM\" run \"$study\" -o \"$dir\" --threads ${THREADS:-2} $settings" >> "$dir.log" 2>&1 || {
     echo "wear-time-vs-error: $name failed (log: $dir.log)" >&2
     add_wall "$dir" "$start"
     return 1
   }
   add_wall "$dir" "$start"
+  [ "${THREADS:-2}" = 2 ] || touch "$dir/wall_not_comparable"
   echo "wear-time-vs-error: $name: $(cat "$dir/wall_s") s"
 }
 

@@ -7,8 +7,9 @@
 # docs/lab-mill.md from every reported case found under runs/lab-mill. --report-only skips the runs (reports and
 # the document from runs already there). A case whose run finished on the same scenario and liner
 # files (their hashes in CASE/inputs.sha256) is not run again; an interrupted one goes on from its
-# newest checkpoint (`millsim run --resume`), so the study can be stopped and started again.
-# Needs tools/install-deps.sh for the plots.
+# newest checkpoint (`millsim run --resume`), so the study can be stopped and started again
+# (delete runs/lab-mill/CASE to run a case again after rebuilding millsim). Needs
+# tools/install-deps.sh for the plots.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 threads=2
@@ -18,7 +19,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --threads) threads="$2"; shift 2 ;;
     --report-only) report_only=1; shift ;;
-    -h|--help) sed -n 2,9p "$0"; exit 0 ;;
+    -h|--help) sed -n '2,/^set -euo/p' "$0" | sed '$d'; exit 0 ;;
     *) cases+=("$1"); shift ;;
   esac
 done
@@ -30,7 +31,7 @@ mkdir -p runs/lab-mill
 # The hashes of a case's scenario file and the liner profile it names.
 inputs_of() {
   local scenario="scenarios/lab-mill/$1.yaml" liner
-  liner="$(grep -o 'liners/[A-Za-z0-9_.-]*\.csv' "$scenario" | head -1)"
+  liner="$(grep -o 'liners/[A-Za-z0-9_.-]*\.csv' "$scenario" | head -1 || true)"  # a smooth shell names none
   sha256sum "$scenario" ${liner:+"scenarios/lab-mill/$liner"}
 }
 finished() { grep -q '"status": "ok"' "$1/summary.json" 2>/dev/null; }
@@ -40,7 +41,7 @@ run_case() {
     if finished "$run"; then echo "study: $c finished before on the same inputs"; return; fi
     if ls "$run"/checkpoints/* > /dev/null 2>&1; then
       echo "study: $c goes on from its checkpoint (log in $run.log)"
-      build/bin/millsim run --resume "$run" >> "$run.log" 2>&1 && return
+      build/bin/millsim run --resume "$run" --threads "$threads" >> "$run.log" 2>&1 && return
       echo "study: $c could not go on (see $run.log): running it from the start"
     fi
   fi

@@ -12,11 +12,12 @@ time and particle-steps/s; it compares case 1 with the measured power of ../shar
 (when that file is there) and with the reference figures of the seed's YADE model (docs/lab-mill.md,
 "Study definition"), and copies the density plots to docs/img/lab-mill/."""
 import json
+import re
 import os
 import shutil
 import sys
 
-ORDER = ["case1", "case1-e03", "case2", "case3", "case4"]
+ORDER = ["case1", "case1-e03", "case2", "case3", "case4", "case1-v1"]
 # reference figures of the seed's YADE model (docs/lab-mill.md, "Study definition"; for comparison, never
 # used by a test)
 YADE = {"case1": ("YADE, e = 0.8", 1384.0), "case1-e03": ("YADE, e = 0.3", 1395.5)}
@@ -44,6 +45,17 @@ def pm(value, digits=1):
     return f"{mean:.{digits}f} ± {error:.{digits}f}"
 
 
+def liner_of(run):
+    """The liner profile a run was made on (its scenario.resolved.yaml), so that a table never
+    mixes stand-ins unseen."""
+    try:
+        with open(os.path.join(run, "scenario.resolved.yaml")) as f:
+            found = re.search(r"liners/([A-Za-z0-9_.-]+)\.csv", f.read())
+    except OSError:
+        return "?"
+    return found.group(1) if found else "smooth shell"
+
+
 def load_case(runs, case):
     report_file = os.path.join(runs, case, "report", "report.json")
     summary_file = os.path.join(runs, case, "summary.json")
@@ -53,13 +65,14 @@ def load_case(runs, case):
         report = json.load(f)
     with open(summary_file) as f:
         summary = json.load(f)
+    summary["liner_profile"] = liner_of(os.path.join(runs, case))
     return report, summary
 
 
 def power_table(cases, measured):
-    lines = ["| case | balls | rpm | rotation (W) | normal | tangential | sliding | clamp | dissipation (W) | "
+    lines = ["| case | liner | balls | rpm | rotation (W) | normal | tangential | sliding | clamp | dissipation (W) | "
              "artificial | reference | difference |",
-             "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|"]
+             "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|"]
     for case, (report, summary) in cases:
         power = report["power_W"]
         derived = summary["derived"]
@@ -77,7 +90,7 @@ def power_table(cases, measured):
             difference += f"{'; ' if difference else ''}{100 * (rotation[0] / value - 1):+.1f} %"
         art = report["artificial_pct"]
         lines.append(
-            f"| {case} | {summary['balls']} | {rpm:.2f} | {pm(rotation)} | {share['normal']:.1f} % | "
+            f"| {case} | {summary['liner_profile']} | {summary['balls']} | {rpm:.2f} | {pm(rotation)} | {share['normal']:.1f} % | "
             f"{share['tangential']:.1f} % | {share['sliding']:.1f} % | {share['clamp']:.1f} % | "
             f"{pm(power['dissipation_avg_W'])} | {pm(power['artificial_avg_W'])} W ({art[0]:+.2f} ± {art[1]:.2f} %) | "
             f"{reference} | {difference} |")

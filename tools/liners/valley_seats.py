@@ -36,7 +36,9 @@ import sys
 import numpy as np
 
 SWEEP_STEP_DEG = 0.01    # the seat search's sweep of centre angles
+SWEEP_CHUNK_DEG = 1.0    # the sweep's rays in chunks, each against the segments near it (speed)
 CONTACT_TOLERANCE = 1e-7  # m: a side whose nearest point is farther than radius + this is not touched
+SAME_SEAT_DEG = 1e-5     # two refined seats closer than this are one (a valley on the plate boundary)
 GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
 
 
@@ -69,9 +71,10 @@ def read_profile(path):
 
 def read_stl_section(path, plate_deg):
     """One plate of a binary STL liner's cross-section at its lowest y: the vertices there as
-    (angle_deg from the first vertex at or after angle 0, radius), angles rising along the
-    liner's motion (the mill turns negatively about +y: angle = atan2(-x, z)). The mesh is
-    periodic, so the window of one plate from any vertex closes on a vertex."""
+    (angle_deg, radius) from the first vertex at or after angle 0, with millsim's liner angle
+    (x = r cos, z = r sin: angle = atan2(z, x), rising along the liner's motion; plate 0 starts
+    at 0 in a liner `millsim mesh` writes). The mesh is periodic, so the window of one plate
+    from any vertex closes on a vertex (float32 vertices: angles to about 1e-6 degree)."""
     with open(path, "rb") as f:
         data = f.read()
     if len(data) < 84:
@@ -83,7 +86,7 @@ def read_stl_section(path, plate_deg):
     record = np.dtype([("normal", "<f4", 3), ("vertices", "<f4", (3, 3)), ("attribute", "<u2")])
     vertices = np.frombuffer(data[84:], dtype=record)["vertices"].reshape(-1, 3).astype(float)
     section = vertices[np.abs(vertices[:, 1] - vertices[:, 1].min()) < 1e-6]
-    angles = np.round(np.degrees(np.arctan2(-section[:, 0], section[:, 2])), 7) % 360.0
+    angles = np.round(np.degrees(np.arctan2(section[:, 2], section[:, 0])), 7) % 360.0
     radii = np.hypot(section[:, 0], section[:, 2])
     unique = sorted({(round(a, 7), r) for a, r in zip(angles, radii)})
     merged = []
@@ -91,7 +94,7 @@ def read_stl_section(path, plate_deg):
         if not merged or a - merged[-1][0] > 1e-6:
             merged.append((a, r))
     start = merged[0][0]
-    window = [(a - start, r) for a, r in merged if a - start <= plate_deg + 1e-6]
+    window = [(a - start, r) for a, r in merged if a - start <= plate_deg + 1e-4]
     if abs(window[-1][0] - plate_deg) > 1e-4:
         raise SystemExit(f"{path}: no vertex one plate ({plate_deg} deg) after the first: is the plate angle right?")
     return [a for a, _ in window], [r for _, r in window]
@@ -104,9 +107,23 @@ def read_liner(path, plate_deg):
     return read_profile(path)
 
 
+def check_plate(angles_deg, radii, plate_deg):
+    """A profile that is not one whole plate would give seats of a liner that does not exist."""
+    if len(angles_deg) < 2 or any(b <= a for a, b in zip(angles_deg[:-1], angles_deg[1:])):
+        raise ValueError("the profile's angles must rise")
+    span = angles_deg[-1] - angles_deg[0]
+    if abs(span - plate_deg) > 1e-4:
+        raise ValueError(f"the profile spans {span:g} deg, not the plate's {plate_deg:g} deg")
+    if abs(radii[-1] - radii[0]) > 1e-6:  # float32 STL vertices hold about 3e-8 m
+        raise ValueError(f"the profile ends at radius {radii[-1]:.9g} m, not at the {radii[0]:.9g} m it starts "
+                         "with: plates would not join")
+
+
 def periodic_segments(angles_deg, radii, plate_deg):
     """The profile's segments over three plates (the plate and both neighbours) in the plane:
-    x = r sin(angle), z = r cos(angle); returns the segments' start and end points (n x 2)."""
+    x = r sin(angle), z = r cos(angle) (the tool's own frame: only angles relative to each other
+    matter); returns the segments' start and end points (n x 2)."""
+    check_plate(angles_deg, radii, plate_deg)
     angles = np.radians(np.asarray(angles_deg, dtype=float))
     r = np.asarray(radii, dtype=float)
     span = math.radians(plate_deg)
@@ -139,6 +156,22 @@ def outermost_centres(angles_rad, starts, ends, ball_radius):
         clear = gap > ball_radius
         low, high = np.where(clear, mid, low), np.where(clear, high, mid)
     return low
+
+
+def swept_centres(sweep, starts, ends, ball_radius):
+    """c(a) over the sweep, a chunk of rays at a time against the segments that can touch a ball
+    on them (those reaching within two ball diameters of the chunk's angles)."""
+    a_start, a_end = np.arctan2(starts[:, 0], starts[:, 1]), np.arctan2(ends[:, 0], ends[:, 1])
+    low, high = np.minimum(a_start, a_end), np.maximum(a_start, a_end)
+    inner = np.hypot(starts[:, 0], starts[:, 1]).min() - 2.0 * ball_radius
+    margin = 4.0 * ball_radius / max(inner, ball_radius)
+    per_chunk = max(1, int(round(SWEEP_CHUNK_DEG / SWEEP_STEP_DEG)))
+    c = np.empty(len(sweep))
+    for first in range(0, len(sweep), per_chunk):
+        rays = sweep[first:first + per_chunk]
+        near = (high >= rays[0] - margin) & (low <= rays[-1] + margin)
+        c[first:first + len(rays)] = outermost_centres(rays, starts[near], ends[near], ball_radius)
+    return c
 
 
 def refine_seat(a_low, a_high, starts, ends, ball_radius):
@@ -189,16 +222,21 @@ def seats(angles_deg, radii, plate_deg, ball_radius):
     """The seats of one plate's valleys for a ball of the given radius, in angle order."""
     starts, ends = periodic_segments(angles_deg, radii, plate_deg)
     sweep = np.radians(np.arange(-1.0, plate_deg + 1.0 + SWEEP_STEP_DEG / 2, SWEEP_STEP_DEG))
-    c = outermost_centres(sweep, starts, ends, ball_radius)
+    c = swept_centres(sweep, starts, ends, ball_radius)
     found = []
     for k in range(1, len(sweep) - 1):
         if not (c[k] >= c[k - 1] and c[k] > c[k + 1]):
             continue
         angle, centre = refine_seat(sweep[k - 1], sweep[k + 1], starts, ends, ball_radius)
-        if not 0.0 <= math.degrees(angle) < plate_deg:
+        # a valley on the plate boundary is found near 0 and near plate_deg: keep it once
+        wrapped = math.degrees(angle) % plate_deg
+        if any(min(abs(wrapped - s.angle_deg), plate_deg - abs(wrapped - s.angle_deg)) < SAME_SEAT_DEG for s in found):
             continue
-        found.append(Seat(math.degrees(angle), centre, touched_flanks(angle, centre, starts, ends, ball_radius)))
-    return found
+        flanks = touched_flanks(angle, centre, starts, ends, ball_radius)
+        for f in flanks:  # the contacts turn with the seat into its plate
+            f.contact_deg += wrapped - math.degrees(angle)
+        found.append(Seat(wrapped, centre, flanks))
+    return sorted(found, key=lambda s: s.angle_deg)
 
 
 def lock_limit_deg(mu, margin_deg):
@@ -241,11 +279,16 @@ def main():
     path, plate, radius = sys.argv[1], float(sys.argv[2]), float(sys.argv[3])
     mu = float(sys.argv[4]) if len(sys.argv) > 4 else 0.75
     margin = float(sys.argv[5]) if len(sys.argv) > 5 else 0.0
-    angles, radii = read_liner(path, plate)
+    try:
+        angles, radii = read_liner(path, plate)
+        found = seats(angles, radii, plate, radius)
+    except (OSError, KeyError, ValueError) as e:
+        print(f"valley_seats: {path}: {e}", file=sys.stderr)
+        return 2
     print(f"{path}: ball radius {radius} m, mu = {mu}: a wedge locks below "
           f"{lock_limit_deg(mu, margin):.1f} deg off the radial (friction angle "
           f"{math.degrees(math.atan(mu)):.1f} deg + margin {margin:g} deg)")
-    for seat in seats(angles, radii, plate, radius):
+    for seat in found:
         print("  " + describe(seat, mu, margin))
     return 0
 

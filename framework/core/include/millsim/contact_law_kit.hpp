@@ -145,8 +145,7 @@ MILLSIM_HOT_INLINE bool coulomb_limit(Vec3& tangential_force, Vec3& spring, doub
 MILLSIM_HOT_INLINE bool coulomb_limit_on_spring(Vec3& spring, double limit) {
   const double magnitude2 = spring.squaredNorm();
   if (magnitude2 <= limit * limit) return false;
-  const double magnitude = std::sqrt(magnitude2);
-  spring *= magnitude > 0.0 ? limit / magnitude : 0.0;
+  spring *= limit / std::sqrt(magnitude2);  // magnitude2 > limit^2 >= 0: no division by 0
   return true;
 }
 
