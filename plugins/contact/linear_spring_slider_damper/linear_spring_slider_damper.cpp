@@ -206,7 +206,9 @@ namespace {
 
 
 /// `coulomb: spring` limits the spring alone: without one (kt = 0) nothing would bound the damper.
-void check_spring_limit(const Params& p, const Scene& scene, Diagnostics& diagnostics) {
+/// `elementary`: the per-material values when the block gives them (empty for pair values).
+void check_spring_limit(const Params& p, const Scene& scene, const std::vector<PairValues>& elementary,
+                        Diagnostics& diagnostics) {
   if (p.string("coulomb") != "spring") return;
   const std::string why = "coulomb: spring limits the tangential spring alone, and with kt = 0 nothing would limit the "
                           "damper's force: give kt > 0, or coulomb: spring_and_damper";
@@ -214,15 +216,12 @@ void check_spring_limit(const Params& p, const Scene& scene, Diagnostics& diagno
     if (p.has("kt") && p.number("kt") == 0.0) diagnostics.add(p.location("kt"), join_path(p.path(), "kt"), why);
     return;
   }
-  Diagnostics ignored;  // read_elementary's own problems are reported by the caller's pass
-  const std::vector<PairValues> elementary = read_elementary(p, scene, ignored);
   for (std::size_t m = 0; m < elementary.size(); ++m)
     if (elementary[m].kt == 0.0 && elementary[m].kn > 0.0)
       diagnostics.add(p.location("materials"), join_path(p.path(), "materials." + scene.materials[m].name + ".kt"), why);
 }
 
 void check(const Params& p, const Scene& scene, Diagnostics& diagnostics) {
-  check_spring_limit(p, scene, diagnostics);
   if (p.has("cn") && p.has("restitution"))
     diagnostics.add(p.location("cn"), join_path(p.path(), "cn"), "give exactly one of cn (damping coefficient) or restitution");
   if (p.has("materials")) {
@@ -230,9 +229,10 @@ void check(const Params& p, const Scene& scene, Diagnostics& diagnostics) {
       if (p.has(key))
         diagnostics.add(p.location(key), join_path(p.path(), key),
                         "pair values and per-material elementary values (materials) exclude each other");
-    read_elementary(p, scene, diagnostics);
+    check_spring_limit(p, scene, read_elementary(p, scene, diagnostics), diagnostics);
     return;
   }
+  check_spring_limit(p, scene, {}, diagnostics);
   for (const char* key : {"kn", "mu"})
     if (!p.has(key))
       diagnostics.add(p.location(key), join_path(p.path(), key),
