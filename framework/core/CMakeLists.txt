@@ -6,6 +6,7 @@ add_library(millsim SHARED
   src/mesh_contacts.cpp
   src/params.cpp
   src/plate_surface.cpp
+  src/plate_volume.cpp
   src/plugin.cpp
   src/registry.cpp
   src/scenario.cpp

@@ -397,6 +397,10 @@ TEST_CASE("a bad study file is refused with file:line before anything runs", "[s
   CHECK(smoother.exit_code == 2);
   CHECK_THAT(smoother.output, Contains("study.smoother.passes"));
   CHECK(!fs::exists(dir2 / "out"));
+  auto both = run(cli + " check " + quoted(dir2 / "study.yaml") +
+                  " --set 'study.smoother={type: relaxation, passes: 1, radius: 0.01}'");
+  CHECK(both.exit_code == 2);
+  CHECK_THAT(both.output, Contains("study.smoother.passes") && Contains("give radius") && Contains("not both"));
   auto segments = run(cli + " check " + quoted(dir2 / "study.yaml") + " --set study.calibration.segments=0");
   CHECK(segments.exit_code == 2);
   CHECK_THAT(segments.output, Contains("study.calibration.segments") && Contains("expected a whole number >= 1"));

@@ -25,13 +25,6 @@ const Vec3& vertex_of(const PlateSurface& plate, std::size_t f, int k) {
   return plate.vertices[static_cast<std::size_t>(plate.triangles[f][k])];
 }
 
-/// Signed volume of a closed triangulated surface given as outward triangles, about `origin`.
-double signed_volume(const std::vector<std::array<Vec3, 3>>& faces, const Vec3& origin) {
-  double six_v = 0.0;
-  for (const auto& t : faces) six_v += (t[0] - origin).dot((t[1] - origin).cross(t[2] - origin));
-  return six_v / 6.0;
-}
-
 }  // namespace
 
 PlateSurface master_plate_surface(const std::vector<Vec3>& vertices, const std::vector<Eigen::Vector3i>& triangles,
@@ -116,27 +109,6 @@ std::vector<Vec3> outward_vertex_normals(const PlateSurface& plate) {
     normals[v] = -sum.normalized();
   }
   return normals;
-}
-
-double volume_between(const PlateSurface& before, const PlateSurface& after) {
-  double volume = 0.0;
-  for (std::size_t f = 0; f < before.facets(); ++f) {
-    const Eigen::Vector3i& t = before.triangles[f];
-    std::vector<std::array<Vec3, 3>> faces{{vertex_of(before, f, 0), vertex_of(before, f, 1), vertex_of(before, f, 2)},
-                                           {vertex_of(after, f, 0), vertex_of(after, f, 2), vertex_of(after, f, 1)}};
-    for (int k = 0; k < 3; ++k) {
-      const int p = t[k], q = t[(k + 1) % 3];
-      const Vec3 &P = before.vertices[static_cast<std::size_t>(p)], &Q = before.vertices[static_cast<std::size_t>(q)],
-                 &P1 = after.vertices[static_cast<std::size_t>(p)], &Q1 = after.vertices[static_cast<std::size_t>(q)];
-      // the side quad Q P P' Q', split by the diagonal its neighbour (and the twin edge) uses too
-      if (before.point[static_cast<std::size_t>(p)] < before.point[static_cast<std::size_t>(q)])
-        faces.push_back({Q, P, Q1}), faces.push_back({P, P1, Q1});
-      else
-        faces.push_back({Q, P, P1}), faces.push_back({Q, P1, Q1});
-    }
-    volume += signed_volume(faces, (faces[0][0] + faces[0][1] + faces[0][2]) / 3.0);
-  }
-  return volume;
 }
 
 double station_angle(double x_mm, double sector) {

@@ -58,7 +58,14 @@ Params smoother_params(const BlockValidator& check, const YAML::Node& where, con
   try {
     YAML::Node params = YAML::Clone(smoother);
     params.remove("type");
-    return check.validate(params, "study.smoother", registry.info(PluginKind::smoother, smoother["type"].as<std::string>()).params);
+    const PluginInfo& info = registry.info(PluginKind::smoother, smoother["type"].as<std::string>());
+    const std::size_t before = check.diagnostics().size();
+    Params validated = check.validate(params, "study.smoother", info.params);
+    if (info.check != nullptr && check.diagnostics().size() == before) {  // across keys, once each key is right
+      static const Scene no_scene;
+      info.check(validated, no_scene, check.diagnostics());
+    }
+    return validated;
   } catch (const InputError& e) {
     check.error(where["type"], "study.smoother.type", e.what());
     return {};

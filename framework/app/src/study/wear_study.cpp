@@ -36,13 +36,11 @@ Advanced advance(const StudyRun& s, const PlateSurface& start, const std::vector
   std::vector<double> loss(rate.size());
   for (std::size_t f = 0; f < rate.size(); ++f) loss[f] = k * rate[f] * hours * seconds_per_hour;
   a.update = apply_wear(a.plate, loss);
-  s.smoother->smooth(a.plate);
-  regularise(a.plate);
-  if (const std::string problem = worn_surface_problem(start, a.plate, loss); !problem.empty())
-    throw GeometryError("the liner after " + hours_text(hours) + " of wear, smoothed by " +
-                        s.study.smoother["type"].as<std::string>() + " (the update folded " +
-                        std::to_string(a.update.folded_facets) + " facets before smoothing): " + problem);
-  a.smoothed_m3 = volume_between(start, a.plate);
+  try {
+    a.smoothed_m3 = smooth_worn_plate(a.plate, start, loss, a.update, *s.smoother, s.study.smoother["type"].as<std::string>());
+  } catch (const GeometryError& e) {
+    throw GeometryError("the liner after " + hours_text(hours) + " of wear, " + e.what());
+  }
   return a;
 }
 

@@ -217,4 +217,25 @@ void regularise(PlateSurface& plate) {
   }
 }
 
+double smooth_worn_plate(PlateSurface& plate, const PlateSurface& start, const std::vector<double>& loss,
+                         const WearUpdate& update, Smoother& smoother, const std::string& smoother_name,
+                         double volume_tolerance) {
+  smoother.smooth(plate);
+  regularise(plate);
+  if (const std::string problem = worn_surface_problem(start, plate, loss); !problem.empty())
+    throw GeometryError("smoothed by " + smoother_name + " (the update folded " + std::to_string(update.folded_facets) +
+                        " facets before smoothing): " + problem);
+  const double smoothed_m3 = volume_between(start, plate);
+  if (std::abs(smoothed_m3 - update.predicted_m3) > volume_tolerance * std::abs(update.predicted_m3)) {
+    std::ostringstream out;
+    out << "smoothed by " << smoother_name << ", the plate lost " << format_volume(smoothed_m3)
+        << " of metal since the step's start, but the losses add up to " << format_volume(update.predicted_m3)
+        << " (the update removed " << format_volume(update.removed_m3) << "): more than " << 100 * volume_tolerance
+        << " % apart, so the smoother " << (smoothed_m3 < update.predicted_m3 ? "added" : "removed")
+        << " metal (a smoother ends with keep_volume, millsim/plate_surface.hpp)";
+    throw GeometryError(out.str());
+  }
+  return smoothed_m3;
+}
+
 }  // namespace millsim

@@ -61,4 +61,18 @@ struct MILLSIM_API PlateSurface {
   void update_topology(double tolerance = 1e-7);
 };
 
+/// Volume between two states of the same plate (same triangles), m^3, > 0 where `after` lies
+/// farther from the axis (metal removed): the prisms between each facet and its moved copy, their
+/// side faces split alike for neighbouring facets, so that they partition the space between the
+/// surfaces.
+MILLSIM_API double volume_between(const PlateSurface& before, const PlateSurface& after);
+
+/// Moves every vertex of `plate` by one uniform radial offset (angle and y kept) so that it
+/// encloses the metal `reference` encloses (volume_between(reference, plate) = 0 to rounding):
+/// a smoother calls it last, with the plate as it got it, so that smoothing moves metal about the
+/// plate but neither adds nor removes any (the study checks the volume after smoothing).
+/// Returns the offset, m (> 0: away from the axis). Throws std::invalid_argument when the plates
+/// differ in size.
+MILLSIM_API double keep_volume(PlateSurface& plate, const PlateSurface& reference);
+
 }  // namespace millsim

@@ -23,7 +23,7 @@ namespace millsim {
 
 /// Bumped whenever an interface or PluginInfo changes; plugins built against another value are
 /// refused at load time.
-inline constexpr int plugin_api_version = 11;  // 11: PluginInfo::optimised (whether the plugin was compiled with optimisation); 10: VerletDetector::facets_near per sphere instead of list_facets (facet rows listed again sphere by sphere), FacetRows, Plugin::needs_at (needs per step); 9: PluginArgs::resuming, recorders' states only in checkpoints; 8: Smoother::smooth(PlateSurface&); 7: WearModel::facet_wear instead of write, FacetWear; 6: PluginInfo without stub, kinds contact and wear, Needs::facet_shares and contact_kinematics, ContactList kinematics columns, TimestepData, ContactLaw::provides_kinematics, Plugin::save_state/restore_state; 5: PluginInfo::eigen_alignment, VerletDetector layout; 4: ContactList and VerletDetector layouts, TangentialSpring::bind; 3: sphere ids and reordering; 2: saved state, time origin, facet segments, VerletDetector
+inline constexpr int plugin_api_version = 12;  // 12: volume_between and keep_volume beside PlateSurface (a smoother keeps the plate's metal; the study checks the volume after smoothing); 11: PluginInfo::optimised (whether the plugin was compiled with optimisation); 10: VerletDetector::facets_near per sphere instead of list_facets (facet rows listed again sphere by sphere), FacetRows, Plugin::needs_at (needs per step); 9: PluginArgs::resuming, recorders' states only in checkpoints; 8: Smoother::smooth(PlateSurface&); 7: WearModel::facet_wear instead of write, FacetWear; 6: PluginInfo without stub, kinds contact and wear, Needs::facet_shares and contact_kinematics, ContactList kinematics columns, TimestepData, ContactLaw::provides_kinematics, Plugin::save_state/restore_state; 5: PluginInfo::eigen_alignment, VerletDetector layout; 4: ContactList and VerletDetector layouts, TangentialSpring::bind; 3: sphere ids and reordering; 2: saved state, time origin, facet segments, VerletDetector
 
 /// The kinds of plugin; each kind's name is also its scenario key (`detector`, `contact`, `wear`,
 /// `recorders`' items) and its folder under plugins/.
@@ -206,8 +206,11 @@ class MILLSIM_API WearModel : public Plugin {
 };
 
 /// Smooths the master plate after a wear update (docs/wear-study.md), in place: it sees the
-/// plate's vertices, triangles and periodic neighbourhood (rings across plate edges). The study
-/// regularises the plate afterwards (twins averaged, lateral vertices back on the end planes).
+/// plate's vertices, triangles and periodic neighbourhood (rings across plate edges). It keeps the
+/// plate's metal: it ends with keep_volume(plate, the plate as it got it) or keeps the volume by
+/// construction; the study checks the removed volume against the losses after smoothing (within
+/// 1 %) and stops otherwise. The study regularises the plate afterwards (twins averaged, lateral
+/// vertices back on the end planes).
 class MILLSIM_API Smoother : public Plugin {
  public:
   ~Smoother() override;

@@ -1,7 +1,7 @@
 #pragma once
 /// The master plate of a plate liner (docs/wear-study.md): plate 0 of a liner mesh with its
 /// periodic neighbourhood, the ring tiled back from it, its vertex normals, the volume between two
-/// states of it, its average profile at the measured stations (the exact inverse of the profile
+/// states of it (millsim/plate_surface.hpp), its average profile at the measured stations (the exact inverse of the profile
 /// import, D47), and the plate file that carries a worn liner into the next run.
 #include <millsim/export.hpp>
 #include <millsim/plate_surface.hpp>
@@ -35,10 +35,6 @@ MILLSIM_API Mesh tile_plates(const PlateSurface& plate, int plates);
 /// plate edges, reversed (the mesh's normals face the axis; material lies the other way).
 MILLSIM_API std::vector<Vec3> outward_vertex_normals(const PlateSurface& plate);
 
-/// Volume between two states of the same plate (same triangles), m^3, > 0 where `after` lies
-/// farther from the axis: the prisms between each facet and its moved copy, their side faces
-/// split alike for neighbouring facets, so that they partition the space between the surfaces.
-MILLSIM_API double volume_between(const PlateSurface& before, const PlateSurface& after);
 
 /// The plate's average profile at measured stations x_mm (from -250 to +250 mm over the sector,
 /// D49): at each station's angle the mean distance from the axis over the slice's length, as the

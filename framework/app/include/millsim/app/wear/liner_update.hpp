@@ -4,6 +4,7 @@
 /// itself and what is made from it (the ring, the plate file, profiles) are scene/plate.hpp's.
 #include <millsim/export.hpp>
 #include <millsim/app/scene/plate.hpp>
+#include <millsim/plugin.hpp>
 #include <millsim/scene.hpp>
 
 #include <filesystem>
@@ -60,5 +61,14 @@ MILLSIM_API std::string surface_problem(const PlateSurface& before, const PlateS
 /// losses round the first folded facet and over the plate when one folded: why it folded.
 MILLSIM_API std::string worn_surface_problem(const PlateSurface& start, const PlateSurface& worn,
                                              const std::vector<double>& loss);
+
+/// docs/wear-study.md#the-procedure, step 5: the updated plate (`update` of `start` by `loss`)
+/// smoothed by `smoother` (named `smoother_name` in messages), regularised, and checked: no facet
+/// folded (worn_surface_problem), and the volume between `start` and the result within
+/// `volume_tolerance` (relative) of the losses' (a smoother keeps the plate's metal). Returns that
+/// volume, m^3 per plate. Throws GeometryError naming the smoother otherwise.
+MILLSIM_API double smooth_worn_plate(PlateSurface& plate, const PlateSurface& start, const std::vector<double>& loss,
+                                     const WearUpdate& update, Smoother& smoother, const std::string& smoother_name,
+                                     double volume_tolerance = 0.01);
 
 }  // namespace millsim
