@@ -230,6 +230,18 @@ TEST_CASE("a wear study calibrates K, moves the liner step by step and reports",
   const auto report = run(cli + " report " + quoted(out));
   CHECK(report.exit_code == 0);
   CHECK_THAT(report.output, Contains("study report"));
+  // wear_model: best moves the liner with the model the scores above rank first, at its K
+  const auto chosen = run(cli + " run " + quoted(dir / "study.yaml") + " -o " + quoted(dir / "best") +
+                          " --threads 1 --set 'study.smoother={type: none}' --set study.wear_model=best");
+  INFO(chosen.output);
+  REQUIRE(chosen.exit_code == 0);
+  CHECK(read_text(dir / "best/wear_model.txt") == best + "\n");
+  CHECK(read_text(dir / "best/calibration.csv") == read_text(out / "calibration.csv"));
+  for (const char* step : {"steps/1_0h/step.json", "steps/2_100h/step.json"})
+    CHECK_THAT(read_text(dir / "best" / step), Contains("\"wear_model\": \"" + best + "\"") &&
+                                                   Contains("\"wear_constant\": " + rows.at(best + ",all").text + ","));
+  CHECK_THAT(read_text(dir / "best/report.md"), Contains("Wear model " + best));
+  CHECK_THAT(read_text(dir / "best/study_info.yaml"), Contains("wear_model: " + best));
 }
 
 TEST_CASE("a study finds the drive power in the file its energy recorder is told to write", "[study]") {
@@ -401,6 +413,9 @@ TEST_CASE("a bad study file is refused with file:line before anything runs", "[s
                   " --set 'study.smoother={type: relaxation, passes: 1, radius: 0.01}'");
   CHECK(both.exit_code == 2);
   CHECK_THAT(both.output, Contains("study.smoother.passes") && Contains("give radius") && Contains("not both"));
+  auto best = run(cli + " check " + quoted(dir2 / "study.yaml") + " --set study.wear_model=best --set study.wear_constant=1e-12");
+  CHECK(best.exit_code == 2);
+  CHECK_THAT(best.output, Contains("study.wear_model") && Contains("needs wear_constant: calibrate"));
   auto segments = run(cli + " check " + quoted(dir2 / "study.yaml") + " --set study.calibration.segments=0");
   CHECK(segments.exit_code == 2);
   CHECK_THAT(segments.output, Contains("study.calibration.segments") && Contains("expected a whole number >= 1"));
@@ -412,12 +427,16 @@ TEST_CASE("a bad study file is refused with file:line before anything runs", "[s
 }
 
 TEST_CASE("every shipped wear study is valid", "[study]") {
-  for (const char* name : {"study-1d-4-steps", "study-1d-8-steps", "study-2d-4-steps", "study-2d-8-steps", "study-new-liner", "study-1d-2k",
-                           "study-1d-k-first-interval"}) {
-    const auto checked = run(cli + " check " + quoted(source_dir / "scenarios/industrial-wear" / (std::string(name) + ".yaml")));
+  int studies = 0;
+  for (const auto& entry : fs::directory_iterator(source_dir / "scenarios/industrial-wear")) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("study-", 0) != 0 || entry.path().extension() != ".yaml") continue;
+    const auto checked = run(cli + " check " + quoted(entry.path()));
     INFO(name << ": " << checked.output);
     CHECK(checked.exit_code == 0);
+    ++studies;
   }
+  CHECK(studies >= 8);  // every study-*.yaml of the folder (8 when this was written)
 }
 
 TEST_CASE("a mill liner from a plate file: clear errors for a missing file or two sources", "[study]") {

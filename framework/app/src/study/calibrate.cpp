@@ -123,7 +123,7 @@ std::string calibration_table(const std::vector<MeasuredInterval>& intervals, co
 
 }  // namespace
 
-double calibrate(const StudyRun& s, const fs::path& first_run, double first_end_s) {
+Calibrated calibrate(const StudyRun& s, const fs::path& first_run, double first_end_s) {
   const WearStudy& study = s.study;
   const std::vector<MeasuredInterval> intervals = measure_intervals(s, first_run, first_end_s);
   std::vector<CalibrationInterval> data;
@@ -131,10 +131,15 @@ double calibrate(const StudyRun& s, const fs::path& first_run, double first_end_
   const CalibrationFit fit = fit_wear_constants(data);
   write_plot_tables(s, intervals, fit);
   const std::string csv = calibration_csv(intervals, fit);
-  if (!fit.k_weighted.count(study.model)) throw InputError("the calibration runs have no wear model " + study.model);
-  const double k = fit.k_weighted.at(study.model);
+  const bool best = study.model == best_wear_model;
+  if (best && !fit.k_weighted.count(fit.best))
+    throw NumericalError("wear_model: best, but the calibration ranks no model (no model's K is finite and positive on "
+                         "every interval): see " + (s.out / "calibration.csv").string());
+  const std::string model = best ? fit.best : study.model;
+  if (!fit.k_weighted.count(model)) throw InputError("the calibration runs have no wear model " + model);
+  const double k = fit.k_weighted.at(model);
   if (!(k > 0.0) || !std::isfinite(k))
-    throw NumericalError("the calibration gives no positive K for " + study.model +
+    throw NumericalError("the calibration gives no positive K for " + model +
                          " (its DEM rates are zero on some interval's liner, or do not correlate with the real rates): see " +
                          (s.out / "calibration.csv").string());
   write_text_atomically(s.out / "calibration.csv", csv);
@@ -144,12 +149,11 @@ double calibrate(const StudyRun& s, const fs::path& first_run, double first_end_
                   "height-loss rate in m/s from the "
                   "measured profiles), averaged weighted by the intervals' hours; error: mean squared error with the "
                   "averaged K relative to the worst model of the interval. Best: the smallest sum.\n\n" +
-                  calibration_table(intervals, fit) + "\nBest model: " + fit.best + "; the study's model " + study.model +
-                  " has K = " + exact(k) + " " + intervals.front().units.at(study.model).constant + ".\n");
-  s.log() << "study " << study.name << ": calibrated K = " << k << " " << intervals.front().units.at(study.model).constant
-          << " for " << study.model << " (best model: " << fit.best
-          << ")\n";
-  return k;
+                  calibration_table(intervals, fit) + "\nBest model: " + fit.best + "; the study's model " + model +
+                  (best ? " (wear_model: best)" : "") + " has K = " + exact(k) + " " + intervals.front().units.at(model).constant + ".\n");
+  s.log() << "study " << study.name << ": calibrated K = " << k << " " << intervals.front().units.at(model).constant
+          << " for " << model << (best ? " (wear_model: best)" : " (best model: " + fit.best + ")") << "\n";
+  return {k, model};
 }
 
 }  // namespace millsim::study

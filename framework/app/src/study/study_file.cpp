@@ -145,7 +145,8 @@ const ParamSpecs& study_specs() {
       ParamSpec::string("name", "study name (output folder runs/<name>)"),
       ParamSpec::string("scenario", "the mill scenario (balls, contact law, wear models), relative to the study file"),
       ParamSpec::node("set", "overrides of the scenario's keys, [\"a.b=value\", ...]").with_default("[]"),
-      ParamSpec::string("wear_model", "the scenario's wear model (its type) whose rates move the liner"),
+      ParamSpec::string("wear_model", "the scenario's wear model (its type) whose rates move the liner, or `best`: the "
+                                      "calibration's best model (with wear_constant: calibrate)"),
       ParamSpec::node("wear_constant", "K in m^3 per unit of the model's value (m^2/N for an energy); `calibrate` (from the measured profiles first); or {from_study: FOLDER, "
                                        "interval: all | <from hours>, scale: 1}: a calibrated study's K").with_default("calibrate"),
       ParamSpec::node("calibration", "{profiles: {hours: plate profile CSV, ...}, segments: 35}: measured liners (intervals "
@@ -241,7 +242,10 @@ StudyMill check_study_scenario(const WearStudy& study, PluginRegistry& registry)
     throw InputError(study.scenario.string() + ": bodies." + std::to_string(facts.body) +
                      ".speed: give the study's mill its speed in rpm (a critical_pct speed would change with the worn "
                      "liner's diameter from step to step)");
-  if (std::find(facts.wear_models.begin(), facts.wear_models.end(), study.model) == facts.wear_models.end())
+  if (study.model == best_wear_model) {
+    if (facts.wear_models.empty())
+      throw InputError(study.file.string() + ": study.wear_model: best picks among the scenario's wear models, and its `wear` list is empty");
+  } else if (std::find(facts.wear_models.begin(), facts.wear_models.end(), study.model) == facts.wear_models.end())
     throw InputError(study.file.string() + ": study.wear_model: the scenario has no wear model '" + study.model + "' in its `wear` list");
   return facts;
 }
@@ -267,6 +271,10 @@ WearStudy read_wear_study_file(const fs::path& file, const std::vector<std::stri
   read_scenario_overrides(check, block, p.node("set"), study);
   study.model = p.string("wear_model");
   read_wear_constant(check, block["wear_constant"], p.node("wear_constant"), study);
+  if (study.model == best_wear_model && !study.calibrate)
+    check.error(block["wear_model"], "study.wear_model",
+                "best takes the model the calibration ranks first, so it needs wear_constant: calibrate (this study's K "
+                "is given or taken from another study)");
   read_study_hours(check, block, p, study);
   study.shell_radius = p.number("shell_radius");
   study.first_rotations = p.number("first_rotations");

@@ -91,6 +91,11 @@ RunWear read_run_wear(const fs::path& run_dir, const StudyRun& s);
 /// The calibration (docs/wear-study.md#calibration-wear_constant-calibrate): DEM runs on the
 /// measured liners, K fitted per model and interval, calibration.csv, calibration.md and the
 /// per-model plots' CSVs. Returns the study's model's K.
-double calibrate(const StudyRun& s, const fs::path& first_run, double first_end_s);
+/// K and the model it is for: the study's model, or with wear_model: best the calibration's best.
+struct Calibrated {
+  double k = 0.0;
+  std::string model;
+};
+Calibrated calibrate(const StudyRun& s, const fs::path& first_run, double first_end_s);
 
 }  // namespace millsim::study

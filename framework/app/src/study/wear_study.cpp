@@ -24,6 +24,9 @@ using namespace study;
 
 namespace {
 
+/// Where a study with wear_model: best keeps the model its calibration picked.
+constexpr const char* chosen_model_file = "wear_model.txt";
+
 struct Advanced {
   PlateSurface plate;
   WearUpdate update;
@@ -158,6 +161,15 @@ void forget_after(const StudyRun& s, std::size_t i, const fs::path& step_dir) {
 void forget_calibration(const StudyRun& s, const fs::path& k_file) {
   fs::remove_all(s.out / "calibration");
   fs::remove(k_file);
+  fs::remove(s.out / chosen_model_file);
+}
+
+/// With wear_model: best, the model an earlier invocation's calibration picked (chosen_model_file), or best.
+std::string chosen_model(const WearStudy& study, const fs::path& out, const fs::path& k_file) {
+  if (study.model != best_wear_model || !fs::exists(k_file) || !fs::exists(out / chosen_model_file)) return study.model;
+  std::string text = read_text_file(out / chosen_model_file);
+  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
+  return text;
 }
 
 /// A calibrated study whose calibration the libraries of now computed: its step 1 run (whose
@@ -196,15 +208,17 @@ fs::path calibrate_constant_source(const WearStudy& study, PluginRegistry& regis
   return source_out;
 }
 
-fs::path run_wear_study(const WearStudy& study, PluginRegistry& registry, const StudyOptions& options) {
-  const fs::path out = options.output_dir.empty() ? fs::path("runs") / study.name : options.output_dir;
+fs::path run_wear_study(const WearStudy& given, PluginRegistry& registry, const StudyOptions& options) {
+  const fs::path out = options.output_dir.empty() ? fs::path("runs") / given.name : options.output_dir;
   fs::create_directories(out);
+  const fs::path k_file = out / "wear_constant.txt";
+  WearStudy study = given;  // with wear_model: best, its model once the calibration has picked it
+  study.model = chosen_model(given, out, k_file);
   const StudyRun s{study, registry, options, out, study.mill,
                    study.measured.empty() ? default_stations_mm() : read_csv_columns(study.measured)["x_mm"],
                    make_smoother(study, registry, out),
                    study_libraries(study, load_scenario(study.scenario, study.scenario_overrides, registry, study.scenario_override_sources), registry)};
   write_study_files(s);
-  const fs::path k_file = out / "wear_constant.txt";
   double k = known_constant(s, k_file);
   double end_s = (study.first_rotations + study.record_rotations) * s.mill.period_s;
   fs::path previous_run;
@@ -217,7 +231,7 @@ fs::path run_wear_study(const WearStudy& study, PluginRegistry& registry, const 
     bool ran = false;
     if (i == 0) {
       ran = s.ensure_run(run_dir, s.from_rest(), "step 1 (" + hours_text(from_h) + ", from rest)");
-      if (ran) forget_calibration(s, k_file);
+      if (ran) forget_calibration(s, k_file), study.model = given.model;
     } else {
       ran = s.ensure_run(run_dir,
                          s.continued(previous_run / "final_state.h5", end_s,
@@ -226,7 +240,13 @@ fs::path run_wear_study(const WearStudy& study, PluginRegistry& registry, const 
       end_s += (study.settle_rotations + study.record_rotations) * s.mill.period_s;
     }
     if (i == 0 && study.calibrate && !fs::exists(k_file)) {
-      k = calibrate(s, run_dir, end_s);
+      const Calibrated calibrated = calibrate(s, run_dir, end_s);
+      k = calibrated.k;
+      if (given.model == best_wear_model) {
+        study.model = calibrated.model;
+        write_text_atomically(out / chosen_model_file, study.model + "\n");
+        write_study_files(s);  // study_info.yaml names the model the report reads
+      }
       write_text_atomically(k_file, exact(k) + "\n");
     }
     previous_run = run_dir;

@@ -34,11 +34,14 @@ struct MILLSIM_API StudyMill {
   std::vector<std::string> wear_models;  ///< types, in the scenario's order
 };
 
+/// The `wear_model` that takes the model the calibration ranks first (docs/wear-study.md#calibration-wear_constant-calibrate).
+inline constexpr const char* best_wear_model = "best";
+
 struct MILLSIM_API WearStudy {
   std::filesystem::path file, dir;  ///< the study file and its folder (relative paths resolve here)
   std::string name;
   std::filesystem::path scenario;   ///< the mill scenario (absolute)
-  std::string model;                ///< the wear model (a `type` of the scenario's wear list) that moves the liner
+  std::string model;                ///< the wear model (a `type` of the scenario's wear list) that moves the liner, or best_wear_model until the calibration picks it
   bool calibrate = true;            ///< K from the measured profiles first
   double wear_constant = 0.0;       ///< m^2/N, when given
   std::filesystem::path constant_from;  ///< or: the study whose calibration gives K (wear_constant: {from_study})
