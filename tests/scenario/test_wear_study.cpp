@@ -242,6 +242,44 @@ TEST_CASE("a wear study calibrates K, moves the liner step by step and reports",
                                                    Contains("\"wear_constant\": " + rows.at(best + ",all").text + ","));
   CHECK_THAT(read_text(dir / "best/report.md"), Contains("Wear model " + best));
   CHECK_THAT(read_text(dir / "best/study_info.yaml"), Contains("wear_model: " + best));
+
+  // K's band: its standard error from every facet's residual about K over both intervals, the
+  // intervals' spread, the larger of the two as the half-width
+  const YAML::Node band = YAML::LoadFile((out / "wear_constant_band.yaml").string())["archard"];
+  const double k = rows.at("archard,all").k;
+  double residual2 = 0.0, aa = 0.0, facets = 0.0;
+  for (const IntervalData& in : intervals)
+    for (std::size_t m = 0; m < in.real.size(); ++m)
+      residual2 += std::pow(in.real[m] - k * in.dem.at("archard")[m], 2), aa += std::pow(in.dem.at("archard")[m], 2), facets += 1.0;
+  const double se = std::sqrt(residual2 / (facets - 1.0) / aa);
+  const double spread = std::max(std::abs(rows.at("archard,0").k - k), std::abs(rows.at("archard,100").k - k));
+  CHECK(band["K"].as<double>() == Approx(k).epsilon(1e-12));
+  CHECK(band["standard_error"].as<double>() == Approx(se).epsilon(1e-5));
+  CHECK(band["interval_spread"].as<double>() == Approx(spread).epsilon(1e-5));
+  CHECK(band["half_width"].as<double>() == Approx(std::max(se, spread)).epsilon(1e-5));
+  CHECK(band["basis"].as<std::string>() == (se > spread ? "standard_error" : "interval_spread"));
+  CHECK_THAT(read_text(out / "calibration.md"), Contains("K's band for archard"));
+
+  // bands: true (the central study done before) runs it again at K -+ the half-width
+  const auto banded = run(cli + " run " + quoted(dir / "study.yaml") + " -o " + quoted(out) +
+                          " --threads 1 --set 'study.smoother={type: none}' --set study.bands=true");
+  INFO(banded.output);
+  REQUIRE(banded.exit_code == 0);
+  CHECK_THAT(banded.output, Contains("small-k_low: step 1 (0h, from rest): done before"));  // copied, not run again
+  const double half = std::max(se, spread);
+  for (const auto& [side, side_k] : {std::pair<std::string, double>{"k_low", k - half}, {"k_high", k + half}}) {
+    const YAML::Node step = YAML::LoadFile((out / "bands" / side / "steps/2_100h/step.json").string());
+    CHECK(step["wear_constant"].as<double>() == Approx(side_k).epsilon(1e-6));
+  }
+  const millsim::CsvColumns summary = millsim::read_csv_columns(out / "study.csv");
+  const std::size_t last = summary["hours"].size() - 1;
+  CHECK(summary["hours"][last] == 200.0);
+  // less K, less wear; the central study in between
+  CHECK(summary["worn_volume_m3_k_low"][last] < summary["worn_volume_m3"][last]);
+  CHECK(summary["worn_volume_m3"][last] < summary["worn_volume_m3_k_high"][last]);
+  CHECK(summary["min_height_mm_k_low"][last] > summary["min_height_mm_k_high"][last]);
+  const std::string report_text = read_text(out / "report.md");
+  CHECK_THAT(report_text, Contains("## Band") && Contains("The liner's life at 5 mm:"));
 }
 
 TEST_CASE("a study finds the drive power in the file its energy recorder is told to write", "[study]") {
@@ -416,6 +454,9 @@ TEST_CASE("a bad study file is refused with file:line before anything runs", "[s
   auto best = run(cli + " check " + quoted(dir2 / "study.yaml") + " --set study.wear_model=best --set study.wear_constant=1e-12");
   CHECK(best.exit_code == 2);
   CHECK_THAT(best.output, Contains("study.wear_model") && Contains("needs wear_constant: calibrate"));
+  auto fixed_band = run(cli + " check " + quoted(dir2 / "study.yaml") + " --set study.bands=true --set study.wear_constant=1e-12");
+  CHECK(fixed_band.exit_code == 2);
+  CHECK_THAT(fixed_band.output, Contains("study.bands") && Contains("the band comes from a calibration"));
   auto segments = run(cli + " check " + quoted(dir2 / "study.yaml") + " --set study.calibration.segments=0");
   CHECK(segments.exit_code == 2);
   CHECK_THAT(segments.output, Contains("study.calibration.segments") && Contains("expected a whole number >= 1"));

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Plots of a wear study's folder (what `millsim run STUDY.yaml` and `millsim report STUDY_DIR` write):
 profiles.png, the predicted master-plate profiles at every written hour over the measured ones
-(solid: predicted, dashed: measured, same colour for the same hour), and, after a calibration,
+(one sequential colour per hour; solid: predicted, dashed with markers: measured; shaded: the
+band, when the study ran it), and, after a calibration,
 calibration_<model>.png: per interval, the real height-loss rate along the plate against K x the
 DEM rate (K of the interval and the hour-weighted K).
 
@@ -46,24 +47,47 @@ def measured_columns(path):
     return x, found
 
 
-def plot_profiles(folder, info):
-    fig, ax = plt.subplots(figsize=(9, 5))
-    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    predicted = sorted((folder / "profiles").glob("profile_*h.csv"), key=hours_of)
-    measured_x, measured = measured_columns(Path(info["measured"])) if info.get("measured") else ([], {})
-    hours = sorted(set(hours_of(p) for p in predicted) | set(measured))
-    colour = {h: colours[i % len(colours)] for i, h in enumerate(hours)}
-    for path in predicted:
+def profiles_by_hour(folder):
+    """hours -> (x, z) of a study folder's profiles/profile_<h>h.csv."""
+    out = {}
+    for path in (folder / "profiles").glob("profile_*h.csv"):
         rows = read_rows(path)
-        h = hours_of(path)
-        ax.plot([float(r["x_mm"]) for r in rows], [float(r["z_mm"]) for r in rows], "-", color=colour[h],
-                label=f"{h:g} h predicted")
+        out[hours_of(path)] = ([float(r["x_mm"]) for r in rows], [float(r["z_mm"]) for r in rows])
+    return out
+
+
+def plot_profiles(folder, info):
+    """One sequential colour per hour: predicted solid, measured of the same hour dashed with
+    markers, the band (the study at K - and K + its half-width, bands/k_low and bands/k_high)
+    shaded."""
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+    fig, ax = plt.subplots(figsize=(9, 5.5))
+    predicted = profiles_by_hour(folder)
+    low = profiles_by_hour(folder / "bands" / "k_low") if (folder / "bands" / "k_low" / "profiles").is_dir() else {}
+    high = profiles_by_hour(folder / "bands" / "k_high") if (folder / "bands" / "k_high" / "profiles").is_dir() else {}
+    measured_x, measured = measured_columns(Path(info["measured"])) if info.get("measured") else ([], {})
+    hours = sorted(set(predicted) | set(measured))
+    cmap = plt.get_cmap("viridis")
+    colour = {h: cmap(0.9 * i / max(1, len(hours) - 1)) for i, h in enumerate(hours)}
+    for h in sorted(predicted):
+        x, z = predicted[h]
+        ax.plot(x, z, "-", lw=1.6, color=colour[h])
+        if h in low and h in high:
+            ax.fill_between(x, low[h][1], high[h][1], color=colour[h], alpha=0.25, lw=0)
     for h, z in sorted(measured.items()):
-        ax.plot(measured_x, z, "--o", ms=3, color=colour[h], label=f"{h:g} h measured")
+        ax.plot(measured_x, z, "--o", ms=3, lw=1.0, color=colour[h])
+    hour_handles = [Patch(color=colour[h], label=f"{h:g} h") for h in hours]
+    style = [Line2D([], [], color="k", lw=1.6, label="predicted"),
+             Line2D([], [], color="k", ls="--", marker="o", ms=3, lw=1.0, label="measured")]
+    if low and high:
+        style.append(Patch(color="k", alpha=0.25, label="band: K -/+ its half-width"))
+    legend = ax.legend(handles=hour_handles, fontsize=7, ncol=2, loc="lower left", title="hours", title_fontsize=7)
+    ax.add_artist(legend)
+    ax.legend(handles=style, fontsize=7, loc="lower right")
     ax.set_xlabel("x along the plate (mm)")
     ax.set_ylabel("z (mm, tangent-line datum)")
     ax.set_title(f"{info.get('name', folder.name)}: master-plate profiles")
-    ax.legend(fontsize=7, ncol=2)
     ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(folder / "profiles.png", dpi=120)

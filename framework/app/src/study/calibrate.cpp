@@ -9,6 +9,8 @@
 #include <millsim/atomic_file.hpp>
 #include <millsim/error.hpp>
 
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -121,7 +123,49 @@ std::string calibration_table(const std::vector<MeasuredInterval>& intervals, co
   return table.str();
 }
 
+/// wear_constant_band.yaml: per model with a K, its band (17 digits).
+std::string band_yaml(const CalibrationFit& fit) {
+  std::ostringstream out;
+  out << "# K's band per model (docs/wear-study.md#bands): the larger of K's standard error and the intervals' spread\n";
+  for (const std::string& model : fit.models) {
+    const WearConstantBand band = wear_constant_band(fit, model);
+    if (!std::isfinite(band.k)) continue;
+    out << model << ": {K: " << exact(band.k) << ", standard_error: " << exact(band.standard_error)
+        << ", interval_spread: " << exact(band.spread) << ", half_width: " << exact(band.half_width) << ", basis: " << band.basis
+        << "}\n";
+  }
+  return out.str();
+}
+
+/// calibration.md's sentence on the study's model's band.
+std::string band_sentence(const CalibrationFit& fit, const std::string& model, const std::string& unit) {
+  const WearConstantBand band = wear_constant_band(fit, model);
+  std::ostringstream out;
+  out << std::setprecision(3) << "K's band for " << model << ": K = " << band.k << " +- " << band.half_width << " " << unit
+      << " (" << 100.0 * band.half_width / band.k << " %), the larger of its standard error, " << band.standard_error << " ("
+      << 100.0 * band.standard_error / band.k << " %; the facets' residuals about K, taken as independent), and the "
+      << "intervals' spread, " << band.spread << " (" << 100.0 * band.spread / band.k << " %; the largest distance of an "
+      << "interval's own K from K): " << (band.basis == "standard_error" ? "the standard error" : "the spread") << ".";
+  return out.str();
+}
+
 }  // namespace
+
+WearConstantBand read_wear_constant_band(const fs::path& folder, const std::string& model) {
+  const fs::path file = folder / band_file;
+  if (!fs::exists(file))
+    throw InputError(folder.string() + ": no " + band_file + " (K's band): its calibration was made by an earlier millsim; "
+                     "calibrate again (a new output folder) to get the band");
+  const YAML::Node node = YAML::LoadFile(file.string())[model];
+  if (!node.IsMap()) throw InputError(file.string() + ": no band for wear model " + model + " (it has no K there)");
+  WearConstantBand band;
+  band.k = node["K"].as<double>();
+  band.standard_error = node["standard_error"].as<double>();
+  band.spread = node["interval_spread"].as<double>();
+  band.half_width = node["half_width"].as<double>();
+  band.basis = node["basis"].as<std::string>();
+  return band;
+}
 
 Calibrated calibrate(const StudyRun& s, const fs::path& first_run, double first_end_s) {
   const WearStudy& study = s.study;
@@ -143,6 +187,7 @@ Calibrated calibrate(const StudyRun& s, const fs::path& first_run, double first_
                          " (its DEM rates are zero on some interval's liner, or do not correlate with the real rates): see " +
                          (s.out / "calibration.csv").string());
   write_text_atomically(s.out / "calibration.csv", csv);
+  write_text_atomically(s.out / band_file, band_yaml(fit));
   write_text_atomically(s.out / "calibration.md",
                   "# Calibration of " + study.name + "\n\nK = sum(a b) / sum(a^2) over the master facets per interval (a: the DEM "
                   "rate (per m^2 and s; W/m^2 for an energy) on the liner measured at the interval's start, b: the real "
@@ -150,7 +195,8 @@ Calibrated calibrate(const StudyRun& s, const fs::path& first_run, double first_
                   "measured profiles), averaged weighted by the intervals' hours; error: mean squared error with the "
                   "averaged K relative to the worst model of the interval. Best: the smallest sum.\n\n" +
                   calibration_table(intervals, fit) + "\nBest model: " + fit.best + "; the study's model " + model +
-                  (best ? " (wear_model: best)" : "") + " has K = " + exact(k) + " " + intervals.front().units.at(model).constant + ".\n");
+                  (best ? " (wear_model: best)" : "") + " has K = " + exact(k) + " " + intervals.front().units.at(model).constant + ".\n\n" +
+                  band_sentence(fit, model, intervals.front().units.at(model).constant) + "\n");
   s.log() << "study " << study.name << ": calibrated K = " << k << " " << intervals.front().units.at(model).constant
           << " for " << model << (best ? " (wear_model: best)" : " (best model: " + fit.best + ")") << "\n";
   return {k, model};

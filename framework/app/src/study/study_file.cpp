@@ -157,6 +157,7 @@ const ParamSpecs& study_specs() {
       ParamSpec::number_list("outputs", "h", "hours at which profiles are written (between the first and last step)").with_default("[]"),
       ParamSpec::string("measured", "measured profiles CSV for the report (x_mm, <h>h_avg or <h>h_max and _min)").with_default("null"),
       ParamSpec::number("shell_radius", "m", "the shell radius: the datum of heights and of the measured profiles").positive(),
+      ParamSpec::boolean("bands", "also run the study at K - and + its band's half-width (the larger of K's standard error and the spread between the calibration's intervals) and report the band").with_default("false"),
       ParamSpec::number("first_rotations", "-", "rotations from rest before recording (first step)").with_default("2").non_negative(),
       ParamSpec::number("settle_rotations", "-", "rotations on a new liner before recording (later steps)").with_default("1").non_negative(),
       ParamSpec::number("record_rotations", "-", "recorded rotations per step").with_default("3").positive(),
@@ -281,6 +282,11 @@ WearStudy read_wear_study_file(const fs::path& file, const std::vector<std::stri
   study.settle_rotations = p.number("settle_rotations");
   study.record_rotations = p.number("record_rotations");
   study.life_limit_mm = p.number("life_limit_mm");
+  study.bands = p.boolean("bands");
+  if (study.bands && !study.calibrate && study.constant_from.empty())
+    check.error(block["bands"], "study.bands",
+                "the band comes from a calibration (K's standard error and the spread between intervals): give "
+                "wear_constant: calibrate or {from_study: ...}, not a number");
   study.smoother = p.node("smoother");
   smoother_params(check, block["smoother"], study.smoother, registry);
   read_calibration(check, block, p, study);

@@ -4,6 +4,7 @@
 #include <millsim/app/run/provenance.hpp>
 #include <millsim/app/scene/plate.hpp>
 #include <millsim/app/study/wear_study.hpp>
+#include <millsim/app/wear/calibration.hpp>
 #include <millsim/app/wear/wear_report.hpp>
 #include <millsim/app/wear/wear_units.hpp>
 #include <millsim/plugin.hpp>
@@ -91,6 +92,13 @@ RunWear read_run_wear(const fs::path& run_dir, const StudyRun& s);
 /// The calibration (docs/wear-study.md#calibration-wear_constant-calibrate): DEM runs on the
 /// measured liners, K fitted per model and interval, calibration.csv, calibration.md and the
 /// per-model plots' CSVs. Returns the study's model's K.
+/// K's band per model as a calibration wrote it (wear_constant_band.yaml in `folder`): K, its
+/// standard error, the intervals' spread, the half-width and its basis. Throws InputError when the
+/// folder has none for `model` (a calibration by an earlier millsim: calibrate again).
+WearConstantBand read_wear_constant_band(const fs::path& folder, const std::string& model);
+/// The file a calibration writes its bands to.
+inline constexpr const char* band_file = "wear_constant_band.yaml";
+
 /// K and the model it is for: the study's model, or with wear_model: best the calibration's best.
 struct Calibrated {
   double k = 0.0;

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <iomanip>
 #include <numeric>
+#include <optional>
 #include <sstream>
 #include <tuple>
 
@@ -167,6 +168,19 @@ void add_groove_row(const StudyFolder& f, const LinerRow& r, std::ostringstream&
                   (depth.empty() ? std::string() : "; measured " + cell(depth_mean, 2) + " mm (largest " + cell(depth_max, 2) + ")"));
 }
 
+/// When the lowest point reaches `limit` mm above the shell (linear between written hours; the
+/// first hour when it is at or below from the start), NaN when it stays above through the last.
+double life_hours(const std::vector<std::pair<double, double>>& heights, double limit) {
+  if (!heights.empty() && heights.front().second <= limit) return heights.front().first;  // worn out from the start
+  for (std::size_t k = 1; k < heights.size(); ++k)
+    if (heights[k].second <= limit) {
+      const auto& [h0, z0] = heights[k - 1];
+      const auto& [h1, z1] = heights[k];
+      return h0 + (h1 - h0) * (z0 - limit) / (z0 - z1);
+    }
+  return NAN;
+}
+
 /// The liner's life: when its lowest point reaches `limit` mm above the shell.
 std::string life_text(const std::vector<std::pair<double, double>>& heights, double limit) {
   if (!(limit > 0.0) || heights.empty()) return "no life limit given";
@@ -178,16 +192,50 @@ std::string life_text(const std::vector<std::pair<double, double>>& heights, dou
   }
   text << "the lowest point stays above " << limit << " mm through " << hours_text(heights.back().first) << " ("
        << heights.back().second << " mm then)";
-  for (std::size_t k = 1; k < heights.size(); ++k)
-    if (heights[k].second <= limit) {
-      const auto& [h0, z0] = heights[k - 1];
-      const auto& [h1, z1] = heights[k];
-      text.str("");
-      text << "the lowest point reaches " << limit << " mm above the shell at about "
-           << hours_text(h0 + (h1 - h0) * (z0 - limit) / (z0 - z1)) << " (the liner's life)";
-      break;
-    }
+  if (const double life = life_hours(heights, limit); std::isfinite(life)) {
+    text.str("");
+    text << "the lowest point reaches " << limit << " mm above the shell at about " << hours_text(life) << " (the liner's life)";
+  }
   return text.str();
+}
+
+/// The band's studies (bands/k_low and bands/k_high, with bands/band.yaml), when the study ran them.
+struct Band {
+  bool present = false;
+  YAML::Node record;
+  StudyFolder low, high;
+};
+
+Band read_band(const fs::path& out) {
+  Band b;
+  const fs::path bands = out / "bands";
+  if (!fs::exists(bands / "band.yaml") || !fs::exists(bands / "k_low" / "study_info.yaml") ||
+      !fs::exists(bands / "k_high" / "study_info.yaml"))
+    return b;
+  b.record = YAML::LoadFile((bands / "band.yaml").string());
+  b.low = read_study_folder(bands / "k_low");
+  b.high = read_study_folder(bands / "k_high");
+  b.present = true;
+  return b;
+}
+
+/// A band study's liner at `hours`, when it wrote one.
+std::optional<LinerRow> band_row(const StudyFolder& f, double hours) {
+  const fs::path plate_file = f.out / "plates" / ("plate_" + hours_text(hours) + ".h5");
+  if (!fs::exists(plate_file)) return std::nullopt;
+  return liner_row(f, hours, read_plate_file(plate_file));
+}
+
+/// The band's table row at one hour: K - and + the half-width beside the central study's.
+void add_band_row(const LinerRow& r, const std::optional<LinerRow>& low, const std::optional<LinerRow>& high,
+                  std::ostringstream& table) {
+  auto three = [&](auto value, int digits, double scale) {
+    return cell(low ? value(*low) * scale : NAN, digits) + " / " + cell(value(r) * scale, digits) + " / " +
+           cell(high ? value(*high) * scale : NAN, digits);
+  };
+  table << "| " << r.hours << " | " << three([](const LinerRow& x) { return x.low; }, 1, 1.0) << " | "
+        << three([](const LinerRow& x) { return x.volume; }, 0, 1e6) << " | "
+        << three([](const LinerRow& x) { return x.e.rms; }, 2, 1.0) << " |\n";
 }
 
 /// The drive power of each step's recording window (step.json), "" before any step finished.
@@ -224,9 +272,35 @@ std::string timing_text(const fs::path& out) {
   return timing.str();
 }
 
+/// A life in hours for the report, or what it means when the liner outlives the study.
+std::string life_cell(double hours) { return std::isfinite(hours) ? hours_text(std::round(hours)) : "beyond the study"; }
+
+/// The log's line on the band.
+std::string band_summary(const Band& band, double low_life, double high_life) {
+  std::ostringstream text;
+  text << std::setprecision(3) << "band: K -+ " << 100.0 * band.record["relative_half_width"].as<double>() << " % ("
+       << band.record["basis"].as<std::string>() << "): life " << life_cell(low_life) << " at K - (less wear), "
+       << life_cell(high_life) << " at K + (bands/k_low, bands/k_high)";
+  return text.str();
+}
+
+/// report.md's band section: K's band, the table, the life's band.
+std::string band_markdown(const Band& band, const std::string& table, double low_life, double life, double high_life, double limit) {
+  std::ostringstream text;
+  text << std::setprecision(4) << "## Band\n\nThe study run again at K - and K + the half-width of K's band ("
+       << 100.0 * band.record["relative_half_width"].as<double>() << " % of K, the "
+       << (band.record["basis"].as<std::string>() == "standard_error" ? "standard error of K, larger than the spread between the calibration's intervals"
+                                                                     : "spread between the calibration's intervals, larger than K's standard error")
+       << "; K = " << band.record["K"].as<double>() << ", " << band.record["k_low"].as<double>() << " and "
+       << band.record["k_high"].as<double>() << "; bands/k_low and bands/k_high): at each hour K - / K / K +.\n\n"
+       << table << "\nThe liner's life at " << limit << " mm: " << life_cell(low_life) << " at K -, " << life_cell(life)
+       << " at K, " << life_cell(high_life) << " at K +.\n\n";
+  return text.str();
+}
+
 /// report.md from its parts.
 std::string report_markdown(const StudyFolder& f, const std::string& table, const std::string& life, const std::string& power,
-                            const std::string& timing, const std::string& grooves) {
+                            const std::string& timing, const std::string& grooves, const std::string& band) {
   std::string calibration;
   if (fs::exists(f.out / "calibration.md")) {
     const std::string text = read_text_file(f.out / "calibration.md");
@@ -235,7 +309,7 @@ std::string report_markdown(const StudyFolder& f, const std::string& table, cons
   return "# Wear study " + f.info["name"].as<std::string>() + "\n\nWear model " + f.info["wear_model"].as<std::string>() +
          "; profiles in profiles/, liners in liners/ (ParaView), plates in plates/. Errors against the measured average "
          "profile at its 20 mm stations; a uniform loss: the first measured profile lowered by the measured mean loss.\n\n" +
-         table + "\n" + life + ".\n\n" + (power.empty() ? std::string() : power + "\n\n") + timing +
+         table + "\n" + life + ".\n\n" + band + (power.empty() ? std::string() : power + "\n\n") + timing +
          ".\n\n![profiles](profiles.png)\n" +
          (f.two_d ? "\n## Axial grooves\n\nDepth at a station: the highest minus the lowest height of the plate's section "
                     "along the slice (over its whole length, and over its middle half, away from the lanes frictionless end "
@@ -250,8 +324,13 @@ std::string report_markdown(const StudyFolder& f, const std::string& table, cons
 std::vector<std::string> report_wear_study(const fs::path& out, bool) {
   const StudyFolder f = read_study_folder(out);
   std::ostringstream csv, table, grooves;
+  const Band band = read_band(out);
+  std::ostringstream band_table;
+  band_table << "| hours | lowest point (mm), K - / K / K + | worn volume per plate (cm^3) | RMS error (mm) |\n|---|---|---|---|\n";
+  std::vector<std::pair<double, double>> low_heights, high_heights;
   csv << "hours,min_height_mm,worn_volume_m3,worn_mass_kg,rms_mm,max_mm,uniform_rms_mm,groove_mean_mm,groove_max_mm,"
-         "groove_middle_mean_mm,groove_middle_max_mm\n"
+         "groove_middle_mean_mm,groove_middle_max_mm,min_height_mm_k_low,min_height_mm_k_high,worn_volume_m3_k_low,"
+         "worn_volume_m3_k_high,rms_mm_k_low,rms_mm_k_high\n"
       << std::setprecision(8);
   table << "| hours | lowest point above the shell (mm) | worn volume per plate (cm^3) | worn mass per plate (kg) | "
            "RMS error (mm) | max error (mm) | RMS of a uniform loss (mm) |\n|---|---|---|---|---|---|---|\n";
@@ -264,8 +343,15 @@ std::vector<std::string> report_wear_study(const fs::path& out, bool) {
     if (!fs::exists(plate_file)) continue;
     const LinerRow r = liner_row(f, h, read_plate_file(plate_file));
     heights.emplace_back(h, r.low);
+    const std::optional<LinerRow> low = band.present ? band_row(band.low, h) : std::nullopt;
+    const std::optional<LinerRow> high = band.present ? band_row(band.high, h) : std::nullopt;
+    if (low) low_heights.emplace_back(h, low->low);
+    if (high) high_heights.emplace_back(h, high->low);
+    if (band.present) add_band_row(r, low, high, band_table);
     csv << h << ',' << r.low << ',' << r.volume << ',' << r.volume * f.density << ',' << r.e.rms << ',' << r.e.max << ','
-        << r.uniform.rms << ',' << r.g.mean_mm << ',' << r.g.max_mm << ',' << r.g.middle_mean_mm << ',' << r.g.middle_max_mm << '\n';
+        << r.uniform.rms << ',' << r.g.mean_mm << ',' << r.g.max_mm << ',' << r.g.middle_mean_mm << ',' << r.g.middle_max_mm << ','
+        << (low ? low->low : NAN) << ',' << (high ? high->low : NAN) << ',' << (low ? low->volume : NAN) << ','
+        << (high ? high->volume : NAN) << ',' << (low ? low->e.rms : NAN) << ',' << (high ? high->e.rms : NAN) << '\n';
     if (f.two_d) add_groove_row(f, r, grooves, lines);
     table << "| " << h << " | " << cell(r.low, 1) << " | " << cell(r.volume * 1e6, 0) << " | " << cell(r.volume * f.density, 2)
           << " | " << cell(r.e.rms, 2) << " | " << cell(r.e.max, 2) << " | " << cell(r.uniform.rms, 2) << " |\n";
@@ -275,12 +361,16 @@ std::vector<std::string> report_wear_study(const fs::path& out, bool) {
   }
   const std::string life = life_text(heights, f.limit);
   lines.push_back(life);
+  const std::string band_text = band.present ? band_markdown(band, band_table.str(), life_hours(low_heights, f.limit),
+                                                             life_hours(heights, f.limit), life_hours(high_heights, f.limit), f.limit)
+                                             : std::string();
+  if (band.present) lines.push_back(band_summary(band, life_hours(low_heights, f.limit), life_hours(high_heights, f.limit)));
   const std::string power = power_text(out);
   if (!power.empty()) lines.push_back(power);
   const std::string timing = timing_text(out);
   lines.push_back(timing);
   write_text_atomically(out / "study.csv", csv.str());
-  write_text_atomically(out / "report.md", report_markdown(f, table.str(), life, power, timing, grooves.str()));
+  write_text_atomically(out / "report.md", report_markdown(f, table.str(), life, power, timing, grooves.str(), band_text));
   lines.insert(lines.begin(), "study report: " + (out / "report.md").string());
   return lines;
 }

@@ -183,6 +183,65 @@ bool calibration_current(const WearStudy& study, const fs::path& out, PluginRegi
   return libraries_changed_since(scenario, registry, first_run).empty();
 }
 
+/// K - and + the band's half-width: the study's own calibration's band for its model, or the
+/// source study's (its relative half-width on this study's K, which may be scaled or one
+/// interval's), and what it says about them.
+struct BandConstants {
+  double low = 0.0, high = 0.0, relative = 0.0;
+  std::string basis, source;
+};
+
+BandConstants band_constants(const StudyRun& s, double k) {
+  const WearStudy& study = s.study;
+  const fs::path source = study.constant_from.empty() ? s.out : calibrate_constant_source(study, s.registry, s.options);
+  const WearConstantBand band = read_wear_constant_band(source, study.model);
+  BandConstants b;
+  b.relative = band.half_width / band.k;
+  b.low = std::max(0.0, k * (1.0 - b.relative));  // a band wider than K: no wear at its low side
+  b.high = k * (1.0 + b.relative);
+  b.basis = band.basis;
+  b.source = source.string();
+  return b;
+}
+
+/// The study again at K - and + the band's half-width, in bands/k_low and bands/k_high (each a
+/// study folder of its own; step 1's run, on the unworn liner, copied from this study's). A band
+/// study whose recorded K differs from the band's now (a new calibration) is made afresh.
+void run_band_studies(const StudyRun& s, double k) {
+  const WearStudy& study = s.study;
+  const BandConstants b = band_constants(s, k);
+  const fs::path bands = s.out / "bands";
+  fs::create_directories(bands);
+  std::ostringstream record;
+  record << std::setprecision(17) << "# the study's K band (docs/wear-study.md#bands)\nK: " << k << "\nk_low: " << b.low
+         << "\nk_high: " << b.high << "\nrelative_half_width: " << b.relative << "\nbasis: " << b.basis << "\nsource: "
+         << json_string(b.source) << "\n";
+  if (!fs::exists(bands / "band.yaml") || read_text_file(bands / "band.yaml") != record.str()) {
+    fs::remove_all(bands / "k_low");
+    fs::remove_all(bands / "k_high");
+  }
+  write_text_atomically(bands / "band.yaml", record.str());
+  const fs::path first_run = s.out / "steps" / ("1_" + hours_text(study.steps.front())) / "run";
+  for (const auto& [name, side_k] : {std::pair<std::string, double>{"k_low", b.low}, {"k_high", b.high}}) {
+    WearStudy side = study;
+    side.name = study.name + "-" + name;
+    side.calibrate = false;
+    side.constant_from.clear();
+    side.wear_constant = side_k;
+    side.bands = false;
+    const fs::path side_run = bands / name / "steps" / first_run.parent_path().filename() / "run";
+    if (!fs::exists(side_run) && run_finished(first_run)) {
+      fs::create_directories(side_run.parent_path());
+      fs::copy(first_run, side_run, fs::copy_options::recursive);
+    }
+    s.log() << "study " << study.name << ": band: K = " << side_k << " (K " << (name == "k_low" ? "-" : "+") << " "
+            << 100.0 * b.relative << " %, " << b.basis << ") in " << (bands / name).string() << "\n";
+    StudyOptions options = s.options;
+    options.output_dir = bands / name;
+    run_wear_study(side, s.registry, options);
+  }
+}
+
 }  // namespace
 
 std::vector<LibraryHash> study_libraries(const WearStudy& study, const Scenario& scenario, const PluginRegistry& registry) {
@@ -260,6 +319,10 @@ fs::path run_wear_study(const WearStudy& given, PluginRegistry& registry, const 
       advance_step(s, i, run_dir, wear, start, k);
     }
     if (options.stop_after_steps >= 0 && finished >= options.stop_after_steps) return out;
+  }
+  if (study.bands) {
+    for (const std::string& line : report_wear_study(out, true)) s.log() << line << "\n";  // the central study's, first
+    run_band_studies(s, k);
   }
   for (const std::string& line : report_wear_study(out, true)) s.log() << line << "\n";
   return out;

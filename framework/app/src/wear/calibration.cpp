@@ -22,6 +22,18 @@ double mean_squared_error(double k, const std::vector<double>& a, const std::vec
   return sum / static_cast<double>(a.size());
 }
 
+/// sqrt(sum e^2 / (N - 1) / sum a^2) over every facet of every interval, e = b - k a.
+double standard_error(double k, const std::vector<CalibrationInterval>& intervals, const std::string& model) {
+  double residual2 = 0.0, aa = 0.0;
+  std::size_t n = 0;
+  for (const CalibrationInterval& in : intervals) {
+    const std::vector<double>& a = in.dem_rate.at(model);
+    for (std::size_t m = 0; m < a.size(); ++m) residual2 += std::pow(in.real_rate[m] - k * a[m], 2), aa += a[m] * a[m];
+    n += a.size();
+  }
+  return n > 1 && aa > 0.0 && std::isfinite(k) ? std::sqrt(residual2 / static_cast<double>(n - 1) / aa) : NAN;
+}
+
 }  // namespace
 
 CalibrationFit fit_wear_constants(const std::vector<CalibrationInterval>& intervals) {
@@ -39,6 +51,10 @@ CalibrationFit fit_wear_constants(const std::vector<CalibrationInterval>& interv
     fit.k_weighted[model] = weighted / total_hours;
     for (const CalibrationInterval& in : intervals)
       fit.mse[model].push_back(mean_squared_error(fit.k_weighted[model], in.dem_rate.at(model), in.real_rate));
+    fit.k_standard_error[model] = standard_error(fit.k_weighted[model], intervals, model);
+    double spread = 0.0;
+    for (double k : fit.k[model]) spread = std::max(spread, std::abs(k - fit.k_weighted[model]));
+    fit.k_spread[model] = std::isfinite(fit.k_weighted[model]) ? spread : NAN;
   }
   for (std::size_t i = 0; i < intervals.size(); ++i) {
     double worst = 0.0;
@@ -54,6 +70,21 @@ CalibrationFit fit_wear_constants(const std::vector<CalibrationInterval>& interv
     if (std::isfinite(fit.score[model]) && (best.empty() || fit.score[model] < fit.score[best])) best = model;
   if (!best.empty()) fit.best = best;
   return fit;
+}
+
+WearConstantBand wear_constant_band(const CalibrationFit& fit, const std::string& model) {
+  WearConstantBand band;
+  if (!fit.k_weighted.count(model)) return band;
+  band.k = fit.k_weighted.at(model);
+  band.standard_error = fit.k_standard_error.at(model);
+  band.spread = fit.k_spread.at(model);
+  // the larger: the standard error takes the facets' residuals as independent, which neighbouring
+  // facets of a smooth profile are not, and the spread is how K moves as the liner wears, which
+  // the residuals of one fit do not see
+  const bool spread_larger = band.spread > band.standard_error;
+  band.half_width = spread_larger ? band.spread : band.standard_error;
+  band.basis = spread_larger ? "interval_spread" : "standard_error";
+  return band;
 }
 
 }  // namespace millsim

@@ -56,6 +56,7 @@ struct MILLSIM_API WearStudy {
   double shell_radius = 0.0;        ///< m, the datum of the measured heights
   double first_rotations = 2, settle_rotations = 1, record_rotations = 3;  ///< of the mill; fractions allowed
   double life_limit_mm = 0.0;       ///< smallest plate height above the shell the liner may reach
+  bool bands = false;               ///< also run the study at K - and + its band's half-width (docs/wear-study.md#bands)
   std::filesystem::path output_dir;
   std::vector<std::string> scenario_overrides;  ///< --set of the study file's `set:` list
   std::vector<std::string> scenario_override_sources;  ///< where each was written (the study file's line, or a sweep's)

@@ -6,6 +6,7 @@
 /// relative to the interval's worst model; the best model by the smallest sum of those.
 #include <millsim/export.hpp>
 
+#include <cmath>
 #include <map>
 #include <string>
 #include <vector>
@@ -27,7 +28,20 @@ struct MILLSIM_API CalibrationFit {
   std::map<std::string, std::vector<double>> relative;  ///< per interval: mse over the interval's worst model's
   std::map<std::string, double> score;               ///< the sum of `relative`
   std::string best = "none";                         ///< the smallest finite score's model
+  /// K's standard error: a least-squares K through the origin over every facet of every interval,
+  /// from the residuals about k_weighted, sqrt(sum e^2 / (N - 1) / sum a^2); NaN without a K.
+  std::map<std::string, double> k_standard_error;
+  /// How far the intervals' own K lie from k_weighted: the largest |K_i - k_weighted|.
+  std::map<std::string, double> k_spread;
 };
+
+/// The half-width of K's band (docs/wear-study.md#bands): the larger of the standard error and the
+/// spread between intervals, and which it is ("standard_error" or "interval_spread").
+struct MILLSIM_API WearConstantBand {
+  double k = NAN, standard_error = NAN, spread = NAN, half_width = NAN;
+  std::string basis;
+};
+MILLSIM_API WearConstantBand wear_constant_band(const CalibrationFit& fit, const std::string& model);
 
 /// Fits every model of `intervals` (all hold the same models). Throws InputError for no interval.
 MILLSIM_API CalibrationFit fit_wear_constants(const std::vector<CalibrationInterval>& intervals);
