@@ -118,6 +118,11 @@ add_test(NAME "unit: tools/liners/valley_seats.py reads the flank angles of know
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/test_valley_seats.py)
 set_tests_properties("unit: tools/liners/valley_seats.py reads the flank angles of known V valleys to 0.1 degree and their locking"
   PROPERTIES LABELS unit)
+# tools/lab-mill/liner_name.py: the one reader of which liner a lab scenario (or run) names
+add_test(NAME "unit: tools/lab-mill/liner_name.py reads the mill body's liner profile from the YAML"
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/tools/test_liner_name.py)
+set_tests_properties("unit: tools/lab-mill/liner_name.py reads the mill body's liner profile from the YAML"
+  PROPERTIES LABELS unit)
 # tools/liners/make_lab_liners.py: version 2 of the Perfecto stand-in follows its rules, and the
 # committed lab liners are what the generator writes (version 1 unchanged)
 add_test(NAME "unit: the lab liners: perfecto_abab_v2 is the smallest base that locks no ball, and make_lab_liners.py writes every committed liner"

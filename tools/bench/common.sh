@@ -36,7 +36,7 @@ run_from_settled() {
 # the new liner's plates).
 CASE1=scenarios/lab-mill/case1.yaml
 CASE1_STATE=runs/bench/case1-steady.h5
-liner_of() { grep -o 'liners/[A-Za-z0-9_.-]*\.csv' "$1" | head -1; }
+liner_of() { "$PY" tools/lab-mill/liner_name.py "$1"; }  # the profile the scenario's mill names
 lab_case1_state() {
   local liner
   liner="$(liner_of "$CASE1")"

@@ -31,8 +31,8 @@ mkdir -p runs/lab-mill
 # The hashes of a case's scenario file and the liner profile it names.
 inputs_of() {
   local scenario="scenarios/lab-mill/$1.yaml" liner
-  liner="$(grep -o 'liners/[A-Za-z0-9_.-]*\.csv' "$scenario" | head -1 || true)"  # a smooth shell names none
-  sha256sum "$scenario" ${liner:+"scenarios/lab-mill/$liner"}
+  liner="$(/usr/bin/python3 tools/lab-mill/liner_name.py --file "$scenario")"  # a smooth shell names none
+  sha256sum "$scenario" ${liner:+"$liner"}
 }
 finished() { grep -q '"status": "ok"' "$1/summary.json" 2>/dev/null; }
 run_case() {

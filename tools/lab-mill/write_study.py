@@ -12,10 +12,12 @@ time and particle-steps/s; it compares case 1 with the measured power of ../shar
 (when that file is there) and with the reference figures of the seed's YADE model (docs/lab-mill.md,
 "Study definition"), and copies the density plots to docs/img/lab-mill/."""
 import json
-import re
 import os
 import shutil
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from liner_name import liner_profile  # noqa: E402  (beside this script)
 
 ORDER = ["case1", "case1-e03", "case2", "case3", "case4", "case1-v1"]
 # reference figures of the seed's YADE model (docs/lab-mill.md, "Study definition"; for comparison, never
@@ -46,14 +48,13 @@ def pm(value, digits=1):
 
 
 def liner_of(run):
-    """The liner profile a run was made on (its scenario.resolved.yaml), so that a table never
-    mixes stand-ins unseen."""
+    """The liner profile a run was made on (its scenario.resolved.yaml, read by liner_name.py), so
+    that a table never mixes stand-ins unseen."""
     try:
-        with open(os.path.join(run, "scenario.resolved.yaml")) as f:
-            found = re.search(r"liners/([A-Za-z0-9_.-]+)\.csv", f.read())
+        profile = liner_profile(os.path.join(run, "scenario.resolved.yaml"))
     except OSError:
         return "?"
-    return found.group(1) if found else "smooth shell"
+    return os.path.splitext(os.path.basename(profile))[0] if profile else "smooth shell"
 
 
 def load_case(runs, case):

@@ -44,7 +44,7 @@ PY
 settings=(--set "contact.restitution=$e" --set "contact.mu=$mu" --set "contact.coulomb=$coulomb" --set "time.end=$end")
 run="${MILLSIM_RUN:-$out/millsim}"
 # the liner is part of what the run must match (case1.yaml may move to another stand-in)
-made_with="$(grep -o 'liners/[A-Za-z0-9_.-]*\.csv' scenarios/lab-mill/case1.yaml | head -1) ${settings[*]}"
+made_with="$(/usr/bin/python3 tools/lab-mill/liner_name.py scenarios/lab-mill/case1.yaml) ${settings[*]}"
 if [ -z "${MILLSIM_RUN:-}" ] && [ "$(cat "$run/settings.txt" 2>/dev/null)" != "$made_with" ]; then
   echo "millsim: case 1 with ${settings[*]} -> $run"
   rm -rf "$run"
