@@ -13,8 +13,8 @@ locking_seats(seats, mu, margin_deg) -> the seats that lock.
 
 The profile (angle_deg, radius_m: one plate, copied to both neighbours) is taken as the polyline
 millsim meshes between its points. A ball's centre on the ray at angle a can go out to c(a), the
-largest distance from the axis at which the ball still clears every segment (bisection to 1e-12 m
-on exact point-segment distances). The seats are the local maxima of c(a): found on a 0.01 degree
+largest distance from the axis at which the ball still clears every segment (in closed form:
+where the ray first enters a segment's capsule, the discs round its ends and the strip along it). The seats are the local maxima of c(a): found on a 0.01 degree
 sweep, then refined by golden-section search to 1e-9 rad. At a seat the ball touches the profile
 on one side of its centre's radial or on both (a wedge); on each side the contact is the nearest
 point of the profile to the centre. A flank's angle off the radial is 90 degrees less the angle
@@ -142,20 +142,44 @@ def nearest_points(centres, starts, ends):
     return starts[None, :, :] + t[..., None] * d[None, :, :]
 
 
+def slab_interval(s_rate, offset, low, high):
+    """Where the ray point s u lies in the slab low <= s s_rate - offset <= high: the interval of s
+    (n_rays x n_segments); the whole line, or nothing, where the ray runs along the slab."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        a, b = (offset + low) / s_rate, (offset + high) / s_rate
+    along = s_rate == 0.0
+    inside = (-offset >= low) & (-offset <= high)
+    enter = np.where(along, np.where(inside, -np.inf, np.inf), np.minimum(a, b))
+    leave = np.where(along, np.where(inside, np.inf, -np.inf), np.maximum(a, b))
+    return enter, leave
+
+
+def disc_entry(u, points, ball_radius):
+    """Where the ray from the axis along each u first reaches ball_radius of each point, inf where
+    it never does: the smaller root of |s u - p|^2 = r^2."""
+    b = u @ points.T
+    disc = b * b - np.sum(points * points, axis=1)[None, :] + ball_radius * ball_radius
+    with np.errstate(invalid="ignore"):
+        return np.where(disc >= 0.0, b - np.sqrt(np.maximum(disc, 0.0)), np.inf)
+
+
 def outermost_centres(angles_rad, starts, ends, ball_radius):
-    """c(a) for each angle: the farthest centre from the axis that clears the profile."""
+    """c(a) for each angle: the farthest centre from the axis that clears the profile, where the
+    ray from the axis first enters a segment's capsule (the points within the ball's radius of
+    the segment: the discs round its ends and the strip along it), in closed form."""
     angles_rad = np.atleast_1d(angles_rad)
-    directions = np.column_stack([np.sin(angles_rad), np.cos(angles_rad)])
-    radii = np.hypot(starts[:, 0], starts[:, 1])
-    low = np.full(len(angles_rad), radii.min() - 2.0 * ball_radius)
-    high = np.full(len(angles_rad), radii.max())
-    while np.max(high - low) > 1e-12:
-        mid = 0.5 * (low + high)
-        centres = mid[:, None] * directions
-        gap = np.min(np.linalg.norm(nearest_points(centres, starts, ends) - centres[:, None, :], axis=2), axis=1)
-        clear = gap > ball_radius
-        low, high = np.where(clear, mid, low), np.where(clear, high, mid)
-    return low
+    u = np.column_stack([np.sin(angles_rad), np.cos(angles_rad)])
+    d = ends - starts
+    length = np.hypot(d[:, 0], d[:, 1])
+    along = d / length[:, None]
+    across = np.column_stack([-along[:, 1], along[:, 0]])
+    a_enter, a_leave = slab_interval(u @ along.T, np.sum(starts * along, axis=1)[None, :], 0.0, length[None, :])
+    n_enter, n_leave = slab_interval(u @ across.T, np.sum(starts * across, axis=1)[None, :], -ball_radius, ball_radius)
+    enter, leave = np.maximum(a_enter, n_enter), np.minimum(a_leave, n_leave)
+    strip = np.where(enter <= leave, enter, np.inf)
+    first = np.minimum(strip, np.minimum(disc_entry(u, starts, ball_radius), disc_entry(u, ends, ball_radius)))
+    first = np.where(first > 0.0, first, np.inf)  # the axis is clear: a capsule behind it does not count
+    return np.min(first, axis=1)
 
 
 def swept_centres(sweep, starts, ends, ball_radius):
