@@ -162,8 +162,8 @@ def make_perfecto_v2(out_dir):
     angles, radii = perfecto(a, base)
     below = rejected[-1] if rejected else None
     numerics = (f"valley_seats numerics: the profile's polyline as written (90 points a plate), centre angles swept every "
-                f"{valley_seats.SWEEP_STEP_DEG} deg, the outermost clear centre by bisection to 1e-12 m on exact "
-                f"point-segment distances, seats refined by golden-section search to 1e-9 rad, a side touched within "
+                f"{valley_seats.SWEEP_STEP_DEG} deg, the outermost clear centre in closed form (the ray's first "
+                f"entry into a segment's capsule), seats refined by golden-section search to 1e-9 rad, a side touched within "
                 f"{valley_seats.CONTACT_TOLERANCE:g} m")
     write(out_dir, "perfecto_abab_v2", angles, radii, [
         "liner: perfecto_abab_v2 (laboratory mill, docs/liners.md#the-laboratory-liners), plates_per_ring: 40 (one repeat = an A and a B plate, 9 deg)",
