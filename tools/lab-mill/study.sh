@@ -8,8 +8,9 @@
 # the document from runs already there). A case whose run finished on the same scenario and liner
 # files (their hashes in CASE/inputs.sha256) is not run again; an interrupted one goes on from its
 # newest checkpoint (`millsim run --resume`), so the study can be stopped and started again
-# (delete runs/lab-mill/CASE to run a case again after rebuilding millsim). Needs
-# tools/install-deps.sh for the plots.
+# (delete runs/lab-mill/CASE to run a case again after rebuilding millsim). MILLSIM (default
+# build/bin/millsim) names another build, e.g. a snapshot that stays the same while the tree moves
+# on, so that every case comes from one kernel. Needs tools/install-deps.sh for the plots.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 threads=2
@@ -26,7 +27,8 @@ done
 [ ${#cases[@]} -gt 0 ] || cases=(case1 case1-e03 case2 case3 case4)
 python=/usr/bin/python3
 [ -x "$python" ] || python=python3
-[ -x build/bin/millsim ] || tools/build.sh
+millsim=${MILLSIM:-build/bin/millsim}
+[ -n "${MILLSIM:-}" ] || [ -x build/bin/millsim ] || tools/build.sh
 mkdir -p runs/lab-mill
 # The hashes of a case's scenario file and the liner profile it names.
 inputs_of() {
@@ -41,7 +43,7 @@ run_case() {
     if finished "$run"; then echo "study: $c finished before on the same inputs"; return; fi
     if ls "$run"/checkpoints/* > /dev/null 2>&1; then
       echo "study: $c goes on from its checkpoint (log in $run.log)"
-      build/bin/millsim run --resume "$run" --threads "$threads" >> "$run.log" 2>&1 && return
+      "$millsim" run --resume "$run" --threads "$threads" >> "$run.log" 2>&1 && return
       echo "study: $c could not go on (see $run.log): running it from the start"
     fi
   fi
@@ -49,13 +51,13 @@ run_case() {
   rm -rf "$run"
   mkdir -p "$run"
   inputs_of "$c" > "$run/inputs.sha256"
-  build/bin/millsim run "scenarios/lab-mill/$c.yaml" -o "$run" --threads "$threads" > "$run.log" 2>&1
+  "$millsim" run "scenarios/lab-mill/$c.yaml" -o "$run" --threads "$threads" > "$run.log" 2>&1
 }
 for c in "${cases[@]}"; do
   run=runs/lab-mill/$c
   [ "$report_only" = 1 ] || run_case "$c"
   [ -f "$run/summary.json" ] || { echo "study: $run has no run; skipped"; continue; }
-  build/bin/millsim report "$run" --from 2.5 --to 5
+  "$millsim" report "$run" --from 2.5 --to 5
   "$python" tools/lab-mill/plot_report.py "$run"
 done
 "$python" tools/lab-mill/write_study.py runs/lab-mill docs/lab-mill.md

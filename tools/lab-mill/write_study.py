@@ -47,6 +47,15 @@ def pm(value, digits=1):
     return f"{mean:.{digits}f} ± {error:.{digits}f}"
 
 
+def wall_text(summary):
+    """The run's wall time; a run resumed from a checkpoint reports only its last invocation's,
+    so say so (and from when)."""
+    text = f"{summary['wall_s'] / 60:.1f} min"
+    if "/checkpoints/" in summary.get("initial_state", ""):
+        text += f" (resumed at {summary['start_s']:.2f} s: that part only)"
+    return text
+
+
 def liner_of(run):
     """The liner profile a run was made on (its scenario.resolved.yaml, read by liner_name.py), so
     that a table never mixes stand-ins unseen."""
@@ -114,7 +123,7 @@ def motion_table(cases):
         lines.append(
             f"| {case} | {steady_text} | {report['window_s'][0]:.1f}-{report['window_s'][1]:.1f} s | "
             f"{1000 * cog['x'][0]:.1f}, {1000 * cog['z'][0]:.1f} | {angles[0]} | {angles[1]} | {carried_text} | "
-            f"{summary['wall_s'] / 60:.1f} min | {summary['particle_steps_per_s']:.2e} | {summary['threads']} |")
+            f"{wall_text(summary)} | {summary['particle_steps_per_s']:.2e} | {summary['threads']} |")
     return lines
 
 

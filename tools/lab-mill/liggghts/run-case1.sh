@@ -10,8 +10,9 @@
 # E (restitution, default 0.8) and MU (friction, default 0.75) set both codes' model; COULOMB
 # sets millsim's Coulomb limit: spring_and_damper (default, the source's law) or spring
 # (LIGGGHTS' own: the spring alone limited, the damper only while sticking; like with like).
+# MILLSIM (default build/bin/millsim) names the millsim build (a snapshot, for one kernel).
 # About 25 minutes for 3.5 s on 2 cores for LIGGGHTS, as long again for millsim.
-# Usage: [RANKS=2] [END=3.5] [FROM=2.5] [E=0.8] [MU=0.75] [COULOMB=spring_and_damper|spring] [MILLSIM_RUN=dir]
+# Usage: [RANKS=2] [END=3.5] [FROM=2.5] [E=0.8] [MU=0.75] [COULOMB=spring_and_damper|spring] [MILLSIM_RUN=dir] [MILLSIM=bin]
 #        tools/lab-mill/liggghts/run-case1.sh [OUTDIR=runs/liggghts-case1]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../../.."
@@ -19,10 +20,11 @@ out="${1:-runs/liggghts-case1}"
 ranks="${RANKS:-2}" end="${END:-3.5}" from="${FROM:-2.5}"
 e="${E:-0.8}" mu="${MU:-0.75}" coulomb="${COULOMB:-spring_and_damper}"
 case "$coulomb" in spring_and_damper | spring) ;; *) echo "COULOMB must be spring_and_damper or spring, not '$coulomb'" >&2; exit 2 ;; esac
+millsim="${MILLSIM:-build/bin/millsim}"
 command -v liggghts > /dev/null || { echo "needs LIGGGHTS: apt-get install --no-install-recommends liggghts" >&2; exit 1; }
 mkdir -p "$out"
-build/bin/millsim mesh scenarios/lab-mill/case1.yaml -o "$out/liner-binary.stl" > /dev/null
-build/bin/millsim run scenarios/lab-mill/case1.yaml -q -o "$out/start" --set time.end=1.0e-5 \
+"$millsim" mesh scenarios/lab-mill/case1.yaml -o "$out/liner-binary.stl" > /dev/null
+"$millsim" run scenarios/lab-mill/case1.yaml -q -o "$out/start" --set time.end=1.0e-5 \
   --set 'recorders=[{type: sphere_csv, interval: 1.0}]' --set output.final_state=false
 /usr/bin/python3 tools/lab-mill/liggghts/make_case1_files.py "$out/liner-binary.stl" "$out/start/spheres.csv" \
   "$out/start/summary.json" "$out" "$e"
@@ -48,8 +50,8 @@ made_with="$(/usr/bin/python3 tools/lab-mill/liner_name.py scenarios/lab-mill/ca
 if [ -z "${MILLSIM_RUN:-}" ] && [ "$(cat "$run/settings.txt" 2>/dev/null)" != "$made_with" ]; then
   echo "millsim: case 1 with ${settings[*]} -> $run"
   rm -rf "$run"
-  build/bin/millsim run scenarios/lab-mill/case1.yaml -q -o "$run" --threads "$ranks" "${settings[@]}"
+  "$millsim" run scenarios/lab-mill/case1.yaml -q -o "$run" --threads "$ranks" "${settings[@]}"
   echo "$made_with" > "$run/settings.txt"
 fi
 echo "millsim ($run), same window:"
-build/bin/millsim report "$run" --from "$from" --to "$end" | grep -E "drive_avg|window"
+"$millsim" report "$run" --from "$from" --to "$end" | grep -E "drive_avg|window"
