@@ -4,6 +4,7 @@ add_library(millsim_app SHARED
   src/scene/bodies.cpp
   src/scene/mesh_bodies.cpp
   src/scene/mill_body.cpp
+  src/scene/mill_charge.cpp
   src/scene/sphere_bodies.cpp
   src/scene/liner.cpp
   src/scene/liner_2d.cpp

@@ -5,10 +5,13 @@
 #include <millsim/app/scene/liner.hpp>
 #include <millsim/app/scene/mill.hpp>
 #include <millsim/app/report/report.hpp>
+#include <millsim/app/scene/timestep.hpp>
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <sstream>
 
@@ -89,6 +92,95 @@ TEST_CASE("a mill body reports what does not fit", "[mill]") {
   CHECK(smooth.scene.planes.empty());
   CHECK(smooth.scene.periodic.axis == 1);
   CHECK(smooth.scene.derived.at("liner.rpm") == Approx(0.7 * critical_speed_rpm(smooth.scene.derived.at("liner.mean_diameter_m") / 2, 9.81)));
+}
+
+TEST_CASE("a charge of several sizes: counts and masses per size exact, mixed, apart, and reproducible from its seed", "[mill]") {
+  PluginRegistry registry;
+  load_plugins(registry);
+  const fs::path scenario = lab / "case1-smoke.yaml";
+  const std::string sizes = "bodies.0.charge={material: steel, mass: 60, sizes: [{diameter: 0.02, mass_pct: 40}, "
+                            "{diameter: 0.015, mass_pct: 35}, {diameter: 0.01, mass_pct: 25}]}";
+  const Scenario mixed = load_scenario(scenario, {sizes}, registry);
+  const Spheres& s = mixed.scene.spheres;
+  // counts by hand: the nearest whole number of balls of 7640 kg/m^3 in each share of 60 kg
+  const double diameters[] = {0.02, 0.015, 0.01}, shares[] = {0.40, 0.35, 0.25};
+  std::map<double, long long> count;
+  std::map<double, double> mass, height;
+  for (std::size_t i = 0; i < s.size(); ++i) ++count[2.0 * s.r[i]], mass[2.0 * s.r[i]] += s.m[i], height[2.0 * s.r[i]] += s.x[i].z();
+  REQUIRE(count.size() == 3u);
+  long long total = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double ball = 7640.0 * std::numbers::pi / 6.0 * std::pow(diameters[k], 3);
+    const long long expected = std::llround(60.0 * shares[k] / ball);
+    INFO("diameter " << diameters[k]);
+    const auto it = std::find_if(count.begin(), count.end(), [&](const auto& c) { return std::abs(c.first - diameters[k]) < 1e-12; });
+    REQUIRE(it != count.end());
+    CHECK(it->second == expected);
+    CHECK(mass.at(it->first) == Approx(expected * ball).epsilon(1e-9));
+    CHECK(std::abs(mass.at(it->first) - 60.0 * shares[k]) <= 0.5 * ball);  // the share, to half a ball
+    total += expected;
+  }
+  CHECK(static_cast<long long>(s.size()) == total);
+  CHECK(mixed.scene.derived.at("liner.balls") == Approx(static_cast<double>(total)));
+  // apart: no two balls touch (brute force over every pair)
+  double closest = INFINITY;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    for (std::size_t j = i + 1; j < s.size(); ++j) closest = std::min(closest, (s.x[i] - s.x[j]).norm() - s.r[i] - s.r[j]);
+  CHECK(closest > 0.0);
+  // mixed, not layered: every size's mean height within a few standard errors of the others'
+  double z_mean = 0.0, z2 = 0.0;
+  for (std::size_t i = 0; i < s.size(); ++i) z_mean += s.x[i].z() / s.size(), z2 += s.x[i].z() * s.x[i].z() / s.size();
+  const double z_sd = std::sqrt(z2 - z_mean * z_mean);
+  for (const auto& [d, n] : count) CHECK(std::abs(height[d] / n - z_mean) < 4.0 * z_sd / std::sqrt(static_cast<double>(n)));
+  // reproducible from its seed, another seed another deal
+  const Scenario again = load_scenario(scenario, {sizes}, registry);
+  CHECK(again.scene.spheres.x == s.x);
+  CHECK(again.scene.spheres.r == s.r);
+  const Scenario other = load_scenario(scenario, {sizes, "bodies.0.charge.seed=2"}, registry);
+  CHECK(other.scene.spheres.r != s.r);
+  // by count; and by the filling ratio's mass
+  const Scenario counted = load_scenario(scenario, {"bodies.0.charge={material: steel, sizes: [{diameter: 0.02, count: 300}, {diameter: 0.01, count: 500}]}"}, registry);
+  CHECK(counted.scene.spheres.size() == 800u);
+  CHECK(std::count(counted.scene.spheres.r.begin(), counted.scene.spheres.r.end(), 0.01) == 300);
+  const Scenario filled = load_scenario(scenario, {"bodies.0.charge={material: steel, filling_pct: 10, bulk_density: 4580, sizes: [{diameter: 0.02, mass_pct: 50}, {diameter: 0.015, mass_pct: 50}]}"}, registry);
+  const double r = filled.scene.derived.at("liner.mean_diameter_m") / 2.0, filling_kg = 0.10 * std::numbers::pi * r * r * 0.4 * 4580.0;
+  double filled_kg = 0.0;
+  for (double m : filled.scene.spheres.m) filled_kg += m;
+  CHECK(std::abs(filled_kg - filling_kg) < 7640.0 * std::numbers::pi / 6.0 * std::pow(0.02, 3));
+}
+
+TEST_CASE("a charge of several sizes refuses a share or total that does not add up, with its key", "[mill]") {
+  PluginRegistry registry;
+  load_plugins(registry);
+  const fs::path scenario = lab / "case1-smoke.yaml";
+  auto error = [&](const std::string& charge) {
+    return input_error_of([&] { load_scenario(scenario, {"bodies.0.charge={material: steel, " + charge + "}"}, registry); });
+  };
+  CHECK_THAT(error("mass: 60, sizes: [{diameter: 0.02, mass_pct: 40}, {diameter: 0.01, mass_pct: 50}]"),
+             Contains("bodies.0.charge.sizes") && Contains("add up to 90, not 100"));
+  CHECK_THAT(error("mass: 60, sizes: [{diameter: 0.02, mass_pct: 40}, {diameter: 0.01, count: 50}]"), Contains("not a mix"));
+  CHECK_THAT(error("balls: 100, sizes: [{diameter: 0.02, count: 40}]"), Contains("bodies.0.charge.balls") && Contains("balls counts one size"));
+  CHECK_THAT(error("ball_diameter: 0.015, balls: 10, sizes: [{diameter: 0.02, count: 40}]"), Contains("not both or neither"));
+  CHECK_THAT(error("sizes: [{diameter: 0.02, mass_pct: 100}]"), Contains("need the charge's mass"));
+  CHECK_THAT(error("mass: 60, sizes: [{diameter: 0.02}]"), Contains("bodies.0.charge.sizes.0") && Contains("exactly one of mass_pct or count"));
+  CHECK_THAT(error("mass: 0.001, sizes: [{diameter: 0.02, mass_pct: 50}, {diameter: 0.01, mass_pct: 50}]"), Contains("gets no ball"));
+}
+
+TEST_CASE("the time-step advisor weighs every pair of sizes", "[mill]") {
+  PluginRegistry registry;
+  load_plugins(registry);
+  Scenario mixed = load_scenario(lab / "case1-smoke.yaml", {"bodies.0.charge={material: steel, sizes: [{diameter: 0.02, count: 30}, {diameter: 0.01, count: 30}]}"}, registry);
+  const TimestepAdvice advice = advise_timestep(mixed, registry, 0.01, 2.0);
+  std::vector<std::string> kinds;
+  for (const ImpactAdvice& a : advice.impacts) kinds.push_back(a.kind);
+  CHECK(kinds == std::vector<std::string>{"sphere-sphere steel 10 mm/steel 10 mm", "sphere-sphere steel 10 mm/steel 20 mm",
+                                          "sphere-wall steel 10 mm/steel", "sphere-sphere steel 20 mm/steel 20 mm",
+                                          "sphere-wall steel 20 mm/steel"});
+  // the lightest pair's contact is the shortest: the dt is the small balls'
+  double shortest = INFINITY;
+  for (const ImpactAdvice& a : advice.impacts) shortest = std::min(shortest, a.dt_budget);
+  CHECK(advice.dt_budget == Approx(shortest));
+  CHECK(advice.impacts.front().dt_budget == Approx(shortest));
 }
 
 TEST_CASE("the lab mill's smoke run: all 19,054 balls land and are lifted, every power finite", "[mill]") {

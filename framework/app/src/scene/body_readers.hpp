@@ -29,6 +29,16 @@ struct MillRadii {
 MillRadii read_mill_shell(const BlockValidator& check, const Params& params, const std::string& path,
                           const std::filesystem::path& dir, Mesh& mesh);
 
+/// Where a mill's charge goes: the shell's mean and innermost radius, the mill's length and middle.
+struct ChargeSpace {
+  double mean_radius, inner_radius, length, y;
+};
+struct MillFacts;
+/// The `charge` block of a mill (mill_charge.cpp): its balls on the initial lattice, added to
+/// `scene`; fills `facts`' balls and filling; false after reporting an error.
+bool add_mill_charge(const BlockValidator& check, const Params& params, const std::string& path,
+                     const ChargeSpace& space, Scene& scene, MillFacts& facts);
+
 /// A body block read into `scene`; `dir` is the scenario's folder (relative file names).
 using BodyReader = void (*)(const BlockValidator& check, YAML::Node block, const std::string& path,
                             const std::filesystem::path& dir, Scene& scene);

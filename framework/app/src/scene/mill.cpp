@@ -1,6 +1,7 @@
 #include <millsim/error.hpp>
 #include <millsim/app/scene/mill.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -52,6 +53,38 @@ std::vector<Vec3> fill_mill_lattice(const LatticeFill& f) {
   if (jitter > 0.0)
     for (Vec3& p : sites) p += Vec3(offset(random), offset(random), offset(random));
   return sites;
+}
+
+std::vector<ChargeBall> fill_mill_charge(LatticeFill fill, const std::vector<BallClass>& classes) {
+  if (classes.empty()) throw InputError("a charge needs at least one ball size");
+  std::vector<double> radius_of_ball;
+  double largest = 0.0;
+  for (const BallClass& c : classes) {
+    if (!(c.radius > 0.0) || c.count < 1) throw InputError("a ball size needs a radius > 0 and at least one ball");
+    largest = std::max(largest, c.radius);
+    radius_of_ball.insert(radius_of_ball.end(), static_cast<std::size_t>(c.count), c.radius);
+  }
+  fill.ball_radius = largest;
+  fill.count = static_cast<long long>(radius_of_ball.size());
+  const std::vector<Vec3> sites = fill_mill_lattice(fill);
+  if (classes.size() > 1) {  // one size: nothing to deal (and the same balls as a one-size charge)
+    // Fisher-Yates with the generator's own integers: the same deal with any standard library
+    std::mt19937_64 deal(fill.seed ^ 0x9e3779b97f4a7c15ULL);
+    for (std::size_t i = radius_of_ball.size() - 1; i > 0; --i) std::swap(radius_of_ball[i], radius_of_ball[deal() % (i + 1)]);
+  }
+  std::vector<ChargeBall> balls(sites.size());
+  for (std::size_t k = 0; k < sites.size(); ++k) balls[k] = {sites[k], radius_of_ball[k]};
+  return balls;
+}
+
+std::vector<long long> counts_from_mass(double total_kg, const std::vector<double>& fractions,
+                                        const std::vector<double>& radii, double density) {
+  std::vector<long long> counts;
+  for (std::size_t k = 0; k < fractions.size(); ++k) {
+    const double ball_mass = density * 4.0 / 3.0 * std::numbers::pi * std::pow(radii[k], 3);
+    counts.push_back(std::llround(total_kg * fractions[k] / ball_mass));
+  }
+  return counts;
 }
 
 namespace {

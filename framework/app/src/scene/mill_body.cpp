@@ -31,24 +31,12 @@ const ParamSpecs& mill_specs() {
                         "rotating_walls: end planes turning with the mill, with friction; frictionless_walls: planes "
                         "without tangential force; periodic: a periodic axis (a slice of a long mill)")
           .with_default("rotating_walls"),
-      ParamSpec::node("charge", "{material, ball_diameter, balls | filling_pct with bulk_density, gap, liner_clearance, jitter, seed}"),
+      ParamSpec::node("charge", "{material, ball_diameter, balls | filling_pct with bulk_density; or sizes: [{diameter, mass_pct | count}], "
+                                "mass | filling_pct with bulk_density; gap, liner_clearance, jitter, seed}"),
       ParamSpec::boolean("plausibility_checks", "refuse a shell radius above 10 m or below a ball's radius, and a speed "
                                                 "outside 10-100 % of critical (almost surely a unit mistake; "
                                                 "docs/mills.md#plausibility-checks); false: allow them")
           .with_default("true")};
-  return specs;
-}
-
-const ParamSpecs& charge_specs() {
-  static const ParamSpecs specs{
-      material_spec(), ParamSpec::number("ball_diameter", "m", "ball diameter").positive(),
-      ParamSpec::integer("balls", "number of balls (or give filling_pct and bulk_density)").with_default("null").positive(),
-      ParamSpec::number("filling_pct", "%", "filling ratio of pi r_mean^2 L by balls with their interstices").with_default("null").positive(),
-      ParamSpec::number("bulk_density", "kg/m^3", "bulk density of the charge (with filling_pct)").with_default("null").positive(),
-      ParamSpec::number("gap", "-", "lattice gap between balls, fraction of the radius").with_default("0.1").positive(),
-      ParamSpec::number("liner_clearance", "-", "gap to the liner's innermost point, in radii").with_default("4").non_negative(),
-      ParamSpec::number("jitter", "-", "seeded uniform offset of each coordinate, fraction of the radius").with_default("0.04").non_negative(),
-      ParamSpec::integer("seed", "seed of the offsets").with_default("1").non_negative()};
   return specs;
 }
 
@@ -66,66 +54,6 @@ std::optional<double> read_mill_rpm(const BlockValidator& check, const Params& p
     return {};
   }
   return speed.has("rpm") ? speed.number("rpm") : speed.number("critical_pct") / 100.0 * critical;
-}
-
-/// Where the charge goes and how its balls are counted.
-struct ChargeSpace {
-  double mean_radius, inner_radius, length, y;
-};
-
-/// The charge's ball count: given, or from the filling ratio; -1 after reporting an error.
-long long charge_ball_count(const BlockValidator& check, const Params& params, const Params& charge,
-                            const std::string& charge_path, const ChargeSpace& space, double ball_radius, double density) {
-  if (charge.failed("balls") || charge.failed("filling_pct") || charge.failed("bulk_density")) return -1;
-  if (charge.has("balls") == (charge.has("filling_pct") || charge.has("bulk_density"))) {
-    check.error(params.node("charge"), charge_path, "give either balls or filling_pct with bulk_density");
-    return -1;
-  }
-  if (charge.has("balls")) return charge.integer("balls");
-  if (!charge.has("filling_pct") || !charge.has("bulk_density")) {
-    check.error(params.node("charge"), charge_path, "filling_pct needs bulk_density, and the other way round");
-    return -1;
-  }
-  return ball_count(charge.number("filling_pct") / 100.0, space.mean_radius, space.length, charge.number("bulk_density"),
-                    density, ball_radius);
-}
-
-/// The `charge` block: its balls on the seeded lattice, added to `scene`. Fills `facts`' balls
-/// and filling; false after reporting an error.
-bool add_mill_charge(const BlockValidator& check, const Params& params, const std::string& path,
-                     const ChargeSpace& space, Scene& scene, MillFacts& facts) {
-  const std::string charge_path = join_path(path, "charge");
-  Params charge = check.validate(params.node("charge"), charge_path, charge_specs());
-  const int ball_material = find_material(check, charge, params.node("charge"), charge_path, scene);
-  if (ball_material < 0 || !charge.has("ball_diameter")) return false;
-  const double ball_radius = 0.5 * charge.number("ball_diameter");
-  const double density = scene.materials[ball_material].density;
-  const long long balls = charge_ball_count(check, params, charge, charge_path, space, ball_radius, density);
-  if (balls < 0) return false;
-  LatticeFill fill;
-  fill.ball_radius = ball_radius;
-  fill.gap = charge.number("gap");
-  fill.liner_clearance = charge.number("liner_clearance");
-  fill.inner_radius = space.inner_radius;
-  fill.y_low = space.y - 0.5 * space.length;
-  fill.y_high = space.y + 0.5 * space.length;
-  fill.count = balls;
-  fill.jitter = charge.number("jitter");
-  fill.seed = static_cast<std::uint64_t>(charge.integer("seed"));
-  std::vector<Vec3> sites;
-  try {
-    sites = fill_mill_lattice(fill);
-  } catch (const InputError& e) {
-    check.error(params.node("charge"), charge_path, e.what());
-    return false;
-  }
-  for (const Vec3& p : sites) scene.spheres.add(p, ball_radius, density, ball_material);
-  const double pi = std::numbers::pi, r = space.mean_radius;
-  facts.balls = static_cast<double>(balls);
-  if (charge.has("bulk_density"))  // the filling the whole number of balls gives
-    facts.filling_pct = 100.0 * balls * 4.0 / 3.0 * pi * std::pow(ball_radius, 3) * density /
-                        charge.number("bulk_density") / (pi * r * r * space.length);
-  return true;
 }
 
 /// The mill's ends: a periodic axis over its length, or two end walls turning with it.
@@ -149,14 +77,22 @@ void add_mill_ends(const BlockValidator& check, YAML::Node block, const std::str
   }
 }
 
-/// A ball diameter the charge block gives as a positive number, else 0 (its own check reports it).
+/// The largest ball diameter the charge block gives as a positive number (ball_diameter, or the
+/// sizes' diameters), else 0 (its own check reports it).
 double given_ball_diameter(const YAML::Node& block) {
-  double diameter = 0.0;
   const YAML::Node charge = block["charge"];  // a const node's operator[]: an invalid node when missing
   if (!charge.IsDefined() || !charge.IsMap()) return 0.0;
-  const YAML::Node given = charge["ball_diameter"];
-  if (given.IsDefined() && given.IsScalar()) YAML::convert<double>::decode(given, diameter);
-  return std::isfinite(diameter) && diameter > 0.0 ? diameter : 0.0;
+  auto positive = [](const YAML::Node& given) {
+    double diameter = 0.0;
+    if (given.IsDefined() && given.IsScalar()) YAML::convert<double>::decode(given, diameter);
+    return std::isfinite(diameter) && diameter > 0.0 ? diameter : 0.0;
+  };
+  double largest = positive(charge["ball_diameter"]);
+  const YAML::Node sizes = charge["sizes"];
+  if (sizes.IsDefined() && sizes.IsSequence())
+    for (const YAML::Node& size : sizes)
+      if (size.IsMap()) largest = std::max(largest, positive(size["diameter"]));
+  return largest;
 }
 
 /// Values that are almost surely a unit mistake (a profile in mm where m are expected gave a

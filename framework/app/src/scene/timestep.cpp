@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <limits>
 #include <map>
+#include <sstream>
 #include <set>
 
 namespace millsim {
@@ -69,29 +70,53 @@ std::pair<double, double> steps_for_budget(Fraction fraction, double budget) {
   return {passing, lowest_ok_fraction};
 }
 
-/// Every kind of impact the scene can have, each with the lightest spheres of its materials.
-std::vector<std::pair<std::string, ImpactPair>> impact_kinds(const Scene& scene, double impact_speed) {
-  std::map<int, std::size_t> lightest;  // sphere material -> lightest sphere of it
-  const Spheres& s = scene.spheres;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    auto it = lightest.find(s.material[i]);
-    if (it == lightest.end() || s.m[i] < s.m[it->second]) lightest[s.material[i]] = i;
+/// The spheres that stand for each material's sizes: one of every distinct mass, or the lightest
+/// and the heaviest when a material has more than `most` (a continuous size distribution).
+std::map<int, std::vector<std::size_t>> size_classes(const Spheres& s, std::size_t most = 8) {
+  std::map<int, std::map<double, std::size_t>> by_mass;  // material -> mass -> a sphere of it
+  for (std::size_t i = 0; i < s.size(); ++i) by_mass[s.material[i]].try_emplace(s.m[i], i);
+  std::map<int, std::vector<std::size_t>> classes;
+  for (const auto& [material, masses] : by_mass) {
+    std::vector<std::size_t>& chosen = classes[material];
+    if (masses.size() <= most) {
+      for (const auto& [mass, i] : masses) chosen.push_back(i);
+    } else {
+      chosen = {masses.begin()->second, masses.rbegin()->second};
+    }
   }
+  return classes;
+}
+
+/// Every kind of impact the scene can have: every pair of its size classes (size_classes) and
+/// each class against every wall material. A material of one size is named by itself, one of
+/// several by itself and the diameter.
+std::vector<std::pair<std::string, ImpactPair>> impact_kinds(const Scene& scene, double impact_speed) {
+  const Spheres& s = scene.spheres;
+  const std::map<int, std::vector<std::size_t>> classes = size_classes(s);
+  std::vector<std::pair<int, std::size_t>> members;  // (material, sphere), lightest first per material
+  for (const auto& [material, spheres] : classes)
+    for (std::size_t i : spheres) members.emplace_back(material, i);
   std::set<int> walls;
   for (const Mesh& mesh : scene.meshes) walls.insert(mesh.material);
   for (const Plane& plane : scene.planes) walls.insert(plane.material);
-  auto name = [&](int material) { return scene.materials[static_cast<std::size_t>(material)].name; };
+  auto material_name = [&](int material) { return scene.materials[static_cast<std::size_t>(material)].name; };
+  auto name = [&](int material, std::size_t i) {
+    if (classes.at(material).size() == 1) return material_name(material);
+    std::ostringstream out;
+    out << material_name(material) << " " << std::setprecision(4) << 2e3 * s.r[i] << " mm";
+    return out.str();
+  };
   std::vector<std::pair<std::string, ImpactPair>> kinds;
-  for (auto a = lightest.begin(); a != lightest.end(); ++a) {
-    const std::size_t i = a->second;
-    for (auto b = a; b != lightest.end(); ++b) {
-      const std::size_t j = b->second;
-      kinds.emplace_back("sphere-sphere " + name(a->first) + "/" + name(b->first),
-                         ImpactPair{a->first, s.m[i], s.r[i], false, b->first, s.m[j], s.r[j], impact_speed});
+  for (std::size_t a = 0; a < members.size(); ++a) {
+    const auto [ma, i] = members[a];
+    for (std::size_t b = a; b < members.size(); ++b) {
+      const auto [mb, j] = members[b];
+      kinds.emplace_back("sphere-sphere " + name(ma, i) + "/" + name(mb, j),
+                         ImpactPair{ma, s.m[i], s.r[i], false, mb, s.m[j], s.r[j], impact_speed});
     }
     for (int wall : walls)
-      kinds.emplace_back("sphere-wall " + name(a->first) + "/" + name(wall),
-                         ImpactPair{a->first, s.m[i], s.r[i], true, wall, 0.0, 0.0, impact_speed});
+      kinds.emplace_back("sphere-wall " + name(ma, i) + "/" + material_name(wall),
+                         ImpactPair{ma, s.m[i], s.r[i], true, wall, 0.0, 0.0, impact_speed});
   }
   return kinds;
 }

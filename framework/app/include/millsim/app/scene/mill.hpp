@@ -37,6 +37,31 @@ struct MILLSIM_API LatticeFill {
 /// InputError when the mill cannot hold `count` balls this way.
 MILLSIM_API std::vector<Vec3> fill_mill_lattice(const LatticeFill& fill);
 
+/// One ball size of a charge: the balls' radius and how many there are.
+struct MILLSIM_API BallClass {
+  double radius = 0.0;
+  long long count = 0;
+};
+
+/// A ball of a mixed charge: where it starts and its radius.
+struct MILLSIM_API ChargeBall {
+  Vec3 centre;
+  double radius = 0.0;
+};
+
+/// A charge of several sizes (docs/mills.md#the-charge): fill_mill_lattice's sites for the
+/// largest ball (`fill.ball_radius` is set to it, `fill.count` to the total), then the classes'
+/// balls dealt over the sites in a seeded random order (seed `fill.seed`, a stream of its own, so
+/// the sites' offsets are those of a one-size charge), so that the sizes are mixed with no layering.
+/// Every ball fits its site, none larger than the lattice's. Throws InputError as
+/// fill_mill_lattice, or for no class or an empty one.
+MILLSIM_API std::vector<ChargeBall> fill_mill_charge(LatticeFill fill, const std::vector<BallClass>& classes);
+
+/// Ball counts per class from a total mass and mass fractions (summing to 1): the nearest whole
+/// number of balls of mass density x 4/3 pi r^3 for each fraction of the total.
+MILLSIM_API std::vector<long long> counts_from_mass(double total_kg, const std::vector<double>& fractions,
+                                                    const std::vector<double>& radii, double density);
+
 /// What a `mill` body is, as built (docs/mills.md#outputs-of-a-mill-run): what the report and
 /// the study need of it. `millsim check` and `run` print it and summary.json carries it in its
 /// `derived` map as "<name>.<key>" numbers; these two functions are the only ones that spell the keys.
