@@ -1,8 +1,9 @@
-# The model choice (docs/wear-study.md#study-1d-archard): study-1d-4-steps.yaml with the liner
-# moved by Archard's sliding-work measure (normal force x sliding distance), which the
-# calibration ranks first, instead of the source's tangential damping energy. Everything else as
-# study-1d-4-steps; K calibrated on the same measured profiles (Archard's own K). Run:
-# build/bin/millsim run scenarios/industrial-wear/study-1d-archard.yaml --threads 2
+# The model choice (docs/wear-study.md#shipped-studies): study-1d-4-steps.yaml with the liner
+# moved by Archard's sliding-work measure (normal force x sliding distance), which
+# study-1d-4-steps' calibration ranked first (error sum 0.661 against 0.899 for the source's
+# tangential damping energy: docs/wear-study/study-1d-4-steps_calibration.csv), instead of the
+# source's model. Everything else as study-1d-4-steps; K calibrated on the same measured profiles
+# (Archard's own K). Run: build/bin/millsim run scenarios/industrial-wear/study-1d-archard.yaml --threads 2
 study:
   type: wear
   name: study-1d-archard

@@ -230,7 +230,9 @@ TEST_CASE("a wear study calibrates K, moves the liner step by step and reports",
   const auto report = run(cli + " report " + quoted(out));
   CHECK(report.exit_code == 0);
   CHECK_THAT(report.output, Contains("study report"));
-  // wear_model: best moves the liner with the model the scores above rank first, at its K
+  // wear_model: best moves the liner with the model the scores above rank first, at its K (here
+  // archard, which is also the fit's first model by name: that the fit's `best` is the ranking's
+  // is checked above through calibration.md's "Best model")
   const auto chosen = run(cli + " run " + quoted(dir / "study.yaml") + " -o " + quoted(dir / "best") +
                           " --threads 1 --set 'study.smoother={type: none}' --set study.wear_model=best");
   INFO(chosen.output);

@@ -212,7 +212,7 @@ TEST_CASE("the thin-plate spline shrinks a sine mode by about 1 / (1 + (1 - p) /
 
 TEST_CASE("a uniformly worn 2.9 m arc keeps its volume to 0.1 % and its shape to 0.05 mm under every smoother", "[smoothers]") {
   // 35 segments, 10 mm worn from every facet: the worn plate is the arc at 2.91 m, which smoothing
-  // should leave where it is (relaxation alone would pull it towards the axis by 0.15 mm in 5 passes)
+  // should leave where it is (relaxation alone pulls it 0.155 mm towards the axis in 5 passes: measured with keep_volume removed)
   const PlateSurface start = arc_plate(2.9, 35);
   for (const auto& [name, settings] : every_smoother()) {
     INFO(name << " " << settings);
@@ -241,21 +241,30 @@ TEST_CASE("every smoother keeps the metal of a random loss field to 1e-9", "[smo
     smoother(name, settings)->smooth(plate);
     CAPTURE(volume_between(start, plate), worn);
     CHECK(std::abs(volume_between(start, plate) - worn) <= 1e-9 * worn);
-    if (name != "none") CHECK(heights(plate) != before);  // it moved the surface
+    if (name != "none") {  // it smoothed: some point moved by more than a micrometre
+      double largest = 0.0;
+      const std::vector<double> after = heights(plate);
+      for (std::size_t v = 0; v < after.size(); ++v) largest = std::max(largest, std::abs(after[v] - before[v]));
+      CHECK(largest > 1e-6);
+    }
   }
 }
 
 namespace {
 
-/// A smoother that smooths nothing and wears 0.5 mm more off the plate (moves it from the axis).
-class LosingSmoother final : public Smoother {
+/// A smoother that smooths nothing and moves the plate `offset` from the axis (> 0: wears metal off).
+class OffsetSmoother final : public Smoother {
  public:
+  explicit OffsetSmoother(double offset) : offset_(offset) {}
   void smooth(PlateSurface& plate) override {
     for (Vec3& v : plate.vertices) {
       const double r = std::hypot(v.x(), v.z());
-      v.x() *= (r + 5e-4) / r, v.z() *= (r + 5e-4) / r;
+      v.x() *= (r + offset_) / r, v.z() *= (r + offset_) / r;
     }
   }
+
+ private:
+  double offset_;
 };
 
 }  // namespace
@@ -265,11 +274,18 @@ TEST_CASE("the study's check after smoothing stops on a smoother that loses meta
   PlateSurface plate = start;
   const std::vector<double> loss(plate.facets(), 0.010);
   const WearUpdate update = apply_wear(plate, loss);
-  SECTION("a smoother that loses metal") {
-    LosingSmoother losing;
+  SECTION("a smoother that loses metal, or adds it") {
+    OffsetSmoother losing(5e-4), adding(-5e-4), slightly(5e-5);
     CHECK_THROWS_WITH(smooth_worn_plate(plate, start, loss, update, losing, "losing"),
                       Catch::Contains("smoothed by losing") && Catch::Contains("so the smoother removed metal") &&
-                          Catch::Contains("more than 1 % apart"));
+                          Catch::Contains("more than 0.1 % from what the update removed"));
+    PlateSurface again = start;
+    apply_wear(again, loss);
+    CHECK_THROWS_WITH(smooth_worn_plate(again, start, loss, update, adding, "adding"), Catch::Contains("so the smoother added metal"));
+    // 0.05 mm of a 10 mm step: 0.5 %, above the smoother's 0.1 %
+    again = start;
+    apply_wear(again, loss);
+    CHECK_THROWS_WITH(smooth_worn_plate(again, start, loss, update, slightly, "slightly"), Catch::Contains("removed metal"));
   }
   SECTION("relaxation") {
     CHECK(smooth_worn_plate(plate, start, loss, update, *smoother("relaxation", "{passes: 5}"), "relaxation") ==

@@ -11,6 +11,8 @@
 #include <millsim/plugin.hpp>
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace millsim_smoother_relaxation {
 
@@ -60,6 +62,9 @@ class Relaxation final : public Smoother {
     double step = 1.0;
     if (radius_ >= 0.0) {
       const double variance = arc_variance_per_pass(plate), wanted = radius_ * radius_;
+      if (variance > 0.0 && wanted / variance > 1e5)  // a radius of hundreds of 1-ring spacings
+        throw std::invalid_argument("relaxation: radius " + std::to_string(radius_) + " m needs " +
+                                    std::to_string(wanted / variance) + " passes on this plate (over 100,000)");
       passes = variance > 0.0 ? static_cast<int>(std::ceil(wanted / variance)) : 0;
       step = passes > 0 ? wanted / (passes * variance) : 0.0;
     }
@@ -90,11 +95,13 @@ const PluginInfo& info() {
                                    "standard deviation whatever the mesh (a sine mode of wavenumber k shrinks by "
                                    "exp(-k^2 radius^2 / 2)); or give passes")
                      .with_default("null")
-                     .non_negative(),
+                     .non_negative()
+                     .at_most(0.5),
                  ParamSpec::integer("passes", "number of full passes (strength follows the mesh); 1 when neither this "
                                               "nor radius is given")
                      .with_default("null")
-                     .at_least(0)},
+                     .at_least(0)
+                     .at_most(10000)},
       .create = &make_plugin<Relaxation>,
       .check = &check};
   return plugin_info;

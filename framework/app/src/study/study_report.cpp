@@ -206,13 +206,27 @@ struct Band {
   StudyFolder low, high;
 };
 
-Band read_band(const fs::path& out) {
+/// The K and model the study's first step moved the liner with (its step.json), if it finished.
+std::optional<std::pair<double, std::string>> first_step_constant(const StudyFolder& f) {
+  const fs::path step = f.out / "steps" / ("1_" + hours_text(f.steps.front())) / "step.json";
+  if (!fs::exists(step)) return std::nullopt;
+  const YAML::Node record = YAML::LoadFile(step.string());
+  return std::make_pair(record["wear_constant"].as<double>(), record["wear_model"].as<std::string>());
+}
+
+/// The band's studies, when they were run at this study's K and model (a band of an earlier
+/// calibration is not the band of this one).
+Band read_band(const StudyFolder& f) {
   Band b;
-  const fs::path bands = out / "bands";
+  const fs::path bands = f.out / "bands";
   if (!fs::exists(bands / "band.yaml") || !fs::exists(bands / "k_low" / "study_info.yaml") ||
       !fs::exists(bands / "k_high" / "study_info.yaml"))
     return b;
   b.record = YAML::LoadFile((bands / "band.yaml").string());
+  const auto central = first_step_constant(f);
+  if (!central || !(std::abs(b.record["K"].as<double>() - central->first) <= 1e-12 * std::abs(central->first)) ||
+      b.record["wear_model"].as<std::string>("") != central->second)
+    return b;
   b.low = read_study_folder(bands / "k_low");
   b.high = read_study_folder(bands / "k_high");
   b.present = true;
@@ -291,6 +305,10 @@ std::string band_markdown(const Band& band, const std::string& table, double low
        << 100.0 * band.record["relative_half_width"].as<double>() << " % of K, the "
        << (band.record["basis"].as<std::string>() == "standard_error" ? "standard error of K, larger than the spread between the calibration's intervals"
                                                                      : "spread between the calibration's intervals, larger than K's standard error")
+       << ": " << 100.0 * band.record["relative_standard_error"].as<double>(NAN) << " % and "
+       << 100.0 * band.record["relative_spread"].as<double>(NAN) << " %; the larger, since the standard error takes the "
+          "stations' residuals as independent, which neighbours on a smooth profile are not, and the spread is how K moves "
+          "as the liner wears"
        << "; K = " << band.record["K"].as<double>() << ", " << band.record["k_low"].as<double>() << " and "
        << band.record["k_high"].as<double>() << "; bands/k_low and bands/k_high): at each hour K - / K / K +.\n\n"
        << table << "\nThe liner's life at " << limit << " mm: " << life_cell(low_life) << " at K -, " << life_cell(life)
@@ -324,7 +342,7 @@ std::string report_markdown(const StudyFolder& f, const std::string& table, cons
 std::vector<std::string> report_wear_study(const fs::path& out, bool) {
   const StudyFolder f = read_study_folder(out);
   std::ostringstream csv, table, grooves;
-  const Band band = read_band(out);
+  const Band band = read_band(f);
   std::ostringstream band_table;
   band_table << "| hours | lowest point (mm), K - / K / K + | worn volume per plate (cm^3) | RMS error (mm) |\n|---|---|---|---|\n";
   std::vector<std::pair<double, double>> low_heights, high_heights;

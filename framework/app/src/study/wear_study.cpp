@@ -81,6 +81,13 @@ void write_study_files(const StudyRun& s) {
   write_text_atomically(s.out / "study.resolved.yaml", resolved.str());
 }
 
+/// The K a calibration kept in `k_file` (wear_constant.txt); InputError with its line when damaged.
+double constant_in(const fs::path& k_file) {
+  std::string text = read_text_file(k_file);
+  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
+  return positive_constant(text, k_file, 1, "K", "K");
+}
+
 /// K as far as it is known before the first step: given, from another study's calibration, or
 /// this study's own from an earlier invocation (wear_constant.txt).
 double known_constant(const StudyRun& s, const fs::path& k_file) {
@@ -93,11 +100,7 @@ double known_constant(const StudyRun& s, const fs::path& k_file) {
     s.log() << "study " << study.name << ": K = " << k << " " << source_k.unit << " (" << study.constant_scale << " x " << study.model << "'s K, "
             << study.constant_interval << ", of " << source_out.string() << ")\n";
   }
-  if (study.calibrate && fs::exists(k_file)) {
-    std::string text = read_text_file(k_file);
-    while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
-    k = positive_constant(text, k_file, 1, "K", "K");
-  }
+  if (study.calibrate && fs::exists(k_file)) k = constant_in(k_file);
   return k;
 }
 
@@ -164,12 +167,20 @@ void forget_calibration(const StudyRun& s, const fs::path& k_file) {
   fs::remove(s.out / chosen_model_file);
 }
 
-/// With wear_model: best, the model an earlier invocation's calibration picked (chosen_model_file), or best.
-std::string chosen_model(const WearStudy& study, const fs::path& out, const fs::path& k_file) {
-  if (study.model != best_wear_model || !fs::exists(k_file) || !fs::exists(out / chosen_model_file)) return study.model;
+/// The model a calibration in `out` fitted K for (chosen_model_file), "" when none says.
+std::string calibrated_model(const fs::path& out) {
+  if (!fs::exists(out / chosen_model_file)) return "";
   std::string text = read_text_file(out / chosen_model_file);
   while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
   return text;
+}
+
+/// Whether `out` holds a calibration of this study's K that it can go on with: K, the band, and
+/// the model it was fitted for, which is the study's own (or any, with wear_model: best).
+bool calibrated_before(const WearStudy& study, const fs::path& out, const fs::path& k_file) {
+  if (!fs::exists(k_file) || !fs::exists(out / band_file)) return false;
+  const std::string model = calibrated_model(out);
+  return !model.empty() && (study.model == best_wear_model || model == study.model);
 }
 
 /// A calibrated study whose calibration the libraries of now computed: its step 1 run (whose
@@ -179,6 +190,7 @@ bool calibration_current(const WearStudy& study, const fs::path& out, PluginRegi
   if (!fs::exists(out / "calibration.csv")) return false;
   const fs::path first_run = out / "steps" / ("1_" + hours_text(study.steps.front())) / "run";
   if (!fs::exists(first_run / "run.yaml")) return true;
+  if (!fs::exists(out / band_file)) return false;  // calibrated by a millsim that wrote no band
   const Scenario scenario = load_scenario(study.scenario, study.scenario_overrides, registry, study.scenario_override_sources);
   return libraries_changed_since(scenario, registry, first_run).empty();
 }
@@ -187,7 +199,7 @@ bool calibration_current(const WearStudy& study, const fs::path& out, PluginRegi
 /// source study's (its relative half-width on this study's K, which may be scaled or one
 /// interval's), and what it says about them.
 struct BandConstants {
-  double low = 0.0, high = 0.0, relative = 0.0;
+  double low = 0.0, high = 0.0, relative = 0.0, standard_error = 0.0, spread = 0.0;  ///< the last three relative to K
   std::string basis, source;
 };
 
@@ -197,8 +209,13 @@ BandConstants band_constants(const StudyRun& s, double k) {
   const WearConstantBand band = read_wear_constant_band(source, study.model);
   BandConstants b;
   b.relative = band.half_width / band.k;
-  b.low = std::max(0.0, k * (1.0 - b.relative));  // a band wider than K: no wear at its low side
+  if (!(b.relative < 1.0))
+    throw InputError("study " + study.name + ": K's band (" + band.basis + ") is " + std::to_string(100.0 * b.relative) +
+                     " % of K, so K - the band would wear nothing: the calibration cannot bound K; run without bands");
+  b.low = k * (1.0 - b.relative);
   b.high = k * (1.0 + b.relative);
+  b.standard_error = band.standard_error / band.k;
+  b.spread = band.spread / band.k;
   b.basis = band.basis;
   b.source = source.string();
   return b;
@@ -213,9 +230,10 @@ void run_band_studies(const StudyRun& s, double k) {
   const fs::path bands = s.out / "bands";
   fs::create_directories(bands);
   std::ostringstream record;
-  record << std::setprecision(17) << "# the study's K band (docs/wear-study.md#bands)\nK: " << k << "\nk_low: " << b.low
-         << "\nk_high: " << b.high << "\nrelative_half_width: " << b.relative << "\nbasis: " << b.basis << "\nsource: "
-         << json_string(b.source) << "\n";
+  record << std::setprecision(17) << "# the study's K band (docs/wear-study.md#bands)\nwear_model: " << study.model
+         << "\nK: " << k << "\nk_low: " << b.low << "\nk_high: " << b.high << "\nrelative_half_width: " << b.relative
+         << "\nrelative_standard_error: " << b.standard_error << "\nrelative_spread: " << b.spread << "\nbasis: " << b.basis
+         << "\nsource: " << json_string(b.source) << "\n";
   if (!fs::exists(bands / "band.yaml") || read_text_file(bands / "band.yaml") != record.str()) {
     fs::remove_all(bands / "k_low");
     fs::remove_all(bands / "k_high");
@@ -229,6 +247,11 @@ void run_band_studies(const StudyRun& s, double k) {
     side.constant_from.clear();
     side.wear_constant = side_k;
     side.bands = false;
+    side.resolved = YAML::Clone(study.resolved);  // its study.resolved.yaml says what it ran
+    side.resolved["study"]["name"] = side.name;
+    side.resolved["study"]["wear_model"] = side.model;
+    side.resolved["study"]["wear_constant"] = side_k;
+    side.resolved["study"]["bands"] = false;
     const fs::path side_run = bands / name / "steps" / first_run.parent_path().filename() / "run";
     if (!fs::exists(side_run) && run_finished(first_run)) {
       fs::create_directories(side_run.parent_path());
@@ -271,14 +294,20 @@ fs::path run_wear_study(const WearStudy& given, PluginRegistry& registry, const 
   const fs::path out = options.output_dir.empty() ? fs::path("runs") / given.name : options.output_dir;
   fs::create_directories(out);
   const fs::path k_file = out / "wear_constant.txt";
+  // a K fitted for another model, or by a millsim that wrote no band, is fitted again (from the
+  // calibration runs, which are kept); the steps then follow from the new K
+  const std::string previous_k = fs::exists(k_file) ? read_text_file(k_file) : "";
+  if (given.calibrate && fs::exists(k_file)) constant_in(k_file);  // a damaged K is reported, not fitted over
+  if (given.calibrate && !calibrated_before(given, out, k_file)) fs::remove(k_file);
   WearStudy study = given;  // with wear_model: best, its model once the calibration has picked it
-  study.model = chosen_model(given, out, k_file);
+  if (given.model == best_wear_model && fs::exists(k_file)) study.model = calibrated_model(out);
   const StudyRun s{study, registry, options, out, study.mill,
                    study.measured.empty() ? default_stations_mm() : read_csv_columns(study.measured)["x_mm"],
                    make_smoother(study, registry, out),
                    study_libraries(study, load_scenario(study.scenario, study.scenario_overrides, registry, study.scenario_override_sources), registry)};
   write_study_files(s);
   double k = known_constant(s, k_file);
+  if (study.bands && !study.constant_from.empty()) band_constants(s, k);  // the source's band, before any run
   double end_s = (study.first_rotations + study.record_rotations) * s.mill.period_s;
   fs::path previous_run;
   int finished = 0;
@@ -298,20 +327,20 @@ fs::path run_wear_study(const WearStudy& given, PluginRegistry& registry, const 
                          "step " + std::to_string(i + 1) + " (" + hours_text(from_h) + ")");
       end_s += (study.settle_rotations + study.record_rotations) * s.mill.period_s;
     }
+    bool new_k = false;
     if (i == 0 && study.calibrate && !fs::exists(k_file)) {
       const Calibrated calibrated = calibrate(s, run_dir, end_s);
       k = calibrated.k;
-      if (given.model == best_wear_model) {
-        study.model = calibrated.model;
-        write_text_atomically(out / chosen_model_file, study.model + "\n");
-        write_study_files(s);  // study_info.yaml names the model the report reads
-      }
+      study.model = calibrated.model;
+      write_text_atomically(out / chosen_model_file, study.model + "\n");
+      if (given.model == best_wear_model) write_study_files(s);  // study_info.yaml names the model the report reads
       write_text_atomically(k_file, exact(k) + "\n");
+      new_k = exact(k) + "\n" != previous_k;
     }
     previous_run = run_dir;
     ++finished;
     // finished before by the same libraries: a rerun goes on past it; else the later steps follow from it again
-    if (ran || !step_current(s, step_dir)) {
+    if (ran || new_k || !step_current(s, step_dir)) {
       forget_after(s, i, step_dir);
       const RunWear wear = read_run_wear(run_dir, s);
       const PlateSurface start = i == 0 ? wear.plate : read_plate_file(start_plate);

@@ -217,24 +217,47 @@ void regularise(PlateSurface& plate) {
   }
 }
 
+namespace {
+
+/// "" or why the smoothed plate's metal is wrong: the volume lost since the start against what
+/// the update removed (the smoother's own contract, 0.1 %) and against the losses (`tolerance`).
+std::string smoothed_volume_problem(double smoothed_m3, const WearUpdate& update, const std::string& smoother_name,
+                                    double tolerance) {
+  const bool kept = std::abs(smoothed_m3 - update.removed_m3) <= 1e-3 * std::abs(update.removed_m3);
+  const bool adds_up = std::abs(smoothed_m3 - update.predicted_m3) <= tolerance * std::abs(update.predicted_m3);
+  if (kept && adds_up) return "";
+  std::ostringstream out;
+  out << "smoothed by " << smoother_name << ", the plate lost " << format_volume(smoothed_m3)
+      << " of metal since the step's start; the update removed " << format_volume(update.removed_m3)
+      << " and the losses add up to " << format_volume(update.predicted_m3) << ": ";
+  if (!kept)
+    out << "more than 0.1 % from what the update removed, so the smoother "
+        << (smoothed_m3 < update.removed_m3 ? "added" : "removed")
+        << " metal (a smoother ends with keep_volume, millsim/plate_surface.hpp)";
+  else
+    out << "more than " << 100 * tolerance << " % from the losses";
+  return out.str();
+}
+
+}  // namespace
+
 double smooth_worn_plate(PlateSurface& plate, const PlateSurface& start, const std::vector<double>& loss,
                          const WearUpdate& update, Smoother& smoother, const std::string& smoother_name,
                          double volume_tolerance) {
-  smoother.smooth(plate);
+  try {
+    smoother.smooth(plate);
+  } catch (const std::invalid_argument& e) {  // keep_volume on a broken plate
+    throw GeometryError("smoothed by " + smoother_name + ": " + e.what());
+  }
   regularise(plate);
   if (const std::string problem = worn_surface_problem(start, plate, loss); !problem.empty())
     throw GeometryError("smoothed by " + smoother_name + " (the update folded " + std::to_string(update.folded_facets) +
                         " facets before smoothing): " + problem);
   const double smoothed_m3 = volume_between(start, plate);
-  if (std::abs(smoothed_m3 - update.predicted_m3) > volume_tolerance * std::abs(update.predicted_m3)) {
-    std::ostringstream out;
-    out << "smoothed by " << smoother_name << ", the plate lost " << format_volume(smoothed_m3)
-        << " of metal since the step's start, but the losses add up to " << format_volume(update.predicted_m3)
-        << " (the update removed " << format_volume(update.removed_m3) << "): more than " << 100 * volume_tolerance
-        << " % apart, so the smoother " << (smoothed_m3 < update.predicted_m3 ? "added" : "removed")
-        << " metal (a smoother ends with keep_volume, millsim/plate_surface.hpp)";
-    throw GeometryError(out.str());
-  }
+  if (!std::isfinite(smoothed_m3))
+    throw GeometryError("smoothed by " + smoother_name + ", the plate's volume is not finite");
+  if (const std::string problem = smoothed_volume_problem(smoothed_m3, update, smoother_name, volume_tolerance); !problem.empty())
+    throw GeometryError(problem);
   return smoothed_m3;
 }
 

@@ -64,9 +64,10 @@ MILLSIM_API std::string worn_surface_problem(const PlateSurface& start, const Pl
 
 /// docs/wear-study.md#the-procedure, step 5: the updated plate (`update` of `start` by `loss`)
 /// smoothed by `smoother` (named `smoother_name` in messages), regularised, and checked: no facet
-/// folded (worn_surface_problem), and the volume between `start` and the result within
-/// `volume_tolerance` (relative) of the losses' (a smoother keeps the plate's metal). Returns that
-/// volume, m^3 per plate. Throws GeometryError naming the smoother otherwise.
+/// folded (worn_surface_problem), and the volume between `start` and the result within 0.1 % of
+/// what the update removed (a smoother keeps the plate's metal) and within `volume_tolerance`
+/// (relative) of the losses'. Returns that volume, m^3 per plate. Throws GeometryError naming the
+/// smoother otherwise.
 MILLSIM_API double smooth_worn_plate(PlateSurface& plate, const PlateSurface& start, const std::vector<double>& loss,
                                      const WearUpdate& update, Smoother& smoother, const std::string& smoother_name,
                                      double volume_tolerance = 0.01);
