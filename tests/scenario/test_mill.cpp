@@ -160,7 +160,8 @@ TEST_CASE("a charge of several sizes refuses a share or total that does not add 
              Contains("bodies.0.charge.sizes") && Contains("add up to 90, not 100"));
   CHECK_THAT(error("mass: 60, sizes: [{diameter: 0.02, mass_pct: 40}, {diameter: 0.01, count: 50}]"), Contains("not a mix"));
   CHECK_THAT(error("balls: 100, sizes: [{diameter: 0.02, count: 40}]"), Contains("bodies.0.charge.balls") && Contains("balls counts one size"));
-  CHECK_THAT(error("ball_diameter: 0.015, balls: 10, sizes: [{diameter: 0.02, count: 40}]"), Contains("not both or neither"));
+  CHECK_THAT(error("ball_diameter: 0.015, balls: 10, sizes: [{diameter: 0.02, count: 40}]"), Contains("bodies.0.charge.sizes") && Contains("not both"));
+  CHECK_THAT(error("balls: 10"), Contains("bodies.0.charge.ball_diameter") && Contains("missing required key: give ball_diameter (one size) or sizes"));
   CHECK_THAT(error("sizes: [{diameter: 0.02, mass_pct: 100}]"), Contains("need the charge's mass"));
   CHECK_THAT(error("mass: 60, sizes: [{diameter: 0.02}]"), Contains("bodies.0.charge.sizes.0") && Contains("exactly one of mass_pct or count"));
   CHECK_THAT(error("mass: 0.001, sizes: [{diameter: 0.02, mass_pct: 50}, {diameter: 0.01, mass_pct: 50}]"), Contains("gets no ball"));

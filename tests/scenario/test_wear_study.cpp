@@ -245,15 +245,19 @@ TEST_CASE("a wear study calibrates K, moves the liner step by step and reports",
   CHECK_THAT(read_text(dir / "best/report.md"), Contains("Wear model " + best));
   CHECK_THAT(read_text(dir / "best/study_info.yaml"), Contains("wear_model: " + best));
 
-  // K's band: its standard error from every facet's residual about K over both intervals, the
+  // K's band: its standard error from the facets' residuals about K over both intervals with the
+  // measured profiles' points (per plate, or the facets where fewer) as the independent data, the
   // intervals' spread, the larger of the two as the half-width
   const YAML::Node band = YAML::LoadFile((out / "wear_constant_band.yaml").string())["archard"];
   const double k = rows.at("archard,all").k;
-  double residual2 = 0.0, aa = 0.0, facets = 0.0;
-  for (const IntervalData& in : intervals)
+  const double points = static_cast<double>(millsim::read_profile_csv(source_dir / "scenarios/lab-mill/liners/duolift_eu.csv").size() - 1);
+  double residual2 = 0.0, aa = 0.0, stations = 0.0;
+  for (const IntervalData& in : intervals) {
     for (std::size_t m = 0; m < in.real.size(); ++m)
-      residual2 += std::pow(in.real[m] - k * in.dem.at("archard")[m], 2), aa += std::pow(in.dem.at("archard")[m], 2), facets += 1.0;
-  const double se = std::sqrt(residual2 / (facets - 1.0) / aa);
+      residual2 += std::pow(in.real[m] - k * in.dem.at("archard")[m], 2), aa += std::pow(in.dem.at("archard")[m], 2);
+    stations += std::min(points, static_cast<double>(in.real.size()));
+  }
+  const double se = std::sqrt(residual2 / aa / (stations - 1.0));
   const double spread = std::max(std::abs(rows.at("archard,0").k - k), std::abs(rows.at("archard,100").k - k));
   CHECK(band["K"].as<double>() == Approx(k).epsilon(1e-12));
   CHECK(band["standard_error"].as<double>() == Approx(se).epsilon(1e-5));

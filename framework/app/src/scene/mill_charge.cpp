@@ -160,8 +160,12 @@ bool add_mill_charge(const BlockValidator& check, const Params& params, const st
   Params charge = check.validate(where, charge_path, charge_specs());
   const int ball_material = find_material(check, charge, where, charge_path, scene);
   if (ball_material < 0 || charge.failed("ball_diameter") || charge.failed("sizes")) return false;
-  if (charge.has("ball_diameter") == charge.has("sizes")) {
-    check.error(where, charge_path, "give ball_diameter (one size) or sizes (several), not both or neither");
+  if (!charge.has("ball_diameter") && !charge.has("sizes")) {
+    check.error(where, join_path(charge_path, "ball_diameter"), "missing required key: give ball_diameter (one size) or sizes (several)");
+    return false;
+  }
+  if (charge.has("ball_diameter") && charge.has("sizes")) {
+    check.error(where["sizes"], join_path(charge_path, "sizes"), "give ball_diameter (one size) or sizes (several), not both");
     return false;
   }
   const double density = scene.materials[ball_material].density;

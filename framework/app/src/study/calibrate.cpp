@@ -61,7 +61,7 @@ std::vector<MeasuredInterval> measure_intervals(const StudyRun& s, const fs::pat
     const int segments = dem.map.one_dimensional ? static_cast<int>(dem.map.masters()) : study.calibration_segments;
     const RealWear real =
         real_wear(read_profile_csv(it->second), read_profile_csv(next->second), s.mill.plates, segments, to_h - from_h);
-    MeasuredInterval in{{from_h, to_h, dem.master_rate, {}}, {}, dem.units};
+    MeasuredInterval in{{from_h, to_h, dem.master_rate, {}, read_profile_csv(it->second).size() - 1}, {}, dem.units};
     for (std::size_t m = 0; m < dem.map.masters(); ++m) {
       in.x_mm.push_back(nominal_plate_x_mm(dem.map.angle[m], dem.map.sector()));
       in.data.real_rate.push_back(interpolate(real.angle, real.rate, dem.map.angle[m]));

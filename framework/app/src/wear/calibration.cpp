@@ -22,16 +22,18 @@ double mean_squared_error(double k, const std::vector<double>& a, const std::vec
   return sum / static_cast<double>(a.size());
 }
 
-/// sqrt(sum e^2 / (N - 1) / sum a^2) over every facet of every interval, e = b - k a.
+/// sqrt(mean(e^2) / mean(a^2) / (N - 1)), e = b - k a, means over every facet of every interval, N
+/// their stations: the measured points are the independent data, the facets' rates interpolate them.
 double standard_error(double k, const std::vector<CalibrationInterval>& intervals, const std::string& model) {
   double residual2 = 0.0, aa = 0.0;
-  std::size_t n = 0;
+  std::size_t facets = 0, stations = 0;
   for (const CalibrationInterval& in : intervals) {
     const std::vector<double>& a = in.dem_rate.at(model);
     for (std::size_t m = 0; m < a.size(); ++m) residual2 += std::pow(in.real_rate[m] - k * a[m], 2), aa += a[m] * a[m];
-    n += a.size();
+    facets += a.size();
+    stations += in.stations > 0 ? std::min(in.stations, a.size()) : a.size();
   }
-  return n > 1 && aa > 0.0 && std::isfinite(k) ? std::sqrt(residual2 / static_cast<double>(n - 1) / aa) : NAN;
+  return stations > 1 && aa > 0.0 && std::isfinite(k) ? std::sqrt(residual2 / aa / static_cast<double>(stations - 1)) : NAN;
 }
 
 }  // namespace

@@ -18,6 +18,9 @@ struct MILLSIM_API CalibrationInterval {
   double from_h = 0.0, to_h = 0.0;
   std::map<std::string, std::vector<double>> dem_rate;  ///< per model: a per master facet (the model's unit per m^2 and s)
   std::vector<double> real_rate;                         ///< b per master facet, m/s
+  /// The independent data of the interval: the measured profiles' points per plate, when fewer
+  /// than the facets the real rate is interpolated to (0: the facets)
+  std::size_t stations = 0;
 };
 
 struct MILLSIM_API CalibrationFit {
@@ -28,8 +31,10 @@ struct MILLSIM_API CalibrationFit {
   std::map<std::string, std::vector<double>> relative;  ///< per interval: mse over the interval's worst model's
   std::map<std::string, double> score;               ///< the sum of `relative`
   std::string best = "none";                         ///< the smallest finite score's model
-  /// K's standard error: a least-squares K through the origin over every facet of every interval,
-  /// from the residuals about k_weighted, sqrt(sum e^2 / (N - 1) / sum a^2); NaN without a K.
+  /// K's standard error: a least-squares K through the origin over every interval, from the
+  /// facets' residuals about k_weighted with the measured stations as the independent data,
+  /// sqrt(mean(e^2) / mean(a^2) / (N - 1)), means over the facets, N the stations of every
+  /// interval (CalibrationInterval::stations, or the facets); NaN without a K.
   std::map<std::string, double> k_standard_error;
   /// How far the intervals' own K lie from k_weighted: the largest |K_i - k_weighted|.
   std::map<std::string, double> k_spread;
