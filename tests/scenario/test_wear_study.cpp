@@ -286,6 +286,19 @@ TEST_CASE("a wear study calibrates K, moves the liner step by step and reports",
   CHECK(summary["min_height_mm_k_low"][last] > summary["min_height_mm_k_high"][last]);
   const std::string report_text = read_text(out / "report.md");
   CHECK_THAT(report_text, Contains("## Band") && Contains("The liner's life at 5 mm:"));
+  // the profiles' band at each station: the band studies' own profiles beside the central one
+  const millsim::CsvColumns band_200 = millsim::read_csv_columns(out / "profiles/band_200h.csv");
+  const auto z_low = millsim::read_csv_columns(out / "bands/k_low/profiles/profile_200h.csv")["z_mm"];
+  const auto z_high = millsim::read_csv_columns(out / "bands/k_high/profiles/profile_200h.csv")["z_mm"];
+  REQUIRE(band_200["z_mm"].size() == z200.size());
+  double low_mean = 0.0, high_mean = 0.0;
+  for (std::size_t s = 0; s < z200.size(); ++s) {
+    CHECK(band_200["z_mm"][s] == Approx(z200[s]).margin(1e-9));
+    CHECK(band_200["z_k_low_mm"][s] == Approx(z_low[s]).margin(1e-9));
+    CHECK(band_200["z_k_high_mm"][s] == Approx(z_high[s]).margin(1e-9));
+    low_mean += z_low[s], high_mean += z_high[s];
+  }
+  CHECK(high_mean < low_mean);  // more K, more wear on the whole (a station may differ: step 2's rates differ)
 }
 
 TEST_CASE("a study finds the drive power in the file its energy recorder is told to write", "[study]") {

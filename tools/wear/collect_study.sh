@@ -1,8 +1,8 @@
 #!/bin/sh
 # Copies a finished study's report, profiles and plots into docs/wear-study/ (the committed
 # results, docs/wear-study.md#shipped-studies): <name>.md (its report.md), <name>_<h>h.csv (its
-# profiles/profile_<h>h.csv; with a band also <name>_<h>h_k_low.csv and _k_high.csv, the band's
-# studies' profiles), <name>_calibration.csv, <name>_wear_constant_band.yaml, <name>_*.png.
+# profiles/profile_<h>h.csv; with a band also <name>_<h>h_band.csv, its profiles/band_<h>h.csv:
+# x_mm, z at K -, K and K +), <name>_calibration.csv, <name>_wear_constant_band.yaml, <name>_*.png.
 # Usage: tools/wear/collect_study.sh runs/study-1d-4-steps [...]
 set -e
 cd "$(dirname "$0")/../.."
@@ -14,10 +14,8 @@ for dir in "$@"; do
   for f in "$dir"/profiles/profile_*h.csv; do
     h=$(basename "$f" .csv | sed 's/^profile_//')
     cp "$f" "docs/wear-study/${name}_$h.csv"
-    for side in k_low k_high; do
-      band="$dir/bands/$side/profiles/profile_$h.csv"
-      if [ -f "$band" ]; then cp "$band" "docs/wear-study/${name}_${h}_$side.csv"; fi
-    done
+    band="$dir/profiles/band_$h.csv"
+    if [ -f "$band" ]; then cp "$band" "docs/wear-study/${name}_${h}_band.csv"; fi
   done
   cp "$dir/study.csv" "docs/wear-study/${name}_summary.csv"
   if [ -f "$dir/calibration.csv" ]; then cp "$dir/calibration.csv" "docs/wear-study/${name}_calibration.csv"; fi

@@ -240,6 +240,21 @@ std::optional<LinerRow> band_row(const StudyFolder& f, double hours) {
   return liner_row(f, hours, read_plate_file(plate_file));
 }
 
+/// profiles/band_<h>h.csv: the profile at K -, K and K + at each station, when all three have it.
+void write_band_profile(const StudyFolder& f, const Band& band, double hours) {
+  const std::string name = "profile_" + hours_text(hours) + ".csv";
+  const fs::path central = f.out / "profiles" / name, low = band.low.out / "profiles" / name, high = band.high.out / "profiles" / name;
+  if (!fs::exists(central) || !fs::exists(low) || !fs::exists(high)) return;
+  const CsvColumns z = read_csv_columns(central), z_low = read_csv_columns(low), z_high = read_csv_columns(high);
+  std::ostringstream csv;
+  csv << "# " << f.info["name"].as<std::string>() << ": the master-plate profile at " << hours
+      << " h at K - / K / K + the band's half-width (bands/band.yaml); z as profile_<h>h.csv\nx_mm,z_k_low_mm,z_mm,z_k_high_mm\n"
+      << std::setprecision(10);
+  for (std::size_t k = 0; k < z["x_mm"].size(); ++k)
+    csv << z["x_mm"][k] << ',' << z_low["z_mm"][k] << ',' << z["z_mm"][k] << ',' << z_high["z_mm"][k] << '\n';
+  write_text_atomically(f.out / "profiles" / ("band_" + hours_text(hours) + ".csv"), csv.str());
+}
+
 /// The band's table row at one hour: K - and + the half-width beside the central study's.
 void add_band_row(const LinerRow& r, const std::optional<LinerRow>& low, const std::optional<LinerRow>& high,
                   std::ostringstream& table) {
@@ -365,7 +380,7 @@ std::vector<std::string> report_wear_study(const fs::path& out, bool) {
     const std::optional<LinerRow> high = band.present ? band_row(band.high, h) : std::nullopt;
     if (low) low_heights.emplace_back(h, low->low);
     if (high) high_heights.emplace_back(h, high->low);
-    if (band.present) add_band_row(r, low, high, band_table);
+    if (band.present) add_band_row(r, low, high, band_table), write_band_profile(f, band, h);
     csv << h << ',' << r.low << ',' << r.volume << ',' << r.volume * f.density << ',' << r.e.rms << ',' << r.e.max << ','
         << r.uniform.rms << ',' << r.g.mean_mm << ',' << r.g.max_mm << ',' << r.g.middle_mean_mm << ',' << r.g.middle_max_mm << ','
         << (low ? low->low : NAN) << ',' << (high ? high->low : NAN) << ',' << (low ? low->volume : NAN) << ','
