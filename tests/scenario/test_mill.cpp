@@ -103,7 +103,9 @@ TEST_CASE("a charge of several sizes: counts and masses per size exact, mixed, a
   const Scenario mixed = load_scenario(scenario, {sizes}, registry);
   const Spheres& s = mixed.scene.spheres;
   // counts by hand: the nearest whole number of balls of 7640 kg/m^3 in each share of 60 kg
+  // (24 kg / 32.005 g = 749.94, 21 kg / 13.502 g = 1555.44, 15 kg / 4.0003 g = 3749.72)
   const double diameters[] = {0.02, 0.015, 0.01}, shares[] = {0.40, 0.35, 0.25};
+  const long long by_hand[] = {750, 1555, 3750};
   std::map<double, long long> count;
   std::map<double, double> mass, height;
   for (std::size_t i = 0; i < s.size(); ++i) ++count[2.0 * s.r[i]], mass[2.0 * s.r[i]] += s.m[i], height[2.0 * s.r[i]] += s.x[i].z();
@@ -111,7 +113,7 @@ TEST_CASE("a charge of several sizes: counts and masses per size exact, mixed, a
   long long total = 0;
   for (int k = 0; k < 3; ++k) {
     const double ball = 7640.0 * std::numbers::pi / 6.0 * std::pow(diameters[k], 3);
-    const long long expected = std::llround(60.0 * shares[k] / ball);
+    const long long expected = by_hand[k];
     INFO("diameter " << diameters[k]);
     const auto it = std::find_if(count.begin(), count.end(), [&](const auto& c) { return std::abs(c.first - diameters[k]) < 1e-12; });
     REQUIRE(it != count.end());
@@ -138,6 +140,16 @@ TEST_CASE("a charge of several sizes: counts and masses per size exact, mixed, a
   CHECK(again.scene.spheres.r == s.r);
   const Scenario other = load_scenario(scenario, {sizes, "bodies.0.charge.seed=2"}, registry);
   CHECK(other.scene.spheres.r != s.r);
+  // one size: the very balls of the lattice fill, as before the sizes came
+  const Scenario one = load_scenario(scenario, {"bodies.0.charge={material: steel, ball_diameter: 0.015, balls: 500, seed: 3}"}, registry);
+  LatticeFill lattice;
+  lattice.ball_radius = 0.0075;
+  lattice.inner_radius = one.scene.derived.at("liner.inner_diameter_m") / 2.0;
+  lattice.y_low = one.scene.derived.at("liner.y_centre_m") - 0.2;
+  lattice.y_high = one.scene.derived.at("liner.y_centre_m") + 0.2;
+  lattice.count = 500;
+  lattice.seed = 3;
+  CHECK(one.scene.spheres.x == fill_mill_lattice(lattice));
   // by count; and by the filling ratio's mass
   const Scenario counted = load_scenario(scenario, {"bodies.0.charge={material: steel, sizes: [{diameter: 0.02, count: 300}, {diameter: 0.01, count: 500}]}"}, registry);
   CHECK(counted.scene.spheres.size() == 800u);
@@ -162,7 +174,17 @@ TEST_CASE("a charge of several sizes refuses a share or total that does not add 
   CHECK_THAT(error("balls: 100, sizes: [{diameter: 0.02, count: 40}]"), Contains("bodies.0.charge.balls") && Contains("balls counts one size"));
   CHECK_THAT(error("ball_diameter: 0.015, balls: 10, sizes: [{diameter: 0.02, count: 40}]"), Contains("bodies.0.charge.sizes") && Contains("not both"));
   CHECK_THAT(error("balls: 10"), Contains("bodies.0.charge.ball_diameter") && Contains("missing required key: give ball_diameter (one size) or sizes"));
-  CHECK_THAT(error("sizes: [{diameter: 0.02, mass_pct: 100}]"), Contains("need the charge's mass"));
+  CHECK_THAT(error("sizes: [{diameter: 0.02, mass_pct: 100}]"), Contains("bodies.0.charge:") && Contains("need the charge's mass"));
+  CHECK_THAT(error("mass: 60, sizes: [{diameter: 0.02, mass_pct: 50}, {diameter: 0.02, mass_pct: 50}]"),
+             Contains("bodies.0.charge.sizes.1.diameter") && Contains("given twice"));
+  CHECK_THAT(error("mass: 60, filling_pct: 10, bulk_density: 4580, sizes: [{diameter: 0.02, mass_pct: 100}]"), Contains("need the charge's mass: give mass, or filling_pct"));
+  CHECK_THAT(error("mass: 60, sizes: [{diameter: 0.02, count: 10}]"), Contains("sizes given by count set the charge"));
+  CHECK_THAT(error("mass: 60, sizes: []"), Contains("bodies.0.charge.sizes") && Contains("at least one size"));
+  CHECK_THAT(error("mass: 1.0e30, sizes: [{diameter: 0.02, mass_pct: 100}]"), Contains("more than 1000000000 balls"));
+  CHECK_THAT(error("ball_diameter: 0.015, mass: 60"), Contains("bodies.0.charge.mass") && Contains("mass goes with sizes"));
+  // shares rounded to four digits pass
+  CHECK_NOTHROW(load_scenario(scenario, {"bodies.0.charge={material: steel, mass: 60, sizes: [{diameter: 0.02, mass_pct: 33.333}, "
+                                         "{diameter: 0.015, mass_pct: 33.333}, {diameter: 0.01, mass_pct: 33.333}]}"}, registry));
   CHECK_THAT(error("mass: 60, sizes: [{diameter: 0.02}]"), Contains("bodies.0.charge.sizes.0") && Contains("exactly one of mass_pct or count"));
   CHECK_THAT(error("mass: 0.001, sizes: [{diameter: 0.02, mass_pct: 50}, {diameter: 0.01, mass_pct: 50}]"), Contains("gets no ball"));
 }
@@ -177,11 +199,10 @@ TEST_CASE("the time-step advisor weighs every pair of sizes", "[mill]") {
   CHECK(kinds == std::vector<std::string>{"sphere-sphere steel 10 mm/steel 10 mm", "sphere-sphere steel 10 mm/steel 20 mm",
                                           "sphere-wall steel 10 mm/steel", "sphere-sphere steel 20 mm/steel 20 mm",
                                           "sphere-wall steel 20 mm/steel"});
-  // the lightest pair's contact is the shortest: the dt is the small balls'
-  double shortest = INFINITY;
-  for (const ImpactAdvice& a : advice.impacts) shortest = std::min(shortest, a.dt_budget);
-  CHECK(advice.dt_budget == Approx(shortest));
-  CHECK(advice.impacts.front().dt_budget == Approx(shortest));
+  // the lightest pair's contact is the shortest (the linear law's contact time grows with m_eff):
+  // the small balls' pair sets the dt, below what the large balls alone would get
+  CHECK(advice.impacts.front().timing.contact_time < advice.impacts[3].timing.contact_time);
+  CHECK(advice.dt_budget == Approx(advice.impacts.front().dt_budget));
 }
 
 TEST_CASE("the lab mill's smoke run: all 19,054 balls land and are lifted, every power finite", "[mill]") {

@@ -57,16 +57,21 @@ std::vector<Vec3> fill_mill_lattice(const LatticeFill& f) {
 
 std::vector<ChargeBall> fill_mill_charge(LatticeFill fill, const std::vector<BallClass>& classes) {
   if (classes.empty()) throw InputError("a charge needs at least one ball size");
-  std::vector<double> radius_of_ball;
   double largest = 0.0;
+  long long total = 0;
   for (const BallClass& c : classes) {
     if (!(c.radius > 0.0) || c.count < 1) throw InputError("a ball size needs a radius > 0 and at least one ball");
+    if (c.count > max_charge_balls - total)
+      throw InputError("a charge of more than " + std::to_string(max_charge_balls) + " balls: not a mill scene");
     largest = std::max(largest, c.radius);
-    radius_of_ball.insert(radius_of_ball.end(), static_cast<std::size_t>(c.count), c.radius);
+    total += c.count;
   }
   fill.ball_radius = largest;
-  fill.count = static_cast<long long>(radius_of_ball.size());
-  const std::vector<Vec3> sites = fill_mill_lattice(fill);
+  fill.count = total;
+  const std::vector<Vec3> sites = fill_mill_lattice(fill);  // refuses a count the mill cannot hold, before any allocation of it
+  std::vector<double> radius_of_ball;
+  radius_of_ball.reserve(sites.size());
+  for (const BallClass& c : classes) radius_of_ball.insert(radius_of_ball.end(), static_cast<std::size_t>(c.count), c.radius);
   if (classes.size() > 1) {  // one size: nothing to deal (and the same balls as a one-size charge)
     // Fisher-Yates with the generator's own integers: the same deal with any standard library
     std::mt19937_64 deal(fill.seed ^ 0x9e3779b97f4a7c15ULL);
@@ -82,7 +87,8 @@ std::vector<long long> counts_from_mass(double total_kg, const std::vector<doubl
   std::vector<long long> counts;
   for (std::size_t k = 0; k < fractions.size(); ++k) {
     const double ball_mass = density * 4.0 / 3.0 * std::numbers::pi * std::pow(radii[k], 3);
-    counts.push_back(std::llround(total_kg * fractions[k] / ball_mass));
+    const double balls = total_kg * fractions[k] / ball_mass;
+    counts.push_back(balls < static_cast<double>(max_charge_balls) ? std::llround(balls) : max_charge_balls + 1);
   }
   return counts;
 }

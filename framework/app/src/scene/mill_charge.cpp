@@ -56,7 +56,7 @@ long long one_size_count(const BlockValidator& check, const YAML::Node& where, c
                          const std::string& charge_path, const ChargeSpace& space, double ball_radius, double density) {
   if (charge.failed("balls") || charge.failed("filling_pct") || charge.failed("bulk_density")) return -1;
   if (charge.has("mass")) {
-    check.error(where, join_path(charge_path, "mass"), "mass goes with sizes given by mass_pct; one size is counted by balls or filling_pct");
+    check.error(where["mass"], join_path(charge_path, "mass"), "mass goes with sizes given by mass_pct; one size is counted by balls or filling_pct");
     return -1;
   }
   if (charge.has("balls") == (charge.has("filling_pct") || charge.has("bulk_density"))) {
@@ -93,6 +93,11 @@ std::vector<GivenSize> read_sizes(const BlockValidator& check, const YAML::Node&
       ok = false;
       continue;
     }
+    for (const GivenSize& other : sizes)
+      if (other.radius == 0.5 * p.number("diameter")) {
+        check.error(list[i]["diameter"], join_path(item_path, "diameter"), "this diameter is given twice: give each size once");
+        ok = false;
+      }
     sizes.push_back({0.5 * p.number("diameter"), p.has("mass_pct") ? p.number("mass_pct") : NAN,
                      p.has("count") ? p.integer("count") : 0});
   }
@@ -103,31 +108,34 @@ std::vector<GivenSize> read_sizes(const BlockValidator& check, const YAML::Node&
 /// or the filling ratio); empty after reporting an error.
 std::vector<BallClass> size_classes(const BlockValidator& check, const YAML::Node& where, const Params& charge,
                                     const std::string& charge_path, const ChargeSpace& space, double density) {
+  if (charge.failed("mass") || charge.failed("filling_pct") || charge.failed("bulk_density") || charge.failed("balls")) return {};
   const std::vector<GivenSize> sizes = read_sizes(check, charge.node("sizes"), join_path(charge_path, "sizes"));
   if (sizes.empty()) return {};
   const bool by_mass = std::isfinite(sizes.front().mass_pct);
   for (const GivenSize& s : sizes)
     if (std::isfinite(s.mass_pct) != by_mass) {
-      check.error(where, join_path(charge_path, "sizes"), "give every size by mass_pct or every size by count, not a mix");
+      check.error(where["sizes"], join_path(charge_path, "sizes"), "give every size by mass_pct or every size by count, not a mix");
       return {};
     }
   if (charge.has("balls")) {
-    check.error(where, join_path(charge_path, "balls"), "balls counts one size: with sizes give each size's count, or mass_pct with mass or filling_pct");
+    check.error(where["balls"], join_path(charge_path, "balls"), "balls counts one size: with sizes give each size's count, or mass_pct with mass or filling_pct");
     return {};
   }
   std::vector<BallClass> classes;
   if (!by_mass) {
-    if (charge.has("mass") || charge.has("filling_pct") || charge.has("bulk_density"))
+    if (charge.has("mass") || charge.has("filling_pct") || charge.has("bulk_density")) {
       check.error(where, charge_path, "sizes given by count set the charge: give no mass or filling_pct as well");
+      return {};
+    }
     for (const GivenSize& s : sizes) classes.push_back({s.radius, s.count});
     return classes;
   }
   double total_pct = 0.0;
   for (const GivenSize& s : sizes) total_pct += s.mass_pct;
-  if (std::abs(total_pct - 100.0) > 1e-6) {
+  if (std::abs(total_pct - 100.0) > 1e-4 * 100.0) {  // shares rounded to 4 digits still add up
     std::ostringstream out;
     out << "the sizes' mass_pct add up to " << total_pct << ", not 100";
-    check.error(where, join_path(charge_path, "sizes"), out.str());
+    check.error(where["sizes"], join_path(charge_path, "sizes"), out.str());
     return {};
   }
   const bool by_filling = charge.has("filling_pct") && charge.has("bulk_density");
@@ -143,7 +151,7 @@ std::vector<BallClass> size_classes(const BlockValidator& check, const YAML::Nod
     if (counts[k] < 1) {
       std::ostringstream out;
       out << "size " << 2e3 * sizes[k].radius << " mm gets no ball from " << sizes[k].mass_pct << " % of " << total_kg << " kg";
-      check.error(where, join_path(charge_path, "sizes." + std::to_string(k)), out.str());
+      check.error(where["sizes"][k], join_path(charge_path, "sizes." + std::to_string(k)), out.str());
       return {};
     }
     classes.push_back({sizes[k].radius, counts[k]});
@@ -194,11 +202,9 @@ bool add_mill_charge(const BlockValidator& check, const Params& params, const st
     check.error(where, charge_path, e.what());
     return false;
   }
-  double mass = 0.0;
-  for (const ChargeBall& b : balls) {
-    scene.spheres.add(b.centre, b.radius, density, ball_material);
-    mass += density * 4.0 / 3.0 * std::numbers::pi * std::pow(b.radius, 3);
-  }
+  for (const ChargeBall& b : balls) scene.spheres.add(b.centre, b.radius, density, ball_material);
+  double mass = 0.0;  // per class: count x ball mass, as a one-size charge always had it
+  for (const BallClass& c : classes) mass += static_cast<double>(c.count) * 4.0 / 3.0 * std::numbers::pi * std::pow(c.radius, 3) * density;
   const double pi = std::numbers::pi, r = space.mean_radius;
   facts.balls = static_cast<double>(balls.size());
   if (charge.has("bulk_density"))  // the filling the whole numbers of balls give

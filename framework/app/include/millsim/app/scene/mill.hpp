@@ -49,6 +49,9 @@ struct MILLSIM_API ChargeBall {
   double radius = 0.0;
 };
 
+/// The most balls a charge may have (a larger count is a unit mistake, not a mill).
+inline constexpr long long max_charge_balls = 1'000'000'000;
+
 /// A charge of several sizes (docs/mills.md#the-charge): fill_mill_lattice's sites for the
 /// largest ball (`fill.ball_radius` is set to it, `fill.count` to the total), then the classes'
 /// balls dealt over the sites in a seeded random order (seed `fill.seed`, a stream of its own, so
@@ -58,7 +61,8 @@ struct MILLSIM_API ChargeBall {
 MILLSIM_API std::vector<ChargeBall> fill_mill_charge(LatticeFill fill, const std::vector<BallClass>& classes);
 
 /// Ball counts per class from a total mass and mass fractions (summing to 1): the nearest whole
-/// number of balls of mass density x 4/3 pi r^3 for each fraction of the total.
+/// number of balls of mass density x 4/3 pi r^3 for each fraction of the total (max_charge_balls
+/// + 1 for a count beyond it, which fill_mill_charge refuses).
 MILLSIM_API std::vector<long long> counts_from_mass(double total_kg, const std::vector<double>& fractions,
                                                     const std::vector<double>& radii, double density);
 
