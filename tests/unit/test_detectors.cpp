@@ -70,8 +70,11 @@ TEST_CASE("grid and sweep and prune find exactly the contacts brute force finds"
   PluginRegistry registry;
   load_plugins(registry);
   for (bool periodic : {false, true}) {
-    for (unsigned seed : {1u, 2u}) {
+    for (unsigned seed : {1u, 2u, 3u}) {
       Scenario s = random_cloud(registry, periodic, seed);
+      // the third seed's spheres in three sizes, 1:2:3 (a mill charge of several sizes)
+      if (seed == 3u)
+        for (std::size_t i = 0; i < s.scene.spheres.size(); ++i) s.scene.spheres.r[i] = 0.004 * static_cast<double>(1 + i % 3);
       // the second seed's spheres shuffled in memory, as the kernel's reordering leaves them:
       // ids no longer follow indices, and a pair's a is still the sphere of the smaller id
       if (seed == 2u) {
