@@ -82,12 +82,13 @@ std::vector<ChargeBall> fill_mill_charge(LatticeFill fill, const std::vector<Bal
   return balls;
 }
 
+double ball_mass(double radius, double density) { return density * 4.0 / 3.0 * std::numbers::pi * radius * radius * radius; }
+
 std::vector<long long> counts_from_mass(double total_kg, const std::vector<double>& fractions,
                                         const std::vector<double>& radii, double density) {
   std::vector<long long> counts;
   for (std::size_t k = 0; k < fractions.size(); ++k) {
-    const double ball_mass = density * 4.0 / 3.0 * std::numbers::pi * std::pow(radii[k], 3);
-    const double balls = total_kg * fractions[k] / ball_mass;
+    const double balls = total_kg * fractions[k] / ball_mass(radii[k], density);
     counts.push_back(balls < static_cast<double>(max_charge_balls) ? std::llround(balls) : max_charge_balls + 1);
   }
   return counts;

@@ -204,7 +204,7 @@ bool add_mill_charge(const BlockValidator& check, const Params& params, const st
   }
   for (const ChargeBall& b : balls) scene.spheres.add(b.centre, b.radius, density, ball_material);
   double mass = 0.0;  // per class: count x ball mass, as a one-size charge always had it
-  for (const BallClass& c : classes) mass += static_cast<double>(c.count) * 4.0 / 3.0 * std::numbers::pi * std::pow(c.radius, 3) * density;
+  for (const BallClass& c : classes) mass += static_cast<double>(c.count) * ball_mass(c.radius, density);
   const double pi = std::numbers::pi, r = space.mean_radius;
   facts.balls = static_cast<double>(balls.size());
   if (charge.has("bulk_density"))  // the filling the whole numbers of balls give

@@ -81,12 +81,15 @@ void write_study_files(const StudyRun& s) {
   write_text_atomically(s.out / "study.resolved.yaml", resolved.str());
 }
 
-/// The K a calibration kept in `k_file` (wear_constant.txt); InputError with its line when damaged.
-double constant_in(const fs::path& k_file) {
-  std::string text = read_text_file(k_file);
+/// A one-line file the study keeps (wear_constant.txt, wear_model.txt), without its line end.
+std::string kept_line(const fs::path& file) {
+  std::string text = read_text_file(file);
   while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
-  return positive_constant(text, k_file, 1, "K", "K");
+  return text;
 }
+
+/// The K a calibration kept in `k_file` (wear_constant.txt); InputError with its line when damaged.
+double constant_in(const fs::path& k_file) { return positive_constant(kept_line(k_file), k_file, 1, "K", "K"); }
 
 /// K as far as it is known before the first step: given, from another study's calibration, or
 /// this study's own from an earlier invocation (wear_constant.txt).
@@ -169,10 +172,7 @@ void forget_calibration(const StudyRun& s, const fs::path& k_file) {
 
 /// The model a calibration in `out` fitted K for (chosen_model_file), "" when none says.
 std::string calibrated_model(const fs::path& out) {
-  if (!fs::exists(out / chosen_model_file)) return "";
-  std::string text = read_text_file(out / chosen_model_file);
-  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
-  return text;
+  return fs::exists(out / chosen_model_file) ? kept_line(out / chosen_model_file) : "";
 }
 
 /// Whether `out` holds a calibration of this study's K that it can go on with: K, the band, and

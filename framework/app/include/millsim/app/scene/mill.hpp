@@ -60,6 +60,9 @@ inline constexpr long long max_charge_balls = 1'000'000'000;
 /// fill_mill_lattice, or for no class or an empty one.
 MILLSIM_API std::vector<ChargeBall> fill_mill_charge(LatticeFill fill, const std::vector<BallClass>& classes);
 
+/// The mass of a ball of `radius` and `density`: density x 4/3 pi r^3.
+MILLSIM_API double ball_mass(double radius, double density);
+
 /// Ball counts per class from a total mass and mass fractions (summing to 1): the nearest whole
 /// number of balls of mass density x 4/3 pi r^3 for each fraction of the total (max_charge_balls
 /// + 1 for a count beyond it, which fill_mill_charge refuses).
